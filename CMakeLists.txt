@@ -1,0 +1,44 @@
+cmake_minimum_required(VERSION 3.25)
+project(whirlbench VERSION 0.1.0 LANGUAGES CXX
+        DESCRIPTION "Exact reference and physics-engine validation bench for drillstring whirl")
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+include(GNUInstallDirs)
+list(APPEND CMAKE_MODULE_PATH "${CMAKE_CURRENT_SOURCE_DIR}/cmake")
+include(WhirlbenchHelpers)
+
+option(WHIRLBENCH_BUILD_ENGINES "Build the physics-engine plugins that are found" ON)
+option(WHIRLBENCH_BUILD_BENCH "Build the whirlbench executable and benchmarks" ON)
+option(WHIRLBENCH_BUILD_TESTS "Build the test suites" ${PROJECT_IS_TOP_LEVEL})
+
+# The commit is recorded in every result (provenance); a tarball build says "unknown".
+find_package(Git QUIET)
+set(WHIRLBENCH_GIT_COMMIT "unknown")
+if(GIT_FOUND AND EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/.git")
+  execute_process(COMMAND "${GIT_EXECUTABLE}" describe --always --dirty --abbrev=12
+                  WORKING_DIRECTORY "${CMAKE_CURRENT_SOURCE_DIR}"
+                  OUTPUT_VARIABLE WHIRLBENCH_GIT_COMMIT OUTPUT_STRIP_TRAILING_WHITESPACE
+                  ERROR_QUIET)
+endif()
+
+# Plugins land in one folder of the build tree so the executable finds them without installing.
+set(WHIRLBENCH_PLUGIN_BUILD_DIR "${CMAKE_BINARY_DIR}/plugins")
+set(WHIRLBENCH_PLUGIN_INSTALL_DIR "${CMAKE_INSTALL_LIBDIR}/whirlbench/plugins")
+
+add_subdirectory(core)
+add_subdirectory(engines)
+if(WHIRLBENCH_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()
+if(WHIRLBENCH_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
