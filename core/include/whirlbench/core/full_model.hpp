@@ -1,0 +1,118 @@
+// An exact event-driven integrator of the full model (paper eqs 1-5) at finite contact stiffness.
+// Scaled units and signs: core/conventions.hpp. In Cartesian coordinates about the bore centre,
+//   z'' + 2 xi z' + z = F_n n + F_t t,   n = z / |z|,  t = i n (the rolling direction),
+//   F_n = min(0, -kappa (rho - 1) - 2 eta sqrt(kappa) rho')  while rho > 1, else 0   (eq 3)
+//   slip s = rho theta' - omega_bar (contact point on the disk's surface)
+//   sliding: F_t = -mu |F_n| sign(s)  (eq 4);  sticking: s = 0 and |F_t| <= mu |F_n|  (eq 5).
+// Flights are solved in closed form; contact phases by an adaptive high-order Runge-Kutta method
+// with dense output and located events (contact exit at zero force; slip to stick when the slip
+// reaches zero; stick to slip when the needed friction reaches mu N). Sticking is a true
+// constraint (no regularised friction).
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <limits>
+#include <string>
+#include <vector>
+
+#include "whirlbench/core/outcome.hpp"
+
+namespace whirlbench {
+
+struct ModelParameters {
+  double mu = 0.2;         // Coulomb friction
+  double eta = 0.1;        // contact damping ratio, [0, 1)
+  double xi = 0.1;         // bending damping ratio, [0, 1)
+  double omega_bar = 2.0;  // scaled spin, > 0
+  double kappa = 1.0e4;    // scaled contact stiffness, > 0
+};
+
+// Scaled state of the disk centre (Cartesian, bore frame).
+struct ModelState {
+  double x = 0.0, y = 0.0;    // position / (R - r)
+  double vx = 0.0, vy = 0.0;  // velocity / ((R - r) omegaB)
+};
+
+enum class ContactPhase { flight, slip, stick };
+std::string to_string(ContactPhase phase);
+
+// One contact, from onset to exit.
+struct ContactEvent {
+  double tau_onset = 0.0, tau_exit = 0.0;
+  double u_minus = 0.0, v_minus = 0.0;  // at onset, / (r |omega|) (normal speed positive)
+  double u_plus = 0.0, v_plus = 0.0;    // at exit, / (r |omega|) (normal speed positive inward)
+  double peak_penetration = 0.0;        // max (rho - 1), scaled
+  double peak_normal_force = 0.0;       // max N, scaled by M omegaB^2 (R - r)
+  double time_sticking = 0.0;           // scaled time spent in stick during this contact
+  int stick_slip_transitions = 0;
+  bool ended = false;                   // false while the contact is still going on
+};
+
+struct TrajectorySample {
+  double tau = 0.0;
+  ModelState state;
+  ContactPhase phase = ContactPhase::flight;
+  double normal_force = 0.0;    // N >= 0, scaled
+  double friction_force = 0.0;  // F_t, scaled, positive in the rolling direction
+};
+
+struct IntegratorOptions {
+  double rtol = 1.0e-10;  // relative tolerance of the contact-phase integration
+  double atol = 1.0e-13;  // absolute tolerance (scaled units)
+  double tau_max = 2000.0;     // time limit: reaching it gives Outcome::undecided
+  int max_contacts = 100000;   // contact limit: reaching it gives Outcome::undecided
+  double trajectory_interval = 0.0;  // > 0: record a sample every so much scaled time
+  // Rolling precession is declared after sticking continuously this long with a friction margin
+  // and a radial speed below rolling_speed_tol (scaled).
+  double rolling_hold = 50.0;
+  double rolling_speed_tol = 1.0e-7;
+};
+
+struct ModelResult {
+  Outcome outcome = Outcome::undecided;
+  std::string reason;  // how the outcome was decided
+  double tau_end = 0.0;
+  ModelState final_state;
+  ContactPhase final_phase = ContactPhase::flight;
+  std::vector<ContactEvent> contacts;
+  std::vector<TrajectorySample> trajectory;
+  std::int64_t rhs_evaluations = 0;
+};
+
+// A resumable integrator: the reference engine steps it, simulate() runs it to an outcome.
+class FullModel {
+ public:
+  FullModel(const ModelParameters& p, const ModelState& initial, const IntegratorOptions& options,
+            double tau0 = 0.0);
+
+  // Integrates exactly (through every event) to the given time.
+  void advance_to(double tau);
+  // Integrates until an outcome is decided or a limit is reached.
+  ModelResult run();
+
+  double tau() const;
+  const ModelState& state() const;
+  ContactPhase phase() const;
+  double normal_force() const;    // N >= 0 (scaled)
+  double friction_force() const;  // F_t (scaled)
+  double slip() const;            // rho theta' - omega_bar (scaled)
+  const std::vector<ContactEvent>& contacts() const;
+
+ private:
+  struct Impl;
+  std::shared_ptr<Impl> impl_;
+};
+
+// Initial states used by the command line and the tests.
+// At the wall (rho = 1, theta = 0) moving outward with normal speed u0 and tangential velocity
+// v0 (units of r |omega|), zero contact force: the state just before a first impact.
+ModelState state_before_impact(const ModelParameters& p, double u0, double v0);
+// Sliding contact at the static penetration for tangential speed rho theta' = Omega_bar_0
+// (Omega_bar_0 = omega_bar is rolling).
+ModelState state_in_contact(const ModelParameters& p, double Omega_bar_0);
+
+ModelResult simulate(const ModelParameters& p, const ModelState& initial,
+                     const IntegratorOptions& options = {});
+
+}  // namespace whirlbench
