@@ -1,0 +1,41 @@
+find_package(CLI11 REQUIRED)
+find_package(nlohmann_json 3.10 REQUIRED)
+find_package(fmt REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(TOMLPP REQUIRED IMPORTED_TARGET tomlplusplus)
+
+configure_file(src/version.hpp.in "${CMAKE_CURRENT_BINARY_DIR}/generated/whirlbench/version.hpp" @ONLY)
+
+# Shared command-line pieces: scene files (TOML, SI), JSON output, error reporting.
+file(GLOB WHIRLBENCH_COMMON_SOURCES CONFIGURE_DEPENDS common/*.cpp)
+# `whirlbench reference ...`: the paper's maps and the exact integrator from the command line.
+file(GLOB WHIRLBENCH_REFERENCE_SOURCES CONFIGURE_DEPENDS reference/*.cpp)
+# `whirlbench run|list|report|merge|compare|engines`: experiments, runner, results, report.
+file(GLOB WHIRLBENCH_HARNESS_SOURCES CONFIGURE_DEPENDS harness/*.cpp harness/experiments/*.cpp)
+
+add_library(whirlbench_cli STATIC ${WHIRLBENCH_COMMON_SOURCES} ${WHIRLBENCH_REFERENCE_SOURCES}
+                                  ${WHIRLBENCH_HARNESS_SOURCES})
+target_include_directories(whirlbench_cli PUBLIC
+  "${CMAKE_CURRENT_SOURCE_DIR}" "${CMAKE_CURRENT_BINARY_DIR}/generated")
+target_link_libraries(whirlbench_cli PUBLIC whirlbench::core CLI11::CLI11 nlohmann_json::nlohmann_json
+                                            fmt::fmt PkgConfig::TOMLPP)
+if(TARGET whirlbench::engines)
+  target_link_libraries(whirlbench_cli PUBLIC whirlbench::engines)
+endif()
+whirlbench_set_warnings(whirlbench_cli)
+
+add_executable(whirlbench src/main.cpp)
+target_link_libraries(whirlbench PRIVATE whirlbench_cli)
+whirlbench_set_warnings(whirlbench)
+install(TARGETS whirlbench RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+
+# Google Benchmark cases (speed is measured here, never in unit tests).
+find_package(benchmark QUIET)
+file(GLOB WHIRLBENCH_BENCHMARK_SOURCES CONFIGURE_DEPENDS benchmarks/*.cpp)
+if(benchmark_FOUND AND WHIRLBENCH_BENCHMARK_SOURCES)
+  add_executable(whirlbench_benchmarks ${WHIRLBENCH_BENCHMARK_SOURCES})
+  target_link_libraries(whirlbench_benchmarks PRIVATE whirlbench_cli benchmark::benchmark
+                                                      benchmark::benchmark_main)
+elseif(NOT benchmark_FOUND)
+  message(STATUS "whirlbench: Google Benchmark not found, benchmarks off")
+endif()
