@@ -3,6 +3,7 @@
 // (scaled units, z = x + i y, |z| = 1 at the wall). Conventions: core/conventions.hpp.
 #pragma once
 
+#include <optional>
 #include <string>
 
 namespace whirlbench {
@@ -28,6 +29,18 @@ struct FlightOutcome {
 // Requires xi in [0, 1), omega_bar > 0, u+ >= 0, finite values.
 FlightOutcome flight_map(double xi, double omega_bar, double u_plus, double v_plus,
                          FlightMethod method = FlightMethod::exact);
+
+// The free flight from an arbitrary scaled state (x, y, vx, vy) (bore frame, |z| may be < 1 or,
+// just after a contact exit, slightly > 1): the first time tau > 0 at which |z| reaches 1 moving
+// outward (|z|' > 0), found by bracketing between the closed-form extrema of |z|^2 (never a missed
+// return, never a false one), or std::nullopt if the flight never returns (loss of contact).
+// The disk is assumed to stay free: contact forces are the caller's business.
+struct FreeFlightState {
+  double x = 0.0, y = 0.0, vx = 0.0, vy = 0.0;
+};
+std::optional<double> next_wall_crossing(double xi, const FreeFlightState& s);
+// The closed-form free flight: the state after scaled time tau.
+FreeFlightState propagate_free_flight(double xi, const FreeFlightState& s, double tau);
 
 // Eq 11 (xi = 0): (u-, v-) of the next impact equal (u+, v+).
 FlightOutcome flight_undamped(double omega_bar, double u_plus, double v_plus);
