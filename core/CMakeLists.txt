@@ -9,6 +9,7 @@ add_library(whirlbench_core
   src/flight_law.cpp
   src/impact_map.cpp
   src/precession.cpp
+  src/free_flight.cpp
   src/full_model.cpp
 )
 add_library(whirlbench::core ALIAS whirlbench_core)
