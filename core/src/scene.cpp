@@ -76,8 +76,9 @@ void validate(const Scene& s) {
   require_positive("contact_stiffness", s.contact_stiffness);
   require_in_range("contact_damping", s.contact_damping, 0.0, 1.0, true, false);
   require_in_range("friction", s.friction, 0.0, inf, true, false);
-  require_finite("spin", s.spin);
-  if (s.spin == 0.0) throw InvalidParameter("spin", s.spin, "non-zero (negative by convention)");
+  // omega < 0 by convention (core/conventions.hpp): the rolling direction is then +theta. A
+  // counter-clockwise spin is the mirror image of a clockwise one; mirror the scene instead.
+  require_in_range("spin", s.spin, -std::numeric_limits<double>::infinity(), 0.0, false, false);
   require_positive("bending_frequency", s.bending_frequency);
   require_in_range("bending_damping", s.bending_damping, 0.0, 1.0, true, false);
   require_in_range("initial.rho", s.initial.rho, 0.0, s.bore_radius, true, false);

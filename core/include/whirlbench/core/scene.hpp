@@ -65,6 +65,7 @@ struct Scene {
 
 // Throws InvalidParameter naming the field, its value and the valid range: NaN and infinities,
 // r >= R, non-positive mass, radii, stiffness or bending frequency, eta or xi outside [0, 1),
+// spin >= 0 (omega < 0 is the convention; mirror a counter-clockwise scene),
 // mu < 0, omega = 0, an initial state that is not finite or lies outside the bore's reach.
 void validate(const Scene& scene);
 void validate(const ScaledParameters& p);
