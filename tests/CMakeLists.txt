@@ -3,7 +3,8 @@ include(GoogleTest)
 
 # Each folder is one part's suites: core (the reference), engines (one suite instantiated per
 # engine plugin found), bench (the command line, harness, results and report).
-foreach(part core engines bench)
+set(WHIRLBENCH_TEST_PARTS "core;engines;bench" CACHE STRING "Which test folders to build")
+foreach(part ${WHIRLBENCH_TEST_PARTS})
   if(EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/${part}/CMakeLists.txt")
     add_subdirectory(${part})
   endif()
