@@ -3,6 +3,7 @@
 #include <exception>
 #include <iostream>
 
+#include "common/bad_input.hpp"
 #include "common/commands.hpp"
 #include "whirlbench/core/errors.hpp"
 #include "whirlbench/version.hpp"
@@ -30,11 +31,17 @@ int main(int argc, char** argv) {
   } catch (const whirlbench::InvalidParameter& e) {
     std::cerr << "whirlbench: " << e.what() << "\n";
     return kExitBadInput;
+  } catch (const BadInput& e) {
+    std::cerr << "whirlbench: " << e.what() << "\n";
+    return kExitBadInput;
   }
   if (!action) return kExitOk;
   try {
     return action();
   } catch (const whirlbench::InvalidParameter& e) {
+    std::cerr << "whirlbench: " << e.what() << "\n";
+    return kExitBadInput;
+  } catch (const BadInput& e) {
     std::cerr << "whirlbench: " << e.what() << "\n";
     return kExitBadInput;
   } catch (const std::exception& e) {
