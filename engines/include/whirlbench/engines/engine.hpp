@@ -9,6 +9,7 @@
 
 #include <map>
 #include <memory>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -37,36 +38,42 @@ struct EngineSettings {
   double time_step = 0.0;  // h (s); 0 means T/50 with T = pi sqrt(M/K)
   ContactMapping mapping = ContactMapping::matched;
   BoreKind bore = BoreKind::exact;
-  int facets = 360;            // number of facets of a faceted bore
-  int solver_iterations = 50;  // constraint-solver iterations, where the engine has them
-  std::string variant;         // the engine's own variant ("" = its default), see EngineInfo
+  int facets = 360;                 // number of facets of a faceted bore
+  int solver_iterations = 50;       // constraint-solver iterations, where the engine has them
+  std::string variant;              // the engine's own variant ("" = its default), see EngineInfo
   double reference_rtol = 1.0e-10;  // the reference engine's integrator tolerance
 
-  double resolved_time_step(const Scene& scene) const;  // h after the 0 -> T/50 rule
+  // h after the 0 -> T/50 rule; throws InvalidParameter for a negative or non-finite time_step.
+  double resolved_time_step(const Scene& scene) const;
 };
 
 // One observation of the disk, SI units, bore frame.
 struct Sample {
-  double time = 0.0;                       // s
-  double x = 0.0, y = 0.0, z = 0.0;        // disk centre (m)
-  double vx = 0.0, vy = 0.0, vz = 0.0;     // disk centre velocity (m/s)
-  double spin = 0.0;                       // angular velocity about +z (rad/s)
-  double tilt_rate = 0.0;                  // |angular velocity about x, y| (rad/s): 0 if planar
-  bool in_contact = false;                 // the engine reports at least one wall contact
-  int contact_points = 0;                  // how many contact points the engine reports
-  double penetration = 0.0;                // max wall penetration (m), >= 0
-  double normal_force = 0.0;               // total wall normal force magnitude (N), >= 0
-  double friction_force = 0.0;             // total wall friction along +theta (N)
-  double slip_velocity = 0.0;              // rho theta_dot - r |omega| at the disk surface (m/s)
+  double time = 0.0;                    // s
+  double x = 0.0, y = 0.0, z = 0.0;     // disk centre (m)
+  double vx = 0.0, vy = 0.0, vz = 0.0;  // disk centre velocity (m/s)
+  double spin = 0.0;                    // angular velocity about +z (rad/s)
+  double tilt_rate = 0.0;               // |angular velocity about x, y| (rad/s): 0 if planar
+  bool in_contact = false;              // the engine reports at least one wall contact
+  int contact_points = 0;               // how many contact points the engine reports
+  double penetration = 0.0;             // max wall penetration (m), >= 0
+  double normal_force = 0.0;            // total wall normal force magnitude (N), >= 0
+  double friction_force = 0.0;          // total wall friction along +theta (N)
+  double slip_velocity = 0.0;           // rho theta_dot - r |omega| at the disk surface (m/s)
 };
 
 struct EngineInfo {
-  std::string name;       // "reference", "bullet", "ode", ...
-  std::string version;    // the engine library's version
-  std::string precision;  // "float64", "float32"
+  std::string name;                      // "reference", "bullet", "ode", ...
+  std::string version;                   // the engine library's version
+  std::string precision;                 // "float64", "float32"
   std::vector<std::string> variants;     // accepted EngineSettings::variant values
   std::vector<std::string> limitations;  // what it cannot do (faceted bore, ...), in words
-  bool thread_safe = true;  // false: never step two instances at once in one process
+  // false: never step two instances of this engine at once in one process (ODE's Debian build
+  // has no thread-local collision caches); callers serialise its runs.
+  bool thread_safe = true;
+  // true: the engine integrates exactly between samples (the event-driven reference), so h only
+  // sets the sampling; step-size effects (mapping errors, a step too large) do not exist for it.
+  bool exact_between_steps = false;
 };
 
 class Engine {

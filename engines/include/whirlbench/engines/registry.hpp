@@ -1,7 +1,10 @@
-// Finding and loading engine plugins at run time (dlopen with RTLD_LOCAL).
+// Finding and loading engine plugins at run time (dlopen with RTLD_NOW | RTLD_LOCAL).
 // Search order: the directories of WHIRLBENCH_ENGINE_PATH (':'-separated), the build tree's
-// plugin directory, then the install tree's (lib/whirlbench/plugins). The first plugin of a given
-// name wins; later ones with the same name are reported as shadowed.
+// plugin directory, then the install tree's: <executable's directory>/../lib/whirlbench/plugins
+// (found through /proc/self/exe) and <install prefix>/lib/whirlbench/plugins. A directory met
+// twice is scanned once. In each directory, files named *whirlbench_engine_*.so are tried in name
+// order. The first plugin of a given name wins; later ones with the same name are reported as
+// shadowed. Modules are never unloaded (an engine may outlive every Registry).
 #pragma once
 
 #include <memory>
@@ -13,26 +16,30 @@
 namespace whirlbench::engines {
 
 struct PluginRecord {
-  std::string name;       // engine name from the descriptor ("" if the plugin failed to load)
-  std::string path;       // file the plugin was loaded from
+  std::string name;  // engine name from the descriptor ("" if it could not be read)
+  std::string path;  // file the plugin was loaded from
   bool loaded = false;
-  std::string error;      // why it failed to load (dlopen error, missing entry point, ABI)
-  EngineInfo info;        // valid when loaded
+  std::string error;  // why it failed to load (dlopen error, missing entry point, ABI, ...)
+  EngineInfo info;    // valid when loaded
 };
+
+using EnginePtr = std::unique_ptr<Engine, void (*)(Engine*)>;
 
 class Registry {
  public:
-  // Scans the search path (see above). Never throws for a bad plugin: it is recorded instead.
+  // Scans the default search path (see above). Never throws for a bad plugin: it is recorded.
   static Registry discover();
-  // Scans the given directories only (tests).
+  // Scans the given directories only, in order (tests, tools).
   static Registry discover(const std::vector<std::string>& directories);
+  // The default search path, read from the environment now.
+  static std::vector<std::string> default_search_path();
 
   const std::vector<PluginRecord>& plugins() const;  // every file tried, loaded or not
   std::vector<std::string> engine_names() const;     // loaded engines, "reference" first
   bool has(const std::string& name) const;
   // A new engine instance; throws InvalidParameter naming the engine and the loaded ones.
-  std::unique_ptr<Engine, void (*)(Engine*)> create(const std::string& name) const;
-  EngineInfo info(const std::string& name) const;
+  EnginePtr create(const std::string& name) const;
+  EngineInfo info(const std::string& name) const;  // throws InvalidParameter likewise
 
   std::vector<std::string> search_path() const;  // the directories that were scanned
 
@@ -45,7 +52,5 @@ class Registry {
   struct Impl;
   std::unique_ptr<Impl> impl_;
 };
-
-using EnginePtr = std::unique_ptr<Engine, void (*)(Engine*)>;
 
 }  // namespace whirlbench::engines

@@ -1,0 +1,269 @@
+#include "whirlbench/engines/registry.hpp"
+
+#include <dlfcn.h>
+
+#include <algorithm>
+#include <cstdlib>
+#include <exception>
+#include <filesystem>
+#include <map>
+#include <system_error>
+
+#include "whirlbench/core/errors.hpp"
+#include "whirlbench/engines/plugin.hpp"
+
+#ifndef WHIRLBENCH_PLUGIN_BUILD_DIR
+#define WHIRLBENCH_PLUGIN_BUILD_DIR ""
+#endif
+#ifndef WHIRLBENCH_PLUGIN_INSTALL_RELDIR
+#define WHIRLBENCH_PLUGIN_INSTALL_RELDIR "lib/whirlbench/plugins"
+#endif
+#ifndef WHIRLBENCH_INSTALL_PREFIX
+#define WHIRLBENCH_INSTALL_PREFIX ""
+#endif
+
+namespace whirlbench::engines {
+namespace fs = std::filesystem;
+
+namespace {
+
+// A plugin file: "<anything>whirlbench_engine_<name>.so" (CMake names modules lib<target>.so).
+bool is_plugin_file(const fs::path& p) {
+  const std::string file = p.filename().string();
+  const std::string tag = "whirlbench_engine_";
+  const std::string ext = ".so";
+  if (file.size() < tag.size() + ext.size() + 1) return false;
+  if (file.compare(file.size() - ext.size(), ext.size(), ext) != 0) return false;
+  const auto at = file.find(tag);
+  return at != std::string::npos && at + tag.size() < file.size() - ext.size();
+}
+
+std::vector<std::string> split_path_list(const char* value) {
+  std::vector<std::string> out;
+  if (value == nullptr) return out;
+  std::string s(value);
+  std::size_t start = 0;
+  while (start <= s.size()) {
+    const std::size_t end = std::min(s.find(':', start), s.size());
+    if (end > start) out.push_back(s.substr(start, end - start));
+    start = end + 1;
+  }
+  return out;
+}
+
+// The directory of the running executable (/proc/self/exe), or empty if unknown.
+fs::path executable_directory() {
+  std::error_code ec;
+  const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
+  if (ec) return {};
+  return exe.parent_path();
+}
+
+// Normalised form used to skip a directory met twice in the search path.
+std::string directory_key(const std::string& dir) {
+  std::error_code ec;
+  const fs::path canonical = fs::weakly_canonical(fs::path(dir), ec);
+  return ec ? fs::path(dir).lexically_normal().string() : canonical.string();
+}
+
+}  // namespace
+
+struct Registry::Impl {
+  struct Loaded {
+    const PluginDescriptor* descriptor = nullptr;
+    std::size_t record = 0;  // index into records
+  };
+  std::vector<PluginRecord> records;
+  std::map<std::string, Loaded> engines;
+  std::vector<std::string> order;  // loaded engine names in discovery order
+  std::vector<std::string> directories;
+
+  void scan(const std::vector<std::string>& dirs);
+  void load(const fs::path& file);
+};
+
+void Registry::Impl::scan(const std::vector<std::string>& dirs) {
+  std::vector<std::string> seen;
+  for (const auto& dir : dirs) {
+    if (dir.empty()) continue;
+    const std::string key = directory_key(dir);
+    if (std::find(seen.begin(), seen.end(), key) != seen.end()) continue;
+    seen.push_back(key);
+    directories.push_back(dir);
+    std::error_code ec;
+    if (!fs::is_directory(dir, ec)) continue;
+    std::vector<fs::path> files;
+    for (fs::directory_iterator it(dir, ec), end; !ec && it != end; it.increment(ec)) {
+      std::error_code fec;
+      if (is_plugin_file(it->path()) && !fs::is_directory(it->path(), fec)) {
+        files.push_back(it->path());
+      }
+    }
+    std::sort(files.begin(), files.end());  // a deterministic order within a directory
+    for (const auto& f : files) load(f);
+  }
+}
+
+void Registry::Impl::load(const fs::path& file) {
+  PluginRecord rec;
+  rec.path = file.string();
+  // Handles are never closed: engines created from a plugin may outlive any Registry, and the
+  // modules hold code that a live engine's vtable points into.
+  void* handle = ::dlopen(rec.path.c_str(), RTLD_NOW | RTLD_LOCAL);
+  if (handle == nullptr) {
+    const char* err = ::dlerror();
+    rec.error = std::string("dlopen failed: ") + (err != nullptr ? err : "unknown error");
+    records.push_back(std::move(rec));
+    return;
+  }
+  ::dlerror();
+  void* symbol = ::dlsym(handle, kPluginEntryPoint);
+  if (symbol == nullptr) {
+    const char* err = ::dlerror();
+    rec.error = std::string("no entry point '") + kPluginEntryPoint +
+                "': " + (err != nullptr ? err : "symbol is null");
+    records.push_back(std::move(rec));
+    return;
+  }
+  auto entry = reinterpret_cast<PluginEntryPoint>(symbol);
+  const PluginDescriptor* descriptor = nullptr;
+  try {
+    descriptor = entry();
+  } catch (const std::exception& e) {
+    rec.error = std::string("entry point threw: ") + e.what();
+  } catch (...) {
+    rec.error = "entry point threw a non-standard exception";
+  }
+  if (descriptor == nullptr) {
+    if (rec.error.empty()) rec.error = "entry point returned no descriptor";
+    records.push_back(std::move(rec));
+    return;
+  }
+  if (descriptor->abi_version != kPluginAbiVersion) {
+    rec.name = descriptor->name != nullptr ? descriptor->name : "";
+    rec.error = "plugin ABI version " + std::to_string(descriptor->abi_version) +
+                ", this whirlbench expects " + std::to_string(kPluginAbiVersion) +
+                " (rebuild the plugin against this whirlbench)";
+    records.push_back(std::move(rec));
+    return;
+  }
+  if (descriptor->name == nullptr || descriptor->name[0] == '\0' || descriptor->create == nullptr ||
+      descriptor->destroy == nullptr) {
+    rec.error = "descriptor incomplete (needs a name, create and destroy)";
+    records.push_back(std::move(rec));
+    return;
+  }
+  rec.name = descriptor->name;
+  // Ask an instance for its info; a plugin that cannot create an engine is recorded as failed.
+  try {
+    Engine* engine = descriptor->create();
+    if (engine == nullptr) {
+      rec.error = "create() returned null";
+    } else {
+      try {
+        rec.info = engine->info();
+      } catch (const std::exception& e) {
+        rec.error = std::string("info() threw: ") + e.what();
+      }
+      descriptor->destroy(engine);
+    }
+  } catch (const std::exception& e) {
+    rec.error = std::string("create() threw: ") + e.what();
+  } catch (...) {
+    rec.error = "create() threw a non-standard exception";
+  }
+  if (rec.error.empty() && rec.info.name != rec.name) {
+    rec.error =
+        "descriptor name '" + rec.name + "' differs from info().name '" + rec.info.name + "'";
+  }
+  if (rec.error.empty()) {
+    const auto found = engines.find(rec.name);
+    if (found != engines.end()) {
+      rec.error = "shadowed by " + records[found->second.record].path + " (same engine name)";
+    } else {
+      rec.loaded = true;
+      engines[rec.name] = Loaded{descriptor, records.size()};
+      order.push_back(rec.name);
+    }
+  }
+  records.push_back(std::move(rec));
+}
+
+Registry::Registry() : impl_(std::make_unique<Impl>()) {}
+Registry::~Registry() = default;
+Registry::Registry(Registry&&) noexcept = default;
+Registry& Registry::operator=(Registry&&) noexcept = default;
+
+std::vector<std::string> Registry::default_search_path() {
+  std::vector<std::string> dirs = split_path_list(std::getenv("WHIRLBENCH_ENGINE_PATH"));
+  const std::string build_dir = WHIRLBENCH_PLUGIN_BUILD_DIR;
+  if (!build_dir.empty()) dirs.push_back(build_dir);
+  const fs::path relative = WHIRLBENCH_PLUGIN_INSTALL_RELDIR;
+  const fs::path exe_dir = executable_directory();
+  if (!exe_dir.empty()) dirs.push_back((exe_dir.parent_path() / relative).string());
+  const std::string prefix = WHIRLBENCH_INSTALL_PREFIX;
+  if (!prefix.empty()) dirs.push_back((fs::path(prefix) / relative).string());
+  return dirs;
+}
+
+Registry Registry::discover() {
+  return discover(default_search_path());
+}
+
+Registry Registry::discover(const std::vector<std::string>& directories) {
+  Registry r;
+  r.impl_->scan(directories);
+  return r;
+}
+
+const std::vector<PluginRecord>& Registry::plugins() const {
+  return impl_->records;
+}
+
+std::vector<std::string> Registry::engine_names() const {
+  std::vector<std::string> names;
+  if (has("reference")) names.emplace_back("reference");
+  for (const auto& n : impl_->order) {
+    if (n != "reference") names.push_back(n);
+  }
+  return names;
+}
+
+bool Registry::has(const std::string& name) const {
+  return impl_->engines.find(name) != impl_->engines.end();
+}
+
+namespace {
+std::string loaded_list(const std::vector<std::string>& names) {
+  std::string s;
+  for (const auto& n : names) s += (s.empty() ? "" : ", ") + n;
+  return s.empty() ? "none loaded" : "one of: " + s;
+}
+}  // namespace
+
+EnginePtr Registry::create(const std::string& name) const {
+  const auto found = impl_->engines.find(name);
+  if (found == impl_->engines.end()) {
+    throw InvalidParameter("engine", name, loaded_list(engine_names()));
+  }
+  const PluginDescriptor* d = found->second.descriptor;
+  Engine* engine = d->create();
+  if (engine == nullptr) {
+    throw InvalidParameter("engine", name, "a plugin whose create() succeeds (it returned null)");
+  }
+  return EnginePtr(engine, d->destroy);
+}
+
+EngineInfo Registry::info(const std::string& name) const {
+  const auto found = impl_->engines.find(name);
+  if (found == impl_->engines.end()) {
+    throw InvalidParameter("engine", name, loaded_list(engine_names()));
+  }
+  return impl_->records[found->second.record].info;
+}
+
+std::vector<std::string> Registry::search_path() const {
+  return impl_->directories;
+}
+
+}  // namespace whirlbench::engines
