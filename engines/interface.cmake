@@ -6,6 +6,10 @@ add_library(whirlbench_engines STATIC
   ${CMAKE_CURRENT_LIST_DIR}/src/engine.cpp
   ${CMAKE_CURRENT_LIST_DIR}/src/contact_mapping.cpp
   ${CMAKE_CURRENT_LIST_DIR}/src/registry.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/src/observer.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/src/scaling.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/src/run.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/src/scenarios.cpp
 )
 add_library(whirlbench::engines ALIAS whirlbench_engines)
 target_include_directories(whirlbench_engines PUBLIC

@@ -1,13 +1,48 @@
 // The engine-neutral observer: turns any engine's Samples into the paper's quantities with the
 // reference's definitions (core/conventions.hpp), and checks the run's health.
 //
-// Definitions: a contact lasts while the engine reports a wall force (normal_force > 0). At onset
-// (u-, v-) is the disk-centre velocity in the radial/tangential frame divided by r |omega|,
-// interpolated linearly to the moment the penetration crosses zero within the step; at exit
-// (u+, v+) likewise at the moment the normal force returns to zero. u is counted positive (outward
-// before, inward after), v positive in the rolling direction.
+// Definitions (SI samples, bore frame; rho, theta from the disk centre; d = rho - (R - r) the
+// geometric penetration of the disk's surface into the exact bore):
+//   - A contact lasts while the engine reports a wall force (normal_force > 0); it ends at the
+//     first sample without one (the Kelvin-Voigt force has returned to zero).
+//   - Onset: the moment d crosses zero, found within the step from the last free sample with
+//     d < 0 (its time, d and radial velocity: t = t_f - d_f / vr_f, clamped to the step). An
+//     engine may apply its first wall force a step after the crossing (its collision detection
+//     sees the penetration at the start of a step): the crossing is still taken from the last
+//     free sample outside the wall. (u-, v-) is that free sample's velocity carried to the onset
+//     by the free bending acceleration, in the radial/tangential frame at onset, divided by
+//     r |omega|: u- > 0 outward, v- positive in the rolling direction.
+//   - Exit: the moment the normal force returns to zero, by extrapolating the last two forces of
+//     the contact linearly to zero (clamped to the step; the midpoint of the step when the force
+//     was not decreasing). (u+, v+) is the first free sample's velocity carried back to the exit
+//     by the free bending acceleration: u+ > 0 inward.
+//   - Slip = rho theta_dot - r |omega| = v_t - r |omega| from the disk centre's kinematics (the
+//     contact point on the disk's surface, core/conventions.hpp), whatever point an engine uses.
+//     The disk sticks (rolls) while |slip| < stick_slip_threshold r |omega|.
+//   - Continuous contact: Omega_bar = theta_dot / omegaB averaged over a window (from the
+//     unwrapped azimuth), rolling or sliding from the slip of the last sample.
+//
+// Health, checked at every sample (the first issue found is kept; see ObserverOptions):
+//   - not_finite: a NaN or infinity in any field.
+//   - energy_gain: across an impact (a contact with an observed onset and lasting at most
+//     impact_duration_factor times the Kelvin-Voigt contact duration, eq 25 corrected), the
+//     normal speed at exit exceeds sqrt(1 + energy_gain_tolerance) times that at onset plus what
+//     the external radial acceleration (centrifugal, bending) can add over the contact.
+//   - friction_positive_work: friction along the slip, friction_force * slip >
+//     friction_work_tolerance * N * r |omega| while the disk slips (friction accelerating the
+//     slip instead of opposing it).
+//   - tunnelling: max(penetration, d) above penetration_bound_factor times the largest physical
+//     penetration: v sqrt(M/K) (the undamped rigid-limit peak for the fastest speed v seen) plus
+//     M v^2 / (L K) (the static penetration of steady contact at that speed).
+//   - spin_drift: |spin - Scene::spin| > spin_tolerance |Scene::spin|.
+//   - non_planar: |z|, |vz| or r * tilt_rate above planar_tolerance.
+//   - bending_unstable: during a flight (no wall force), the free oscillator's energy
+//     (1/2) M (|v|^2 + omegaB^2 |x|^2), which the bending damping can only decrease, rises above
+//     (1 + bending_energy_tolerance) times its value at the flight's first sample.
+//   - engine_failure: the engine threw while stepping or observing (recorded by the caller).
 #pragma once
 
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -22,71 +57,109 @@ struct ObservedContact {
   double onset_time = 0.0, exit_time = 0.0;  // s
   double u_minus = 0.0, v_minus = 0.0;       // at onset, / (r |omega|)
   double u_plus = 0.0, v_plus = 0.0;         // at exit, / (r |omega|)
-  double peak_penetration = 0.0;             // m
+  double peak_penetration = 0.0;             // m (engine-reported)
   double peak_normal_force = 0.0;            // N
   double time_sticking = 0.0;                // s with |slip| below the stick threshold
   bool ended = false;
+  // false: the run started in contact, or the force came back without the disk leaving the
+  // wall (no crossing of d = 0 in the flight before): u-, v- are then the last free sample's.
+  bool onset_observed = false;
+  int samples = 0;  // samples with a wall force in this contact
 };
 
 enum class HealthIssue {
   none,
-  not_finite,             // NaN or infinity in a sample
-  energy_gain,            // normal-direction energy rose across an impact
-  friction_positive_work, // friction did positive work on the slip
-  tunnelling,             // penetration beyond the physical bound
-  spin_drift,             // spin left the imposed value
-  non_planar,             // out-of-plane motion or tilt
-  bending_unstable,       // the explicit bending spring grew without contact
+  not_finite,              // NaN or infinity in a sample
+  energy_gain,             // normal-direction energy rose across an impact
+  friction_positive_work,  // friction did positive work on the slip
+  tunnelling,              // penetration beyond the physical bound
+  spin_drift,              // spin left the imposed value
+  non_planar,              // out-of-plane motion or tilt
+  bending_unstable,        // the explicit bending spring gained energy during a flight
+  engine_failure,          // the engine threw while stepping or observing
 };
 std::string to_string(HealthIssue h);
 
 struct Health {
   HealthIssue issue = HealthIssue::none;
-  std::string reason;     // human-readable, with the numbers that tripped the check
-  double time = 0.0;      // s, when it was detected
+  std::string reason;  // human-readable, with the numbers that tripped the check
+  double time = 0.0;   // s, when it was detected
   bool ok() const { return issue == HealthIssue::none; }
 };
 
 struct ObserverOptions {
-  // Relative energy gain across one impact that counts as unhealthy (dimensionless). Restitution
-  // X <= 1 means no gain; a step-size dependent discretisation error of a few % is allowed.
+  // Relative gain of the normal kinetic energy (1/2) M vn^2 across one impact that counts as
+  // unhealthy (dimensionless): restitution above sqrt(1 + tolerance). Restitution X <= 1 means no
+  // gain; 0.05 leaves room for phase-dependent discretisation scatter of a few per cent.
   double energy_gain_tolerance = 0.05;
-  // Penetration bound as a multiple of the largest physical penetration for the scene (the
-  // rigid-limit peak for the fastest normal speed seen plus the static rolling penetration).
+  // Contacts longer than this many Kelvin-Voigt contact durations are sustained contact, not
+  // impacts: the external forces then dominate the normal energy and no gain check applies.
+  double impact_duration_factor = 3.0;
+  // Penetration bound as a multiple of the largest physical penetration (see the file comment).
   double penetration_bound_factor = 5.0;
-  double spin_tolerance = 1.0e-6;        // relative drift of the spin from Scene::spin
-  double planar_tolerance = 1.0e-9;      // m and m/s out of plane
-  double stick_slip_threshold = 1.0e-4;  // |slip| / (r |omega|) below which the disk sticks
+  double spin_tolerance = 1.0e-6;    // relative drift of the spin from Scene::spin
+  double planar_tolerance = 1.0e-9;  // m and m/s out of plane
+  // |slip| / (r |omega|) below which the disk sticks. Engines whose contact point is not on the
+  // disk's surface see a slip of about penetration / r while sticking (1e-5 at the default scene).
+  double stick_slip_threshold = 1.0e-4;
+  // Friction power on the slip, relative to N r |omega|, tolerated while slipping.
+  double friction_work_tolerance = 1.0e-3;
+  // Relative rise of the free oscillator's energy within one flight that counts as unstable. A
+  // stable explicit (symplectic Euler) spring oscillates by about omegaB h / 2 around the true
+  // energy without growing; an unstable one grows without bound.
+  double bending_energy_tolerance = 0.1;
+  // In flight the closed-form free flight (core next_wall_crossing) is re-evaluated every so much
+  // time (s) to decide whether the disk ever returns to the wall.
+  double flight_recheck_interval = 1.0e-3;
+  // The current contact's azimuth is kept this long (s) for Omega_bar(window <= omega_history).
+  double omega_history = 10.0;
 };
 
 class Observer {
  public:
-  Observer(const Scene& scene, const ObserverOptions& options = {});
+  explicit Observer(const Scene& scene, const ObserverOptions& options = {});
+  Observer(const Observer& other);
+  Observer& operator=(const Observer& other);
+  Observer(Observer&&) noexcept;
+  Observer& operator=(Observer&&) noexcept;
+  ~Observer();
 
-  // Feed samples in time order (one per step, starting with the sample after reset).
+  // Feed samples in time order (one per step, starting with the sample after reset; feeding the
+  // state at reset first is allowed too).
   void add(const Sample& s);
+  // Records an issue found outside the samples (e.g. the engine threw); the first issue is kept.
+  void fail(HealthIssue issue, const std::string& reason, double time);
 
-  const std::vector<ObservedContact>& contacts() const;
-  const Health& health() const;  // the first issue found
-  bool in_contact() const;
+  const std::vector<ObservedContact>& contacts() const;  // the last one may be ongoing
+  const Health& health() const;                          // the first issue found
+  bool in_contact() const;                               // the last sample had a wall force
 
   // Continuous contact: the orbital rate Omega_bar = theta_dot / omegaB averaged over the last
-  // window (s), and whether the disk rolls (|slip| below the threshold) or slides.
+  // window (s) of the current contact (std::nullopt when not in contact or the contact is
+  // shorter than the window), and whether the disk rolls (|slip| below the threshold) or slides.
   std::optional<double> Omega_bar(double window) const;
   bool rolling() const;
   double time_in_contact() const;  // s, current uninterrupted contact (0 when in flight)
+  double time_rolling() const;     // s, current uninterrupted rolling in contact (0 otherwise)
+  // In flight: whether the closed-form free flight from the latest check never reaches the wall
+  // again (core next_wall_crossing, the sample scaled by R - r and (R - r) omegaB).
+  bool flight_never_returns() const;
 
-  // The outcome in core's vocabulary, deciding from what has been seen (unhealthy if health
-  // failed; rolling_precession after `hold` s of continuous rolling contact; loss_of_contact when
-  // in flight for longer than `flight_limit` s with rho decreasing; undecided otherwise).
-  Outcome outcome(double hold, double flight_limit) const;
+  // The outcome in core's vocabulary, from what has been seen:
+  //   unhealthy if health failed; rolling_precession after `hold` s of continuous rolling
+  //   contact; loss_of_contact when in flight, at least `flight_limit` s after the last contact
+  //   (or with no contact yet), and the free flight never returns; undecided otherwise.
+  Outcome outcome(double hold, double flight_limit = 0.0) const;
 
   const Scene& scene() const;
-  double time() const;
+  const ObserverOptions& options() const;
+  double time() const;         // time of the last sample (s)
+  long samples() const;        // samples fed
+  const Sample& last() const;  // the last sample (a default Sample before the first)
 
  private:
   struct Impl;
-  std::shared_ptr<Impl> impl_;
+  std::unique_ptr<Impl> impl_;
 };
 
 }  // namespace whirlbench::engines

@@ -1,0 +1,113 @@
+#include "engine_impl.hpp"
+
+#include <cmath>
+#include <limits>
+#include <sstream>
+#include <stdexcept>
+
+#include "whirlbench/core/errors.hpp"
+#include "whirlbench/engines/scaling.hpp"
+
+#ifndef WHIRLBENCH_REFERENCE_VERSION
+#define WHIRLBENCH_REFERENCE_VERSION "unknown"
+#endif
+
+namespace whirlbench::engines::reference {
+
+namespace {
+std::string text(double x) {
+  std::ostringstream os;
+  os.precision(17);
+  os << x;
+  return os.str();
+}
+}  // namespace
+
+EngineInfo ReferenceEngine::info() const {
+  EngineInfo i;
+  i.name = "reference";
+  i.version = std::string("whirlbench ") + WHIRLBENCH_REFERENCE_VERSION;
+  i.precision = "float64";
+  i.variants = {};
+  i.limitations = {
+      "exact circular bore only: a faceted bore is refused",
+      "no constraint solver: the contact mapping (textbook/matched) does not apply; the "
+      "Kelvin-Voigt wall is integrated exactly",
+      "solver_iterations do not apply (adaptive Runge-Kutta to reference_rtol)"};
+  i.thread_safe = true;
+  i.exact_between_steps = true;
+  return i;
+}
+
+void ReferenceEngine::reset(const Scene& scene, const EngineSettings& settings) {
+  validate(scene);
+  if (!settings.variant.empty()) {
+    throw InvalidParameter("variant", settings.variant, "\"\" (the reference has no variants)");
+  }
+  if (settings.bore == BoreKind::faceted) {
+    throw UnsupportedFeature(
+        "reference: the exact integrator models the circular bore only (no faceted bore)");
+  }
+  require_in_range("reference_rtol", settings.reference_rtol, 0.0, 1.0, false, false);
+  const double h = settings.resolved_time_step(scene);
+  scene_ = scene;
+  settings_ = settings;
+  time_step_ = h;
+  steps_ = 0;
+  IntegratorOptions opt;
+  opt.rtol = settings.reference_rtol;
+  opt.tau_max = std::numeric_limits<double>::infinity();
+  opt.max_contacts = std::numeric_limits<int>::max();
+  model_.emplace(model_parameters(scene), model_state(scene, scene.initial), opt, 0.0);
+}
+
+void ReferenceEngine::require_reset() const {
+  if (!model_) throw std::logic_error("reference engine: step() or observe() before reset()");
+}
+
+void ReferenceEngine::step() {
+  require_reset();
+  ++steps_;
+  model_->advance_to(static_cast<double>(steps_) * time_step_ * scene_.bending_frequency);
+}
+
+Sample ReferenceEngine::observe() const {
+  require_reset();
+  const double L = scene_.gap();
+  const double V = L * scene_.bending_frequency;                // velocity scale (m/s)
+  const double F = scene_.mass * scene_.bending_frequency * V;  // force scale M omegaB^2 L
+  const ModelState& m = model_->state();
+  Sample s;
+  s.time = static_cast<double>(steps_) * time_step_;
+  s.x = m.x * L;
+  s.y = m.y * L;
+  s.vx = m.vx * V;
+  s.vy = m.vy * V;
+  s.spin = scene_.spin;
+  const double rho = std::hypot(s.x, s.y);
+  const double overlap = rho - L;
+  s.in_contact = overlap > 0.0;
+  s.contact_points = s.in_contact ? 1 : 0;
+  s.penetration = s.in_contact ? overlap : 0.0;
+  s.normal_force = model_->normal_force() * F;
+  s.friction_force = model_->friction_force() * F;
+  s.slip_velocity = model_->slip() * V;
+  return s;
+}
+
+std::map<std::string, std::string> ReferenceEngine::settings_used() const {
+  std::map<std::string, std::string> m;
+  m["engine"] = "reference";
+  m["time_step"] = text(time_step_);
+  m["time_step_over_T"] = text(time_step_ / scene_.contact_time_scale());
+  m["mapping"] = "not applicable (exact Kelvin-Voigt contact)";
+  m["bore"] = "exact";
+  m["variant"] = "";
+  m["rtol"] = text(settings_.reference_rtol);
+  m["atol"] = text(IntegratorOptions{}.atol);
+  m["contact_point"] = "disk surface";
+  m["friction"] = "Coulomb, true stick phase";
+  return m;
+}
+
+}  // namespace whirlbench::engines::reference

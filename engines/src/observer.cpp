@@ -1,0 +1,405 @@
+#include "whirlbench/engines/observer.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <deque>
+#include <sstream>
+
+#include "whirlbench/core/flight_law.hpp"
+#include "whirlbench/core/impact_law.hpp"
+#include "whirlbench/engines/scaling.hpp"
+
+namespace whirlbench::engines {
+
+std::string to_string(HealthIssue h) {
+  switch (h) {
+    case HealthIssue::none:
+      return "none";
+    case HealthIssue::not_finite:
+      return "not_finite";
+    case HealthIssue::energy_gain:
+      return "energy_gain";
+    case HealthIssue::friction_positive_work:
+      return "friction_positive_work";
+    case HealthIssue::tunnelling:
+      return "tunnelling";
+    case HealthIssue::spin_drift:
+      return "spin_drift";
+    case HealthIssue::non_planar:
+      return "non_planar";
+    case HealthIssue::bending_unstable:
+      return "bending_unstable";
+    case HealthIssue::engine_failure:
+      return "engine_failure";
+  }
+  return "unknown";
+}
+
+namespace {
+
+bool all_finite(const Sample& s) {
+  const double v[] = {
+      s.time,         s.x,    s.y,         s.z,           s.vx,           s.vy,
+      s.vz,           s.spin, s.tilt_rate, s.penetration, s.normal_force, s.friction_force,
+      s.slip_velocity};
+  return std::all_of(std::begin(v), std::end(v), [](double x) { return std::isfinite(x); });
+}
+
+std::string num(double x) {
+  std::ostringstream os;
+  os.precision(6);
+  os << x;
+  return os.str();
+}
+
+}  // namespace
+
+struct Observer::Impl {
+  Scene scene;
+  ObserverOptions opt;
+  // Derived scene quantities (SI).
+  double L = 0.0;           // R - r (m)
+  double spin_speed = 0.0;  // r |omega| (m/s)
+  double wB = 0.0, xi = 0.0, M = 0.0, K = 0.0;
+  double impact_duration = 0.0;  // Kelvin-Voigt contact duration (s), eq 25 corrected
+
+  std::vector<ObservedContact> contacts;
+  Health health;
+  long n = 0;
+  Sample last{};
+  bool have_last = false;
+  bool in_contact = false;
+
+  // Flight bookkeeping.
+  bool have_outside = false;  // a free sample with d < 0 in the current flight
+  Sample last_outside{};
+  double flight_energy0 = 0.0;  // free-oscillator energy at the flight's first sample (J)
+  bool never_returns = false;
+  double last_flight_check = -1.0e300;
+  double last_exit_time = 0.0;
+
+  // Contact bookkeeping.
+  double force_t1 = 0.0, force_n1 = 0.0;  // last in-contact sample (time, N)
+  double force_t2 = 0.0, force_n2 = 0.0;  // the one before
+  double external_accel_max = 0.0;        // max |radial external acceleration| in the contact
+  std::deque<std::pair<double, double>> theta_history;  // (t, unwrapped theta) in the contact
+  double theta_unwrapped = 0.0, theta_raw = 0.0;
+  bool rolling = false;
+  double rolling_since = 0.0;
+
+  double speed_max = 0.0;  // fastest |v| seen (m/s)
+
+  Impl(const Scene& s, const ObserverOptions& o) : scene(s), opt(o) {
+    L = s.gap();
+    spin_speed = s.disk_radius * std::abs(s.spin);
+    wB = s.bending_frequency;
+    xi = s.bending_damping;
+    M = s.mass;
+    K = s.contact_stiffness;
+    impact_duration = contact_duration(s.contact_damping) * std::sqrt(M / K);
+  }
+
+  void fail(HealthIssue issue, const std::string& reason, double time) {
+    if (!health.ok()) return;
+    health.issue = issue;
+    health.reason = reason;
+    health.time = time;
+  }
+
+  double oscillator_energy(const Sample& s) const {
+    return 0.5 * M * (s.vx * s.vx + s.vy * s.vy + wB * wB * (s.x * s.x + s.y * s.y));
+  }
+
+  void check_flight_return(const Sample& s) {
+    never_returns = !next_wall_crossing(xi, free_flight_state(scene, s)).has_value();
+    last_flight_check = s.time;
+  }
+
+  void start_flight(const Sample& s, double d) {
+    flight_energy0 = oscillator_energy(s);
+    have_outside = d < 0.0;
+    if (have_outside) last_outside = s;
+    check_flight_return(s);
+  }
+
+  void begin_contact(const Sample& s);
+  void end_contact(const Sample& s);
+  void add(const Sample& s);
+};
+
+void Observer::Impl::begin_contact(const Sample& s) {
+  ObservedContact c;
+  double t_on = have_last ? last.time : s.time;
+  double x = s.x, y = s.y, vx = s.vx, vy = s.vy;
+  if (have_outside) {
+    // The crossing of d = 0 after the last free sample outside the wall, carried by its velocity.
+    const Sample& f = last_outside;
+    const PolarKinematics pf = polar(f);
+    const double d_f = pf.rho - L;
+    double dt = pf.radial_velocity > 0.0 ? -d_f / pf.radial_velocity : s.time - f.time;
+    dt = std::clamp(dt, 0.0, s.time - f.time);
+    double ax = 0.0, ay = 0.0;
+    free_acceleration(scene, f.x, f.y, f.vx, f.vy, ax, ay);
+    t_on = f.time + dt;
+    x = f.x + f.vx * dt + 0.5 * ax * dt * dt;
+    y = f.y + f.vy * dt + 0.5 * ay * dt * dt;
+    vx = f.vx + ax * dt;
+    vy = f.vy + ay * dt;
+    c.onset_observed = true;
+  } else if (have_last) {
+    x = last.x;
+    y = last.y;
+    vx = last.vx;
+    vy = last.vy;
+  }
+  const PolarKinematics p = polar(x, y, vx, vy);
+  c.onset_time = t_on;
+  c.u_minus = p.radial_velocity / spin_speed;
+  c.v_minus = p.tangential_velocity / spin_speed;
+  contacts.push_back(c);
+  force_n1 = force_n2 = 0.0;
+  force_t1 = force_t2 = t_on;
+  external_accel_max = 0.0;
+  theta_history.clear();
+}
+
+void Observer::Impl::end_contact(const Sample& s) {
+  ObservedContact& c = contacts.back();
+  // The force returns to zero: extrapolate the last two forces of the contact linearly.
+  const double t_last = force_t1;
+  double t_exit = 0.5 * (t_last + s.time);
+  if (c.samples >= 2 && force_n2 > force_n1 && force_t1 > force_t2) {
+    t_exit = t_last + force_n1 * (force_t1 - force_t2) / (force_n2 - force_n1);
+  }
+  t_exit = std::clamp(t_exit, t_last, s.time);
+  const double dt = s.time - t_exit;  // carry the first free sample back to the exit
+  double ax = 0.0, ay = 0.0;
+  free_acceleration(scene, s.x, s.y, s.vx, s.vy, ax, ay);
+  const double vx = s.vx - ax * dt, vy = s.vy - ay * dt;
+  const double x = s.x - s.vx * dt + 0.5 * ax * dt * dt;
+  const double y = s.y - s.vy * dt + 0.5 * ay * dt * dt;
+  const PolarKinematics p = polar(x, y, vx, vy);
+  c.exit_time = t_exit;
+  c.u_plus = -p.radial_velocity / spin_speed;
+  c.v_plus = p.tangential_velocity / spin_speed;
+  c.ended = true;
+  last_exit_time = t_exit;
+
+  // Normal-direction energy across an impact.
+  const double duration = c.exit_time - c.onset_time;
+  if (c.onset_observed && c.u_minus > 0.0 &&
+      duration <= opt.impact_duration_factor * impact_duration) {
+    const double vn_minus = c.u_minus * spin_speed, vn_plus = c.u_plus * spin_speed;
+    const double external = external_accel_max * duration;
+    const double allowed = std::sqrt(1.0 + opt.energy_gain_tolerance) * vn_minus + external;
+    if (vn_plus > allowed) {
+      fail(HealthIssue::energy_gain,
+           "normal speed " + num(vn_plus) + " m/s at exit exceeds " + num(vn_minus) +
+               " m/s at onset (restitution " + num(vn_plus / vn_minus) + "; allowed " +
+               num(allowed) + " m/s with tolerance " + num(opt.energy_gain_tolerance) +
+               " on the energy and " + num(external) + " m/s from external forces)",
+           s.time);
+    }
+  }
+}
+
+void Observer::Impl::add(const Sample& s) {
+  ++n;
+  if (!all_finite(s)) {
+    fail(HealthIssue::not_finite, "a sample field is NaN or infinite", s.time);
+    last = s;
+    have_last = true;
+    return;
+  }
+  const PolarKinematics p = polar(s);
+  const double d = p.rho - L;
+  const double slip = p.tangential_velocity - spin_speed;
+  const double stick_slip = opt.stick_slip_threshold * spin_speed;
+  const double dt = have_last ? s.time - last.time : 0.0;
+
+  // Checks that do not depend on the contact state.
+  if (std::abs(s.spin - scene.spin) > opt.spin_tolerance * std::abs(scene.spin)) {
+    fail(HealthIssue::spin_drift,
+         "spin " + num(s.spin) + " rad/s, imposed " + num(scene.spin) + " rad/s", s.time);
+  }
+  const double tilt = s.tilt_rate * scene.disk_radius;
+  if (std::abs(s.z) > opt.planar_tolerance || std::abs(s.vz) > opt.planar_tolerance ||
+      tilt > opt.planar_tolerance) {
+    fail(HealthIssue::non_planar,
+         "out of plane: z = " + num(s.z) + " m, vz = " + num(s.vz) + " m/s, r * tilt rate = " +
+             num(tilt) + " m/s (tolerance " + num(opt.planar_tolerance) + ")",
+         s.time);
+  }
+  speed_max = std::max(speed_max, std::hypot(s.vx, s.vy));
+  const double bound = opt.penetration_bound_factor *
+                       (speed_max * std::sqrt(M / K) + M * speed_max * speed_max / (L * K));
+  const double penetration = std::max(s.penetration, d);
+  if (penetration > bound) {
+    fail(HealthIssue::tunnelling,
+         "penetration " + num(penetration) + " m beyond the physical bound " + num(bound) + " m (" +
+             num(opt.penetration_bound_factor) + " x the rigid-limit peak plus static " +
+             "penetration at the fastest speed seen, " + num(speed_max) + " m/s)",
+         s.time);
+  }
+
+  // Unwrapped azimuth.
+  if (n == 1) {
+    theta_raw = theta_unwrapped = p.theta;
+  } else {
+    theta_unwrapped += std::remainder(p.theta - theta_raw, 2.0 * kPi);
+    theta_raw = p.theta;
+  }
+
+  const bool force = s.normal_force > 0.0;
+  if (force) {
+    if (!in_contact) begin_contact(s);
+    ObservedContact& c = contacts.back();
+    c.samples += 1;
+    c.peak_penetration = std::max(c.peak_penetration, s.penetration);
+    c.peak_normal_force = std::max(c.peak_normal_force, s.normal_force);
+    if (std::abs(slip) < stick_slip && c.samples > 1) c.time_sticking += dt;
+    force_t2 = force_t1;
+    force_n2 = force_n1;
+    force_t1 = s.time;
+    force_n1 = s.normal_force;
+    if (p.rho > 0.0) {
+      const double a = p.tangential_velocity * p.tangential_velocity / p.rho - wB * wB * p.rho -
+                       2.0 * xi * wB * p.radial_velocity;
+      external_accel_max = std::max(external_accel_max, std::abs(a));
+    }
+    theta_history.emplace_back(s.time, theta_unwrapped);
+    while (theta_history.size() > 2 && theta_history.front().first < s.time - opt.omega_history) {
+      theta_history.pop_front();
+    }
+    // Friction must oppose the slip (or hold the stick); power along the slip is unphysical.
+    const double power = s.friction_force * slip;
+    if (std::abs(slip) > stick_slip &&
+        power > opt.friction_work_tolerance * s.normal_force * spin_speed) {
+      fail(HealthIssue::friction_positive_work,
+           "friction " + num(s.friction_force) + " N along the slip " + num(slip) + " m/s (power " +
+               num(power) + " W, normal force " + num(s.normal_force) + " N)",
+           s.time);
+    }
+    if (std::abs(slip) < stick_slip) {
+      if (!rolling) rolling_since = s.time;
+      rolling = true;
+    } else {
+      rolling = false;
+    }
+  } else {
+    rolling = false;
+    if (in_contact) {
+      end_contact(s);
+      start_flight(s, d);
+    } else if (n == 1) {
+      start_flight(s, d);
+    } else {
+      if (d < 0.0) {
+        have_outside = true;
+        last_outside = s;
+      }
+      const double energy = oscillator_energy(s);
+      const double floor = 0.5 * M * std::pow(1.0e-9 * L * wB, 2);
+      if (energy > (1.0 + opt.bending_energy_tolerance) * flight_energy0 + floor) {
+        fail(HealthIssue::bending_unstable,
+             "free-oscillator energy rose from " + num(flight_energy0) + " J to " + num(energy) +
+                 " J during a flight (tolerance " + num(opt.bending_energy_tolerance) +
+                 "): the explicit bending spring is unstable at this step",
+             s.time);
+      }
+      if (s.time - last_flight_check >= opt.flight_recheck_interval) check_flight_return(s);
+    }
+  }
+  in_contact = force;
+  last = s;
+  have_last = true;
+}
+
+Observer::Observer(const Scene& scene, const ObserverOptions& options)
+    : impl_(std::make_unique<Impl>(scene, options)) {}
+Observer::Observer(const Observer& other) : impl_(std::make_unique<Impl>(*other.impl_)) {}
+Observer& Observer::operator=(const Observer& other) {
+  if (this != &other) impl_ = std::make_unique<Impl>(*other.impl_);
+  return *this;
+}
+Observer::Observer(Observer&&) noexcept = default;
+Observer& Observer::operator=(Observer&&) noexcept = default;
+Observer::~Observer() = default;
+
+void Observer::add(const Sample& s) {
+  impl_->add(s);
+}
+void Observer::fail(HealthIssue issue, const std::string& reason, double time) {
+  impl_->fail(issue, reason, time);
+}
+const std::vector<ObservedContact>& Observer::contacts() const {
+  return impl_->contacts;
+}
+const Health& Observer::health() const {
+  return impl_->health;
+}
+bool Observer::in_contact() const {
+  return impl_->in_contact;
+}
+
+std::optional<double> Observer::Omega_bar(double window) const {
+  const auto& h = impl_->theta_history;
+  if (!impl_->in_contact || h.size() < 2 || !(window > 0.0)) return std::nullopt;
+  const double t1 = h.back().first;
+  const double t0 = t1 - window;
+  if (h.front().first > t0) return std::nullopt;
+  // The azimuth at t0, interpolated linearly between the samples around it.
+  auto it =
+      std::lower_bound(h.begin(), h.end(), t0,
+                       [](const std::pair<double, double>& e, double t) { return e.first < t; });
+  double theta0 = it->second;
+  if (it != h.begin() && it->first > t0) {
+    const auto& b = *(it - 1);
+    const double f = (t0 - b.first) / (it->first - b.first);
+    theta0 = b.second + f * (it->second - b.second);
+  }
+  return (h.back().second - theta0) / window / impl_->wB;
+}
+
+bool Observer::rolling() const {
+  return impl_->in_contact && impl_->rolling;
+}
+double Observer::time_in_contact() const {
+  if (!impl_->in_contact || impl_->contacts.empty()) return 0.0;
+  return impl_->last.time - impl_->contacts.back().onset_time;
+}
+double Observer::time_rolling() const {
+  return rolling() ? impl_->last.time - impl_->rolling_since : 0.0;
+}
+bool Observer::flight_never_returns() const {
+  return !impl_->in_contact && impl_->never_returns;
+}
+
+Outcome Observer::outcome(double hold, double flight_limit) const {
+  if (!impl_->health.ok()) return Outcome::unhealthy;
+  if (rolling() && time_rolling() >= hold) return Outcome::rolling_precession;
+  if (impl_->have_last && flight_never_returns()) {
+    const bool long_enough =
+        impl_->contacts.empty() || impl_->last.time - impl_->last_exit_time >= flight_limit;
+    if (long_enough) return Outcome::loss_of_contact;
+  }
+  return Outcome::undecided;
+}
+
+const Scene& Observer::scene() const {
+  return impl_->scene;
+}
+const ObserverOptions& Observer::options() const {
+  return impl_->opt;
+}
+double Observer::time() const {
+  return impl_->last.time;
+}
+long Observer::samples() const {
+  return impl_->n;
+}
+const Sample& Observer::last() const {
+  return impl_->last;
+}
+
+}  // namespace whirlbench::engines

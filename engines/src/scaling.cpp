@@ -1,0 +1,103 @@
+#include "whirlbench/engines/scaling.hpp"
+
+#include <cmath>
+
+namespace whirlbench::engines {
+
+PolarKinematics polar(double x, double y, double vx, double vy) {
+  PolarKinematics p;
+  p.rho = std::hypot(x, y);
+  p.theta = std::atan2(y, x);
+  if (p.rho > 0.0) {
+    const double nx = x / p.rho, ny = y / p.rho;
+    p.radial_velocity = vx * nx + vy * ny;
+    p.tangential_velocity = -vx * ny + vy * nx;  // t = z x n, the rolling direction
+  } else {
+    p.radial_velocity = std::hypot(vx, vy);
+    p.tangential_velocity = 0.0;
+  }
+  return p;
+}
+
+PolarKinematics polar(const Sample& s) {
+  return polar(s.x, s.y, s.vx, s.vy);
+}
+
+ModelParameters model_parameters(const Scene& scene) {
+  ModelParameters p;
+  p.mu = scene.friction;
+  p.eta = scene.contact_damping;
+  p.xi = scene.bending_damping;
+  p.omega_bar = scene.omega_bar();
+  p.kappa = scene.kappa();
+  return p;
+}
+
+ModelState model_state(const Scene& scene, const InitialState& s) {
+  const double L = scene.gap();
+  const double V = L * scene.bending_frequency;
+  const double c = std::cos(s.theta), sn = std::sin(s.theta);
+  const double vt = s.rho * s.theta_dot;
+  ModelState m;
+  m.x = s.rho * c / L;
+  m.y = s.rho * sn / L;
+  m.vx = (s.rho_dot * c - vt * sn) / V;
+  m.vy = (s.rho_dot * sn + vt * c) / V;
+  return m;
+}
+
+InitialState initial_state(const Scene& scene, const ModelState& m) {
+  const double L = scene.gap();
+  const double V = L * scene.bending_frequency;
+  const PolarKinematics p = polar(m.x * L, m.y * L, m.vx * V, m.vy * V);
+  InitialState s;
+  s.rho = p.rho;
+  s.theta = p.theta;
+  s.rho_dot = p.radial_velocity;
+  s.theta_dot = p.rho > 0.0 ? p.tangential_velocity / p.rho : 0.0;
+  return s;
+}
+
+FreeFlightState free_flight_state(const Scene& scene, const Sample& s) {
+  const double L = scene.gap();
+  const double V = L * scene.bending_frequency;
+  return FreeFlightState{s.x / L, s.y / L, s.vx / V, s.vy / V};
+}
+
+namespace {
+// One component of the damped oscillator, exact for either sign of t.
+void oscillator_1d(double xi, double w, double x0, double v0, double t, double& x, double& v) {
+  const double wd = w * std::sqrt(1.0 - xi * xi);
+  const double decay = std::exp(-xi * w * t);
+  const double c = std::cos(wd * t), s = std::sin(wd * t);
+  const double b = (v0 + xi * w * x0) / wd;
+  x = decay * (x0 * c + b * s);
+  v = decay * (v0 * c - (x0 * wd + xi * w * b) * s);
+}
+}  // namespace
+
+InitialState propagate_free_si(const Scene& scene, const InitialState& s, double t) {
+  const double c = std::cos(s.theta), sn = std::sin(s.theta);
+  const double vt = s.rho * s.theta_dot;
+  const double x0 = s.rho * c, y0 = s.rho * sn;
+  const double vx0 = s.rho_dot * c - vt * sn, vy0 = s.rho_dot * sn + vt * c;
+  double x, y, vx, vy;
+  oscillator_1d(scene.bending_damping, scene.bending_frequency, x0, vx0, t, x, vx);
+  oscillator_1d(scene.bending_damping, scene.bending_frequency, y0, vy0, t, y, vy);
+  const PolarKinematics p = polar(x, y, vx, vy);
+  InitialState out;
+  out.rho = p.rho;
+  out.theta = p.theta;
+  out.rho_dot = p.radial_velocity;
+  out.theta_dot = p.rho > 0.0 ? p.tangential_velocity / p.rho : 0.0;
+  return out;
+}
+
+void free_acceleration(const Scene& scene, double x, double y, double vx, double vy, double& ax,
+                       double& ay) {
+  const double w = scene.bending_frequency, xi = scene.bending_damping;
+  ax = -w * w * x - 2.0 * xi * w * vx;  // paper eqs 1-2 with F = 0, in Cartesian form
+  ay = -w * w * y - 2.0 * xi * w * vy;
+}
+
+}  // namespace whirlbench::engines
