@@ -17,6 +17,7 @@ struct FreeOscillator {
   double wd = 1.0;
   std::complex<double> A, B;
 
+  FreeOscillator() = default;
   FreeOscillator(double xi_, const FreeFlightState& s)
       : xi(xi_),
         wd(std::sqrt((1.0 - xi_) * (1.0 + xi_))),

@@ -8,11 +8,20 @@
 // with dense output and located events (contact exit at zero force; slip to stick when the slip
 // reaches zero; stick to slip when the needed friction reaches mu N). Sticking is a true
 // constraint (no regularised friction).
+//
+// Events are located on the dense output by TOMS 748 and the state at each event is then computed
+// by controlled steps from the last accepted step to the event time, so that event states carry
+// the integration's full accuracy. Observations (advance_to, trajectory samples) never change the
+// integration itself: a run gives the same trajectory however it is advanced.
+//
+// Grazing (a flight whose largest |z| touches the wall with zero radial speed, to rounding) is a
+// touch, not a contact: no contact is recorded and the flight goes on. With xi = 0 a touch
+// repeats every period: the outcome is grazing_orbit.
 #pragma once
 
 #include <cstdint>
-#include <memory>
 #include <limits>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -21,12 +30,14 @@
 namespace whirlbench {
 
 struct ModelParameters {
-  double mu = 0.2;         // Coulomb friction
+  double mu = 0.2;         // Coulomb friction, >= 0
   double eta = 0.1;        // contact damping ratio, [0, 1)
   double xi = 0.1;         // bending damping ratio, [0, 1)
-  double omega_bar = 2.0;  // scaled spin, > 0
-  double kappa = 1.0e4;    // scaled contact stiffness, > 0
+  double omega_bar = 2.0;  // scaled spin r |omega| / ((R - r) omegaB), > 0
+  double kappa = 1.0e4;    // scaled contact stiffness K / (M omegaB^2), > 0
 };
+// Throws InvalidParameter naming the field, its value and the valid range.
+void validate(const ModelParameters& p);
 
 // Scaled state of the disk centre (Cartesian, bore frame).
 struct ModelState {
@@ -46,7 +57,7 @@ struct ContactEvent {
   double peak_normal_force = 0.0;       // max N, scaled by M omegaB^2 (R - r)
   double time_sticking = 0.0;           // scaled time spent in stick during this contact
   int stick_slip_transitions = 0;
-  bool ended = false;                   // false while the contact is still going on
+  bool ended = false;  // false while the contact is still going on
 };
 
 struct TrajectorySample {
@@ -55,19 +66,25 @@ struct TrajectorySample {
   ContactPhase phase = ContactPhase::flight;
   double normal_force = 0.0;    // N >= 0, scaled
   double friction_force = 0.0;  // F_t, scaled, positive in the rolling direction
+  double slip = 0.0;            // rho theta' - omega_bar, scaled (exactly 0 while sticking)
 };
 
 struct IntegratorOptions {
-  double rtol = 1.0e-10;  // relative tolerance of the contact-phase integration
-  double atol = 1.0e-13;  // absolute tolerance (scaled units)
-  double tau_max = 2000.0;     // time limit: reaching it gives Outcome::undecided
-  int max_contacts = 100000;   // contact limit: reaching it gives Outcome::undecided
+  double rtol = 1.0e-10;             // relative tolerance of the contact-phase integration
+  double atol = 1.0e-13;             // absolute tolerance (scaled units)
+  double tau_max = 2000.0;           // time limit: reaching it gives Outcome::undecided
+  int max_contacts = 100000;         // contact limit: reaching it gives Outcome::undecided
   double trajectory_interval = 0.0;  // > 0: record a sample every so much scaled time
   // Rolling precession is declared after sticking continuously this long with a friction margin
   // and a radial speed below rolling_speed_tol (scaled).
   double rolling_hold = 50.0;
   double rolling_speed_tol = 1.0e-7;
+  // xi = 0 only: impacts whose normal speed u- falls below this (units of r |omega|) with
+  // |v-| omega_bar <= 1 have converged onto an orbit that grazes the wall: Outcome::grazing_orbit.
+  double grazing_speed_tol = 1.0e-10;
 };
+// Throws InvalidParameter naming the field, its value and the valid range.
+void validate(const IntegratorOptions& o);
 
 struct ModelResult {
   Outcome outcome = Outcome::undecided;
@@ -77,7 +94,9 @@ struct ModelResult {
   ContactPhase final_phase = ContactPhase::flight;
   std::vector<ContactEvent> contacts;
   std::vector<TrajectorySample> trajectory;
-  std::int64_t rhs_evaluations = 0;
+  std::int64_t rhs_evaluations = 0;  // right-hand-side evaluations of the contact phases
+  std::int64_t steps = 0;            // accepted Runge-Kutta steps of the contact phases
+  int touches = 0;                   // grazing touches of the wall (no contact)
 };
 
 // A resumable integrator: the reference engine steps it, simulate() runs it to an outcome.
@@ -86,9 +105,10 @@ class FullModel {
   FullModel(const ModelParameters& p, const ModelState& initial, const IntegratorOptions& options,
             double tau0 = 0.0);
 
-  // Integrates exactly (through every event) to the given time.
+  // Integrates exactly (through every event) to the given time (>= tau()).
   void advance_to(double tau);
-  // Integrates until an outcome is decided or a limit is reached.
+  // Integrates until an outcome is decided or a limit is reached (options.tau_max,
+  // options.max_contacts). The model stays usable: advance_to may continue it.
   ModelResult run();
 
   double tau() const;
@@ -98,6 +118,8 @@ class FullModel {
   double friction_force() const;  // F_t (scaled)
   double slip() const;            // rho theta' - omega_bar (scaled)
   const std::vector<ContactEvent>& contacts() const;
+  std::int64_t rhs_evaluations() const;
+  std::int64_t steps() const;
 
  private:
   struct Impl;
@@ -107,9 +129,12 @@ class FullModel {
 // Initial states used by the command line and the tests.
 // At the wall (rho = 1, theta = 0) moving outward with normal speed u0 and tangential velocity
 // v0 (units of r |omega|), zero contact force: the state just before a first impact.
+// Requires u0 >= 0 and v0 finite.
 ModelState state_before_impact(const ModelParameters& p, double u0, double v0);
 // Sliding contact at the static penetration for tangential speed rho theta' = Omega_bar_0
-// (Omega_bar_0 = omega_bar is rolling).
+// (Omega_bar_0 = omega_bar is rolling): rho' = 0, theta = 0, and rho the root > 1 of the radial
+// balance v_t^2 / rho = rho + kappa (rho - 1), i.e. (1 + kappa) rho^2 - kappa rho - v_t^2 = 0.
+// Requires |Omega_bar_0| > 1 (otherwise no contact force can balance it).
 ModelState state_in_contact(const ModelParameters& p, double Omega_bar_0);
 
 ModelResult simulate(const ModelParameters& p, const ModelState& initial,
