@@ -31,8 +31,8 @@ struct OdeSettings {
 // event(x, t) changes sign in the given direction (+1: from < 0 to >= 0; -1: from > 0 to <= 0),
 // located by bisection on the dense output to the last bit. Direction and sign are checked at
 // the step's ends and at samples_per_step interior points, so that an event whose excursion
-// lasts longer than dt_max / samples_per_step cannot be stepped over. A negative t_end
-// integrates backward in time (pass t_end < t0).
+// lasts longer than dt_max / samples_per_step cannot be stepped over. t_end < t0 integrates
+// backward in time. Without an event, found is false and (t, x) is the state at t_end.
 template <std::size_t N, class System, class Event>
 EventHit<N> integrate_to_event(System sys, OdeState<N> x0, double t0, double t_end, Event event,
                                int direction, const OdeSettings& s = {}) {
@@ -52,7 +52,8 @@ EventHit<N> integrate_to_event(System sys, OdeState<N> x0, double t0, double t_e
     const auto span = stepper.do_step(sys);
     const double ta = span.first, tb = span.second;
     for (int k = 1; k <= s.samples_per_step + 1; ++k) {
-      const double t = ta + (tb - ta) * k / (s.samples_per_step + 1);
+      double t = ta + (tb - ta) * k / (s.samples_per_step + 1);
+      if (sign * (t - t_end) > 0.0) t = t_end;
       stepper.calc_state(t, x);
       const double g = event(x, t);
       if (crossed(g_prev, g)) {
@@ -75,8 +76,11 @@ EventHit<N> integrate_to_event(System sys, OdeState<N> x0, double t0, double t_e
       }
       t_prev = t;
       g_prev = g;
+      if (t == t_end) break;
     }
   }
+  hit.t = t_end;
+  stepper.calc_state(t_end, hit.x);
   return hit;
 }
 
