@@ -262,12 +262,15 @@ TEST(Precession, EveryCaseMatchesNumericalIntegrationOfEq17) {
     ASSERT_EQ(ev.phases.size(), c.laws.size());
     for (std::size_t i = 0; i < c.laws.size(); ++i) EXPECT_EQ(ev.phases[i].law, c.laws[i]);
 
-    const double horizon = std::isfinite(ev.tau_end) ? ev.tau_end * 1.5 + 1.0 : 40.0;
+    // Samples cover the contact (4/5 of them before tau_end) and some time after it.
+    const double horizon = std::isfinite(ev.tau_end) && ev.tau_end > 0.0 ? ev.tau_end * 1.25 : 40.0;
     std::vector<double> times;
     for (int k = 0; k <= 40; ++k) times.push_back(horizon * k / 40.0);
     const Eq17Run num = integrate_eq17(c.mu, c.xi, c.wbar, c.W0, horizon, times);
     EXPECT_EQ(num.end, std::isfinite(ev.tau_end) ? ev.end : PrecessionEnd::none);
-    if (c.expected_case != PrecessionCase::no_contact) EXPECT_GE(num.samples.size(), 20u);
+    if (c.expected_case != PrecessionCase::no_contact) {
+      EXPECT_GE(num.samples.size(), 30u);
+    }
     if (std::isfinite(ev.tau_end)) {
       EXPECT_NEAR(ev.tau_end, num.tau_end, tol * std::fmax(1.0, ev.tau_end));
     }
