@@ -330,8 +330,8 @@ struct FullModel::Impl {
     const double s = q.v_t - p.omega_bar;
     if (s != 0.0 || p.mu == 0.0) {
       set_slip(s >= 0.0 ? 1.0 : -1.0);
-    } else {
-      choose_at_zero_slip(y);
+    } else if (choose_at_zero_slip(y)) {
+      contacts.back().tau_first_stick = t;
     }
     start_contact_phase(t, y);
   }
@@ -606,7 +606,10 @@ struct FullModel::Impl {
         return;
       }
       case Event::slip_zero: {
-        if (choose_at_zero_slip(y)) ++c.stick_slip_transitions;
+        if (choose_at_zero_slip(y)) {
+          ++c.stick_slip_transitions;
+          if (std::isnan(c.tau_first_stick)) c.tau_first_stick = t;
+        }
         // (otherwise the slip continues with reversed sign; choose_at_zero_slip set it)
         break;
       }
@@ -658,11 +661,11 @@ struct FullModel::Impl {
       }
       return best;
     };
-    if (pen[ip] > c.peak_penetration) {
+    if (pen[ip] >= c.peak_penetration) {
       c.peak_penetration =
           std::max(c.peak_penetration, refine(pen, ip, [](const Vec& y) { return y[0]; }));
     }
-    if (nf[in] > c.peak_normal_force) {
+    if (nf[in] >= c.peak_normal_force) {
       c.peak_normal_force = std::max(
           c.peak_normal_force, refine(nf, in, [this](const Vec& y) { return rhs.normal(y); }));
     }

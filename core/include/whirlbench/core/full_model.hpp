@@ -56,6 +56,7 @@ struct ContactEvent {
   double peak_penetration = 0.0;        // max (rho - 1), scaled
   double peak_normal_force = 0.0;       // max N, scaled by M omegaB^2 (R - r)
   double time_sticking = 0.0;           // scaled time spent in stick during this contact
+  double tau_first_stick = std::numeric_limits<double>::quiet_NaN();  // first stick (NaN: none)
   int stick_slip_transitions = 0;
   bool ended = false;  // false while the contact is still going on
 };
@@ -117,6 +118,8 @@ class FullModel {
   double normal_force() const;    // N >= 0 (scaled)
   double friction_force() const;  // F_t (scaled)
   double slip() const;            // rho theta' - omega_bar (scaled)
+  // The contacts as far as the integration has gone: it may be up to one step (<= 0.05) or one
+  // event ahead of tau(); recorded events (onsets, exits) are final.
   const std::vector<ContactEvent>& contacts() const;
   std::int64_t rhs_evaluations() const;
   std::int64_t steps() const;
