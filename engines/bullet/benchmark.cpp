@@ -1,0 +1,133 @@
+// Steps per second of the Bullet adapter through the Engine interface, against a bare loop of the
+// same Bullet calls on the same world, so the adapter's overhead is a measured ratio:
+//   overhead = (bare steps/s) / (interface steps/s) - 1.
+// Scene: the documented SI scene (Scene::from_scaled with the default ScaledParameters and
+// SiReference: M = 1 kg, R - r = 0.1 m, omegaB = 10 rad/s, r/(R - r) = 5, kappa = 1e4), starting in
+// rolling contact, h = T/50, 50 solver iterations. Each case warms up, then times steps; the world
+// is rebuilt (untimed) every kStepsPerRun steps so every case times the same stretch of motion.
+//   whirlbench_benchmark_bullet --benchmark_repetitions=5 --benchmark_report_aggregates_only
+#include <benchmark/benchmark.h>
+
+#include <cmath>
+
+#include "engine_impl.hpp"
+#include "whirlbench/core/scene.hpp"
+
+namespace {
+
+using whirlbench::Scene;
+using whirlbench::engines::BoreKind;
+using whirlbench::engines::Engine;
+using whirlbench::engines::EngineSettings;
+using whirlbench::engines::Sample;
+using whirlbench::engines::bullet::BulletEngine;
+
+constexpr long kWarmupSteps = 200;
+constexpr long kStepsPerRun = 20000;
+
+Scene rolling_scene() {
+  Scene scene = Scene::from_scaled(whirlbench::ScaledParameters{});
+  // In contact, rolling: rho = R - r, rho theta_dot = r |omega|.
+  scene.initial.rho = scene.gap();
+  scene.initial.theta_dot = scene.disk_radius * std::abs(scene.spin) / scene.gap();
+  return scene;
+}
+
+EngineSettings settings_for(const benchmark::State& state) {
+  EngineSettings settings;
+  settings.bore = state.range(0) == 0 ? BoreKind::exact : BoreKind::faceted;
+  settings.facets = 360;
+  return settings;
+}
+
+void label(benchmark::State& state) {
+  state.SetLabel(state.range(0) == 0 ? "exact bore" : "faceted bore, 360 facets");
+  state.counters["steps_per_s"] =
+      benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+}
+
+// The same calls BulletEngine::step() makes, written out against the native world.
+void bare_step(btRigidBody& disk, btDiscreteDynamicsWorld& world, double k, double c, double spin,
+               btScalar h) {
+  const btVector3& p = disk.getCenterOfMassPosition();
+  const btVector3& v = disk.getLinearVelocity();
+  disk.applyCentralForce(btVector3(static_cast<btScalar>(-k * p.x() - c * v.x()),
+                                   static_cast<btScalar>(-k * p.y() - c * v.y()), 0));
+  disk.setAngularVelocity(btVector3(0, 0, static_cast<btScalar>(spin)));
+  world.stepSimulation(h, 0, h);
+}
+
+void BM_InterfaceStep(benchmark::State& state) {
+  const Scene scene = rolling_scene();
+  const EngineSettings settings = settings_for(state);
+  BulletEngine bullet;
+  Engine& engine = bullet;
+  long n = 0;
+  for (auto _ : state) {
+    if (n % kStepsPerRun == 0) {
+      state.PauseTiming();
+      engine.reset(scene, settings);
+      for (long i = 0; i < kWarmupSteps; ++i) engine.step();
+      state.ResumeTiming();
+    }
+    engine.step();
+    ++n;
+  }
+  label(state);
+}
+
+void BM_InterfaceStepObserve(benchmark::State& state) {
+  const Scene scene = rolling_scene();
+  const EngineSettings settings = settings_for(state);
+  BulletEngine bullet;
+  Engine& engine = bullet;
+  long n = 0;
+  for (auto _ : state) {
+    if (n % kStepsPerRun == 0) {
+      state.PauseTiming();
+      engine.reset(scene, settings);
+      for (long i = 0; i < kWarmupSteps; ++i) engine.step();
+      state.ResumeTiming();
+    }
+    engine.step();
+    Sample s = engine.observe();
+    benchmark::DoNotOptimize(s);
+    ++n;
+  }
+  label(state);
+}
+
+void BM_BareLoop(benchmark::State& state) {
+  const Scene scene = rolling_scene();
+  const EngineSettings settings = settings_for(state);
+  BulletEngine bullet;  // builds the world; stepping below bypasses the adapter
+  const double M = scene.mass, wB = scene.bending_frequency, xi = scene.bending_damping;
+  const double k = M * wB * wB, c = 2.0 * xi * wB * M;
+  long n = 0;
+  btRigidBody* disk = nullptr;
+  btDiscreteDynamicsWorld* world = nullptr;
+  btScalar h = 0;
+  for (auto _ : state) {
+    if (n % kStepsPerRun == 0) {
+      state.PauseTiming();
+      bullet.reset(scene, settings);
+      disk = bullet.native().disk.get();
+      world = bullet.native().world.get();
+      h = static_cast<btScalar>(bullet.time_step());
+      for (long i = 0; i < kWarmupSteps; ++i) bare_step(*disk, *world, k, c, scene.spin, h);
+      state.ResumeTiming();
+    }
+    bare_step(*disk, *world, k, c, scene.spin, h);
+    benchmark::DoNotOptimize(disk->getCenterOfMassPosition());
+    ++n;
+  }
+  label(state);
+}
+
+BENCHMARK(BM_BareLoop)->Arg(0)->Arg(1);
+BENCHMARK(BM_InterfaceStep)->Arg(0)->Arg(1);
+BENCHMARK(BM_InterfaceStepObserve)->Arg(0)->Arg(1);
+
+}  // namespace
+
+BENCHMARK_MAIN();
