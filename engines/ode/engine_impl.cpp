@@ -1,0 +1,402 @@
+#include "engine_impl.hpp"
+
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <cstdarg>
+#include <cstdio>
+#include <cstring>
+#include <limits>
+#include <mutex>
+#include <sstream>
+#include <string>
+
+#include "whirlbench/core/errors.hpp"
+
+#ifndef WHIRLBENCH_ODE_VERSION
+#define WHIRLBENCH_ODE_VERSION "unknown"
+#endif
+
+namespace whirlbench::engines::ode {
+
+namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+std::string text(double value) {
+  std::ostringstream out;
+  out.precision(17);
+  out << value;
+  return out.str();
+}
+
+Variant parse_variant(const std::string& name) {
+  if (name.empty() || name == "step") return Variant::step;
+  if (name == "quickstep") return Variant::quickstep;
+  throw InvalidParameter("variant", name, "\"step\" (dWorldStep, the default) or \"quickstep\"");
+}
+
+const char* to_text(Variant v) {
+  return v == Variant::step ? "step" : "quickstep";
+}
+
+bool all_finite(const dReal* v) {
+  return std::isfinite(v[0]) && std::isfinite(v[1]) && std::isfinite(v[2]);
+}
+
+std::atomic<long long> g_message_count{0};
+std::mutex g_message_mutex;
+std::string g_last_message;
+
+void count_message(int errnum, const char* msg, va_list ap) {
+  char buffer[512];
+  std::vsnprintf(buffer, sizeof buffer, msg, ap);
+  ++g_message_count;
+  const std::lock_guard<std::mutex> lock(g_message_mutex);
+  g_last_message = "ODE message " + std::to_string(errnum) + ": " + buffer;
+}
+
+}  // namespace
+
+void ensure_ode_initialised() {
+  static std::once_flag once;
+  std::call_once(once, [] {
+    if (dInitODE2(0) == 0) throw std::runtime_error("ode: dInitODE2 failed");
+    dSetMessageHandler(&count_message);
+  });
+  // Idempotent; needed by ODE builds with thread-local collision caches, harmless otherwise.
+  dAllocateODEDataForThread(dAllocateMaskAll);
+}
+
+long long ode_message_count() {
+  return g_message_count.load();
+}
+
+std::string ode_last_message() {
+  const std::lock_guard<std::mutex> lock(g_message_mutex);
+  return g_last_message;
+}
+
+std::string ode_version() {
+  return WHIRLBENCH_ODE_VERSION;
+}
+
+std::string ode_configuration() {
+  return dGetConfiguration();
+}
+
+bool ode_is_double_precision() {
+  return sizeof(dReal) == sizeof(double) && dCheckConfiguration("ODE_double_precision") != 0;
+}
+
+OdeEngine::OdeEngine() = default;
+
+OdeEngine::~OdeEngine() {
+  destroy_world();
+}
+
+void OdeEngine::destroy_world() {
+  bore_.reset();
+  if (disk_geom_ != nullptr) dGeomDestroy(disk_geom_);
+  disk_geom_ = nullptr;
+  if (contact_group_ != nullptr) dJointGroupDestroy(contact_group_);
+  contact_group_ = nullptr;
+  if (world_ != nullptr) dWorldDestroy(world_);  // also destroys the body and the Plane2D joint
+  world_ = nullptr;
+  body_ = nullptr;
+  plane_joint_ = nullptr;
+}
+
+EngineInfo OdeEngine::info() const {
+  EngineInfo i;
+  i.name = "ode";
+  i.version = ode_version();
+  i.precision = ode_is_double_precision() ? "float64" : "float32";
+  i.variants = {"step", "quickstep"};
+  i.limitations = {
+      "not thread-safe: ODE keeps process-wide state (no thread-local collision caches in "
+      "Debian's build, one global random generator); never step two instances at once",
+      "spin imposed by an inertia of 1e12 M r^2 reset to omega before every step: the friction "
+      "row's effective mass is M (1 + 1e-12)",
+      "bending force explicit: evaluated from the state at the start of each step",
+      "faceted bore: contact points and normals come from ODE's cylinder-trimesh collider "
+      "(several points per impact, each with the full K' and c'); MergeSphereContacts applies "
+      "to spheres only",
+  };
+  i.thread_safe = false;
+  return i;
+}
+
+void OdeEngine::reset(const Scene& scene, const EngineSettings& settings) {
+  validate(scene);
+  const Variant variant = parse_variant(settings.variant);
+  const double h = settings.resolved_time_step(scene);
+  require_positive("time_step", h);
+  if (variant == Variant::quickstep && settings.solver_iterations < 1) {
+    throw InvalidParameter("solver_iterations", static_cast<double>(settings.solver_iterations),
+                           "[1, inf) for quickstep");
+  }
+  if (settings.bore == BoreKind::faceted && (settings.facets < 3 || settings.facets > 1000000)) {
+    throw InvalidParameter("facets", static_cast<double>(settings.facets), "[3, 1000000]");
+  }
+  if (!ode_is_double_precision()) {
+    throw UnsupportedFeature("ode: the ODE library is not double precision (" +
+                             ode_configuration() + ")");
+  }
+  ensure_ode_initialised();
+  const SpringDamper sd = effective_spring_damper(settings.mapping, scene.contact_stiffness,
+                                                  scene.contact_damping, scene.mass, h);
+  const ErpCfm ec = erp_cfm(sd, h);
+
+  destroy_world();
+  scene_ = scene;
+  settings_ = settings;
+  variant_ = variant;
+  time_step_ = h;
+  spring_damper_ = sd;
+  erp_cfm_ = ec;
+  disk_thickness_ = kDiskThicknessFactor * scene.disk_radius;
+  speed_scale_ = std::max(
+      {scene.disk_radius * std::abs(scene.spin), scene.bore_radius * scene.bending_frequency,
+       std::hypot(scene.initial.rho_dot, scene.initial.rho * scene.initial.theta_dot)});
+  finite_ = true;
+  steps_ = 0;
+  saturated_steps_ = 0;
+  messages_at_reset_ = ode_message_count();
+
+  dRandSetSeed(kRandomSeed);
+  world_ = dWorldCreate();
+  dWorldSetGravity(world_, 0.0, 0.0, 0.0);
+  dWorldSetAutoDisableFlag(world_, 0);
+  dWorldSetContactMaxCorrectingVel(world_, dInfinity);
+  dWorldSetContactSurfaceLayer(world_, 0.0);
+  dWorldSetQuickStepNumIterations(world_, settings.solver_iterations);
+  contact_group_ = dJointGroupCreate(0);
+
+  body_ = dBodyCreate(world_);
+  const double I = kSpinInertiaFactor * scene.mass * scene.disk_radius * scene.disk_radius;
+  dMass mass;
+  dMassSetParameters(&mass, scene.mass, 0.0, 0.0, 0.0, I, I, I, 0.0, 0.0, 0.0);
+  dBodySetMass(body_, &mass);
+  dBodySetAutoDisableFlag(body_, 0);
+  dBodySetGyroscopicMode(body_, 0);
+  disk_geom_ = dCreateCylinder(nullptr, scene.disk_radius, disk_thickness_);
+  dGeomSetBody(disk_geom_, body_);
+  plane_joint_ = dJointCreatePlane2D(world_, nullptr);
+  dJointAttach(plane_joint_, body_, nullptr);
+
+  if (settings.bore == BoreKind::exact) {
+    bore_ = std::make_unique<ExactBore>(scene.bore_radius);
+  } else {
+    bore_ = std::make_unique<FacetedBore>(scene.bore_radius, settings.facets,
+                                          kWallHeightFactor * disk_thickness_);
+  }
+
+  const InitialState& s0 = scene.initial;
+  const double c = std::cos(s0.theta), s = std::sin(s0.theta);
+  dBodySetPosition(body_, s0.rho * c, s0.rho * s, 0.0);
+  // v = rho_dot e_rho + rho theta_dot e_theta, e_rho = (c, s), e_theta = (-s, c).
+  const double v_theta = s0.rho * s0.theta_dot;
+  dBodySetLinearVel(body_, s0.rho_dot * c - v_theta * s, s0.rho_dot * s + v_theta * c, 0.0);
+  dBodySetAngularVel(body_, 0.0, 0.0, scene.spin);
+  observe_initial_contacts(c, s);
+}
+
+// The sample at reset. ODE has applied no force yet, but after every step each contact row's force
+// obeys F = K' depth - c' s at the step's end state (the law in engine_impl.hpp, with
+// depth = depth0 - h s and s = J v1 the row's separation rate). The sample at reset reports the
+// same law at the initial state, with the contacts ODE's collider finds there, so that a run
+// started in contact is seen in contact from its first sample, as the reference engine reports it.
+// The friction force is left at 0: it is an output of ODE's solve, not of a law of the state.
+void OdeEngine::observe_initial_contacts(double nx, double ny) {
+  const int contacts = dCollide(disk_geom_, bore_->geom(), kMaxContacts, contact_geoms_.data(),
+                                static_cast<int>(sizeof(dContactGeom)));
+  const dReal* p = dBodyGetPosition(body_);
+  const dReal* v = dBodyGetLinearVel(body_);
+  double fx = 0.0, fy = 0.0;
+  for (int i = 0; i < contacts; ++i) {
+    const dContactGeom& g = contact_geoms_[static_cast<std::size_t>(i)];
+    // J v for the row: normal . v + ((pos - p) x normal) . omega, omega = (0, 0, spin).
+    const double cx = g.pos[0] - p[0], cy = g.pos[1] - p[1];
+    const double separation = g.normal[0] * v[0] + g.normal[1] * v[1] + g.normal[2] * v[2] +
+                              (cx * g.normal[1] - cy * g.normal[0]) * scene_.spin;
+    const double f =
+        std::max(0.0, spring_damper_.stiffness * g.depth - spring_damper_.damping * separation);
+    fx += f * g.normal[0];
+    fy += f * g.normal[1];
+  }
+  update_sample(contacts, fx, fy, nx, ny);
+}
+
+void OdeEngine::step() {
+  if (world_ == nullptr) throw std::logic_error("ode: step() before reset()");
+  ++steps_;
+  if (!finite_) {
+    update_sample(0, 0.0, 0.0, 1.0, 0.0);
+    return;
+  }
+  const dReal* p = dBodyGetPosition(body_);
+  const dReal* v = dBodyGetLinearVel(body_);
+  // Squared norms: no sqrt, and NaN or overflow fail the test too.
+  const double p_bound = kBlowUpFactor * scene_.bore_radius, v_bound = kBlowUpFactor * speed_scale_;
+  if (!(p[0] * p[0] + p[1] * p[1] + p[2] * p[2] < p_bound * p_bound &&
+        v[0] * v[0] + v[1] * v[1] + v[2] * v[2] < v_bound * v_bound)) {
+    finite_ = false;
+    update_sample(0, 0.0, 0.0, 1.0, 0.0);
+    return;
+  }
+  const double M = scene_.mass, wB = scene_.bending_frequency, xi = scene_.bending_damping;
+  // Bending mode, paper eqs 1-2 in Cartesian form: M omegaB^2 rho and 2 xi omegaB M rho_dot.
+  dBodyAddForce(body_, -M * wB * wB * p[0] - 2.0 * xi * wB * M * v[0],
+                -M * wB * wB * p[1] - 2.0 * xi * wB * M * v[1], 0.0);
+  dBodySetAngularVel(body_, 0.0, 0.0, scene_.spin);
+  // The radial direction at the start of the step, where the contact force acts.
+  const double rho = std::sqrt(p[0] * p[0] + p[1] * p[1]);
+  const double nx = rho > 0.0 ? p[0] / rho : 1.0, ny = rho > 0.0 ? p[1] / rho : 0.0;
+
+  const int contacts = dCollide(disk_geom_, bore_->geom(), kMaxContacts, contact_geoms_.data(),
+                                static_cast<int>(sizeof(dContactGeom)));
+  if (contacts == kMaxContacts) ++saturated_steps_;
+  for (int i = 0; i < contacts; ++i) {
+    dContact c;
+    std::memset(&c, 0, sizeof c);
+    c.geom = contact_geoms_[static_cast<std::size_t>(i)];
+    c.surface.mode = dContactSoftERP | dContactSoftCFM | dContactApprox1 | dContactMu2;
+    c.surface.mu = scene_.friction;
+    c.surface.mu2 = 0.0;  // no friction along the disk's axis
+    c.surface.soft_erp = erp_cfm_.erp;
+    c.surface.soft_cfm = erp_cfm_.cfm;
+    // fdir1 = z x normal: the in-plane tangent (normal is in the plane for the exact bore; for a
+    // facet's rim contact it may tilt, so normalise, and fall back to ODE's choice if it is axial).
+    const double tx = -c.geom.normal[1], ty = c.geom.normal[0];
+    const double t = std::sqrt(tx * tx + ty * ty);
+    if (t > 1.0e-9) {
+      c.surface.mode |= dContactFDir1;
+      c.fdir1[0] = tx / t;
+      c.fdir1[1] = ty / t;
+      c.fdir1[2] = 0.0;
+    }
+    dJointID joint = dJointCreateContact(world_, contact_group_, &c);
+    dJointAttach(joint, body_, nullptr);
+    dJointSetFeedback(joint, &feedback_[static_cast<std::size_t>(i)]);
+  }
+
+  const int ok = variant_ == Variant::step ? dWorldStep(world_, time_step_)
+                                           : dWorldQuickStep(world_, time_step_);
+  double fx = 0.0, fy = 0.0;
+  for (int i = 0; i < contacts; ++i) {
+    fx += feedback_[static_cast<std::size_t>(i)].f1[0];
+    fy += feedback_[static_cast<std::size_t>(i)].f1[1];
+  }
+  dJointGroupEmpty(contact_group_);
+  if (ok == 0) finite_ = false;  // the stepper could not allocate its working memory
+  update_sample(contacts, fx, fy, nx, ny);
+}
+
+// Observation after a step: the state at its end, the contacts and forces that acted during it.
+// The wall force (fx, fy) is split along the radial direction (nx, ny) at the start of the step,
+// where the contacts were found: N = -F.e_rho (the normal force's magnitude) and
+// F_theta = F.e_theta with e_theta = z x e_rho (the rolling direction, +theta). Projecting keeps
+// the friction row's force out of the normal force (dJointFeedback gives only their sum).
+void OdeEngine::update_sample(int contacts, double fx, double fy, double nx, double ny) {
+  Sample s;
+  s.time = static_cast<double>(steps_) * time_step_;
+  const dReal* p = dBodyGetPosition(body_);
+  const dReal* v = dBodyGetLinearVel(body_);
+  const dReal* w = dBodyGetAngularVel(body_);
+  if (finite_ && !(all_finite(p) && all_finite(v) && all_finite(w) && std::isfinite(fx) &&
+                   std::isfinite(fy))) {
+    finite_ = false;
+  }
+  if (!finite_) {
+    // A blown-up run: every observed quantity is NaN, for the observer to flag.
+    s.x = s.y = s.z = s.vx = s.vy = s.vz = s.spin = s.tilt_rate = kNaN;
+    s.penetration = s.normal_force = s.friction_force = s.slip_velocity = kNaN;
+    sample_ = s;
+    return;
+  }
+  s.x = p[0];
+  s.y = p[1];
+  s.z = p[2];
+  s.vx = v[0];
+  s.vy = v[1];
+  s.vz = v[2];
+  s.spin = w[2];
+  s.tilt_rate = std::sqrt(w[0] * w[0] + w[1] * w[1]);
+  s.in_contact = contacts > 0;
+  s.contact_points = contacts;
+  s.penetration = bore_->penetration(s.x, s.y, scene_.disk_radius);
+  s.normal_force = -(fx * nx + fy * ny);
+  s.friction_force = -fx * ny + fy * nx;
+  // Rolling direction (conventions.hpp): the disk spins clockwise (omega < 0). Its surface point at
+  // the wall, p + r e_rho, moves at v + omega z x (r e_rho) = v + omega r e_theta, so its velocity
+  // along e_theta is rho theta_dot + omega r = rho theta_dot - r |omega|: zero when the centre
+  // orbits counter-clockwise (+theta) at rho theta_dot = r |omega|. That is rolling, and this
+  // velocity is the slip. rho theta_dot = v.e_theta at the end of the step.
+  const double rho = std::sqrt(s.x * s.x + s.y * s.y);
+  const double v_theta = rho > 0.0 ? (s.x * s.vy - s.y * s.vx) / rho : 0.0;
+  s.slip_velocity = v_theta - scene_.disk_radius * std::abs(s.spin);
+  sample_ = s;
+}
+
+std::map<std::string, std::string> OdeEngine::settings_used() const {
+  std::map<std::string, std::string> m;
+  m["engine"] = "ode";
+  m["ode_version"] = ode_version();
+  m["ode_configuration"] = ode_configuration();
+  m["precision"] = ode_is_double_precision() ? "float64" : "float32";
+  m["variant"] = to_text(variant_);
+  m["stepper"] = variant_ == Variant::step ? "dWorldStep" : "dWorldQuickStep";
+  m["time_step"] = text(time_step_);
+  m["mapping"] = to_string(settings_.mapping);
+  m["bore"] = to_string(settings_.bore);
+  m["effective_mass"] = text(scene_.mass);
+  m["contact_stiffness_effective"] = text(spring_damper_.stiffness);
+  m["contact_damping_effective"] = text(spring_damper_.damping);
+  m["soft_erp"] = text(erp_cfm_.erp);
+  m["soft_cfm"] = text(erp_cfm_.cfm);
+  m["contact_mode"] = "SoftERP|SoftCFM|Approx1|FDir1(z x n)|Mu2(mu2=0)";
+  m["friction_mu"] = text(scene_.friction);
+  m["bounce"] = "off";
+  m["max_contacts"] = std::to_string(kMaxContacts);
+  m["spin_inertia"] =
+      text(kSpinInertiaFactor * scene_.mass * scene_.disk_radius * scene_.disk_radius);
+  m["disk_thickness"] = text(disk_thickness_);
+  m["planar_constraint"] = "dJointCreatePlane2D";
+  m["random_seed"] = std::to_string(kRandomSeed);
+  m["blow_up_bound"] = "|p| < " + text(kBlowUpFactor * scene_.bore_radius) + " m, |v| < " +
+                       text(kBlowUpFactor * speed_scale_) + " m/s";
+  m["steps"] = std::to_string(steps_);
+  m["contact_slots_filled_steps"] = std::to_string(saturated_steps_);
+  m["ode_messages"] = std::to_string(ode_message_count() - messages_at_reset_);
+  if (ode_message_count() > messages_at_reset_) m["ode_last_message"] = ode_last_message();
+  if (world_ != nullptr) {
+    dVector3 g;
+    dWorldGetGravity(world_, g);
+    m["gravity"] = text(g[0]) + " " + text(g[1]) + " " + text(g[2]);
+    m["world_erp"] = text(dWorldGetERP(world_));
+    m["world_cfm"] = text(dWorldGetCFM(world_));
+    m["contact_max_correcting_vel"] = text(dWorldGetContactMaxCorrectingVel(world_));
+    m["contact_surface_layer"] = text(dWorldGetContactSurfaceLayer(world_));
+    m["auto_disable"] = std::to_string(dWorldGetAutoDisableFlag(world_));
+    m["linear_damping"] = text(dWorldGetLinearDamping(world_));
+    m["angular_damping"] = text(dWorldGetAngularDamping(world_));
+    m["max_angular_speed"] = text(dWorldGetMaxAngularSpeed(world_));
+    m["gyroscopic"] = std::to_string(dBodyGetGyroscopicMode(body_));
+    if (variant_ == Variant::quickstep) {
+      m["solver_iterations"] = std::to_string(dWorldGetQuickStepNumIterations(world_));
+      m["quickstep_w"] = text(dWorldGetQuickStepW(world_));
+    }
+  }
+  if (settings_.bore == BoreKind::faceted) {
+    m["facets"] = std::to_string(settings_.facets);
+    m["wall_height"] = text(kWallHeightFactor * disk_thickness_);
+    if (const auto* f = dynamic_cast<const FacetedBore*>(bore_.get())) {
+      m["facet_sagitta"] = text(f->sagitta());
+    }
+  }
+  if (bore_) m["bore_geometry"] = bore_->description();
+  return m;
+}
+
+}  // namespace whirlbench::engines::ode
