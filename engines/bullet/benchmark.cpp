@@ -1,12 +1,15 @@
 // Steps per second of the Bullet adapter through the Engine interface, against a bare loop of the
 // same Bullet calls on the same world, so the adapter's overhead is a measured ratio:
-//   overhead = (bare steps/s) / (interface steps/s) - 1.
+//   overhead = (bare steps/s) / (interface steps/s) - 1,
+// and BM_AdapterOverhead measures that ratio directly with the two loops interleaved.
 // Scene: the documented SI scene (Scene::from_scaled with the default ScaledParameters and
 // SiReference: M = 1 kg, R - r = 0.1 m, omegaB = 10 rad/s, r/(R - r) = 5, kappa = 1e4), starting in
 // rolling contact, h = T/50, 50 solver iterations. Each case warms up, then times steps; the world
 // is rebuilt (untimed) every kStepsPerRun steps so every case times the same stretch of motion.
+// Rates are per CPU second (Google Benchmark's default), which a loaded machine disturbs least.
 //   whirlbench_benchmark_bullet --benchmark_repetitions=5 --benchmark_report_aggregates_only
 #include <benchmark/benchmark.h>
+#include <time.h>
 
 #include <cmath>
 
@@ -124,9 +127,68 @@ void BM_BareLoop(benchmark::State& state) {
   label(state);
 }
 
-BENCHMARK(BM_BareLoop)->Arg(0)->Arg(1);
-BENCHMARK(BM_InterfaceStep)->Arg(0)->Arg(1);
-BENCHMARK(BM_InterfaceStepObserve)->Arg(0)->Arg(1);
+double thread_cpu_seconds() {
+  timespec t{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
+}
+
+// The ratio itself, robust to a machine whose load drifts between cases: two identical worlds
+// advance in alternating blocks of kBlock steps, one through the bare calls, the other through
+// Engine::step() and Engine::observe(), each block timed on the thread's CPU clock. Counter
+// `overhead` = (interface CPU time) / (bare CPU time) - 1 over the whole run.
+constexpr long kBlock = 500;
+void BM_AdapterOverhead(benchmark::State& state) {
+  const Scene scene = rolling_scene();
+  const EngineSettings settings = settings_for(state);
+  const double M = scene.mass, wB = scene.bending_frequency, xi = scene.bending_damping;
+  const double k = M * wB * wB, c = 2.0 * xi * wB * M;
+  BulletEngine bare, adapter;
+  Engine& engine = adapter;
+  double t_bare = 0.0, t_interface = 0.0;
+  long n = 0;
+  for (auto _ : state) {
+    if (n % kStepsPerRun == 0) {
+      state.PauseTiming();
+      bare.reset(scene, settings);
+      engine.reset(scene, settings);
+      state.ResumeTiming();
+    }
+    btRigidBody& disk = *bare.native().disk;
+    btDiscreteDynamicsWorld& world = *bare.native().world;
+    const auto h = static_cast<btScalar>(bare.time_step());
+    const double t0 = thread_cpu_seconds();
+    for (long i = 0; i < kBlock; ++i) bare_step(disk, world, k, c, scene.spin, h);
+    benchmark::DoNotOptimize(disk.getCenterOfMassPosition());
+    const double t1 = thread_cpu_seconds();
+    for (long i = 0; i < kBlock; ++i) {
+      engine.step();
+      Sample s = engine.observe();
+      benchmark::DoNotOptimize(s);
+    }
+    const double t2 = thread_cpu_seconds();
+    t_bare += t1 - t0;
+    t_interface += t2 - t1;
+    n += kBlock;
+  }
+  state.SetLabel(state.range(0) == 0 ? "exact bore" : "faceted bore, 360 facets");
+  state.counters["overhead"] = t_interface / t_bare - 1.0;
+  state.counters["bare_steps_per_s"] = static_cast<double>(n) / t_bare;
+  state.counters["interface_steps_per_s"] = static_cast<double>(n) / t_interface;
+}
+
+// The exact bore: as many steps as the timer needs. The faceted bore costs hundreds of times more
+// per step and its cost varies with the (chattering) motion, so every case times the same first
+// kFacetedSteps steps after the warm-up.
+constexpr long kFacetedSteps = 2000;
+BENCHMARK(BM_BareLoop)->Arg(0);
+BENCHMARK(BM_InterfaceStep)->Arg(0);
+BENCHMARK(BM_InterfaceStepObserve)->Arg(0);
+BENCHMARK(BM_BareLoop)->Arg(1)->Iterations(kFacetedSteps);
+BENCHMARK(BM_InterfaceStep)->Arg(1)->Iterations(kFacetedSteps);
+BENCHMARK(BM_InterfaceStepObserve)->Arg(1)->Iterations(kFacetedSteps);
+BENCHMARK(BM_AdapterOverhead)->Arg(0);
+BENCHMARK(BM_AdapterOverhead)->Arg(1)->Iterations(kFacetedSteps / kBlock);
 
 }  // namespace
 

@@ -357,8 +357,8 @@ Sample BulletEngine::observe() const {
     impulse_normal += pt.getAppliedImpulse();
     // +theta at the point on the disk (the frame in which the solver set up the rows).
     const btVector3& q = sign > 0 ? pt.getPositionWorldOnA() : pt.getPositionWorldOnB();
-    const double phi = std::atan2(static_cast<double>(q.y()), static_cast<double>(q.x()));
-    const btVector3 e_theta(to_bt(-std::sin(phi)), to_bt(std::cos(phi)), 0);
+    const double qx = q.x(), qy = q.y(), q_norm = std::hypot(qx, qy);
+    const btVector3 e_theta(to_bt(-qy / q_norm), to_bt(qx / q_norm), 0);
     const btVector3 lateral = pt.m_lateralFrictionDir1 * pt.m_appliedImpulseLateral1 +
                               pt.m_lateralFrictionDir2 * pt.m_appliedImpulseLateral2;
     impulse_theta += sign * static_cast<double>(lateral.dot(e_theta));
@@ -399,9 +399,10 @@ ContactDiagnostics BulletEngine::contact_diagnostics() const {
     // The normal acting on the disk, and the radial frame at the point on the disk.
     const btVector3 n = pt.m_normalWorldOnB * to_bt(sign);
     const btVector3& q = sign > 0 ? pt.getPositionWorldOnA() : pt.getPositionWorldOnB();
-    const double phi = std::atan2(static_cast<double>(q.y()), static_cast<double>(q.x()));
-    const double n_rho = -(n.x() * std::cos(phi) + n.y() * std::sin(phi));  // along -e_rho
-    const double n_theta = -n.x() * std::sin(phi) + n.y() * std::cos(phi);
+    const double qx = q.x(), qy = q.y(), q_norm = std::hypot(qx, qy);
+    const double c = qx / q_norm, s = qy / q_norm;  // e_rho = (c, s), e_theta = (-s, c)
+    const double n_rho = -(n.x() * c + n.y() * s);  // along -e_rho
+    const double n_theta = -n.x() * s + n.y() * c;
     d.max_tilt = std::max(d.max_tilt, std::asin(std::min(1.0, std::abs(double(n.z())))));
     d.max_off_radial = std::max(d.max_off_radial, std::abs(std::atan2(n_theta, n_rho)));
     d.normal_tangential_force += pt.getAppliedImpulse() * n_theta / h_;
