@@ -56,7 +56,7 @@ void ReferenceEngine::reset(const Scene& scene, const EngineSettings& settings) 
   steps_ = 0;
   IntegratorOptions opt;
   opt.rtol = settings.reference_rtol;
-  opt.tau_max = std::numeric_limits<double>::infinity();
+  opt.tau_max = std::numeric_limits<double>::max();  // stepped by advance_to: no limit
   opt.max_contacts = std::numeric_limits<int>::max();
   model_.emplace(model_parameters(scene), model_state(scene, scene.initial), opt, 0.0);
 }

@@ -81,6 +81,7 @@ struct Observer::Impl {
   // Contact bookkeeping.
   double force_t1 = 0.0, force_n1 = 0.0;  // last in-contact sample (time, N)
   double force_t2 = 0.0, force_n2 = 0.0;  // the one before
+  double force_t3 = 0.0, force_n3 = 0.0;  // and the one before that
   double external_accel_max = 0.0;        // max |radial external acceleration| in the contact
   std::deque<std::pair<double, double>> theta_history;  // (t, unwrapped theta) in the contact
   double theta_unwrapped = 0.0, theta_raw = 0.0;
@@ -135,16 +136,30 @@ void Observer::Impl::begin_contact(const Sample& s) {
     // The crossing of d = 0 after the last free sample outside the wall, carried by its velocity.
     const Sample& f = last_outside;
     const PolarKinematics pf = polar(f);
-    const double d_f = pf.rho - L;
-    double dt = pf.radial_velocity > 0.0 ? -d_f / pf.radial_velocity : s.time - f.time;
-    dt = std::clamp(dt, 0.0, s.time - f.time);
+    const double d_f = pf.rho - L;  // < 0
     double ax = 0.0, ay = 0.0;
     free_acceleration(scene, f.x, f.y, f.vx, f.vy, ax, ay);
+    // d(t_f + dt) = d_f + vr dt + a_r dt^2 / 2 with the free radial acceleration (bending,
+    // damping and the centrifugal v_t^2 / rho): its first root, error O(dt^3).
+    const double vr = pf.radial_velocity;
+    const double a_r =
+        (ax * f.x + ay * f.y) / pf.rho + pf.tangential_velocity * pf.tangential_velocity / pf.rho;
+    double dt = s.time - f.time;
+    const double disc = vr * vr - 2.0 * a_r * d_f;
+    if (vr > 0.0 && disc >= 0.0) {
+      dt = -2.0 * d_f / (vr + std::sqrt(disc));  // the smaller positive root, without cancellation
+    } else if (vr > 0.0) {
+      dt = -d_f / vr;
+    }
+    dt = std::clamp(dt, 0.0, s.time - f.time);
     t_on = f.time + dt;
+    // Taylor to second order in velocity (jerk j = -omegaB^2 v - 2 xi omegaB a), first in a.
+    const double jx = -wB * wB * f.vx - 2.0 * xi * wB * ax;
+    const double jy = -wB * wB * f.vy - 2.0 * xi * wB * ay;
     x = f.x + f.vx * dt + 0.5 * ax * dt * dt;
     y = f.y + f.vy * dt + 0.5 * ay * dt * dt;
-    vx = f.vx + ax * dt;
-    vy = f.vy + ay * dt;
+    vx = f.vx + ax * dt + 0.5 * jx * dt * dt;
+    vy = f.vy + ay * dt + 0.5 * jy * dt * dt;
     c.onset_observed = true;
   } else if (have_last) {
     x = last.x;
@@ -157,25 +172,41 @@ void Observer::Impl::begin_contact(const Sample& s) {
   c.u_minus = p.radial_velocity / spin_speed;
   c.v_minus = p.tangential_velocity / spin_speed;
   contacts.push_back(c);
-  force_n1 = force_n2 = 0.0;
-  force_t1 = force_t2 = t_on;
+  force_n1 = force_n2 = force_n3 = 0.0;
+  force_t1 = force_t2 = force_t3 = t_on;
   external_accel_max = 0.0;
   theta_history.clear();
 }
 
 void Observer::Impl::end_contact(const Sample& s) {
   ObservedContact& c = contacts.back();
-  // The force returns to zero: extrapolate the last two forces of the contact linearly.
+  // The force returns to zero: extrapolate the last three forces of the contact by a parabola
+  // (error O(h^3)), or the last two linearly when there are only two; the midpoint of the step
+  // when the force was not decreasing.
   const double t_last = force_t1;
   double t_exit = 0.5 * (t_last + s.time);
   if (c.samples >= 2 && force_n2 > force_n1 && force_t1 > force_t2) {
-    t_exit = t_last + force_n1 * (force_t1 - force_t2) / (force_n2 - force_n1);
+    const double b = (force_n1 - force_n2) / (force_t1 - force_t2);  // slope (< 0)
+    t_exit = t_last - force_n1 / b;
+    if (c.samples >= 3 && force_t2 > force_t3) {
+      // N(t1 + x) = N1 + (b + q (t1 - t2)) x + q x^2, the Newton form through the three points.
+      const double q = (b - (force_n2 - force_n3) / (force_t2 - force_t3)) / (force_t1 - force_t3);
+      const double B = b + q * (force_t1 - force_t2);
+      const double disc = B * B - 4.0 * q * force_n1;
+      if (B < 0.0 && disc >= 0.0) {
+        const double x = 2.0 * force_n1 / (-B + std::sqrt(disc));  // the root nearest t1
+        if (x >= 0.0 && t_last + x <= s.time) t_exit = t_last + x;
+      }
+    }
   }
   t_exit = std::clamp(t_exit, t_last, s.time);
   const double dt = s.time - t_exit;  // carry the first free sample back to the exit
   double ax = 0.0, ay = 0.0;
   free_acceleration(scene, s.x, s.y, s.vx, s.vy, ax, ay);
-  const double vx = s.vx - ax * dt, vy = s.vy - ay * dt;
+  const double jx = -wB * wB * s.vx - 2.0 * xi * wB * ax;
+  const double jy = -wB * wB * s.vy - 2.0 * xi * wB * ay;
+  const double vx = s.vx - ax * dt + 0.5 * jx * dt * dt;
+  const double vy = s.vy - ay * dt + 0.5 * jy * dt * dt;
   const double x = s.x - s.vx * dt + 0.5 * ax * dt * dt;
   const double y = s.y - s.vy * dt + 0.5 * ay * dt * dt;
   const PolarKinematics p = polar(x, y, vx, vy);
@@ -258,6 +289,8 @@ void Observer::Impl::add(const Sample& s) {
     c.peak_penetration = std::max(c.peak_penetration, s.penetration);
     c.peak_normal_force = std::max(c.peak_normal_force, s.normal_force);
     if (std::abs(slip) < stick_slip && c.samples > 1) c.time_sticking += dt;
+    force_t3 = force_t2;
+    force_n3 = force_n2;
     force_t2 = force_t1;
     force_n2 = force_n1;
     force_t1 = s.time;
@@ -298,9 +331,15 @@ void Observer::Impl::add(const Sample& s) {
         have_outside = true;
         last_outside = s;
       }
+      // A stable explicit (symplectic Euler) spring keeps a modified energy E' with
+      // |E - E'| <= (omegaB dt / 2) E, so E / E0 <= (1 + a) / (1 - a), a = omegaB dt / 2 (capped
+      // at 1/2: a step that resolves the bending period with fewer than 2 pi steps is allowed a 3x
+      // swing, no more). Growth beyond that and the tolerance is instability.
       const double energy = oscillator_energy(s);
+      const double a = std::min(0.5 * wB * dt, 0.5);
+      const double swing = (1.0 + a) / (1.0 - a);
       const double floor = 0.5 * M * std::pow(1.0e-9 * L * wB, 2);
-      if (energy > (1.0 + opt.bending_energy_tolerance) * flight_energy0 + floor) {
+      if (energy > (1.0 + opt.bending_energy_tolerance) * swing * flight_energy0 + floor) {
         fail(HealthIssue::bending_unstable,
              "free-oscillator energy rose from " + num(flight_energy0) + " J to " + num(energy) +
                  " J during a flight (tolerance " + num(opt.bending_energy_tolerance) +

@@ -94,7 +94,7 @@ ImpactStatistics measure_impact(Engine& engine, const Scene& scene, const Engine
   st.restitution_max = st.v_plus_max = -std::numeric_limits<double>::infinity();
   for (int k = 0; k < phases; ++k) {
     ImpactObservation obs =
-        run_impact(engine, scene, settings, u0, v0, static_cast<double>(k) / phases, 3, observer);
+        run_impact(engine, scene, settings, u0, v0, (k + 0.5) / phases, 3, observer);
     if (!obs.run.health.ok() && st.health.ok()) st.health = obs.run.health;
     st.all_observed = st.all_observed && obs.observed;
     st.restitution_mean += obs.restitution / phases;

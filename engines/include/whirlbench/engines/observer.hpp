@@ -6,16 +6,17 @@
 //   - A contact lasts while the engine reports a wall force (normal_force > 0); it ends at the
 //     first sample without one (the Kelvin-Voigt force has returned to zero).
 //   - Onset: the moment d crosses zero, found within the step from the last free sample with
-//     d < 0 (its time, d and radial velocity: t = t_f - d_f / vr_f, clamped to the step). An
-//     engine may apply its first wall force a step after the crossing (its collision detection
-//     sees the penetration at the start of a step): the crossing is still taken from the last
-//     free sample outside the wall. (u-, v-) is that free sample's velocity carried to the onset
-//     by the free bending acceleration, in the radial/tangential frame at onset, divided by
-//     r |omega|: u- > 0 outward, v- positive in the rolling direction.
-//   - Exit: the moment the normal force returns to zero, by extrapolating the last two forces of
-//     the contact linearly to zero (clamped to the step; the midpoint of the step when the force
-//     was not decreasing). (u+, v+) is the first free sample's velocity carried back to the exit
-//     by the free bending acceleration: u+ > 0 inward.
+//     d < 0: d_f + vr dt + a_r dt^2 / 2 = 0 with its radial velocity and free radial acceleration
+//     (bending, its damping, the centrifugal v_t^2 / rho), clamped to the step. An engine may
+//     apply its first wall force a step after the crossing (its collision detection sees the
+//     penetration at the start of a step): the crossing is still taken from the last free sample
+//     outside the wall. (u-, v-) is that sample's velocity carried to the onset by the free
+//     bending acceleration, in the radial/tangential frame at onset, divided by r |omega|:
+//     u- > 0 outward, v- positive in the rolling direction.
+//   - Exit: the moment the normal force returns to zero, extrapolated from the last three forces
+//     of the contact by a parabola (two: a line), clamped to the step (its midpoint when the
+//     force was not decreasing). (u+, v+) is the first free sample's velocity carried back to the
+//     exit likewise: u+ > 0 inward.
 //   - Slip = rho theta_dot - r |omega| = v_t - r |omega| from the disk centre's kinematics (the
 //     contact point on the disk's surface, core/conventions.hpp), whatever point an engine uses.
 //     The disk sticks (rolls) while |slip| < stick_slip_threshold r |omega|.
@@ -37,8 +38,10 @@
 //   - spin_drift: |spin - Scene::spin| > spin_tolerance |Scene::spin|.
 //   - non_planar: |z|, |vz| or r * tilt_rate above planar_tolerance.
 //   - bending_unstable: during a flight (no wall force), the free oscillator's energy
-//     (1/2) M (|v|^2 + omegaB^2 |x|^2), which the bending damping can only decrease, rises above
-//     (1 + bending_energy_tolerance) times its value at the flight's first sample.
+//     E = (1/2) M (|v|^2 + omegaB^2 |x|^2), which the bending damping can only decrease, rises
+//     above (1 + bending_energy_tolerance) (1 + a) / (1 - a) times its value at the flight's first
+//     sample, a = min(omegaB dt / 2, 1/2) with dt the sample interval: the bounded swing of a
+//     stable explicit (symplectic Euler) spring is allowed, growth is not.
 //   - engine_failure: the engine threw while stepping or observing (recorded by the caller).
 #pragma once
 
@@ -104,9 +107,8 @@ struct ObserverOptions {
   double stick_slip_threshold = 1.0e-4;
   // Friction power on the slip, relative to N r |omega|, tolerated while slipping.
   double friction_work_tolerance = 1.0e-3;
-  // Relative rise of the free oscillator's energy within one flight that counts as unstable. A
-  // stable explicit (symplectic Euler) spring oscillates by about omegaB h / 2 around the true
-  // energy without growing; an unstable one grows without bound.
+  // Relative rise of the free oscillator's energy within one flight, beyond the bounded swing of
+  // a stable explicit spring (see the file comment), that counts as unstable.
   double bending_energy_tolerance = 0.1;
   // In flight the closed-form free flight (core next_wall_crossing) is re-evaluated every so much
   // time (s) to decide whether the disk ever returns to the wall.

@@ -52,7 +52,10 @@ struct ImpactStatistics {
   std::vector<ImpactObservation> per_phase;
 };
 
-// run_impact at the onset phases k / phases, k = 0 .. phases - 1.
+// run_impact at the onset phases (k + 1/2) / phases, k = 0 .. phases - 1. The restitution of a
+// time-stepped contact varies with the onset phase like a sawtooth (onset and release fall on the
+// step grid); the midpoint rule averages a linear stretch of it exactly, where phases k / phases
+// would leave a bias of half the spread divided by the number of phases.
 ImpactStatistics measure_impact(Engine& engine, const Scene& scene, const EngineSettings& settings,
                                 double u0, double v0, int phases = 8,
                                 const ObserverOptions& observer = {});

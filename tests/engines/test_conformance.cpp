@@ -1,0 +1,471 @@
+// Purpose: the cross-engine conformance suite, written once and instantiated for every engine
+// plugin found in the build tree's plugin folder (the reference included, which must pass every
+// case). Each case builds the documented SI scene (Scene::from_scaled with the default
+// SiReference: M = 1 kg, R - r = 0.1 m, omegaB = 10 rad/s, r = 0.5 m) at kappa = 1e4
+// (K = 1e6 N/m, T = pi sqrt(M/K) = 3.14 ms), runs it through the Engine interface and the
+// engine-neutral observer (engines/scenarios.hpp, shared with the bench experiments), and
+// compares with the exact integrator (core FullModel) at the same scene and kappa. Measured
+// numbers are printed as "[measured] ..." lines and recorded as test properties.
+//
+// Cost: impacts are a few hundred steps each; the precession holds dominate (two runs of about
+// 1 s of simulated time, 16 000 steps each at h = T/50), so kappa stays at 1e4 and the hold is
+// twice the closed-form escape time of the lost case (eq 24), about 1 s.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <iostream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "whirlbench/core/errors.hpp"
+#include "whirlbench/core/impact_law.hpp"
+#include "whirlbench/core/precession.hpp"
+#include "whirlbench/engines/registry.hpp"
+#include "whirlbench/engines/run.hpp"
+#include "whirlbench/engines/scaling.hpp"
+#include "whirlbench/engines/scenarios.hpp"
+
+namespace {
+
+using namespace whirlbench;
+using namespace whirlbench::engines;
+
+// ---- Tolerances, each with its reason -------------------------------------------------------
+
+// Normal impact, matched mapping, h = T/50: the issue's requirement (0.5 %). The matched one-step
+// map is exact in contact; what remains is the onset/release on the step grid (averaged over
+// phases) and the engine's explicit bending spring (O(omegaB h) = 6e-4 of the bending impulse).
+constexpr double kMatchedRestitutionTolerance = 5.0e-3;
+// Observed order of the textbook mapping's restitution error in h, from h = T/100 and T/200. The
+// leading term is O(h); the next one changes the ratio by O(h/T) (the independent simulation of
+// the engines' row in test_contact_mapping measures 0.97 there).
+constexpr double kTextbookOrderTolerance = 0.15;
+// The reference engine against the reference integrator: its samples are exact, so what is left
+// is the observer's interpolation within a step. The onset is exact to O(dt^3); the exit time
+// comes from a parabola through the last three forces, off by about w^2 h^3 = 2.5e-7 s, which
+// the free radial acceleration (10 m/s^2) turns into 2.5e-6 m/s: measured up to 3e-6 of u+.
+// 1e-5 is that with a factor 3.
+constexpr double kExactEngineTolerance = 1.0e-5;
+// Oblique impact on the curved bore (mu = 0, v0 = 1): here the centrifugal acceleration
+// v_t^2 / rho = 40 m/s^2 changes the normal speed by about 12 % during the contact, a part the
+// mapping does not match; at first order in h/T = 0.02 that is 0.25 %. 1 % is the bound.
+constexpr double kObliqueRestitutionTolerance = 1.0e-2;
+// Steady rolling: the force balance of eq 14 holds once the start-up oscillation (decay time
+// 1 / (eta w) = 10 ms) has died out, to the averaging of a residual ripple: 1e-3 relative.
+constexpr double kSteadyForceTolerance = 1.0e-3;
+// Tangential impact map, v+ against the reference at the same kappa, in units of r |omega|:
+// the friction impulse is mu times the normal impulse, whose error is the restitution's
+// (kMatchedRestitutionTolerance of (1 + X) u- = 0.87) times mu = 0.2: 1e-3; doubled for the
+// stick regime, where the engine's velocity-level stick lands within one step of the event.
+constexpr double kTangentialTolerance = 2.0e-3;
+
+// ---- The engines --------------------------------------------------------------------------
+
+const Registry& registry() {
+  static const Registry r = Registry::discover({WHIRLBENCH_TEST_PLUGIN_DIR});
+  return r;
+}
+
+std::vector<std::string> engine_names() {
+  return registry().engine_names();
+}
+
+ScaledParameters base_parameters() {
+  ScaledParameters p;
+  p.mu = 0.0;
+  p.eta = 0.1;
+  p.xi = 0.1;
+  p.omega_bar = 2.0;
+  p.kappa = 1.0e4;
+  p.radius_ratio = 5.0;
+  return p;
+}
+
+EngineSettings settings_at(const Scene& scene, double h_over_T,
+                           ContactMapping mapping = ContactMapping::matched) {
+  EngineSettings s;
+  s.time_step = h_over_T * scene.contact_time_scale();
+  s.mapping = mapping;
+  return s;
+}
+
+std::string fmt(double x, int precision = 6) {
+  std::ostringstream os;
+  os.precision(precision);
+  os << x;
+  return os.str();
+}
+
+class Conformance : public ::testing::TestWithParam<std::string> {
+ protected:
+  EnginePtr make() const { return registry().create(GetParam()); }
+  EngineInfo info() const { return registry().info(GetParam()); }
+  bool exact() const { return info().exact_between_steps; }
+
+  void report(const std::string& key, double value, const std::string& note = "") {
+    RecordProperty(key, fmt(value, 8));
+    std::cout << "[measured] engine=" << GetParam() << " " << key << "=" << fmt(value, 8)
+              << (note.empty() ? "" : " (" + note + ")") << "\n";
+  }
+
+  // Restitution of the engine (mean over 8 onset phases) against the reference integrator.
+  struct RestitutionCase {
+    double engine_mean = 0.0, spread = 0.0, reference = 0.0, error = 0.0, vs_X = 0.0;
+    Health health;
+  };
+  RestitutionCase restitution(Engine& e, const Scene& scene, const EngineSettings& st, double u0,
+                              double v0) {
+    const ImpactStatistics stats = measure_impact(e, scene, st, u0, v0, 8);
+    EXPECT_TRUE(stats.all_observed) << "an impact was not seen to end";
+    const ContactEvent ref = reference_impact(scene, u0, v0);
+    RestitutionCase c;
+    c.engine_mean = stats.restitution_mean;
+    c.spread = stats.restitution_max - stats.restitution_min;
+    c.reference = ref.u_plus / ref.u_minus;
+    c.error = c.engine_mean / c.reference - 1.0;
+    c.vs_X = c.engine_mean / restitution_coefficient(scene.contact_damping) - 1.0;
+    c.health = stats.health;
+    return c;
+  }
+};
+
+// ---- Normal impact ------------------------------------------------------------------------
+
+TEST_P(Conformance, NormalImpactMatchedRestitution) {
+  auto e = make();
+  for (double eta : {0.01, 0.1, 0.4}) {
+    ScaledParameters p = base_parameters();
+    p.eta = eta;
+    const Scene scene = default_si_scene(p);
+    const RestitutionCase c =
+        restitution(*e, scene, settings_at(scene, 1.0 / 50.0), /*u0=*/0.5, /*v0=*/0.0);
+    const std::string tag = "eta=" + fmt(eta) + ".h=T/50.matched.exact_bore";
+    report("restitution_error_vs_reference." + tag, c.error);
+    report("restitution_error_vs_X." + tag, c.vs_X, "finite kappa moves the reference too");
+    report("restitution_phase_spread." + tag, c.spread);
+    EXPECT_TRUE(c.health.ok()) << c.health.reason;
+    EXPECT_NEAR(c.error, 0.0, exact() ? kExactEngineTolerance : kMatchedRestitutionTolerance)
+        << "eta = " << eta << ": engine " << c.engine_mean << ", reference " << c.reference;
+  }
+}
+
+TEST_P(Conformance, NormalImpactTextbookErrorSignAndOrder) {
+  if (exact()) {
+    GTEST_SKIP() << GetParam()
+                 << " integrates exactly between samples: it has no contact mapping and no "
+                    "step-size error to measure";
+  }
+  auto e = make();
+  for (double eta : {0.01, 0.1, 0.4}) {
+    ScaledParameters p = base_parameters();
+    p.eta = eta;
+    const Scene scene = default_si_scene(p);
+    const std::vector<double> hs = {1.0 / 25.0, 1.0 / 50.0, 1.0 / 100.0, 1.0 / 200.0};
+    std::vector<double> err;
+    for (double hT : hs) {
+      const RestitutionCase c =
+          restitution(*e, scene, settings_at(scene, hT, ContactMapping::textbook), 0.5, 0.0);
+      EXPECT_TRUE(c.health.ok()) << c.health.reason;
+      err.push_back(c.error);
+      report("restitution_error_vs_reference.eta=" + fmt(eta) + ".h=T/" + fmt(1.0 / hT) +
+                 ".textbook.exact_bore",
+             c.error);
+      EXPECT_LT(c.error, 0.0) << "textbook mapping should fall short (numerical damping), h/T = "
+                              << hT;
+    }
+    const double order = std::log(err[2] / err[3]) / std::log(hs[2] / hs[3]);
+    report("restitution_error_order.eta=" + fmt(eta) + ".textbook", order);
+    EXPECT_NEAR(order, 1.0, kTextbookOrderTolerance) << "eta = " << eta;
+  }
+}
+
+TEST_P(Conformance, MatchedMappingOnObliqueImpactOnTheCurvedBore) {
+  auto e = make();
+  ScaledParameters p = base_parameters();  // mu = 0: the normal law alone, on a curved wall
+  const Scene scene = default_si_scene(p);
+  const RestitutionCase c = restitution(*e, scene, settings_at(scene, 1.0 / 50.0), 0.5, 1.0);
+  report("restitution_error_vs_reference.oblique_v0=1.eta=0.1.h=T/50.matched", c.error);
+  report("restitution_phase_spread.oblique_v0=1.eta=0.1.h=T/50.matched", c.spread);
+  report("reference_restitution_vs_X.oblique_v0=1",
+         c.reference / restitution_coefficient(p.eta) - 1.0, "the curvature's share");
+  EXPECT_TRUE(c.health.ok()) << c.health.reason;
+  EXPECT_NEAR(c.error, 0.0, exact() ? kExactEngineTolerance : kObliqueRestitutionTolerance);
+}
+
+// ---- Sustained rolling contact -----------------------------------------------------------
+
+TEST_P(Conformance, MatchedMappingInSustainedRolling) {
+  auto e = make();
+  ScaledParameters p = base_parameters();
+  p.mu = 0.2;  // omega_bar = 2 > omega_bar_lim = 1.618: rolling is stable
+  const Scene scene = default_si_scene(p);
+  const ContactRunResult r = run_from_contact(*e, scene, settings_at(scene, 1.0 / 50.0),
+                                              p.omega_bar, /*duration=*/0.3, /*hold=*/0.0,
+                                              /*average_after=*/0.15);
+  ASSERT_TRUE(r.run.health.ok()) << r.run.health.reason;
+  ASSERT_GT(r.steady.samples, 100);
+  EXPECT_TRUE(r.run.rolling) << "the disk should roll at omega_bar = 2";
+  // Eq 14: N = M rho (Omega^2 - omegaB^2), from the engine's own samples.
+  const double balance = r.steady.normal_force_mean / r.steady.centripetal_mean - 1.0;
+  // The exact steady rolling state at this kappa (core): rho_bar from static_contact_radius with
+  // tangential speed omega_bar, N = kappa (rho_bar - 1) in units of M omegaB^2 (R - r).
+  const double rho_bar = static_contact_radius(p.omega_bar, p.kappa);
+  const double force_scale =
+      scene.mass * scene.bending_frequency * scene.bending_frequency * scene.gap();
+  const double N_exact = p.kappa * (rho_bar - 1.0) * force_scale;
+  const double vs_exact = r.steady.normal_force_mean / N_exact - 1.0;
+  const double penetration = r.steady.rho_mean - scene.gap();
+  const double penetration_error = penetration / ((rho_bar - 1.0) * scene.gap()) - 1.0;
+  report("rolling_normal_force_vs_eq14.h=T/50.matched", balance);
+  report("rolling_normal_force_vs_exact.h=T/50.matched", vs_exact);
+  report("rolling_penetration_vs_exact.h=T/50.matched", penetration_error,
+         "a static stiffness K' != K shows here");
+  EXPECT_NEAR(balance, 0.0, kSteadyForceTolerance);
+  EXPECT_NEAR(vs_exact, 0.0, kSteadyForceTolerance);
+}
+
+// ---- Tangential impact map ---------------------------------------------------------------
+
+TEST_P(Conformance, TangentialMapOneCasePerRegime) {
+  auto e = make();
+  ScaledParameters p = base_parameters();
+  p.mu = 0.2;
+  const Scene scene = default_si_scene(p);
+  const double u0 = 0.5;
+  const double q = p.mu * (1.0 + restitution_coefficient(p.eta)) * u0;  // eqs 8-10: 0.173
+  struct Case {
+    const char* regime;
+    double v0;
+  };
+  // v- < 1 - q: reverse slip; |v- - 1| < q: stick; v- > 1 + q: forward slip (eqs 8-10).
+  for (const Case& k :
+       {Case{"reverse_slip", 0.5}, Case{"stick", 1.05}, Case{"forward_slip", 1.5}}) {
+    SCOPED_TRACE(k.regime);
+    const ImpactStatistics st =
+        measure_impact(*e, scene, settings_at(scene, 1.0 / 50.0), u0, k.v0, 8);
+    const ContactEvent ref = reference_impact(scene, u0, k.v0);
+    EXPECT_TRUE(st.health.ok()) << st.health.reason;
+    EXPECT_TRUE(st.all_observed);
+    const double dv = st.v_plus_mean - ref.v_plus;
+    report(std::string("tangential_v_plus_error.") + k.regime, dv,
+           "engine " + fmt(st.v_plus_mean) + ", reference " + fmt(ref.v_plus) + ", rigid-limit " +
+               fmt(apply_impact_law(p.mu, p.eta, u0, k.v0).v_plus) + ", q = " + fmt(q));
+    report(std::string("tangential_v_plus_phase_spread.") + k.regime,
+           st.v_plus_max - st.v_plus_min);
+    EXPECT_NEAR(dv, 0.0, exact() ? kExactEngineTolerance : kTangentialTolerance);
+    const double du = st.restitution_mean - ref.u_plus / ref.u_minus;
+    EXPECT_NEAR(du, 0.0, exact() ? kExactEngineTolerance : kMatchedRestitutionTolerance);
+    if (std::string(k.regime) == "stick") {
+      EXPECT_GT(st.time_sticking_mean, 0.0) << "the disk should stick during the impact";
+    }
+  }
+}
+
+// ---- Precession ----------------------------------------------------------------------------
+
+TEST_P(Conformance, PrecessionKeptAboveAndLostBelowTheLimit) {
+  auto e = make();
+  ScaledParameters p = base_parameters();
+  p.mu = 0.2;
+  p.xi = 0.1;
+  const double limit = *precession_limit(p.mu, p.xi);  // eq 20: 1.618
+  // The hold: twice the closed-form time (eqs 20-24, corrected) for the lost case to reach
+  // Omega_bar = 1 from rolling at 0.95 omega_bar_lim, so a kept verdict means something.
+  const PrecessionEvolution lost = precession_evolution(p.mu, p.xi, 0.95 * limit, 0.95 * limit);
+  ASSERT_EQ(lost.end, PrecessionEnd::loss_of_contact);
+  const double hold = 2.0 * lost.tau_end / 10.0;  // s (omegaB = 10 rad/s)
+  report("precession_hold_s", hold);
+  for (double factor : {1.05, 0.95}) {
+    SCOPED_TRACE(testing::Message() << "omega_bar = " << factor << " omega_bar_lim");
+    p.omega_bar = factor * limit;
+    const Scene scene = default_si_scene(p);
+    const ContactRunResult r = run_from_contact(*e, scene, settings_at(scene, 1.0 / 50.0),
+                                                p.omega_bar, 1.5 * hold, hold, 0.0);
+    const ModelResult ref = reference_from_contact(scene, p.omega_bar, 1.5 * hold, hold);
+    const Outcome expected = factor > 1.0 ? Outcome::rolling_precession : Outcome::loss_of_contact;
+    EXPECT_TRUE(r.run.health.ok()) << r.run.health.reason;
+    EXPECT_EQ(ref.outcome, expected) << "reference: " << ref.reason;
+    EXPECT_EQ(r.run.outcome, ref.outcome) << r.run.reason;
+    const std::string tag = "precession.omega_bar=" + fmt(factor) + "_lim";
+    report(tag + ".outcome_matches_reference", r.run.outcome == ref.outcome ? 1.0 : 0.0,
+           std::string(to_string(r.run.outcome)) + " vs reference " +
+               std::string(to_string(ref.outcome)));
+    if (expected == Outcome::loss_of_contact && !r.run.contacts.empty() && !ref.contacts.empty()) {
+      const double t_engine = r.run.contacts.back().exit_time;
+      const double t_ref = ref.contacts.back().tau_exit / scene.bending_frequency;
+      report(tag + ".loss_time_s", t_engine,
+             "reference " + fmt(t_ref) + " s, closed form " +
+                 fmt(lost.tau_end / scene.bending_frequency) + " s");
+    }
+  }
+}
+
+// ---- Invariants, determinism, a step far too large --------------------------------------
+
+// From a free flight with friction and damping: impacts that accumulate into contact. Every
+// sample is planar and carries the imposed spin; the observer's checks hold throughout.
+TEST_P(Conformance, InvariantsHoldAlongARun) {
+  auto e = make();
+  ScaledParameters p = base_parameters();
+  p.mu = 0.2;
+  Scene scene = default_si_scene(p);
+  scene.initial = state_arriving_at_wall(scene, 0.5, 1.0, 0.01);
+  double max_z = 0.0, max_spin_error = 0.0;
+  RunOptions opt;
+  opt.duration = 0.5;
+  opt.stop_on_outcome = false;
+  opt.on_sample = [&](const Sample& s) {
+    max_z = std::max({max_z, std::abs(s.z), std::abs(s.vz)});
+    max_spin_error = std::max(max_spin_error, std::abs(s.spin / scene.spin - 1.0));
+  };
+  const RunSummary r = run_engine(*e, scene, settings_at(scene, 1.0 / 50.0), opt);
+  report("invariants.contacts", static_cast<double>(r.contacts.size()));
+  report("invariants.max_out_of_plane", max_z);
+  report("invariants.max_relative_spin_error", max_spin_error);
+  EXPECT_TRUE(r.health.ok()) << r.health.reason;
+  EXPECT_GE(r.contacts.size(), 2u);
+  EXPECT_LE(max_z, ObserverOptions{}.planar_tolerance);
+  EXPECT_LE(max_spin_error, ObserverOptions{}.spin_tolerance);
+}
+
+TEST_P(Conformance, DeterministicTrajectories) {
+  ScaledParameters p = base_parameters();
+  p.mu = 0.2;
+  Scene scene = default_si_scene(p);
+  scene.initial = state_arriving_at_wall(scene, 0.5, 1.0, 0.01);
+  RunOptions opt;
+  opt.duration = 0.2;
+  opt.stop_on_outcome = false;
+  const EngineSettings st = settings_at(scene, 1.0 / 50.0);
+  auto a = make();
+  auto b = make();
+  const RunSummary r1 = run_engine(*a, scene, st, opt);
+  const RunSummary r2 = run_engine(*b, scene, st, opt);  // a second instance
+  const RunSummary r3 = run_engine(*a, scene, st, opt);  // the first one, reset again
+  ASSERT_GT(r1.steps, 1000);
+  EXPECT_EQ(r1.steps, r2.steps);
+  EXPECT_EQ(r1.sample_hash, r2.sample_hash) << "two instances differ";
+  EXPECT_EQ(r1.sample_hash, r3.sample_hash) << "a reset does not restore the engine's state";
+}
+
+TEST_P(Conformance, FarTooLargeStepIsDetectedUnhealthy) {
+  if (exact()) {
+    GTEST_SKIP() << GetParam()
+                 << " integrates exactly between samples: a large step only thins the samples";
+  }
+  auto e = make();
+  const Scene scene = default_si_scene(base_parameters());
+  // h = 5 T: the wall cannot be resolved, the disk sinks V h = 0.75 x 15.7 mm in one step. Nothing
+  // here looks at h; the observer's checks must find the run unhealthy.
+  for (ContactMapping m : {ContactMapping::matched, ContactMapping::textbook}) {
+    const ImpactObservation obs = run_impact(*e, scene, settings_at(scene, 5.0, m), 0.5, 0.0, 0.25);
+    report("large_step.h=5T." + to_string(m) + ".unhealthy", obs.run.health.ok() ? 0.0 : 1.0,
+           to_string(obs.run.health.issue) + ": " + obs.run.health.reason);
+    EXPECT_FALSE(obs.run.health.ok()) << to_string(m) << " mapping at h = 5 T passed every check";
+    EXPECT_EQ(obs.run.outcome, Outcome::unhealthy);
+  }
+}
+
+// ---- Faceted bore ----------------------------------------------------------------------------
+
+TEST_P(Conformance, FacetedBoreRunsAndItsDeviationIsStated) {
+  auto e = make();
+  ScaledParameters p = base_parameters();
+  const Scene scene = default_si_scene(p);
+  EngineSettings faceted = settings_at(scene, 1.0 / 50.0);
+  faceted.bore = BoreKind::faceted;
+  faceted.facets = 360;
+  try {
+    e->reset(scene, faceted);
+  } catch (const UnsupportedFeature& u) {
+    GTEST_SKIP() << GetParam() << " has no faceted bore: " << u.what();
+  }
+  const ImpactStatistics fac = measure_impact(*e, scene, faceted, 0.5, 0.0, 8);
+  const ImpactStatistics ex =
+      measure_impact(*e, scene, settings_at(scene, 1.0 / 50.0), 0.5, 0.0, 8);
+  EXPECT_TRUE(fac.all_observed) << "an impact on the faceted bore was not seen to end";
+  EXPECT_NE(fac.health.issue, HealthIssue::not_finite) << fac.health.reason;
+  EXPECT_NE(fac.health.issue, HealthIssue::engine_failure) << fac.health.reason;
+  const double sagitta = scene.bore_radius * (1.0 - std::cos(kPi / faceted.facets));
+  report("faceted360.restitution_vs_exact_bore", fac.restitution_mean / ex.restitution_mean - 1.0,
+         "phase spread " + fmt(fac.restitution_max - fac.restitution_min) + ", up to " +
+             std::to_string(fac.max_contacts) + " engine contacts per impact, sagitta " +
+             fmt(sagitta) + " m, health " + to_string(fac.health.issue));
+  // Sustained rolling on the facets, against the exact bore.
+  p.mu = 0.2;
+  const Scene rolling = default_si_scene(p);
+  EngineSettings fr = settings_at(rolling, 1.0 / 50.0);
+  fr.bore = BoreKind::faceted;
+  fr.facets = 360;
+  const ContactRunResult rf = run_from_contact(*e, rolling, fr, p.omega_bar, 0.3, 0.0, 0.15);
+  const ContactRunResult re =
+      run_from_contact(*e, rolling, settings_at(rolling, 1.0 / 50.0), p.omega_bar, 0.3, 0.0, 0.15);
+  EXPECT_NE(rf.run.health.issue, HealthIssue::not_finite) << rf.run.health.reason;
+  EXPECT_NE(rf.run.health.issue, HealthIssue::engine_failure) << rf.run.health.reason;
+  if (rf.steady.samples > 0 && re.steady.samples > 0) {
+    report("faceted360.rolling_normal_force_vs_exact_bore",
+           rf.steady.normal_force_mean / re.steady.normal_force_mean - 1.0,
+           std::string("rolling at the end: ") + (rf.run.rolling ? "yes" : "no") + ", health " +
+               to_string(rf.run.health.issue) + " " + rf.run.health.reason);
+  } else {
+    report("faceted360.rolling_contact_samples", rf.steady.samples,
+           "contact lost on the facets: " + rf.run.reason);
+  }
+}
+
+// ---- Variants and provenance -----------------------------------------------------------------
+
+TEST_P(Conformance, EveryVariantMatchesTheReferenceAndRepeats) {
+  const EngineInfo i = info();
+  if (i.variants.empty()) GTEST_SKIP() << GetParam() << " has no variants";
+  auto e = make();
+  const Scene scene = default_si_scene(base_parameters());
+  for (const std::string& v : i.variants) {
+    SCOPED_TRACE("variant " + v);
+    EngineSettings st = settings_at(scene, 1.0 / 50.0);
+    st.variant = v;
+    const RestitutionCase c = restitution(*e, scene, st, 0.5, 0.0);
+    report("restitution_error_vs_reference.eta=0.1.h=T/50.matched.variant=" + v, c.error);
+    EXPECT_TRUE(c.health.ok()) << c.health.reason;
+    EXPECT_NEAR(c.error, 0.0, kMatchedRestitutionTolerance);
+    Scene s2 = scene;
+    s2.initial = state_arriving_at_wall(scene, 0.3, 0.2, 0.01);
+    RunOptions opt;
+    opt.duration = 0.05;
+    opt.stop_on_outcome = false;
+    EXPECT_EQ(run_engine(*e, s2, st, opt).sample_hash, run_engine(*e, s2, st, opt).sample_hash);
+  }
+}
+
+TEST_P(Conformance, ReportsWhatItIsAndWhatItUsed) {
+  const EngineInfo i = info();
+  EXPECT_EQ(i.name, GetParam());
+  EXPECT_FALSE(i.version.empty());
+  EXPECT_TRUE(i.precision == "float64" || i.precision == "float32") << i.precision;
+  auto e = make();
+  const Scene scene = default_si_scene(base_parameters());
+  e->reset(scene, settings_at(scene, 1.0 / 50.0));
+  const auto used = e->settings_used();
+  EXPECT_FALSE(used.empty());
+  EXPECT_TRUE(used.count("time_step") == 1) << "settings_used() should record the time step";
+  EngineSettings bad;
+  bad.variant = "no-such-variant";
+  EXPECT_THROW(e->reset(scene, bad), InvalidParameter);
+  std::cout << "[info] engine=" << i.name << " version=" << i.version
+            << " precision=" << i.precision << " thread_safe=" << i.thread_safe << "\n";
+}
+
+INSTANTIATE_TEST_SUITE_P(Engines, Conformance, ::testing::ValuesIn(engine_names()),
+                         [](const ::testing::TestParamInfo<std::string>& p) {
+                           std::string n = p.param;
+                           std::replace_if(
+                               n.begin(), n.end(),
+                               [](char c) { return !std::isalnum(static_cast<unsigned char>(c)); },
+                               '_');
+                           return n;
+                         });
+GTEST_ALLOW_UNINSTANTIATED_PARAMETERIZED_TEST(Conformance);
+
+}  // namespace

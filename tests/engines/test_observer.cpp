@@ -1,0 +1,450 @@
+// Purpose: the engine-neutral observer against synthetic sample streams whose answers are known by
+// construction (an exact free flight to a chosen wall crossing, a prescribed contact, an exact
+// free flight from a chosen exit; a steady rolling orbit; an inward spiral), and its health checks
+// on crafted bad runs (each trips exactly its check) and on good ones (none trips). Also the run
+// loop: it stops early on an unhealthy run and turns an engine's exception into a result.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <functional>
+#include <limits>
+#include <stdexcept>
+#include <vector>
+
+#include "whirlbench/core/impact_law.hpp"
+#include "whirlbench/engines/observer.hpp"
+#include "whirlbench/engines/run.hpp"
+#include "whirlbench/engines/scaling.hpp"
+#include "whirlbench/engines/scenarios.hpp"
+
+namespace {
+
+using namespace whirlbench;
+using namespace whirlbench::engines;
+
+Scene test_scene(double mu = 0.0) {
+  ScaledParameters p;
+  p.mu = mu;
+  p.eta = 0.1;
+  p.xi = 0.1;
+  p.omega_bar = 2.0;
+  p.kappa = 1.0e4;
+  p.radius_ratio = 5.0;
+  return default_si_scene(p);
+}
+
+double spin_speed(const Scene& s) {
+  return s.disk_radius * std::abs(s.spin);
+}  // r |omega|
+
+Sample sample_from_state(const Scene& sc, const InitialState& st, double t) {
+  Sample s;
+  s.time = t;
+  const double c = std::cos(st.theta), sn = std::sin(st.theta);
+  const double vt = st.rho * st.theta_dot;
+  s.x = st.rho * c;
+  s.y = st.rho * sn;
+  s.vx = st.rho_dot * c - vt * sn;
+  s.vy = st.rho_dot * sn + vt * c;
+  s.spin = sc.spin;
+  s.slip_velocity = vt - spin_speed(sc);
+  return s;
+}
+
+// A synthetic impact: exact free flight reaching the wall (rho = L, theta = 0) at t_c with
+// (u0, v0), a prescribed contact until t_e (penetration a half sine of peak P, force a triangle
+// that returns linearly to zero at t_e), then the exact free flight from the wall at t_e with
+// (u+, v+) (u+ inward). Sampled every h from t = 0.
+struct SyntheticImpact {
+  double t_c = 0.0, t_e = 0.0;
+  double u0 = 0.5, v0 = 0.3, u_plus = 0.4, v_plus = 0.3;
+  double peak_penetration = 2.0e-4, peak_force = 500.0;
+  int lag_steps = 0;      // the engine applies its first force this many samples after the crossing
+  double friction = 0.0;  // friction force during contact (N)
+};
+
+std::vector<Sample> synthesize(const Scene& sc, const SyntheticImpact& im, double h, double t_end) {
+  const double L = sc.gap(), ss = spin_speed(sc);
+  InitialState in;
+  in.rho = L;
+  in.rho_dot = im.u0 * ss;
+  in.theta_dot = im.v0 * ss / L;
+  const double D = im.t_e - im.t_c;
+  InitialState out;
+  out.rho = L;
+  out.theta = in.theta_dot * D;
+  out.rho_dot = -im.u_plus * ss;
+  out.theta_dot = im.v_plus * ss / L;
+  std::vector<Sample> v;
+  int after_crossing = 0;
+  for (int n = 0; n * h <= t_end; ++n) {
+    const double t = n * h;
+    Sample s;
+    if (t < im.t_c) {
+      s = sample_from_state(sc, propagate_free_si(sc, in, t - im.t_c), t);
+    } else if (t < im.t_e) {
+      const double f = (t - im.t_c) / D;
+      InitialState st;
+      st.rho = L + im.peak_penetration * std::sin(kPi * f);
+      st.theta = in.theta_dot * (t - im.t_c);
+      st.rho_dot = im.peak_penetration * kPi / D * std::cos(kPi * f);
+      st.theta_dot = in.theta_dot * L / st.rho;
+      s = sample_from_state(sc, st, t);
+      s.in_contact = true;
+      s.contact_points = 1;
+      s.penetration = st.rho - L;
+      s.normal_force = im.peak_force * (f < 0.5 ? 2.0 * f : 2.0 * (1.0 - f));
+      s.friction_force = im.friction;
+      if (after_crossing++ < im.lag_steps) s.normal_force = 0.0;
+    } else {
+      s = sample_from_state(sc, propagate_free_si(sc, out, t - im.t_e), t);
+    }
+    v.push_back(s);
+  }
+  return v;
+}
+
+Observer observe_all(const Scene& sc, const std::vector<Sample>& samples,
+                     const ObserverOptions& opt = {}) {
+  Observer o(sc, opt);
+  for (const auto& s : samples) o.add(s);
+  return o;
+}
+
+class SyntheticImpactTest : public ::testing::TestWithParam<int> {};
+
+TEST_P(SyntheticImpactTest, RecoversOnsetAndExit) {
+  const Scene sc = test_scene();
+  const double h = sc.contact_time_scale() / 50.0;
+  SyntheticImpact im;
+  im.lag_steps = GetParam();
+  im.t_c = (5.0 + 0.37) * h;
+  im.t_e = im.t_c +
+           0.97 * contact_duration(sc.contact_damping) * std::sqrt(sc.mass / sc.contact_stiffness);
+  const Observer o = observe_all(sc, synthesize(sc, im, h, im.t_e + 20.0 * h));
+  ASSERT_TRUE(o.health().ok()) << o.health().reason;
+  ASSERT_EQ(o.contacts().size(), 1u);
+  const ObservedContact& c = o.contacts()[0];
+  EXPECT_TRUE(c.ended);
+  EXPECT_TRUE(c.onset_observed);
+  // The crossing is extrapolated linearly from the last free sample outside the wall: the free
+  // flight's curvature (|a| < 40 m/s^2 here, vr = 1 m/s) shifts it by |a| dt^2 / (2 vr), under
+  // 1e-7 s for dt <= 2 h; the velocity carried by the first-order free acceleration is off by
+  // the jerk term, |j| dt^2 / 2 < 1e-6 m/s, i.e. 1e-6 in units of r |omega| = 2 m/s.
+  EXPECT_NEAR(c.onset_time, im.t_c, 1.0e-7);
+  EXPECT_NEAR(c.u_minus, im.u0, 1.0e-6);
+  EXPECT_NEAR(c.v_minus, im.v0, 1.0e-6);
+  // The force falls linearly to zero at t_e and the last two contact samples lie on that ramp:
+  // the extrapolation is exact up to rounding. The exit velocity is the first free sample's
+  // carried back, as at onset.
+  EXPECT_NEAR(c.exit_time, im.t_e, 1.0e-12);
+  EXPECT_NEAR(c.u_plus, im.u_plus, 1.0e-6);
+  EXPECT_NEAR(c.v_plus, im.v_plus, 1.0e-6);
+  // Peaks are those of the samples: within the half sine's flatness over half a step.
+  EXPECT_LE(c.peak_penetration, im.peak_penetration * (1.0 + 1e-12));
+  EXPECT_GT(c.peak_penetration, im.peak_penetration * std::cos(kPi * h / (im.t_e - im.t_c)));
+  EXPECT_LE(c.peak_normal_force, im.peak_force);
+  EXPECT_EQ(o.outcome(1.0), Outcome::undecided);  // back in flight towards the centre, will return
+}
+
+// 0: the force appears in the sample at the end of the step that crossed the wall (the reference);
+// 1: a step later (an engine whose collision detection sees the penetration at the step's start).
+INSTANTIATE_TEST_SUITE_P(Lag, SyntheticImpactTest, ::testing::Values(0, 1),
+                         [](const ::testing::TestParamInfo<int>& i) {
+                           return "lag" + std::to_string(i.param);
+                         });
+
+TEST(ObserverHealth, GoodImpactIsHealthy) {
+  const Scene sc = test_scene();
+  const double h = sc.contact_time_scale() / 50.0;
+  SyntheticImpact im;
+  im.t_c = 5.5 * h;
+  im.t_e = im.t_c + 0.003;
+  // Restitution just below the allowed gain, sqrt(1 + 0.05) = 1.0247, minus the external margin.
+  im.u_plus = 1.02 * im.u0;
+  const Observer o = observe_all(sc, synthesize(sc, im, h, im.t_e + 10 * h));
+  EXPECT_TRUE(o.health().ok()) << o.health().reason;
+}
+
+TEST(ObserverHealth, EnergyGainAcrossAnImpactTrips) {
+  const Scene sc = test_scene();
+  const double h = sc.contact_time_scale() / 50.0;
+  SyntheticImpact im;
+  im.t_c = 5.5 * h;
+  im.t_e = im.t_c + 0.003;
+  // The external radial acceleration adds at most |a| D = (v_t^2 / rho + omegaB^2 rho) D =
+  // (0.36 / 0.1 + 10) 0.003 = 0.04 m/s to the normal speed (1 m/s): 1.0247 + 0.04 < 1.1.
+  im.u_plus = 1.1 * im.u0;
+  const Observer o = observe_all(sc, synthesize(sc, im, h, im.t_e + 10 * h));
+  EXPECT_EQ(o.health().issue, HealthIssue::energy_gain) << o.health().reason;
+  EXPECT_EQ(o.outcome(1.0), Outcome::unhealthy);
+}
+
+TEST(ObserverHealth, NotFiniteTrips) {
+  const Scene sc = test_scene();
+  Observer o(sc);
+  Sample s = sample_from_state(sc, InitialState{0.05, 0.0, 0.1, 0.0}, 0.0);
+  o.add(s);
+  s.time = 1e-4;
+  s.vx = std::numeric_limits<double>::quiet_NaN();
+  o.add(s);
+  EXPECT_EQ(o.health().issue, HealthIssue::not_finite);
+}
+
+TEST(ObserverHealth, SpinDriftTripsAndRoundingDoesNot) {
+  const Scene sc = test_scene();
+  Sample s = sample_from_state(sc, InitialState{0.05, 0.0, 0.1, 0.0}, 0.0);
+  Observer ok(sc);
+  s.spin = sc.spin * (1.0 + 1.0e-9);  // below the 1e-6 relative tolerance
+  ok.add(s);
+  EXPECT_TRUE(ok.health().ok()) << ok.health().reason;
+  Observer bad(sc);
+  s.spin = sc.spin * 1.001;
+  bad.add(s);
+  EXPECT_EQ(bad.health().issue, HealthIssue::spin_drift);
+}
+
+TEST(ObserverHealth, OutOfPlaneTrips) {
+  const Scene sc = test_scene();
+  Sample s = sample_from_state(sc, InitialState{0.05, 0.0, 0.1, 0.0}, 0.0);
+  for (int which = 0; which < 3; ++which) {
+    Sample b = s;
+    if (which == 0) b.z = 1e-6;
+    if (which == 1) b.vz = 1e-6;
+    if (which == 2) b.tilt_rate = 1e-5;
+    Observer o(sc);
+    o.add(b);
+    EXPECT_EQ(o.health().issue, HealthIssue::non_planar) << which;
+  }
+}
+
+TEST(ObserverHealth, TunnellingTripsBeyondThePhysicalBound) {
+  const Scene sc = test_scene();
+  const double h = sc.contact_time_scale() / 50.0;
+  // Fastest speed 1 m/s: bound = 5 (1 m/s sqrt(M/K) + M (1 m/s)^2 / (L K)) = 5 (1e-3 + 1e-5) m.
+  const double bound = 5.0 * (1.0e-3 + 1.0e-5);
+  for (double depth : {0.5 * bound, 2.0 * bound}) {
+    Observer o(sc);
+    InitialState st{sc.gap() - 1e-4, 0.0, 1.0, 0.0};
+    o.add(sample_from_state(sc, st, 0.0));
+    st.rho = sc.gap() + depth;
+    Sample s = sample_from_state(sc, st, h);
+    s.normal_force = 1.0;
+    s.penetration = depth;
+    o.add(s);
+    if (depth < bound) {
+      EXPECT_TRUE(o.health().ok()) << o.health().reason;
+    } else {
+      EXPECT_EQ(o.health().issue, HealthIssue::tunnelling) << o.health().reason;
+    }
+  }
+}
+
+// Steady rolling: rho = L + delta, rho theta_dot = r |omega| (zero slip), N = M rho (Omega^2 -
+// omegaB^2) (eq 14); optionally slipping at v_t = factor r |omega| with a given friction force.
+std::vector<Sample> steady_orbit(const Scene& sc, double h, double t_end, double speed_factor,
+                                 double friction) {
+  const double delta = 3.0e-5;
+  const double rho = sc.gap() + delta;
+  const double vt = speed_factor * spin_speed(sc);
+  const double Omega = vt / rho;
+  std::vector<Sample> v;
+  for (int n = 0; n * h <= t_end; ++n) {
+    InitialState st{rho, std::remainder(Omega * n * h, 2.0 * kPi), 0.0, Omega};
+    Sample s = sample_from_state(sc, st, n * h);
+    s.in_contact = true;
+    s.contact_points = 1;
+    s.penetration = delta;
+    s.normal_force = sc.mass * rho * (Omega * Omega - sc.bending_frequency * sc.bending_frequency);
+    s.friction_force = friction;
+    v.push_back(s);
+  }
+  return v;
+}
+
+TEST(ObserverHealth, FrictionAlongTheSlipTrips) {
+  const Scene sc = test_scene(0.2);
+  const double h = sc.contact_time_scale() / 50.0;
+  // Forward slip (v_t > r |omega|): friction must act against it (negative along +theta).
+  const Observer good = observe_all(sc, steady_orbit(sc, h, 0.01, 1.1, -10.0));
+  EXPECT_TRUE(good.health().ok()) << good.health().reason;
+  EXPECT_FALSE(good.rolling());
+  const Observer bad = observe_all(sc, steady_orbit(sc, h, 0.01, 1.1, +10.0));
+  EXPECT_EQ(bad.health().issue, HealthIssue::friction_positive_work) << bad.health().reason;
+}
+
+TEST(ObserverOutcome, RollingPrecessionAfterTheHold) {
+  const Scene sc = test_scene(0.2);
+  const double h = sc.contact_time_scale() / 50.0;
+  const auto samples = steady_orbit(sc, h, 1.5, 1.0, 1.0);
+  Observer o(sc);
+  const double hold = 1.0;
+  for (const auto& s : samples) {
+    o.add(s);
+    if (s.time < hold - 2 * h) {
+      EXPECT_EQ(o.outcome(hold), Outcome::undecided) << s.time;
+    }
+  }
+  EXPECT_TRUE(o.health().ok()) << o.health().reason;
+  EXPECT_TRUE(o.rolling());
+  EXPECT_EQ(o.outcome(hold), Outcome::rolling_precession);
+  EXPECT_NEAR(o.time_rolling(), samples.back().time, 1e-12);
+  // Omega_bar from the unwrapped azimuth over a window that spans several turns: exact up to the
+  // rounding of theta (1e-16 rad per sample, over 1e4 samples).
+  const double rho = sc.gap() + 3.0e-5;
+  const auto Ob = o.Omega_bar(1.0);
+  ASSERT_TRUE(Ob.has_value());
+  EXPECT_NEAR(*Ob, spin_speed(sc) / rho / sc.bending_frequency, 1e-10);
+  EXPECT_FALSE(o.Omega_bar(2.0).has_value());  // longer than the contact
+  ASSERT_EQ(o.contacts().size(), 1u);
+  EXPECT_FALSE(o.contacts()[0].onset_observed);  // the run started in contact
+  EXPECT_NEAR(o.contacts()[0].time_sticking, samples.back().time, 1e-9);
+}
+
+TEST(ObserverOutcome, SlidingIsNotRolling) {
+  const Scene sc = test_scene(0.2);
+  const double h = sc.contact_time_scale() / 50.0;
+  const Observer o = observe_all(sc, steady_orbit(sc, h, 1.5, 0.9, 10.0));
+  EXPECT_TRUE(o.health().ok()) << o.health().reason;
+  EXPECT_FALSE(o.rolling());
+  EXPECT_EQ(o.outcome(1.0), Outcome::undecided);
+}
+
+TEST(ObserverOutcome, LossOfContactWhenTheFreeFlightNeverReturns) {
+  const Scene sc = test_scene(0.2);
+  const double h = 1.0e-4;
+  // Leaving the wall inward slowly: the damped free oscillator spirals in and never returns.
+  const InitialState away{sc.gap(), 0.0, -0.05, 0.5 / sc.gap()};
+  Observer o(sc);
+  for (int n = 0; n < 100; ++n)
+    o.add(sample_from_state(sc, propagate_free_si(sc, away, n * h), n * h));
+  EXPECT_TRUE(o.health().ok()) << o.health().reason;
+  EXPECT_TRUE(o.flight_never_returns());
+  EXPECT_EQ(o.outcome(1.0), Outcome::loss_of_contact);
+  // Heading for the wall fast: it returns, so nothing is decided.
+  const InitialState towards{0.5 * sc.gap(), 0.0, 1.0, 0.0};
+  Observer p(sc);
+  for (int n = 0; n < 10; ++n)
+    p.add(sample_from_state(sc, propagate_free_si(sc, towards, n * h), n * h));
+  EXPECT_FALSE(p.flight_never_returns());
+  EXPECT_EQ(p.outcome(1.0), Outcome::undecided);
+}
+
+// Free flight integrated with an explicit spring: forward Euler (unstable at any step) against
+// symplectic Euler (stable below omegaB h = 2). The same step, two verdicts: the check looks at
+// the energy, not at h.
+std::vector<Sample> explicit_flight(const Scene& sc, double h, int steps, bool symplectic) {
+  const double w = sc.bending_frequency, xi = sc.bending_damping;
+  double x = 0.003, y = 0.0, vx = 0.0, vy = 0.02;
+  std::vector<Sample> out;
+  for (int n = 0; n <= steps; ++n) {
+    Sample s;
+    s.time = n * h;
+    s.x = x;
+    s.y = y;
+    s.vx = vx;
+    s.vy = vy;
+    s.spin = sc.spin;
+    out.push_back(s);
+    const double ax = -w * w * x - 2 * xi * w * vx, ay = -w * w * y - 2 * xi * w * vy;
+    if (symplectic) {
+      vx += h * ax;
+      vy += h * ay;
+      x += h * vx;
+      y += h * vy;
+    } else {
+      x += h * vx;
+      y += h * vy;
+      vx += h * ax;
+      vy += h * ay;
+    }
+  }
+  return out;
+}
+
+TEST(ObserverHealth, UnstableBendingSpringTrips) {
+  const Scene sc = test_scene();
+  struct Case {
+    double wh;  // omegaB h
+    bool symplectic;
+    bool unstable;
+  };
+  // Symplectic Euler is stable below omegaB h = 2. Forward Euler multiplies the energy by about
+  // 1 + (omegaB h)^2 - 4 xi omegaB h per step: with xi = 0.1 it is stable below omegaB h = 0.4 and
+  // unstable above. The verdict follows the energy, not the step.
+  for (const Case& c : {Case{0.05, true, false}, Case{0.3, true, false}, Case{1.0, true, false},
+                        Case{2.5, true, true}, Case{0.05, false, false}, Case{1.0, false, true}}) {
+    SCOPED_TRACE(testing::Message() << "omegaB h = " << c.wh
+                                    << (c.symplectic ? ", symplectic" : ", forward") << " Euler");
+    const double h = c.wh / sc.bending_frequency;
+    // About 20 bending periods (the stable orbits stay within |x| <= 0.004 m, far inside L = 0.1
+    // m).
+    const int steps = static_cast<int>(120.0 / c.wh) + 5;
+    Observer o(sc);
+    for (const Sample& s : explicit_flight(sc, h, steps, c.symplectic)) {
+      if (std::hypot(s.x, s.y) > 0.9 * sc.gap()) break;  // stay in free flight
+      o.add(s);
+    }
+    if (c.unstable) {
+      EXPECT_EQ(o.health().issue, HealthIssue::bending_unstable) << o.health().reason;
+    } else {
+      EXPECT_TRUE(o.health().ok()) << o.health().reason;
+    }
+  }
+}
+
+// An engine stand-in that throws after a few steps, and one that goes out of plane.
+class FaultyEngine final : public Engine {
+ public:
+  explicit FaultyEngine(bool throws) : throws_(throws) {}
+  EngineInfo info() const override { return {"faulty", "0", "float64", {}, {}, true, false}; }
+  void reset(const Scene& s, const EngineSettings& st) override {
+    scene_ = s;
+    h_ = st.resolved_time_step(s);
+    n_ = 0;
+  }
+  void step() override {
+    if (throws_ && ++n_ > 5) throw std::runtime_error("solver exploded");
+    if (!throws_) ++n_;
+  }
+  Sample observe() const override {
+    Sample s = sample_from_state(scene_, scene_.initial, static_cast<double>(n_) * h_);
+    if (!throws_ && n_ > 7) s.z = 1e-3;
+    return s;
+  }
+  std::map<std::string, std::string> settings_used() const override { return {}; }
+
+ private:
+  bool throws_;
+  Scene scene_{};
+  double h_ = 0.0;
+  long n_ = 0;
+};
+
+TEST(RunEngine, ExceptionBecomesAnUnhealthyResult) {
+  Scene sc = test_scene();
+  sc.initial = InitialState{0.05, 0.0, 0.0, 0.0};
+  FaultyEngine e(true);
+  RunOptions opt;
+  opt.duration = 1.0;
+  opt.stop_on_outcome = false;  // at rest inside the bore: loss_of_contact would end it at once
+  const RunSummary r = run_engine(e, sc, EngineSettings{}, opt);
+  EXPECT_EQ(r.outcome, Outcome::unhealthy);
+  EXPECT_EQ(r.health.issue, HealthIssue::engine_failure);
+  EXPECT_NE(r.reason.find("solver exploded"), std::string::npos) << r.reason;
+}
+
+TEST(RunEngine, StopsEarlyWhenUnhealthy) {
+  Scene sc = test_scene();
+  sc.initial = InitialState{0.05, 0.0, 0.0, 0.0};
+  FaultyEngine e(false);
+  RunOptions opt;
+  opt.duration = 1.0;
+  opt.stop_on_outcome = false;
+  const RunSummary r = run_engine(e, sc, EngineSettings{}, opt);
+  EXPECT_EQ(r.health.issue, HealthIssue::non_planar);
+  EXPECT_EQ(r.steps, 8);  // stopped at the first bad sample, not at the duration
+  EXPECT_EQ(r.outcome, Outcome::unhealthy);
+}
+
+}  // namespace

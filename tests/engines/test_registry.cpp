@@ -1,0 +1,219 @@
+// Purpose: the plugin loader. Plugins built outside engines/ (tests/engines/fake_plugin) are found
+// through WHIRLBENCH_ENGINE_PATH and used across the module boundary (whirlbench's exceptions
+// included); a plugin built for another ABI version, one without the entry point and a file that
+// is not a shared object are reported as failed with the reason; the search order, shadowing and
+// file-name filter hold; the build tree's plugins load, "reference" first, and export nothing but
+// the entry point.
+#include <gtest/gtest.h>
+#include <stdlib.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <memory>
+#include <string>
+
+#include "whirlbench/core/errors.hpp"
+#include "whirlbench/engines/plugin.hpp"
+#include "whirlbench/engines/registry.hpp"
+
+namespace {
+
+namespace fs = std::filesystem;
+using whirlbench::InvalidParameter;
+using whirlbench::Scene;
+using namespace whirlbench::engines;
+
+const std::string kFakeDir = WHIRLBENCH_FAKE_PLUGIN_DIR;
+const std::string kBuildDir = WHIRLBENCH_TEST_PLUGIN_DIR;
+
+const PluginRecord* find_record(const Registry& r, const std::string& file_part) {
+  for (const auto& p : r.plugins()) {
+    if (fs::path(p.path).filename().string().find(file_part) != std::string::npos) return &p;
+  }
+  return nullptr;
+}
+
+// A scratch directory removed at the end of the test.
+struct TempDir {
+  fs::path path;
+  explicit TempDir(const std::string& tag) {
+    path = fs::temp_directory_path() /
+           ("whirlbench_registry_" + tag + "_" + std::to_string(::getpid()));
+    fs::remove_all(path);
+    fs::create_directories(path);
+  }
+  ~TempDir() {
+    std::error_code ec;
+    fs::remove_all(path, ec);
+  }
+};
+
+TEST(Registry, FindsAnExternalPluginThroughTheEnvironment) {
+  ASSERT_EQ(::setenv("WHIRLBENCH_ENGINE_PATH", (kFakeDir + "::/nonexistent/dir").c_str(), 1), 0);
+  const Registry r = Registry::discover();
+  ::unsetenv("WHIRLBENCH_ENGINE_PATH");
+  ASSERT_FALSE(r.search_path().empty());
+  EXPECT_EQ(r.search_path().front(), kFakeDir);
+  ASSERT_TRUE(r.has("fake")) << "search path starts with " << r.search_path().front();
+  const PluginRecord* rec = find_record(r, "whirlbench_engine_fake.so");
+  ASSERT_NE(rec, nullptr);
+  EXPECT_TRUE(rec->loaded) << rec->error;
+  EXPECT_EQ(fs::path(rec->path).parent_path(), fs::path(kFakeDir));
+  EXPECT_EQ(r.info("fake").version, "fake 1.0");
+  EXPECT_EQ(r.info("fake").variants, std::vector<std::string>{"plain"});
+
+  // Use it across the boundary: reset, step, observe.
+  EnginePtr e = r.create("fake");
+  Scene scene;
+  scene.initial.rho = 0.05;
+  EngineSettings settings;
+  settings.time_step = 1.0e-3;
+  e->reset(scene, settings);
+  e->step();
+  e->step();
+  const Sample s = e->observe();
+  EXPECT_DOUBLE_EQ(s.time, 2.0e-3);
+  EXPECT_EQ(s.spin, scene.spin);
+  EXPECT_LT(s.x, 0.05);  // pulled towards the centre by the bending spring
+}
+
+TEST(Registry, ExceptionsCrossTheModuleBoundary) {
+  const Registry r = Registry::discover({kFakeDir});
+  EnginePtr e = r.create("fake");
+  EngineSettings bad_variant;
+  bad_variant.variant = "bogus";
+  EXPECT_THROW(e->reset(Scene{}, bad_variant), InvalidParameter);
+  EngineSettings faceted;
+  faceted.bore = BoreKind::faceted;
+  EXPECT_THROW(e->reset(Scene{}, faceted), UnsupportedFeature);
+}
+
+TEST(Registry, ReportsAWrongAbiVersionWithTheReason) {
+  const Registry r = Registry::discover({kFakeDir});
+  const PluginRecord* rec = find_record(r, "fake_future_abi");
+  ASSERT_NE(rec, nullptr);
+  EXPECT_FALSE(rec->loaded);
+  EXPECT_FALSE(r.has("fake_future_abi"));
+  EXPECT_EQ(rec->name, "fake_future_abi");
+  const std::string expected = "plugin ABI version " + std::to_string(kPluginAbiVersion + 1) +
+                               ", this whirlbench expects " + std::to_string(kPluginAbiVersion);
+  EXPECT_NE(rec->error.find(expected), std::string::npos) << rec->error;
+}
+
+TEST(Registry, ReportsAMissingEntryPoint) {
+  const Registry r = Registry::discover({kFakeDir});
+  const PluginRecord* rec = find_record(r, "fake_no_entry");
+  ASSERT_NE(rec, nullptr);
+  EXPECT_FALSE(rec->loaded);
+  EXPECT_NE(rec->error.find("no entry point 'whirlbench_engine_plugin'"), std::string::npos)
+      << rec->error;
+}
+
+TEST(Registry, ReportsAFileThatIsNotASharedObject) {
+  TempDir dir("garbage");
+  std::ofstream(dir.path / "libwhirlbench_engine_garbage.so") << "not an ELF file\n";
+  std::ofstream(dir.path / "libsomething_else.so") << "ignored: wrong name\n";
+  std::ofstream(dir.path / "whirlbench_engine_notes.txt") << "ignored: not .so\n";
+  const Registry r = Registry::discover({dir.path.string()});
+  ASSERT_EQ(r.plugins().size(), 1u);
+  EXPECT_FALSE(r.plugins()[0].loaded);
+  EXPECT_NE(r.plugins()[0].error.find("dlopen failed"), std::string::npos) << r.plugins()[0].error;
+  EXPECT_TRUE(r.engine_names().empty());
+}
+
+TEST(Registry, FirstPluginOfANameWinsAndLaterOnesAreShadowed) {
+  TempDir dir("shadow");
+  fs::copy_file(fs::path(kFakeDir) / "libwhirlbench_engine_fake.so",
+                dir.path / "libwhirlbench_engine_fake.so");
+  const Registry r = Registry::discover({dir.path.string(), kFakeDir, dir.path.string()});
+  EXPECT_EQ(r.search_path().size(), 2u);  // a directory met twice is scanned once
+  int loaded = 0, shadowed = 0;
+  for (const auto& p : r.plugins()) {
+    if (p.name != "fake") continue;
+    if (p.loaded) {
+      ++loaded;
+      EXPECT_EQ(fs::path(p.path).parent_path(), dir.path);
+    } else {
+      ++shadowed;
+      EXPECT_NE(p.error.find("shadowed by"), std::string::npos) << p.error;
+    }
+  }
+  EXPECT_EQ(loaded, 1);
+  EXPECT_EQ(shadowed, 1);
+}
+
+TEST(Registry, UnknownEngineIsBadInputNamingTheLoadedOnes) {
+  const Registry r = Registry::discover({kFakeDir});
+  try {
+    r.create("nope");
+    FAIL() << "created an engine that does not exist";
+  } catch (const InvalidParameter& e) {
+    EXPECT_NE(std::string(e.what()).find("fake"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW(r.info("nope"), InvalidParameter);
+}
+
+TEST(Registry, DefaultSearchPathOrder) {
+  ASSERT_EQ(::setenv("WHIRLBENCH_ENGINE_PATH", "/first:/second", 1), 0);
+  const std::vector<std::string> path = Registry::default_search_path();
+  ::unsetenv("WHIRLBENCH_ENGINE_PATH");
+  ASSERT_GE(path.size(), 4u);
+  EXPECT_EQ(path[0], "/first");
+  EXPECT_EQ(path[1], "/second");
+  EXPECT_EQ(path[2], kBuildDir);
+  // Then the install tree relative to this executable: <exe dir>/../lib.../whirlbench/plugins.
+  EXPECT_NE(path[3].find("whirlbench/plugins"), std::string::npos) << path[3];
+}
+
+TEST(Registry, BuildTreePluginsLoadWithTheReferenceFirst) {
+  const Registry r = Registry::discover({kBuildDir});
+  for (const auto& p : r.plugins()) {
+    EXPECT_TRUE(p.loaded) << p.path << ": " << p.error;
+    if (!p.loaded) continue;
+    EXPECT_FALSE(p.info.version.empty()) << p.name;
+    EXPECT_TRUE(p.info.precision == "float64" || p.info.precision == "float32") << p.name;
+  }
+  ASSERT_FALSE(r.engine_names().empty());
+  EXPECT_EQ(r.engine_names().front(), "reference");
+  const EngineInfo ref = r.info("reference");
+  EXPECT_TRUE(ref.thread_safe);
+  EXPECT_TRUE(ref.exact_between_steps);
+  EXPECT_TRUE(ref.variants.empty());
+}
+
+// The dynamic symbols a module defines, from `nm -D --defined-only` (binutils, present wherever
+// the project builds).
+std::vector<std::string> defined_dynamic_symbols(const std::string& file, bool& ok) {
+  std::vector<std::string> out;
+  const std::string cmd = "nm -D --defined-only '" + file + "' 2>/dev/null";
+  std::unique_ptr<FILE, int (*)(FILE*)> pipe(::popen(cmd.c_str(), "r"), ::pclose);
+  ok = pipe != nullptr;
+  if (!ok) return out;
+  char line[4096];
+  while (std::fgets(line, sizeof line, pipe.get()) != nullptr) {
+    std::string l(line);
+    while (!l.empty() && (l.back() == '\n' || l.back() == '\r')) l.pop_back();
+    const auto sp = l.rfind(' ');
+    out.push_back(sp == std::string::npos ? l : l.substr(sp + 1));
+  }
+  return out;
+}
+
+TEST(Registry, PluginsExportOnlyTheEntryPoint) {
+  bool any = false;
+  for (const auto& entry : fs::directory_iterator(kBuildDir)) {
+    const std::string f = entry.path().string();
+    if (f.find("whirlbench_engine_") == std::string::npos || entry.path().extension() != ".so") {
+      continue;
+    }
+    any = true;
+    bool ok = false;
+    const auto symbols = defined_dynamic_symbols(f, ok);
+    if (!ok) GTEST_SKIP() << "nm is not available to list " << f;
+    EXPECT_EQ(symbols, std::vector<std::string>{kPluginEntryPoint}) << f;
+  }
+  EXPECT_TRUE(any) << "no plugin in " << kBuildDir;
+}
+
+}  // namespace
