@@ -26,7 +26,9 @@
 //                                                           slip continues reversed)
 //   stick -> slip   mu N - F*  and  mu N + F*              (the needed friction leaves the cone)
 // A function that starts a phase at zero (to rounding) is "unarmed" until it is seen positive;
-// if it is seen negative instead, the event happens where it was last seen at zero.
+// if it is seen negative instead, the event is its return to zero after a positive excursion
+// between the samples (found from the maximum on the dense output), or, without one, where it was
+// last seen at zero.
 //
 // Flights are solved in closed form (free_flight.cpp). A flight that begins outside the wall
 // after an exit at zero force re-enters contact if the Kelvin-Voigt force turns compressive again
@@ -547,7 +549,7 @@ struct FullModel::Impl {
         } else if (v.value > kNoise * v.scale) {
           armed[i] = true;
         } else if (v.value < -kNoise * v.scale) {
-          te = ts[k - 1];  // it left zero downward: the event is where it was last seen at zero
+          te = unarmed_event_time(ev[i], ts[k - 1], ts[k], v.value, v.scale);
         }
         if (te >= 0.0 && (which == Event::none || te < t_event)) {
           which = ev[i];
@@ -556,7 +558,7 @@ struct FullModel::Impl {
       }
     }
     if (which == Event::none) {
-      bookkeeping(t0, t1, ys[kSamplesPerStep]);
+      bookkeeping(t0, t1, ys);
       check_rolling(t1, ys[kSamplesPerStep]);
       return;
     }
@@ -567,7 +569,16 @@ struct FullModel::Impl {
       odeint::integrate_adaptive(controlled, rhs, y, t0, t_event,
                                  std::min(t_event - t0, dense.current_time_step()));
     }
-    bookkeeping(t0, t_event, y);
+    std::array<Vec, kSamplesPerStep + 1> upto{};
+    for (int k = 0; k < kSamplesPerStep; ++k) {
+      if (k == 0) {
+        upto[k] = ys[0];
+      } else {
+        dense.calc_state(t0 + (t_event - t0) * k / kSamplesPerStep, upto[k]);
+      }
+    }
+    upto[kSamplesPerStep] = y;
+    bookkeeping(t0, t_event, upto);
     previous.valid = true;
     previous.contact = true;
     previous.t_begin = t0;
@@ -575,6 +586,32 @@ struct FullModel::Impl {
     previous.rhs = rhs;
     previous.theta0 = theta0;
     handle_event(which, t_event, y);
+  }
+
+  // The maximum of f on [a, b] by Brent's method, returned as (t, f(t)). Brent's tolerance in
+  // Boost is relative to the abscissa (and at most half the digits): it runs on s in [0, 1] so
+  // that a late time tau does not coarsen it.
+  template <class F>
+  static std::pair<double, double> maximum_on(F f, double a, double b) {
+    const double w = b - a;
+    const auto r = boost::math::tools::brent_find_minima(
+        [&](double s) { return -f(a + s * w); }, 0.0, 1.0, std::numeric_limits<double>::digits);
+    return {a + r.first * w, -r.second};
+  }
+
+  // An unarmed function (zero to rounding at the samples so far) seen negative at tb: either it
+  // rose and came back within (ta, tb) -- e.g. the slip that starts from zero against a normal
+  // force growing fast enough to stop it again -- and the event is its return to zero, or it
+  // left zero downward at once and the event is at ta.
+  double unarmed_event_time(Event e, double ta, double tb, double fb, double scale) const {
+    auto value = [&](double t) {
+      Vec y;
+      dense.calc_state(t, y);
+      return event_value(e, y, rhs).value;
+    };
+    const auto [t_peak, peak] = maximum_on(value, ta, tb);
+    if (peak > kNoise * scale) return locate(e, t_peak, tb, peak, fb);
+    return ta;
   }
 
   double locate(Event e, double a, double b, double fa, double fb) const {
@@ -629,53 +666,59 @@ struct FullModel::Impl {
   }
 
   // Peaks, sticking time and trajectory samples over [ta, tb] of the current step (dense output
-  // valid there; y_b is the accurate state at tb).
-  void bookkeeping(double ta, double tb, const Vec& y_b) {
+  // valid there). samples: the states at ta + (tb - ta) k / kSamplesPerStep, k = 0..kSamplesPerStep
+  // (the last one accurate: the step's end or the event state).
+  void bookkeeping(double ta, double tb, const std::array<Vec, kSamplesPerStep + 1>& samples) {
     ContactEvent& c = contacts.back();
     if (rhs.stick) c.time_sticking += tb - ta;
-    auto state_at = [&](double t) {
-      if (t >= tb) return y_b;
-      Vec y;
-      dense.calc_state(t, y);
-      return y;
+    // Maxima of the penetration delta and of N: the largest sample, and the value at every zero
+    // of the derivative (delta' = rho', N' = kappa rho' + 2 eta sqrt(kappa) rho'') that falls from
+    // + to - between samples, located by TOMS 748 on the dense output. A sign change of a
+    // derivative below 1e-9 of the quantity's rate scale sqrt(kappa) |q| is rounding on a plateau
+    // (steady contact), where the samples themselves are the maximum to that accuracy.
+    const double rate = 1.0e-9 * std::sqrt(p.kappa);
+    auto radial_acceleration = [this](const Vec& y) {
+      const double rho = 1.0 + y[0];
+      const double v = rhs.stick ? p.omega_bar : y[3];
+      return v * v / rho - rho - 2.0 * p.xi * y[1] - rhs.normal(y);
     };
-    // Maxima: sampled, then refined by Brent's method next to the largest sample.
+    auto d_pen = [](const Vec& y) { return y[1]; };
+    auto d_normal = [&](const Vec& y) {
+      return rhs.kappa * y[1] + rhs.damping * radial_acceleration(y);
+    };
     std::array<double, kSamplesPerStep + 1> ts{};
-    std::array<double, kSamplesPerStep + 1> pen{}, nf{};
-    int ip = 0, in = 0;
     for (int k = 0; k <= kSamplesPerStep; ++k) {
       ts[k] = k == kSamplesPerStep ? tb : ta + (tb - ta) * k / kSamplesPerStep;
-      const Vec y = state_at(ts[k]);
-      pen[k] = y[0];
-      nf[k] = rhs.normal(y);
-      if (pen[k] > pen[ip]) ip = k;
-      if (nf[k] > nf[in]) in = k;
+      c.peak_penetration = std::max(c.peak_penetration, samples[k][0]);
+      c.peak_normal_force = std::max(c.peak_normal_force, rhs.normal(samples[k]));
     }
-    auto refine = [&](const std::array<double, kSamplesPerStep + 1>& v, int i, auto value) {
-      double best = v[i];
-      if (tb > ta) {
-        const double lo = ts[std::max(0, i - 1)], hi = ts[std::min(kSamplesPerStep, i + 1)];
-        const auto r = boost::math::tools::brent_find_minima(
-            [&](double t) { return -value(state_at(t)); }, lo, hi, 40);
-        best = std::max(best, -r.second);
+    auto peaks = [&](auto derivative, auto value, double& peak) {
+      for (int k = 1; k <= kSamplesPerStep; ++k) {
+        const double da = derivative(samples[k - 1]), db = derivative(samples[k]);
+        const double g = rate * std::max(std::abs(value(samples[k - 1])), 1.0e-300);
+        if (!(da > g && db < -g)) continue;
+        auto f = [&](double t) {
+          Vec y;
+          dense.calc_state(t, y);
+          return derivative(y);
+        };
+        std::uintmax_t it = 100;
+        const auto r = boost::math::tools::toms748_solve(
+            f, ts[k - 1], ts[k], da, db, boost::math::tools::eps_tolerance<double>(40), it);
+        Vec y;
+        dense.calc_state(0.5 * (r.first + r.second), y);
+        peak = std::max(peak, value(y));
       }
-      return best;
     };
-    if (pen[ip] >= c.peak_penetration) {
-      c.peak_penetration =
-          std::max(c.peak_penetration, refine(pen, ip, [](const Vec& y) { return y[0]; }));
-    }
-    if (nf[in] >= c.peak_normal_force) {
-      c.peak_normal_force = std::max(
-          c.peak_normal_force, refine(nf, in, [this](const Vec& y) { return rhs.normal(y); }));
-    }
+    peaks(
+        d_pen, [](const Vec& y) { return y[0]; }, c.peak_penetration);
+    peaks(
+        d_normal, [this](const Vec& y) { return rhs.normal(y); }, c.peak_normal_force);
     if (o.trajectory_interval > 0.0) {
       while (next_sample <= tb) {
-        if (next_sample < ta) {  // cannot happen: samples are taken in order
-          advance_sample_clock();
-          continue;
-        }
-        trajectory.push_back(sample_from(next_sample, state_at(next_sample), rhs, theta0));
+        Vec y = samples[kSamplesPerStep];
+        if (next_sample < tb) dense.calc_state(next_sample, y);
+        trajectory.push_back(sample_from(next_sample, y, rhs, theta0));
         advance_sample_clock();
       }
     }
