@@ -1,6 +1,7 @@
 // Steps per second of the ODE scene through the Engine interface, and through a bare loop of the
 // same ODE calls, for each bore and stepper. The adapter's overhead is the ratio of the two
-// (interface time per step / bare time per step - 1): compare the pairs from one run.
+// (interface time per step / bare time per step - 1): BM_OdeAdapterOverhead measures it directly,
+// interleaving both loops; the separate cases give each loop's steps per second.
 //
 // Load: the documented SI scene (Scene::from_scaled with the default ScaledParameters: mu = 0.2,
 // eta = 0.1, xi = 0.1, omega_bar = 2 > omega_bar_lim = 1.618, kappa = 1e4) started in rolling
@@ -12,6 +13,7 @@
 #include <array>
 #include <cmath>
 #include <cstring>
+#include <ctime>
 #include <memory>
 
 #include "bore.hpp"
@@ -175,6 +177,50 @@ void BM_OdeBare(benchmark::State& state) {
   state.SetItemsProcessed(state.iterations());
 }
 
+double thread_cpu_seconds() {
+  timespec t{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  return static_cast<double>(t.tv_sec) + 1.0e-9 * static_cast<double>(t.tv_nsec);
+}
+
+// Both loops in one case, alternating blocks of kBlock steps and timing each block in this
+// thread's CPU time, so that a machine whose load changes during the run biases neither side:
+// the counter `overhead` is (interface time per step) / (bare time per step) - 1.
+constexpr int kBlock = 200;
+
+void BM_OdeAdapterOverhead(benchmark::State& state) {
+  const auto bore = state.range(0) == 0 ? BoreKind::exact : BoreKind::faceted;
+  const bool quickstep = state.range(1) != 0;
+  const Scene scene = rolling_scene();
+  const EngineSettings settings = settings_for(bore, quickstep);
+  wode::OdeEngine concrete;
+  whirlbench::engines::Engine& engine = concrete;
+  engine.reset(scene, settings);
+  BareScene bare(scene, settings);
+  for (int i = 0; i < kWarmUpSteps; ++i) {
+    engine.step();
+    bare.step();
+  }
+  double interface_s = 0.0, bare_s = 0.0;
+  for (auto _ : state) {
+    const double t0 = thread_cpu_seconds();
+    for (int i = 0; i < kBlock; ++i) {
+      engine.step();
+      benchmark::DoNotOptimize(engine.observe());
+    }
+    const double t1 = thread_cpu_seconds();
+    for (int i = 0; i < kBlock; ++i) benchmark::DoNotOptimize(bare.step());
+    const double t2 = thread_cpu_seconds();
+    interface_s += t1 - t0;
+    bare_s += t2 - t1;
+  }
+  const double steps = static_cast<double>(state.iterations()) * kBlock;
+  state.SetItemsProcessed(state.iterations() * 2 * kBlock);
+  state.counters["interface_ns"] = 1.0e9 * interface_s / steps;
+  state.counters["bare_ns"] = 1.0e9 * bare_s / steps;
+  state.counters["overhead"] = interface_s / bare_s - 1.0;
+}
+
 // Arguments: {bore (0 exact, 1 faceted), stepper (0 dWorldStep, 1 dWorldQuickStep)}.
 void bore_and_stepper(benchmark::internal::Benchmark* b) {
   b->ArgNames({"faceted", "quickstep"});
@@ -185,6 +231,7 @@ void bore_and_stepper(benchmark::internal::Benchmark* b) {
 
 BENCHMARK(BM_OdeInterface)->Apply(bore_and_stepper);
 BENCHMARK(BM_OdeBare)->Apply(bore_and_stepper);
+BENCHMARK(BM_OdeAdapterOverhead)->Apply(bore_and_stepper);
 
 }  // namespace
 
