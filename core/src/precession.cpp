@@ -246,8 +246,10 @@ PrecessionEvolution precession_evolution(double mu, double xi, double omega_bar,
   };
 
   if (W0 < -1.0) {
-    // Backward whirl: slip Omega - omega_bar < 0, so F_theta = + mu N; Omega - alpha < -beta:
-    // eq 23 form, Omega rises towards beta - alpha... written -1/L > -1; contact lost at -1.
+    // Backward whirl: the slip Omega - omega_bar < 0, so F_theta = +mu N; Omega - alpha < -beta:
+    // the eq 23 form, with Omega rising towards its fixed point alpha - beta = -1/L. Since
+    // -1/L > -1 for xi > 0, contact is lost at Omega = -1 in finite time (xi = 0: -1/L = -1,
+    // reached only asymptotically).
     ev.precession_case = PrecessionCase::backward_whirl;
     const double t = s.time23(W0, -1.0);
     ev.phases.push_back(phase("eq23", 0.0, t, W0, -1.0));

@@ -119,4 +119,76 @@ double max_along(System sys, OdeState<N> x0, double t0, double t_end, G g,
   return best;
 }
 
+// The free flight between impacts, z'' + 2 xi z' + z = 0, integrated numerically from the wall
+// at theta = 0 with velocity (-u+ omega_bar, v+ omega_bar) to the next outward crossing of
+// |z| = 1. State: x, y, vx, vy, the unwrapped azimuth theta (theta' = (x vy - y vx) / |z|^2) and
+// q = |z|^2 - 1 integrated as its own variable (q' = 2 z . z'), so that the wall is located
+// without the cancellation of 1 against |z|^2 (a shallow flight dips inside by only ~u^2).
+using S6 = OdeState<6>;
+
+struct WallOscillator {
+  double xi;
+  void operator()(const S6& s, S6& d, double) const {
+    d[0] = s[2];
+    d[1] = s[3];
+    d[2] = -2.0 * xi * s[2] - s[0];
+    d[3] = -2.0 * xi * s[3] - s[1];
+    d[4] = (s[0] * s[3] - s[1] * s[2]) / (s[0] * s[0] + s[1] * s[1]);
+    d[5] = 2.0 * (s[0] * s[2] + s[1] * s[3]);
+  }
+};
+
+inline double wall(const S6& s, double) {
+  return s[5];
+}
+
+struct NumericalFlight {
+  bool impact = false;
+  double tau = 0.0, u_minus = 0.0, v_minus = 0.0, dtheta = 0.0;
+  double max_excursion = 0.0;  // largest |z|^2 - 1 seen after the first minimum (no-return case)
+};
+
+// Three half damped periods: the exact analysis says a return comes within one, so a longer
+// horizon lets the integration catch a late return the closed form might have missed.
+inline double flight_horizon(double xi) {
+  constexpr double pi = 3.14159265358979323846;
+  return 3.0 * pi / std::sqrt(1.0 - xi * xi);
+}
+
+// Steps of at most 0.01 with 8 interior samples: an excursion outside the wall lasting longer
+// than ~1e-3 is seen (the shortest in the grids below lasts ~3e-3). The first step is a small
+// fraction of the shortest possible flight (~u omega_bar).
+inline OdeSettings flight_settings(double inward_speed = 1.0) {
+  OdeSettings s;
+  s.dt_max = 0.01;
+  s.dt_initial = std::fmin(1e-6, 1e-3 * inward_speed);
+  return s;
+}
+
+inline NumericalFlight integrate_flight(double xi, double omega_bar, double u_plus, double v_plus) {
+  const S6 start{1.0, 0.0, -u_plus * omega_bar, v_plus * omega_bar, 0.0, 0.0};
+  const auto settings = flight_settings(u_plus * omega_bar);
+  const auto hit =
+      integrate_to_event<6>(WallOscillator{xi}, start, 0.0, flight_horizon(xi), wall, +1, settings);
+  NumericalFlight f;
+  if (!hit.found) {
+    // The largest excursion after the flight has turned inward (the start itself is at 0).
+    const double t_skip = 1e-3;
+    const auto later = integrate_to_event<6>(
+        WallOscillator{xi}, start, 0.0, t_skip, [](const S6&, double) { return 1.0; }, +1,
+        settings);
+    f.max_excursion =
+        max_along<6>(WallOscillator{xi}, later.x, t_skip, flight_horizon(xi), wall, settings);
+    return f;
+  }
+  const S6& s = hit.x;
+  const double r = std::hypot(s[0], s[1]);
+  f.impact = true;
+  f.tau = hit.t;
+  f.u_minus = (s[0] * s[2] + s[1] * s[3]) / (r * omega_bar);
+  f.v_minus = (s[0] * s[3] - s[1] * s[2]) / (r * omega_bar);
+  f.dtheta = s[4];
+  return f;
+}
+
 }  // namespace whirlbench::testing

@@ -46,9 +46,10 @@ double contact_duration(double eta);
 // Used to check that an engine releases at zero force.
 double restitution_at_zero_penetration(double eta);
 
-// The printed forms, kept only so that tests can show where they fail. NaN where the printed
-// formula cannot be evaluated (eta = sqrt(2)/2 makes b infinite; the code returns what IEEE
-// arithmetic gives, which is the wrong branch).
+// The printed forms, evaluated literally, kept so that tests can show where they fail: right
+// below eta = sqrt(2)/2, wrong above it (the arctangent changes sign, "+ pi" then overshoots the
+// release phase by pi); at 2 eta^2 - 1 = 0 exactly, b is infinite and IEEE arithmetic gives
+// arctan(+/-inf), again a wrong branch on one side. Eq 25 as printed also lacks 1/sqrt(1-eta^2).
 double restitution_coefficient_printed(double eta);  // eq 7 as printed
 double contact_duration_printed(double eta);         // eq 25 as printed
 
