@@ -137,6 +137,15 @@ void BulletEngine::reset(const Scene& scene, const EngineSettings& settings) {
   const SpringDamper sd =
       effective_spring_damper(settings.mapping, scene.contact_stiffness, scene.contact_damping,
                               /*effective_mass=*/M, h);
+  // The matched mapping grows like exp(2 eta w h): at a time step far beyond the contact's time
+  // scale it overflows (in btScalar before double). Refused here, naming the time step.
+  if (!std::isfinite(static_cast<double>(to_bt(sd.stiffness))) ||
+      !std::isfinite(static_cast<double>(to_bt(sd.damping)))) {
+    throw InvalidParameter("time_step", h,
+                           "a step for which the " + to_string(settings.mapping) +
+                               " mapping's K' and c' are finite in " + std::string(kPrecision) +
+                               " (here K' = " + format(sd.stiffness) + " N/m)");
+  }
   const ErpCfm ec = erp_cfm(sd, h);  // refuses h K' + c' <= 0 (the matched mapping at eta = 0)
 
   const double r = scene.disk_radius;
