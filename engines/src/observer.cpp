@@ -112,8 +112,15 @@ struct Observer::Impl {
   }
 
   void check_flight_return(const Sample& s) {
-    never_returns = !next_wall_crossing(xi, free_flight_state(scene, s)).has_value();
     last_flight_check = s.time;
+    // Overlapping the wall and moving outward: the wall force is due (an engine reports it from
+    // its next solve, e.g. the sample taken at reset), not a flight.
+    const PolarKinematics p = polar(s);
+    if (p.rho - L > 0.0 && p.radial_velocity >= 0.0) {
+      never_returns = false;
+      return;
+    }
+    never_returns = !next_wall_crossing(xi, free_flight_state(scene, s)).has_value();
   }
 
   void start_flight(const Sample& s, double d) {

@@ -48,9 +48,11 @@ constexpr double kTextbookOrderTolerance = 0.15;
 // the free radial acceleration (10 m/s^2) turns into 2.5e-6 m/s: measured up to 3e-6 of u+.
 // 1e-5 is that with a factor 3.
 constexpr double kExactEngineTolerance = 1.0e-5;
-// Oblique impact on the curved bore (mu = 0, v0 = 1): here the centrifugal acceleration
-// v_t^2 / rho = 40 m/s^2 changes the normal speed by about 12 % during the contact, a part the
-// mapping does not match; at first order in h/T = 0.02 that is 0.25 %. 1 % is the bound.
+// Oblique impact on the curved bore (mu = 0, v0 = 1): the centrifugal acceleration
+// v_t^2 / rho = 40 m/s^2 acts on the normal motion during the contact and the wall's normal
+// turns with the disk, neither of which the one-dimensional matching accounts for. The error is
+// first order in h/T = 0.02 times that share: measured -0.34 % for ODE and Bullet. 1 % bounds it
+// with a factor 3 and still separates it from the textbook mapping (-8 %).
 constexpr double kObliqueRestitutionTolerance = 1.0e-2;
 // Steady rolling: the force balance of eq 14 holds once the start-up oscillation (decay time
 // 1 / (eta w) = 10 ms) has died out, to the averaging of a residual ripple: 1e-3 relative.
@@ -60,6 +62,10 @@ constexpr double kSteadyForceTolerance = 1.0e-3;
 // (kMatchedRestitutionTolerance of (1 + X) u- = 0.87) times mu = 0.2: 1e-3; doubled for the
 // stick regime, where the engine's velocity-level stick lands within one step of the event.
 constexpr double kTangentialTolerance = 2.0e-3;
+// Time to loss of contact from rolling at 0.95 omega_bar_lim: the slow escape along eq 24 from
+// near its unstable fixed point amplifies small differences at the start; measured 0.1 % for
+// ODE and Bullet. 2 % still rejects an engine that lets go early or late by a whole phase.
+constexpr double kLossTimeTolerance = 2.0e-2;
 
 // ---- The engines --------------------------------------------------------------------------
 
@@ -169,9 +175,10 @@ TEST_P(Conformance, NormalImpactTextbookErrorSignAndOrder) {
           restitution(*e, scene, settings_at(scene, hT, ContactMapping::textbook), 0.5, 0.0);
       EXPECT_TRUE(c.health.ok()) << c.health.reason;
       err.push_back(c.error);
-      report("restitution_error_vs_reference.eta=" + fmt(eta) + ".h=T/" + fmt(1.0 / hT) +
-                 ".textbook.exact_bore",
-             c.error);
+      const std::string tag = "eta=" + fmt(eta) + ".h=T/" + fmt(1.0 / hT) + ".textbook.exact_bore";
+      report("restitution_error_vs_reference." + tag, c.error);
+      report("restitution_error_vs_X." + tag, c.vs_X);
+      report("restitution_phase_spread." + tag, c.spread);
       EXPECT_LT(c.error, 0.0) << "textbook mapping should fall short (numerical damping), h/T = "
                               << hT;
     }
@@ -292,12 +299,26 @@ TEST_P(Conformance, PrecessionKeptAboveAndLostBelowTheLimit) {
     report(tag + ".outcome_matches_reference", r.run.outcome == ref.outcome ? 1.0 : 0.0,
            std::string(to_string(r.run.outcome)) + " vs reference " +
                std::string(to_string(ref.outcome)));
-    if (expected == Outcome::loss_of_contact && !r.run.contacts.empty() && !ref.contacts.empty()) {
-      const double t_engine = r.run.contacts.back().exit_time;
+    // The contact is held from the start: kept, one contact that never ends; lost, a first
+    // contact that lasts until close to the reference's loss (a float32 engine may chatter for a
+    // few steps as the penetration vanishes: counted and reported), the last exit at its time.
+    ASSERT_FALSE(r.run.contacts.empty()) << "contact should be held from the start";
+    ASSERT_FALSE(ref.contacts.empty());
+    if (expected == Outcome::rolling_precession) {
+      EXPECT_EQ(r.run.contacts.size(), 1u);
+      EXPECT_FALSE(r.run.contacts[0].ended);
+      EXPECT_GE(r.run.time_rolling, hold);
+    } else {
       const double t_ref = ref.contacts.back().tau_exit / scene.bending_frequency;
+      const double t_first = r.run.contacts.front().exit_time;
+      const double t_engine = r.run.contacts.back().exit_time;
+      ASSERT_TRUE(r.run.contacts.back().ended);
       report(tag + ".loss_time_s", t_engine,
-             "reference " + fmt(t_ref) + " s, closed form " +
-                 fmt(lost.tau_end / scene.bending_frequency) + " s");
+             "reference " + fmt(t_ref) + " s, closed form (rigid) " +
+                 fmt(lost.tau_end / scene.bending_frequency) + " s; " +
+                 std::to_string(r.run.contacts.size() - 1) + " re-contacts at the release");
+      EXPECT_GT(t_first, (1.0 - kLossTimeTolerance) * t_ref) << "contact lost early";
+      EXPECT_NEAR(t_engine / t_ref, 1.0, exact() ? kExactEngineTolerance : kLossTimeTolerance);
     }
   }
 }
@@ -357,13 +378,15 @@ TEST_P(Conformance, FarTooLargeStepIsDetectedUnhealthy) {
   }
   auto e = make();
   const Scene scene = default_si_scene(base_parameters());
-  // h = 5 T: the wall cannot be resolved, the disk sinks V h = 0.75 x 15.7 mm in one step. Nothing
-  // here looks at h; the observer's checks must find the run unhealthy.
+  // h = 10 T: a whole contact fits in one step; the disk sinks deep before the wall acts (ODE
+  // and Bullet: 13.5 mm against a physical bound of 7.1 mm). Nothing here looks at h; the
+  // observer's checks must find the run unhealthy.
   for (ContactMapping m : {ContactMapping::matched, ContactMapping::textbook}) {
-    const ImpactObservation obs = run_impact(*e, scene, settings_at(scene, 5.0, m), 0.5, 0.0, 0.25);
-    report("large_step.h=5T." + to_string(m) + ".unhealthy", obs.run.health.ok() ? 0.0 : 1.0,
+    const ImpactObservation obs =
+        run_impact(*e, scene, settings_at(scene, 10.0, m), 0.5, 0.0, 0.25, /*steps_before=*/1);
+    report("large_step.h=10T." + to_string(m) + ".unhealthy", obs.run.health.ok() ? 0.0 : 1.0,
            to_string(obs.run.health.issue) + ": " + obs.run.health.reason);
-    EXPECT_FALSE(obs.run.health.ok()) << to_string(m) << " mapping at h = 5 T passed every check";
+    EXPECT_FALSE(obs.run.health.ok()) << to_string(m) << " mapping at h = 10 T passed every check";
     EXPECT_EQ(obs.run.outcome, Outcome::unhealthy);
   }
 }

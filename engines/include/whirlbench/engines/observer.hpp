@@ -144,7 +144,9 @@ class Observer {
   double time_in_contact() const;  // s, current uninterrupted contact (0 when in flight)
   double time_rolling() const;     // s, current uninterrupted rolling in contact (0 otherwise)
   // In flight: whether the closed-form free flight from the latest check never reaches the wall
-  // again (core next_wall_crossing, the sample scaled by R - r and (R - r) omegaB).
+  // again (core next_wall_crossing, the sample scaled by R - r and (R - r) omegaB). A disk that
+  // overlaps the wall and moves outward without a reported force is about to be pushed back (an
+  // engine reports the force from its next solve): that is never a loss.
   bool flight_never_returns() const;
 
   // The outcome in core's vocabulary, from what has been seen:
