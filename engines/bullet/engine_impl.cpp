@@ -63,6 +63,24 @@ std::string format(int x) {
   return std::to_string(x);
 }
 
+// Visits the points the solver used in the last step, in the disk's manifolds. `f(point, sign)`
+// receives sign = +1 when the disk is the manifold's body A (the impulses act on it along +normal
+// and +lateral directions), -1 when it is body B.
+template <class F>
+void for_each_solved_point(const NativeScene& ns, F&& f) {
+  const btCollisionDispatcher& dispatcher = *ns.dispatcher;
+  for (int i = 0; i < dispatcher.getNumManifolds(); ++i) {
+    const btPersistentManifold* m = dispatcher.getManifoldByIndexInternal(i);
+    const bool disk_is_a = m->getBody0() == ns.disk.get();
+    if (!disk_is_a && m->getBody1() != ns.disk.get()) continue;
+    for (int j = 0; j < m->getNumContacts(); ++j) {
+      const btManifoldPoint& pt = m->getContactPoint(j);
+      if (pt.getDistance() > m->getContactProcessingThreshold()) continue;  // as convertContact
+      f(pt, disk_is_a ? 1.0 : -1.0);
+    }
+  }
+}
+
 }  // namespace
 
 std::string bullet_version() {
@@ -230,6 +248,26 @@ void BulletEngine::reset(const Scene& scene, const EngineSettings& settings) {
   steps_ = 0;
   spring_damper_ = sd;
 
+  // The sample at reset. Bullet has applied no force yet, but after every step each point's force
+  // obeys f = K' delta1 + c' d(delta1)/dt at the step's end state (see the top of this file). The
+  // sample at reset reports the same law at the initial state, for the points Bullet's collision
+  // detection finds there, so that a run started in contact is seen in contact from its first
+  // sample, as the reference engine reports it. Friction is left at 0: it is an output of the
+  // solve, not a law of the state. (The detection also primes the manifolds: the first step
+  // detects again from the same positions.)
+  native_->world->performDiscreteCollisionDetection();
+  initial_points_ = 0;
+  initial_normal_force_ = 0.0;
+  for_each_solved_point(*native_, [&](const btManifoldPoint& pt, double sign) {
+    ++initial_points_;
+    const btVector3 n = pt.m_normalWorldOnB * to_bt(sign);  // from the wall towards the disk
+    const btVector3& q = sign > 0 ? pt.getPositionWorldOnA() : pt.getPositionWorldOnB();
+    const btVector3 v_point = disk.getVelocityInLocalPoint(q - disk.getCenterOfMassPosition());
+    const double separation = n.dot(v_point);                     // m/s, > 0 when separating
+    const double depth = -static_cast<double>(pt.getDistance());  // m, > 0 when penetrating
+    initial_normal_force_ += std::max(0.0, sd.stiffness * depth - sd.damping * separation);
+  });
+
   // Provenance: every setting actually used.
   const btScalar wall_k = BT_LARGE_FLOAT;
   const double combined_k =
@@ -313,28 +351,6 @@ void BulletEngine::step() {
   ++steps_;
 }
 
-namespace {
-
-// Visits the points the solver used in the last step, in the disk's manifolds. `f(point, sign)`
-// receives sign = +1 when the disk is the manifold's body A (the impulses act on it along +normal
-// and +lateral directions), -1 when it is body B.
-template <class F>
-void for_each_solved_point(const NativeScene& ns, F&& f) {
-  const btCollisionDispatcher& dispatcher = *ns.dispatcher;
-  for (int i = 0; i < dispatcher.getNumManifolds(); ++i) {
-    const btPersistentManifold* m = dispatcher.getManifoldByIndexInternal(i);
-    const bool disk_is_a = m->getBody0() == ns.disk.get();
-    if (!disk_is_a && m->getBody1() != ns.disk.get()) continue;
-    for (int j = 0; j < m->getNumContacts(); ++j) {
-      const btManifoldPoint& pt = m->getContactPoint(j);
-      if (pt.getDistance() > m->getContactProcessingThreshold()) continue;  // as convertContact
-      f(pt, disk_is_a ? 1.0 : -1.0);
-    }
-  }
-}
-
-}  // namespace
-
 Sample BulletEngine::observe() const {
   Sample s;
   if (!native_) return s;
@@ -372,10 +388,17 @@ Sample BulletEngine::observe() const {
                               pt.m_lateralFrictionDir2 * pt.m_appliedImpulseLateral2;
     impulse_theta += sign * static_cast<double>(lateral.dot(e_theta));
   });
-  s.contact_points = points;
-  s.in_contact = points > 0;
-  s.normal_force = impulse_normal / h_;
-  s.friction_force = impulse_theta / h_;
+  if (steps_ == 0) {  // the sample at reset (see reset())
+    s.contact_points = initial_points_;
+    s.in_contact = initial_points_ > 0;
+    s.normal_force = initial_normal_force_;
+    s.friction_force = 0.0;
+  } else {
+    s.contact_points = points;
+    s.in_contact = points > 0;
+    s.normal_force = impulse_normal / h_;
+    s.friction_force = impulse_theta / h_;
+  }
 
   // Slip of the disk's material point at its surface, facing the wall (core/conventions.hpp):
   // v . e_theta + omega r, which is rho theta_dot - r |omega| for omega < 0. Rolling without slip

@@ -119,7 +119,9 @@ class BulletEngine final : public Engine {
   EngineSettings settings_{};
   double h_ = 0.0;  // s
   long long steps_ = 0;
-  SpringDamper spring_damper_{};  // (K', c') handed to Bullet
+  SpringDamper spring_damper_{};       // (K', c') handed to Bullet
+  int initial_points_ = 0;             // the sample at reset: contact points found there
+  double initial_normal_force_ = 0.0;  // N, the contact law at the initial state (reset())
   std::map<std::string, std::string> used_;
 };
 
