@@ -869,7 +869,21 @@ struct FullModel::Impl {
     }
     std::ostringstream os;
     os << limit << " at tau = " << t_end << " after " << contacts.size() << " contacts; ";
-    if (contact_limit || recent >= 3) {
+    // xi = 0 with contact damping: impacts whose normal speed keeps falling while |v_t| <= 1
+    // (no contact can hold, eq 16) converge onto the grazing orbit. At finite stiffness they do
+    // so slowly (u- falls algebraically once the impacts are too weak to be short compared with
+    // the net inward force), so the limit may come first.
+    bool decaying = p.xi == 0.0 && p.eta > 0.0 && contacts.size() >= 4;
+    for (std::size_t i = contacts.size() >= 4 ? contacts.size() - 3 : 0;
+         decaying && i < contacts.size(); ++i) {
+      decaying = contacts[i].u_minus < contacts[i - 1].u_minus &&
+                 std::abs(contacts[i].v_minus) * p.omega_bar <= 1.0;
+    }
+    if (decaying) {
+      r.outcome = Outcome::grazing_orbit;
+      os << "xi = 0: the impacts' normal speed keeps falling (last u- = " << contacts.back().u_minus
+         << ") with |v-| omega_bar <= 1: converging onto an orbit grazing the wall";
+    } else if (contact_limit || recent >= 3) {
       r.outcome = Outcome::persistent_impacts;
       os << recent << " contacts began in the last quarter of the run: impacts go on";
     } else {

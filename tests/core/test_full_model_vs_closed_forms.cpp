@@ -16,6 +16,7 @@
 #include "whirlbench/core/flight_law.hpp"
 #include "whirlbench/core/full_model.hpp"
 #include "whirlbench/core/impact_law.hpp"
+#include "whirlbench/core/impact_map.hpp"
 #include "whirlbench/core/outcome.hpp"
 #include "whirlbench/core/precession.hpp"
 
@@ -254,6 +255,65 @@ TEST(FullModelVsClosedForms, Eq11UndampedFlightsKeepTheImpactVelocities) {
     const FlightOutcome f = flight_undamped(p.omega_bar, a.u_plus, a.v_plus);
     EXPECT_NEAR(f.tau, b.tau_onset - a.tau_exit, 1.0e-9);
   }
+}
+
+// The impact map of Section 3 (impacts by eqs 7-10, flights by the exact map) against the
+// integrator's sequence of contacts: each impact carries the O(kappa^-1/2) error of the impact
+// law, and so does the sequence of the first few.
+TEST(FullModelVsClosedForms, ImpactSequenceConvergesAsInverseSqrtKappa) {
+  const double mu = 0.2, eta = 0.1, xi = 0.1, omega_bar = 2.0, u0 = 1.0, v0 = 0.5;
+  SequenceOptions so;
+  so.keep_first = 5;
+  const SequenceResult seq = impact_sequence(mu, eta, xi, omega_bar, u0, v0, so);
+  ASSERT_GE(seq.first.size(), 5u);
+  const std::vector<double> kappas{1.0e5, 1.0e6, 1.0e7};
+  std::vector<double> err;
+  for (double kappa : kappas) {
+    const ModelParameters p = params(mu, eta, xi, omega_bar, kappa);
+    FullModel m(p, state_before_impact(p, u0, v0), IntegratorOptions{});
+    m.advance_to(seq.first[4].tau + 0.1);
+    ASSERT_GE(m.contacts().size(), 5u);
+    double worst = 0.0;
+    for (std::size_t i = 0; i < 5; ++i) {
+      const ContactEvent& c = m.contacts()[i];
+      const ImpactRecord& r = seq.first[i];
+      worst = std::max({worst, std::abs(c.u_minus - r.u_minus), std::abs(c.v_minus - r.v_minus),
+                        std::abs(c.tau_onset - r.tau)});
+    }
+    err.push_back(worst);
+  }
+  const OrderFit f = observed_order(kappas, err);
+  expect_order(f, 0.5, "first five impacts");
+  RecordProperty("order_impact_sequence", std::to_string(f.order));
+}
+
+// xi = 0: v tends to the closed-form limit of the impact map (v_inf), here below 1/omega_bar, so
+// the orbit grazes the wall. At finite stiffness the impacts stop shrinking geometrically once
+// they are too weak to be short against the net inward force (u- then falls like a power of the
+// impact count), and the limit is reached with the impact law's error accumulated over the
+// geometric part of the sequence, whose length grows like log(kappa): the observed order is a
+// little below 1/2 (0.42-0.43 measured for kappa = 1e4 to 1e7).
+TEST(FullModelVsClosedForms, UndampedImpactsTendToTheClosedFormLimit) {
+  const double mu = 0.05, eta = 0.1, omega_bar = 1.5, u0 = 1.0, v0 = 0.0;
+  const double v_inf = undamped_limit_velocity(mu, eta, u0, v0);
+  ASSERT_LT(std::abs(v_inf) * omega_bar, 1.0);
+  const std::vector<double> kappas{1.0e4, 1.0e5, 1.0e6};
+  std::vector<double> err;
+  for (double kappa : kappas) {
+    const ModelParameters p = params(mu, eta, 0.0, omega_bar, kappa);
+    IntegratorOptions o;
+    o.tau_max = 600.0;  // ~200 impacts: v has settled to ~2e-5 (it moves by <1e-7 per impact)
+    const ModelResult r = simulate(p, state_before_impact(p, u0, v0), o);
+    EXPECT_EQ(r.outcome, Outcome::grazing_orbit) << r.reason;
+    err.push_back(r.contacts.back().v_minus - v_inf);
+  }
+  expect_one_sign(err, "v_inf");
+  const OrderFit f = observed_order(kappas, err);
+  // Converging: at least a factor 2 per decade (order > 0.3), at most the impact law's 0.5.
+  EXPECT_GT(f.order, 0.3);
+  EXPECT_LT(f.order, 0.5 + std::max(0.02, 3.0 * f.spread));
+  EXPECT_LT(std::abs(err.back()), 1.0e-3);
+  RecordProperty("order_undamped_limit", std::to_string(f.order));
 }
 
 // Sliding precession from a static start (rho' = 0, v_t = Omega_bar_0) against the corrected

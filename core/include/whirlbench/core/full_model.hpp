@@ -17,6 +17,21 @@
 // Grazing (a flight whose largest |z| touches the wall with zero radial speed, to rounding) is a
 // touch, not a contact: no contact is recorded and the flight goes on. With xi = 0 a touch
 // repeats every period: the outcome is grazing_orbit.
+//
+// Outcomes of run() (ModelResult::reason says which rule decided):
+//   loss_of_contact     in flight, and the closed-form flight never reaches the wall again (exact);
+//   rolling_precession  sticking with a positive friction margin mu N - |F*| and |rho'| below
+//                       rolling_speed_tol, held for rolling_hold;
+//   grazing_orbit       xi = 0 and the orbit cannot press on the wall: a touch; or eta > 0,
+//                       omega_bar <= 1 and |v_t| <= 1 at an onset (friction cannot raise |v_t|
+//                       above 1); or u- < grazing_speed_tol with |v_t| <= 1; or, at a limit, u-
+//                       still falling over the last contacts with |v_t| <= 1;
+//   persistent_impacts  a limit reached while impacts go on (max_contacts, or at tau_max with at
+//                       least 3 contacts begun in the last quarter of the run);
+//   undecided           tau_max reached otherwise (e.g. a long sliding or vibrating contact).
+// Contact events are located by sampling each accepted step at 4 points (and its ends): an event
+// function that dips through zero and back within a quarter of an error-controlled step is not
+// seen. Touching events at a phase's start are resolved from the dense output's maximum.
 #pragma once
 
 #include <cstdint>
