@@ -126,7 +126,10 @@ EngineInfo BulletEngine::info() const {
       "contacts are detected at the start of a step: a contact begins one step after the disk "
       "first penetrates, and the solver uses the start-of-step normal",
       "faceted bore: Bullet keeps at most 4 points in a pair's manifold, each with the full "
-      "stiffness, and triangle-mesh normals tilt off the facet normal near triangle edges",
+      "stiffness; the point it solves jumps between neighbouring facets from step to step and "
+      "normals tilt out of the plane near triangle edges",
+      "faceted bore: the disk nearly fills the bore, so its bounding box holds hundreds of "
+      "triangles and a step costs about a hundred times a step on the exact bore",
       "no restitution coefficient: restitution comes from the contact damping alone",
   };
 #ifndef BT_USE_DOUBLE_PRECISION
