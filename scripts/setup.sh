@@ -9,7 +9,7 @@ packages=(
   libeigen3-dev libboost-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   libcli11-dev nlohmann-json3-dev libtomlplusplus-dev libfmt-dev libtbb-dev
-  libbullet-dev libode-dev
+  libbullet-dev libode-dev libmujoco-dev
   gnuplot-nox
   chromium
 )
