@@ -332,8 +332,9 @@ TEST(FlightLaw, CorrectedAppendixBWithPaperFrequencyIsOffByXiSquared) {
 
 TEST(FlightLaw, PrintedEq26VerdictIsOftenWrong) {
   // Over a broad grid, how often the printed impact test (eq 26 with its +2X sin and the
-  // printed Z) agrees with the exact map.
+  // printed Z) agrees with the exact map, and how often it cannot be evaluated at all.
   int right = 0, wrong = 0, not_evaluable = 0;
+  int forward = 0, forward_not_evaluable = 0;  // v+ > 0: forward whirl
   for (int i = 0; i < 10; ++i) {
     const double xi = 0.01 + 0.05 * i;
     for (double w : {0.3, 0.6, 1.0, 1.5, 2.0, 3.0, 4.35, 6.0, 10.0}) {
@@ -341,6 +342,10 @@ TEST(FlightLaw, PrintedEq26VerdictIsOftenWrong) {
         for (int j = 0; j <= 20; ++j) {
           const double v = -2.0 + 0.2 * j;
           const auto printed = whirlbench::appendix_b_printed_predicts_impact(xi, w, u, v);
+          if (v > 1e-9) {
+            ++forward;
+            if (!printed) ++forward_not_evaluable;
+          }
           if (!printed) {
             ++not_evaluable;
             continue;
@@ -353,12 +358,18 @@ TEST(FlightLaw, PrintedEq26VerdictIsOftenWrong) {
   }
   const int total = right + wrong + not_evaluable;
   const double fraction = static_cast<double>(right) / total;
+  const double forward_fraction = static_cast<double>(forward_not_evaluable) / forward;
   std::printf(
       "printed eq 26: right %d, wrong %d, not evaluable %d of %d: %.3f right "
-      "(%.3f of the evaluable)\n",
-      right, wrong, not_evaluable, total, fraction, static_cast<double>(right) / (right + wrong));
-  // The notes report "about a third". A fraction this far from 1 cannot come from rounding.
+      "(%.3f of the evaluable); not evaluable for %.3f of the v+ > 0 flights\n",
+      right, wrong, not_evaluable, total, fraction, static_cast<double>(right) / (right + wrong),
+      forward_fraction);
+  // The notes report "about a third"; measured 0.320. A fraction this far from 1 cannot come
+  // from rounding.
   EXPECT_LT(fraction, 0.6);
+  // Beyond the notes: for forward whirl (v+ > 0) the printed Z is undefined almost always
+  // (B^2 - 4 A Y < 0; measured 0.969 of such flights).
+  EXPECT_GT(forward_fraction, 0.9);
 }
 
 TEST(FlightLaw, PrintedEq28ViolatesEq11) {

@@ -33,8 +33,10 @@
 // test uses the maximum that follows the start in (0, 2 pi]: |z| decreases after the impact, so
 // the first extremum is a minimum and the second a maximum; successive maxima of |z|^2 decrease
 // as e^{-2 xi tau}, so if that one is inside the wall the flight never returns.
-// Finding beyond the notes: as printed, Z is undefined (B^2 - 4 A Y < 0) for most flights with
-// v+ > 0 (at xi = 0 for every v+ > 0 tried), i.e. for the forward-whirl flights that matter.
+// Finding beyond the notes: as printed, Z is undefined (B^2 - 4 A Y < 0) for 97% of flights with
+// v+ > 0 on a broad grid (xi 0.01-0.46, omega_bar 0.3-10, u+ 1e-3-4), i.e. for the forward-whirl
+// flights that lead to precession; where it can be evaluated (mostly v+ < 0) its verdict is right
+// 59% of the time, 32% of all flights (the notes' "about a third").
 #pragma once
 
 #include <optional>
