@@ -17,6 +17,7 @@
 #include <iostream>
 #include <sstream>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "whirlbench/core/errors.hpp"
@@ -369,6 +370,37 @@ TEST_P(Conformance, DeterministicTrajectories) {
   EXPECT_EQ(r1.steps, r2.steps);
   EXPECT_EQ(r1.sample_hash, r2.sample_hash) << "two instances differ";
   EXPECT_EQ(r1.sample_hash, r3.sample_hash) << "a reset does not restore the engine's state";
+}
+
+// An engine that claims thread safety gives the same trajectories when two instances run at
+// once in two threads as when they run one after the other.
+TEST_P(Conformance, ThreadSafeClaimHolds) {
+  if (!info().thread_safe) {
+    GTEST_SKIP() << GetParam()
+                 << " is not thread safe (EngineInfo::thread_safe = false): its runs must be "
+                    "serialised, never two instances stepped at once";
+  }
+  ScaledParameters p = base_parameters();
+  p.mu = 0.2;
+  Scene scene = default_si_scene(p);
+  scene.initial = state_arriving_at_wall(scene, 0.5, 1.0, 0.01);
+  Scene other = scene;
+  other.initial = state_arriving_at_wall(scene, 0.4, 0.5, 0.02);
+  RunOptions opt;
+  opt.duration = 0.1;
+  opt.stop_on_outcome = false;
+  const EngineSettings st = settings_at(scene, 1.0 / 50.0);
+  auto a = make();
+  auto b = make();
+  const std::uint64_t serial_a = run_engine(*a, scene, st, opt).sample_hash;
+  const std::uint64_t serial_b = run_engine(*b, other, st, opt).sample_hash;
+  std::uint64_t parallel_a = 0, parallel_b = 0;
+  std::thread ta([&] { parallel_a = run_engine(*a, scene, st, opt).sample_hash; });
+  std::thread tb([&] { parallel_b = run_engine(*b, other, st, opt).sample_hash; });
+  ta.join();
+  tb.join();
+  EXPECT_EQ(parallel_a, serial_a);
+  EXPECT_EQ(parallel_b, serial_b);
 }
 
 TEST_P(Conformance, FarTooLargeStepIsDetectedUnhealthy) {
