@@ -9,7 +9,9 @@
 //
 // Cost: impacts are a few hundred steps each; the precession holds dominate (two runs of about
 // 1 s of simulated time, 16 000 steps each at h = T/50), so kappa stays at 1e4 and the hold is
-// twice the closed-form escape time of the lost case (eq 24), about 1 s.
+// twice the closed-form escape time of the lost case (eq 24), about 1 s. Measured in Release: the
+// whole suite takes 0.2 s for the reference, 1.5 s for ODE, 3 s for Bullet float32 and 6 s for
+// Bullet (the faceted bore's mesh collisions dominate).
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -62,6 +64,7 @@ constexpr double kSteadyForceTolerance = 1.0e-3;
 // the friction impulse is mu times the normal impulse, whose error is the restitution's
 // (kMatchedRestitutionTolerance of (1 + X) u- = 0.87) times mu = 0.2: 1e-3; doubled for the
 // stick regime, where the engine's velocity-level stick lands within one step of the event.
+// Measured for ODE and Bullet: 1.7e-4 (reverse slip), 6.3e-4 (stick), 4.9e-4 (forward slip).
 constexpr double kTangentialTolerance = 2.0e-3;
 // Time to loss of contact from rolling at 0.95 omega_bar_lim: the slow escape along eq 24 from
 // near its unstable fixed point amplifies small differences at the start; measured 0.1 % for
@@ -229,7 +232,7 @@ TEST_P(Conformance, MatchedMappingInSustainedRolling) {
   report("rolling_normal_force_vs_eq14.h=T/50.matched", balance);
   report("rolling_normal_force_vs_exact.h=T/50.matched", vs_exact);
   report("rolling_penetration_vs_exact.h=T/50.matched", penetration_error,
-         "a static stiffness K' != K shows here");
+         "the matched K' = 1.006 K and the row's view of the turning normal show here");
   EXPECT_NEAR(balance, 0.0, kSteadyForceTolerance);
   EXPECT_NEAR(vs_exact, 0.0, kSteadyForceTolerance);
 }
