@@ -19,14 +19,14 @@ whirlbench_add_gtest(engines_test_contact_mapping SOURCES test_contact_mapping.c
 whirlbench_add_gtest(engines_test_observer SOURCES test_observer.cpp LIBS whirlbench::engines
                      LABELS engines)
 
-# The conformance suite lists its cases from the plugins present when ctest runs (PRE_TEST), so
-# an engine whose plugin appears or disappears gets or loses its own CTest entries.
-add_executable(engines_test_conformance test_conformance.cpp)
-target_link_libraries(engines_test_conformance PRIVATE whirlbench::engines GTest::gtest
-                                                       GTest::gtest_main)
+# The conformance suite: one set of cases per engine plugin in the build tree's plugin folder,
+# listed after the build (gtest_discover_tests). The plugin targets are compiled into the suite as
+# a definition, so that adding or removing an engine rebuilds it and lists its cases anew.
+get_property(plugin_targets GLOBAL PROPERTY WHIRLBENCH_ENGINE_PLUGIN_TARGETS)
+list(JOIN plugin_targets "," plugin_targets)
+whirlbench_add_gtest(engines_test_conformance SOURCES test_conformance.cpp LIBS whirlbench::engines
+                     LABELS "engines;conformance")
 target_compile_definitions(engines_test_conformance PRIVATE
-  WHIRLBENCH_TEST_PLUGIN_DIR="${WHIRLBENCH_PLUGIN_BUILD_DIR}")
-whirlbench_set_warnings(engines_test_conformance)
+  WHIRLBENCH_TEST_PLUGIN_DIR="${WHIRLBENCH_PLUGIN_BUILD_DIR}"
+  WHIRLBENCH_TEST_PLUGIN_TARGETS="${plugin_targets}")
 add_dependencies(engines_test_conformance whirlbench_engine_plugins)
-gtest_discover_tests(engines_test_conformance DISCOVERY_MODE PRE_TEST DISCOVERY_TIMEOUT 60
-                     PROPERTIES LABELS "engines;conformance")

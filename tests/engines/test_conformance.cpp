@@ -515,6 +515,31 @@ TEST_P(Conformance, ReportsWhatItIsAndWhatItUsed) {
             << " precision=" << i.precision << " thread_safe=" << i.thread_safe << "\n";
 }
 
+// Every plugin target of this build loaded and is instantiated above (a plugin that fails to
+// load would otherwise just have no cases).
+TEST(ConformanceSetup, EveryBuiltPluginLoads) {
+  std::string targets = WHIRLBENCH_TEST_PLUGIN_TARGETS;
+  std::vector<std::string> missing;
+  for (std::size_t start = 0; start <= targets.size();) {
+    const std::size_t end = std::min(targets.find(',', start), targets.size());
+    const std::string target = targets.substr(start, end - start);
+    start = end + 1;
+    if (target.empty()) continue;
+    const std::string file = "lib" + target + ".so";
+    bool loaded = false;
+    for (const auto& p : registry().plugins()) {
+      if (p.path.size() >= file.size() &&
+          p.path.compare(p.path.size() - file.size(), file.size(), file) == 0) {
+        loaded = p.loaded;
+        if (!p.loaded) ADD_FAILURE() << target << ": " << p.error;
+      }
+    }
+    if (!loaded) missing.push_back(target);
+  }
+  EXPECT_TRUE(missing.empty()) << missing.size() << " plugin target(s) without a loaded engine, "
+                               << "first: " << (missing.empty() ? "" : missing.front());
+}
+
 INSTANTIATE_TEST_SUITE_P(Engines, Conformance, ::testing::ValuesIn(engine_names()),
                          [](const ::testing::TestParamInfo<std::string>& p) {
                            std::string n = p.param;
