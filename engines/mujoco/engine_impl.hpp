@@ -89,9 +89,14 @@ inline constexpr double kSpinInertiaFactor = 1.0e12;
 inline constexpr double kImpedance = mjMAXIMP;
 // solimp's width (m), midpoint and power: unused with dmin = dmax (a flat impedance), recorded.
 inline constexpr double kImpedanceWidth = 1.0e-3;
-// The Newton solver's tolerance (MuJoCo's default is 1e-8): the single contact is solved in one
-// or two Newton iterations, so a tight tolerance costs nothing.
-inline constexpr double kSolverTolerance = 1.0e-12;
+// The Newton solver's tolerance: 0, i.e. iterate until a step brings no improvement (two to four
+// iterations for the single contact) or solver_iterations is reached. MuJoCo scales its
+// improvement and gradient tests by 1 / (stat.meaninertia nv), and meaninertia, the mean diagonal
+// of the mass matrix, is dominated by the spin hinge's armature (about 1e11 kg m^2 here): with any
+// positive tolerance the solver stops after one iteration with forces that disagree with the
+// accelerations (measured: normal forces of 470 N reported in a rolling contact whose balance is
+// 13.7 N, and a precession that neither decays nor holds).
+inline constexpr double kSolverTolerance = 0.0;
 // A state this far out (positions beyond kBlowUpFactor R, speeds beyond kBlowUpFactor times the
 // scene's speed scale) has blown up: it is reported as NaN and MuJoCo is no longer stepped.
 inline constexpr double kBlowUpFactor = 1.0e6;
