@@ -252,7 +252,10 @@ EngineInfo MujocoEngine::info() const {
       "friction (both variants): MuJoCo 2.2's friction rows use the normal row's damping as "
       "their velocity reference, so sticking is gradual (slip decays as exp(-b t), "
       "b = c/M), not Coulomb's stop within a step, and a rolling disk carries a small steady slip",
-      "sliding friction couples back into the normal force through MuJoCo's soft elliptic cone",
+      "sliding friction couples back into the normal row through MuJoCo's soft elliptic cone "
+      "(a separating push of about mu b |slip| per unit mass): in sliding contact the penetration "
+      "can vanish while a normal force is reported, so sustained sliding contact chatters on the "
+      "wall before it is lost",
       "native variant: the external load (bending spring) acts along the contact normal with "
       "the weight 1 - d = 1e-4 only, so rolling penetration and the release of contact differ "
       "from a Kelvin-Voigt wall; the compensated variant (default) adds J a0 to the normal "

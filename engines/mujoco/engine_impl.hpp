@@ -53,9 +53,16 @@
 // Inside the cone the slip therefore decays as exp(-b t) (b = c/M = 2 eta sqrt(K/M) for the
 // textbook mapping) rather than being stopped within a step as in Coulomb's law: sticking is
 // gradual, and a rolling disk carries a small steady slip (its friction force divided by M b).
-// While sliding, MuJoCo's soft cone couples the friction back into the normal force. Both are
-// properties of MuJoCo 2.2 (a per-friction solreffriction exists only from 2.3.6), measured and
-// reported, not corrected here.
+// While sliding, MuJoCo's soft elliptic cone couples the friction back into the normal row: on
+// the cone's surface the normal residual J a - aref grows by about mu |J_t a - aref_t|, and with
+// aref_t = -b vel_t that is a separating push of about mu b |slip| per unit mass, carried by the
+// reported normal force but not by the spring. Measured in the documented scene (h = T/50,
+// matched): a sliding impact (v- = 1.5 r|omega|) leaves with u+ 1 % low and v+ 0.017 r|omega|
+// high; in the sliding precession below the limit (0.95 omega_bar_lim, slip up to 0.13 r|omega|)
+// the penetration reaches zero at 0.29 s while the reported normal force is still 8 N, and the
+// disk chatters on the wall (about 160 re-contacts) until its loss at 0.510 s (reference
+// 0.519 s). Both are properties of MuJoCo 2.2 (a per-friction solreffriction exists only from
+// 2.3.6), measured and reported, not corrected here.
 //
 // Contact mappings for MuJoCo's own discretisation (per unit effective mass Meff = M; the solref
 // values are -k, -b):
