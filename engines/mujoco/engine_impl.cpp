@@ -266,6 +266,10 @@ EngineInfo MujocoEngine::info() const {
       "bending force explicit: evaluated from the state at the start of each step",
   };
   i.thread_safe = true;  // one mjModel/mjData per instance; the collider reads only its arguments
+  // Not Coulomb: MuJoCo 2.2's friction rows take the normal row's damping as their velocity
+  // reference (gradual sticking, a steady slip while rolling) and its soft elliptic cone pushes
+  // a sliding disk off the wall (engine_impl.hpp, "Friction"; the limitations above).
+  i.coulomb_friction = false;
   return i;
 }
 

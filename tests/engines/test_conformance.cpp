@@ -5,7 +5,11 @@
 // (K = 1e6 N/m, T = pi sqrt(M/K) = 3.14 ms), runs it through the Engine interface and the
 // engine-neutral observer (engines/scenarios.hpp, shared with the bench experiments), and
 // compares with the exact integrator (core FullModel) at the same scene and kappa. Measured
-// numbers are printed as "[measured] ..." lines and recorded as test properties.
+// numbers are printed as "[measured] ..." lines and recorded as test properties. An engine that
+// declares friction other than Coulomb's (EngineInfo::coulomb_friction = false: MuJoCo) has the
+// checks that only Coulomb sticking and sliding can pass measured, printed as "[not asserted]"
+// lines and recorded, not asserted; such a case ends skipped, naming each number, after every
+// other check in it has been asserted.
 //
 // Cost: impacts are a few hundred steps each; the precession holds dominate (two runs of about
 // 1 s of simulated time, 16 000 steps each at h = T/50), so kappa stays at 1e4 and the hold is
@@ -114,6 +118,30 @@ class Conformance : public ::testing::TestWithParam<std::string> {
   EngineInfo info() const { return registry().info(GetParam()); }
   bool exact() const { return info().exact_between_steps; }
 
+  // A check that holds only for Coulomb friction (true sticking inside the cone, sliding at
+  // mu N). For an engine that declares other friction (EngineInfo::coulomb_friction = false) the
+  // number is still measured, recorded and printed, but not asserted; the case then ends in
+  // skip_unasserted(), after every check that does not depend on the friction law has been
+  // asserted. Returns true when the caller should assert.
+  bool coulomb_check(const std::string& key, const std::string& what, double measured,
+                     const std::string& bound) {
+    if (info().coulomb_friction) return true;
+    const std::string note = "measured " + what + " " + fmt(measured, 3) + " against " + bound +
+                             ": not asserted, " + GetParam() + " declares non-Coulomb friction";
+    RecordProperty("not_asserted." + key, note);
+    std::cout << "[not asserted] engine=" << GetParam() << " " << key << ": " << note << "\n";
+    unasserted_.push_back(key + ": " + note);
+    return false;
+  }
+  // Ends the case as skipped, naming every number coulomb_check() did not assert. A failure of
+  // an asserted check still fails the case.
+  void skip_unasserted() {
+    if (unasserted_.empty()) return;
+    std::string all;
+    for (const std::string& n : unasserted_) all += (all.empty() ? "" : "; ") + n;
+    GTEST_SKIP() << all;
+  }
+
   void report(const std::string& key, double value, const std::string& note = "") {
     RecordProperty(key, fmt(value, 8));
     std::cout << "[measured] engine=" << GetParam() << " " << key << "=" << fmt(value, 8)
@@ -139,6 +167,9 @@ class Conformance : public ::testing::TestWithParam<std::string> {
     c.health = stats.health;
     return c;
   }
+
+ private:
+  std::vector<std::string> unasserted_;
 };
 
 // ---- Normal impact ------------------------------------------------------------------------
@@ -251,9 +282,15 @@ TEST_P(Conformance, TangentialMapOneCasePerRegime) {
     double v0;
   };
   // v- < 1 - q: reverse slip; |v- - 1| < q: stick; v- > 1 + q: forward slip (eqs 8-10).
+  // An engine without Coulomb friction (EngineInfo::coulomb_friction = false) is measured in all
+  // three, but its stick and forward-slip checks on the friction's outcome (v+, the sticking
+  // time, and in forward slip u+, which MuJoCo's soft cone couples to the slip) are reported, not
+  // asserted. Reverse slip stays asserted for every engine: it slides at mu N throughout (MuJoCo:
+  // v+ error -4e-4, well inside the tolerance).
   for (const Case& k :
        {Case{"reverse_slip", 0.5}, Case{"stick", 1.05}, Case{"forward_slip", 1.5}}) {
     SCOPED_TRACE(k.regime);
+    const std::string regime = k.regime;
     const ImpactStatistics st =
         measure_impact(*e, scene, settings_at(scene, 1.0 / 50.0), u0, k.v0, 8);
     const ContactEvent ref = reference_impact(scene, u0, k.v0);
@@ -265,13 +302,29 @@ TEST_P(Conformance, TangentialMapOneCasePerRegime) {
                fmt(apply_impact_law(p.mu, p.eta, u0, k.v0).v_plus) + ", q = " + fmt(q));
     report(std::string("tangential_v_plus_phase_spread.") + k.regime,
            st.v_plus_max - st.v_plus_min);
-    EXPECT_NEAR(dv, 0.0, exact() ? kExactEngineTolerance : kTangentialTolerance);
+    const double dv_tolerance = exact() ? kExactEngineTolerance : kTangentialTolerance;
+    if (regime == "reverse_slip" ||
+        coulomb_check("tangential_v_plus_error." + regime, "v+ error", dv,
+                      "tolerance " + fmt(dv_tolerance, 3) + " (units r|omega|)")) {
+      EXPECT_NEAR(dv, 0.0, dv_tolerance);
+    }
     const double du = st.restitution_mean - ref.u_plus / ref.u_minus;
-    EXPECT_NEAR(du, 0.0, exact() ? kExactEngineTolerance : kMatchedRestitutionTolerance);
-    if (std::string(k.regime) == "stick") {
-      EXPECT_GT(st.time_sticking_mean, 0.0) << "the disk should stick during the impact";
+    report(std::string("tangential_restitution_error.") + k.regime, du);
+    const double du_tolerance = exact() ? kExactEngineTolerance : kMatchedRestitutionTolerance;
+    if (regime != "forward_slip" ||
+        coulomb_check("tangential_restitution_error." + regime, "u+/u- error", du,
+                      "tolerance " + fmt(du_tolerance, 3))) {
+      EXPECT_NEAR(du, 0.0, du_tolerance);
+    }
+    if (regime == "stick") {
+      report("tangential_time_sticking_s.stick", st.time_sticking_mean);
+      if (coulomb_check("tangential_time_sticking_s.stick", "time sticking (s)",
+                        st.time_sticking_mean, "the bound > 0")) {
+        EXPECT_GT(st.time_sticking_mean, 0.0) << "the disk should stick during the impact";
+      }
     }
   }
+  skip_unasserted();
 }
 
 // ---- Precession ----------------------------------------------------------------------------
@@ -321,10 +374,20 @@ TEST_P(Conformance, PrecessionKeptAboveAndLostBelowTheLimit) {
              "reference " + fmt(t_ref) + " s, closed form (rigid) " +
                  fmt(lost.tau_end / scene.bending_frequency) + " s; " +
                  std::to_string(r.run.contacts.size() - 1) + " re-contacts at the release");
-      EXPECT_GT(t_first, (1.0 - kLossTimeTolerance) * t_ref) << "contact lost early";
+      report(tag + ".first_contact_end_vs_reference_loss", t_first / t_ref);
+      // An engine without Coulomb friction may be pushed off the wall while sliding (MuJoCo's
+      // soft elliptic cone: engines/mujoco/engine_impl.hpp): reported, not asserted. The final
+      // loss time and the outcome above are still asserted for it.
+      if (coulomb_check(tag + ".first_contact_end_vs_reference_loss",
+                        "end of the first contact / reference loss time", t_first / t_ref,
+                        "the bound > " + fmt(1.0 - kLossTimeTolerance, 3) + " (" +
+                            std::to_string(r.run.contacts.size() - 1) + " re-contacts)")) {
+        EXPECT_GT(t_first, (1.0 - kLossTimeTolerance) * t_ref) << "contact lost early";
+      }
       EXPECT_NEAR(t_engine / t_ref, 1.0, exact() ? kExactEngineTolerance : kLossTimeTolerance);
     }
   }
+  skip_unasserted();
 }
 
 // ---- Invariants, determinism, a step far too large --------------------------------------

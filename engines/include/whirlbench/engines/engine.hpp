@@ -74,6 +74,8 @@ struct EngineInfo {
   // true: the engine integrates exactly between samples (the event-driven reference), so h only
   // sets the sampling; step-size effects (mapping errors, a step too large) do not exist for it.
   bool exact_between_steps = false;
+  bool coulomb_friction = true;  // friction obeys Coulomb's law exactly: true sticking inside the
+                                 // cone, sliding at mu N
 };
 
 class Engine {

@@ -16,7 +16,7 @@
 namespace whirlbench::engines {
 
 // Bump whenever Engine, EngineSettings, Sample, EngineInfo or Scene change layout.
-inline constexpr int kPluginAbiVersion = 2;
+inline constexpr int kPluginAbiVersion = 3;
 
 struct PluginDescriptor {
   int abi_version;
