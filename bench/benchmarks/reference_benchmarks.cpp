@@ -64,9 +64,10 @@ BENCHMARK_CAPTURE(BM_FlightMap, exact, FlightMethod::exact)->MinWarmUpTime(kWarm
 BENCHMARK_CAPTURE(BM_FlightMap, appendix_b, FlightMethod::appendix_b)->MinWarmUpTime(kWarmUp);
 
 // Item: one impact of a sequence (impact law + flight map) in a run of a few hundred impacts from
-// a first impact to the hand-over to continuous contact; "impacts" counts them per run.
+// a first impact to the hand-over to continuous contact; "impacts" counts them per run (289: the
+// restitution X(0.02) = 0.94 takes that many impacts to bring u from 1 to u_min = 1e-8).
 void BM_ImpactSequence(benchmark::State& state) {
-  const double mu = 0.2, eta = 0.2, xi = 0.01, omega_bar = 3.0, u0 = 1.0, v0 = 0.0;
+  const double mu = 0.2, eta = 0.02, xi = 0.01, omega_bar = 3.0, u0 = 1.0, v0 = 0.0;
   SequenceOptions options;
   options.keep_first = 0;
   long long impacts = 0;
@@ -96,18 +97,18 @@ void BM_PrecessionEvolution(benchmark::State& state) {
 BENCHMARK(BM_PrecessionEvolution)->MinWarmUpTime(kWarmUp);
 
 // Item: one contact of the full model (eqs 1-5) at kappa = 1e4 and rtol = 1e-10, integrated
-// exactly through every event from just before a first impact to the outcome; "contacts" counts
-// them per run and the time per iteration is one whole run.
+// exactly through every event from just before a first impact to the outcome (rolling
+// precession, declared after rolling_hold = 50 of sticking); "contacts" counts them per run (57)
+// and the time per iteration is one whole run.
 void BM_Simulate(benchmark::State& state) {
   ModelParameters p;
   p.mu = 0.2;
-  p.eta = 0.2;
+  p.eta = 0.015;
   p.xi = 0.01;
   p.omega_bar = 3.0;
   p.kappa = 1.0e4;
   IntegratorOptions options;
   options.rtol = 1.0e-10;
-  options.max_contacts = static_cast<int>(state.range(0));
   const ModelState start = state_before_impact(p, 1.0, 0.0);
   long long contacts = 0;
   std::size_t per_run = 0;
@@ -120,7 +121,7 @@ void BM_Simulate(benchmark::State& state) {
   state.SetItemsProcessed(contacts);
   state.counters["contacts"] = static_cast<double>(per_run);
 }
-BENCHMARK(BM_Simulate)->Arg(50)->MinWarmUpTime(kWarmUp)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_Simulate)->MinWarmUpTime(kWarmUp)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 }  // namespace whirlbench

@@ -43,10 +43,13 @@ CommandSpec limit_command() {
   Param omegaB =
       optional_real_option("omegaB", "bending frequency omegaB (rad/s), for eq 21", above(0.0));
   omegaB.from_scene = [](const Scene& s) { return s.bending_frequency; };
+  omegaB.scene_field = "bending_frequency";
   Param R = optional_real_option("R", "bore radius R (m), for eq 21", above(0.0));
   R.from_scene = [](const Scene& s) { return s.bore_radius; };
+  R.scene_field = "bore_radius";
   Param r = optional_real_option("r", "disk radius r (m), for eq 21", above(0.0));
   r.from_scene = [](const Scene& s) { return s.disk_radius; };
+  r.scene_field = "disk_radius";
   Param kappa = kappa_param();
   kappa.required = false;
   kappa.help += "; given: the finite-stiffness rolling threshold too";

@@ -100,27 +100,32 @@ Param text_option(std::string option, std::string help, std::vector<std::string>
 Param mu_param() {
   Param p = real_option("mu", "Coulomb friction coefficient mu (eqs 4-5)", at_least(0.0));
   p.from_scene = [](const Scene& s) { return s.friction; };
+  p.scene_field = "friction";
   return p;
 }
 Param eta_param() {
   Param p = real_option("eta", "contact damping ratio eta (eq 3)", unit_interval_open());
   p.from_scene = [](const Scene& s) { return s.contact_damping; };
+  p.scene_field = "contact_damping";
   return p;
 }
 Param xi_param() {
   Param p = real_option("xi", "bending-mode damping ratio xi (eqs 1-2)", unit_interval_open());
   p.from_scene = [](const Scene& s) { return s.bending_damping; };
+  p.scene_field = "bending_damping";
   return p;
 }
 Param omega_bar_param() {
   Param p =
       real_option("omega-bar", "scaled spin omega_bar = r |omega| / ((R - r) omegaB)", above(0.0));
   p.from_scene = [](const Scene& s) { return s.omega_bar(); };
+  p.scene_field = "disk_radius |spin| / ((bore_radius - disk_radius) bending_frequency)";
   return p;
 }
 Param kappa_param() {
   Param p = real_option("kappa", "scaled contact stiffness kappa = K / (M omegaB^2)", above(0.0));
   p.from_scene = [](const Scene& s) { return s.kappa(); };
+  p.scene_field = "contact_stiffness / (mass bending_frequency^2)";
   return p;
 }
 
@@ -595,21 +600,28 @@ void add_command(CLI::App& reference, Action& action, CommandSpec spec) {
     if (p.key() != p.option) names += ",--" + p.key();
     std::string help = p.help + " [" + expected_text(p) + "]";
     if (p.default_value) help += " (default " + scalar_text(*p.default_value) + ")";
-    if (p.from_scene) help += " (scene: derived)";
+    if (p.from_scene) help += " (--scene: " + p.scene_field + ")";
     CLI::Option* opt = nullptr;
     if (p.kind == Kind::flag) {
       opt = sub->add_flag_callback(
           names, [s = state.get(), i] { s->flag_values[i] = true; }, help);
     } else {
       opt = sub->add_option(names, state->raw[i], help);
+      opt->type_name(p.kind == Kind::integer ? "N"
+                     : p.output_file         ? "FILE"
+                     : p.kind == Kind::text  ? "TEXT"
+                                             : "X");
     }
     state->options.push_back(opt);
   }
   sub->add_option("--scene", state->scene_path,
-                  "scene file (TOML, SI) supplying the parameters; explicit options override it");
-  sub->add_option("--format", state->format, "output: json (default) or table");
+                  "scene file (TOML, SI) supplying the parameters; explicit options override it")
+      ->type_name("FILE");
+  sub->add_option("--format", state->format, "output: json (default) or table")
+      ->type_name("json|table");
   sub->add_option("--grid", state->grid,
                   "KEY=LO:HI:N or KEY=A,B,...: one output line per point of the cartesian product")
+      ->type_name("KEY=LO:HI:N")
       ->expected(1)
       ->take_all();
   sub->add_flag("--batch", state->batch,

@@ -61,6 +61,7 @@ struct Param {
   bool required = true;               // false: may be absent (the check decides)
   std::vector<std::string> choices;   // Kind::text: the allowed values (empty: any text)
   std::function<double(const Scene&)> from_scene;  // the value a scene file supplies, if any
+  std::string scene_field;                         // which scene field(s) it comes from (help)
   bool output_file = false;  // a file the command writes: never a --grid axis nor common to --batch
 
   std::string key() const;  // the JSON name: option with '-' -> '_'

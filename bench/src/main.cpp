@@ -26,26 +26,26 @@ int main(int argc, char** argv) {
   } catch (const CLI::CallForVersion& e) {
     return app.exit(e);
   } catch (const CLI::ParseError& e) {
-    std::cerr << "whirlbench: " << e.what() << "\n";
+    std::cerr << "whirlbench: " << one_line(e.what()) << "\n";
     return kExitBadInput;
   } catch (const whirlbench::InvalidParameter& e) {
-    std::cerr << "whirlbench: " << e.what() << "\n";
+    std::cerr << "whirlbench: " << one_line(e.what()) << "\n";
     return kExitBadInput;
   } catch (const BadInput& e) {
-    std::cerr << "whirlbench: " << e.what() << "\n";
+    std::cerr << "whirlbench: " << one_line(e.what()) << "\n";
     return kExitBadInput;
   }
   if (!action) return kExitOk;
   try {
     return action();
   } catch (const whirlbench::InvalidParameter& e) {
-    std::cerr << "whirlbench: " << e.what() << "\n";
+    std::cerr << "whirlbench: " << one_line(e.what()) << "\n";
     return kExitBadInput;
   } catch (const BadInput& e) {
-    std::cerr << "whirlbench: " << e.what() << "\n";
+    std::cerr << "whirlbench: " << one_line(e.what()) << "\n";
     return kExitBadInput;
   } catch (const std::exception& e) {
-    std::cerr << "whirlbench: error: " << e.what() << "\n";
+    std::cerr << "whirlbench: error: " << one_line(e.what()) << "\n";
     return kExitFailed;
   }
 }

@@ -359,6 +359,23 @@ TEST_F(ReferenceCli, SceneSuppliesParametersAndOptionsOverride) {
             *precession_limit_si(0.27, 0.05, s.bending_frequency, s.bore_radius, s.disk_radius));
 }
 
+TEST_F(ReferenceCli, SimulateStartsFromTheScenesInitialState) {
+  Scene s;  // the documented default scene: omega_bar = 2, kappa = 1e4
+  // Inside the bore (rho = (R - r) / 2), moving out fast enough to reach the wall.
+  s.initial = InitialState{0.05, 0.3, 2.0, 4.0};
+  const fs::path scene = write_scene(s);
+  const json j =
+      ok({"reference", "simulate", "--scene", scene.string(), "--tau-max", "5"}).parsed();
+  EXPECT_EQ(j.at("start"), "scene_initial");
+  IntegratorOptions o;
+  o.tau_max = 5.0;
+  const ModelResult r = simulate(cli::model_parameters(s), cli::scaled_initial_state(s), o);
+  EXPECT_EQ(j.at("outcome").get<std::string>(), std::string(to_string(r.outcome)));
+  EXPECT_EQ(j.at("contacts").get<std::size_t>(), r.contacts.size());
+  EXPECT_EQ(j.at("tau_end").get<double>(), r.tau_end);
+  EXPECT_GT(r.contacts.size(), 0u) << "the start was meant to reach the wall";
+}
+
 TEST_F(ReferenceCli, BadInputExitsTwoWithOneLineAndNothingOnStdout) {
   expect_refused({"reference", "restitution", "--eta", "1"}, "--eta");
   expect_refused({"reference", "restitution", "--eta", "abc"}, "--eta");
