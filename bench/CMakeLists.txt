@@ -23,10 +23,23 @@ if(TARGET whirlbench::engines)
   target_link_libraries(whirlbench_cli PUBLIC whirlbench::engines)
 endif()
 whirlbench_set_warnings(whirlbench_cli)
+# libpng (optional): the report checks that every gnuplot image drew something, and the report
+# test decodes the browser's screenshot.
+find_package(PNG QUIET)
+if(PNG_FOUND)
+  target_link_libraries(whirlbench_cli PUBLIC PNG::PNG)
+  target_compile_definitions(whirlbench_cli PUBLIC WHIRLBENCH_HAVE_PNG=1)
+else()
+  message(STATUS "whirlbench: libpng not found, plot images are embedded unchecked")
+endif()
 
 add_executable(whirlbench src/main.cpp)
 target_link_libraries(whirlbench PRIVATE whirlbench_cli)
 whirlbench_set_warnings(whirlbench)
+# `whirlbench run` loads the plugins from the build tree: build them with the executable.
+if(TARGET whirlbench_engine_plugins)
+  add_dependencies(whirlbench whirlbench_engine_plugins)
+endif()
 install(TARGETS whirlbench RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 
 # Google Benchmark cases (speed is measured here, never in unit tests).

@@ -1,6 +1,303 @@
-// Placeholder until the harness lands: registers nothing.
+// `whirlbench list | engines | run | report | merge | compare` and the hidden `worker`.
 #include "common/commands.hpp"
 
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <map>
+#include <set>
+
+#include "harness/experiment.hpp"
+#include "harness/report.hpp"
+#include "harness/results.hpp"
+#include "harness/runner.hpp"
+#include "whirlbench/core/errors.hpp"
+#include "whirlbench/engines/registry.hpp"
+
 namespace whirlbench::cli {
-void register_harness_commands(CLI::App&, Action&) {}
+namespace {
+
+using harness::json;
+namespace fs = std::filesystem;
+
+std::string invocation() {
+  std::ifstream in("/proc/self/cmdline", std::ios::binary);
+  std::string all((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  std::string out;
+  bool first = true;
+  std::size_t start = 0;
+  while (start < all.size()) {
+    auto end = all.find('\0', start);
+    if (end == std::string::npos) end = all.size();
+    std::string arg = all.substr(start, end - start);
+    if (first) {
+      arg = fs::path(arg).filename().string();
+      first = false;
+    }
+    out += (out.empty() ? "" : " ") + arg;
+    start = end + 1;
+  }
+  return out;
+}
+
+int list_command() {
+  std::printf(
+      "Experiments (run with `whirlbench run NAME ...`; parameters take --set NAME.KEY=VALUE "
+      "or a [NAME] table in --config FILE):\n\n");
+  for (const auto& e : harness::experiments()) {
+    std::printf("%s\n  %s\n", e->name().c_str(), e->description().c_str());
+    for (const auto& p : e->parameters()) {
+      std::printf("    %-18s default %s, quick %s%s%s  %s\n", p.name.c_str(),
+                  p.default_value.dump().c_str(), p.quick_value.dump().c_str(),
+                  p.unit.empty() || p.unit == "1" ? "" : " ", p.unit == "1" ? "" : p.unit.c_str(),
+                  p.description.c_str());
+    }
+    for (const auto& t : e->tolerances()) {
+      std::printf("    tolerance %s = %s %s%s: %s\n", t.name.c_str(),
+                  harness::fmt_g(t.value).c_str(), t.unit.c_str(),
+                  t.gating ? "" : " (informational)", t.reason.c_str());
+    }
+    std::printf("\n");
+  }
+  std::printf("scene (common to every experiment, table [scene]):\n");
+  for (const auto& p : harness::scene_parameters()) {
+    std::printf("    %-18s default %s %s  %s\n", p.name.c_str(), p.default_value.dump().c_str(),
+                p.unit == "1" ? "" : p.unit.c_str(), p.description.c_str());
+  }
+  return kExitOk;
+}
+
+int engines_command() {
+  const auto reg = engines::Registry::discover();
+  std::printf("Search path (WHIRLBENCH_ENGINE_PATH, build tree, install tree):\n");
+  for (const auto& d : reg.search_path()) std::printf("  %s\n", d.c_str());
+  std::printf("\n");
+  if (reg.plugins().empty()) std::printf("No plugin found.\n");
+  for (const auto& p : reg.plugins()) {
+    if (!p.loaded) {
+      std::printf("%-12s NOT LOADED  %s\n             why: %s\n",
+                  p.name.empty() ? "?" : p.name.c_str(), p.path.c_str(), p.error.c_str());
+      continue;
+    }
+    std::string variants;
+    for (const auto& v : p.info.variants) variants += (variants.empty() ? "" : ", ") + v;
+    std::printf("%-12s version %s, precision %s, variants: %s%s\n             %s\n",
+                p.info.name.c_str(), p.info.version.c_str(), p.info.precision.c_str(),
+                variants.empty() ? "(none)" : variants.c_str(),
+                p.info.thread_safe ? "" : " (not thread safe: run in worker processes)",
+                p.path.c_str());
+    for (const auto& l : p.info.limitations) std::printf("             cannot: %s\n", l.c_str());
+  }
+  return kExitOk;
+}
+
+int report_command(const std::string& dir) {
+  const json doc = harness::load_document(dir);
+  harness::write_report(dir, doc);
+  std::fprintf(stderr, "whirlbench: wrote %s and %s\n", (fs::path(dir) / "report.html").c_str(),
+               (fs::path(dir) / "summary.md").c_str());
+  return harness::exit_status(doc.at("cases"));
+}
+
+int merge_command(const std::string& out, const std::vector<std::string>& dirs) {
+  if (dirs.empty()) throw InvalidParameter("merge", "no input", "at least one results directory");
+  std::vector<json> docs;
+  for (const auto& d : dirs) docs.push_back(harness::load_document(d));
+  if (fs::exists(out) && !fs::is_directory(out)) {
+    throw InvalidParameter("merge OUT", out, "a directory (it exists as a file)");
+  }
+  // Every slice must come from the same plan: same experiments and parameters.
+  std::map<std::string, json> exps;
+  std::vector<std::string> exp_order;
+  for (std::size_t k = 0; k < docs.size(); ++k) {
+    for (const auto& e : docs[k].at("experiments")) {
+      const std::string name = e.at("name").get<std::string>();
+      const json key = {{"params", e.at("params")}, {"scene_params", e.at("scene_params")}};
+      if (!exps.count(name)) {
+        exps[name] = key;
+        exp_order.push_back(name);
+      } else if (exps[name] != key) {
+        throw InvalidParameter("merge", dirs[k],
+                               "results of the same plan (experiment " + name +
+                                   " has other parameters than in " + dirs[0] + ")");
+      }
+    }
+  }
+  std::map<std::string, json> by_id;
+  for (std::size_t k = 0; k < docs.size(); ++k) {
+    for (const auto& r : docs[k].at("cases")) {
+      const std::string id = r.at("id").get<std::string>();
+      if (!by_id.count(id)) by_id[id] = r;
+    }
+  }
+  std::vector<harness::ExperimentPlan> plans;
+  for (const auto& e : harness::experiments()) {
+    if (!exps.count(e->name())) continue;
+    plans.push_back({e.get(), exps[e->name()].at("params"), exps[e->name()].at("scene_params")});
+  }
+  std::vector<json> records;
+  for (auto& [id, r] : by_id) {
+    harness::write_file_atomic(fs::path(out) / "cases" / (id + ".json"), r.dump(1) + "\n");
+    records.push_back(r);
+  }
+  json sources = json::array();
+  for (std::size_t k = 0; k < docs.size(); ++k) {
+    sources.push_back({{"dir", dirs[k]}, {"run", docs[k].value("run", json::object())}});
+  }
+  json run_info = {{"date", harness::iso_date_utc()},
+                   {"command", invocation()},
+                   {"merged_from", sources},
+                   {"cases_planned", records.size()}};
+  const json doc = harness::build_document(docs.front().at("provenance"), run_info, plans, records);
+  harness::write_document(out, doc);
+  try {
+    harness::write_report(out, doc);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "whirlbench: the report could not be written: %s\n", e.what());
+  }
+  std::fprintf(stderr, "whirlbench: merged %zu cases from %zu result sets into %s\n",
+               records.size(), docs.size(), out.c_str());
+  return harness::exit_status(doc.at("cases"));
+}
+
+// The scale a change in a case's headline error is measured against: the tolerance of its first
+// gating check, else the old error's magnitude.
+double change_scale(const json& rec) {
+  for (const auto& c : rec.at("checks")) {
+    if (c.value("gating", true) && c.at("tolerance").is_number())
+      return c.at("tolerance").get<double>();
+  }
+  const double e = harness::number_at(rec.at("errors"), "primary");
+  return std::isfinite(e) && e != 0.0 ? std::abs(e) : 1.0;
+}
+
+int compare_command(const std::string& old_dir, const std::string& new_dir, double threshold) {
+  if (!(threshold >= 0.0)) throw InvalidParameter("--threshold", threshold, "[0, inf)");
+  const json a = harness::load_document(old_dir), b = harness::load_document(new_dir);
+  std::map<std::string, json> old_by_id, new_by_id;
+  for (const auto& r : a.at("cases")) old_by_id[r.at("id").get<std::string>()] = r;
+  for (const auto& r : b.at("cases")) new_by_id[r.at("id").get<std::string>()] = r;
+  int changed = 0, same = 0;
+  auto describe = [](const json& r) {
+    return r.at("experiment").get<std::string>() + " " + r.at("engine").get<std::string>() + " " +
+           r.at("label").get<std::string>();
+  };
+  for (const auto& [id, o] : old_by_id) {
+    const auto it = new_by_id.find(id);
+    if (it == new_by_id.end()) {
+      std::printf("removed  %s  %s (%s)\n", id.c_str(), describe(o).c_str(),
+                  o.at("status").get<std::string>().c_str());
+      ++changed;
+      continue;
+    }
+    const json& n = it->second;
+    std::string what;
+    if (o.at("status") != n.at("status")) {
+      what += "status " + o.at("status").get<std::string>() + " -> " +
+              n.at("status").get<std::string>();
+    }
+    const double eo = harness::number_at(o.at("errors"), "primary");
+    const double en = harness::number_at(n.at("errors"), "primary");
+    const double scale = change_scale(o);
+    const bool moved = (std::isfinite(eo) != std::isfinite(en)) ||
+                       (std::isfinite(eo) && std::abs(en - eo) > threshold * scale);
+    if (moved) {
+      what += std::string(what.empty() ? "" : "; ") + "error " + harness::fmt_g(eo) + " -> " +
+              harness::fmt_g(en) + " (scale " + harness::fmt_g(scale) + ")";
+    }
+    if (what.empty()) {
+      ++same;
+      continue;
+    }
+    std::printf("changed  %s  %s: %s\n", id.c_str(), describe(n).c_str(), what.c_str());
+    ++changed;
+  }
+  for (const auto& [id, n] : new_by_id) {
+    if (!old_by_id.count(id)) {
+      std::printf("added    %s  %s (%s)\n", id.c_str(), describe(n).c_str(),
+                  n.at("status").get<std::string>().c_str());
+      ++changed;
+    }
+  }
+  std::printf("%d case%s changed, %d unchanged (threshold %s of each case's tolerance)\n", changed,
+              changed == 1 ? "" : "s", same, harness::fmt_g(threshold).c_str());
+  return changed ? kExitFailed : kExitOk;
+}
+
+}  // namespace
+
+void register_harness_commands(CLI::App& app, Action& action) {
+  app.add_subcommand("list", "List the experiments, their parameters and tolerances")
+      ->callback([&action] { action = list_command; });
+  app.add_subcommand("engines", "List the engine plugins found (and why any failed to load)")
+      ->callback([&action] { action = engines_command; });
+
+  auto opts = std::make_shared<harness::RunOptions>();
+  auto shard = std::make_shared<std::string>("1/1");
+  auto no_report = std::make_shared<bool>(false);
+  auto* run =
+      app.add_subcommand("run", "Run experiments (default: all) on engines (default: all found)");
+  run->add_option("experiments", opts->experiments, "Experiments to run (see `whirlbench list`)");
+  run->add_option("--engines", opts->engines, "Engines: name, name:variant, name:* (comma list)")
+      ->delimiter(',');
+  run->add_option("--config", opts->config_file, "Scenario file (TOML, SI units)");
+  run->add_option("--set", opts->sets, "Override TABLE.KEY=VALUE (repeatable)");
+  run->add_option("--out", opts->out, "Output directory")->capture_default_str();
+  run->add_option("--jobs,-j", opts->jobs, "Worker processes (default: number of cores)");
+  run->add_flag("--quick", opts->quick, "The quick suite: shrunken grids (well under a minute)");
+  run->add_flag("--resume", opts->resume, "Skip cases already finished in --out");
+  run->add_option("--shard", *shard, "Run slice K of N (K/N), deterministic; join with merge");
+  run->add_option("--case", opts->only_cases, "Run only the case with this id (repeatable)");
+  run->add_option("--case-timeout", opts->case_timeout_s, "Seconds before a case is stopped")
+      ->capture_default_str();
+  run->add_flag("--no-report", *no_report, "Do not write report.html and summary.md");
+  run->callback([&action, opts, shard, no_report] {
+    action = [opts, shard, no_report] {
+      harness::RunOptions o = *opts;
+      harness::parse_shard(*shard, o.shard_k, o.shard_n);
+      o.report = !*no_report;
+      o.command_line = invocation();
+      return harness::run_command(o);
+    };
+  });
+
+  auto report_dir = std::make_shared<std::string>();
+  auto* rep = app.add_subcommand("report",
+                                 "Write DIR/report.html and DIR/summary.md from DIR/results.json");
+  rep->add_option("dir", *report_dir, "Results directory")->required();
+  rep->callback(
+      [&action, report_dir] { action = [report_dir] { return report_command(*report_dir); }; });
+
+  auto merge_out = std::make_shared<std::string>();
+  auto merge_in = std::make_shared<std::vector<std::string>>();
+  auto* mer = app.add_subcommand("merge", "Join result sets (shards) into OUT, with its report");
+  mer->add_option("out", *merge_out, "Output directory")->required();
+  mer->add_option("dirs", *merge_in, "Result directories")->required();
+  mer->callback([&action, merge_out, merge_in] {
+    action = [merge_out, merge_in] { return merge_command(*merge_out, *merge_in); };
+  });
+
+  auto cmp_old = std::make_shared<std::string>(), cmp_new = std::make_shared<std::string>();
+  auto threshold = std::make_shared<double>(0.1);
+  auto* cmp = app.add_subcommand(
+      "compare", "List cases whose status or error changed between two result sets");
+  cmp->add_option("old", *cmp_old, "Old results directory")->required();
+  cmp->add_option("new", *cmp_new, "New results directory")->required();
+  cmp->add_option(
+         "--threshold", *threshold,
+         "A change counts when the error moves by more than this fraction of the case's tolerance")
+      ->capture_default_str();
+  cmp->callback([&action, cmp_old, cmp_new, threshold] {
+    action = [cmp_old, cmp_new, threshold] {
+      return compare_command(*cmp_old, *cmp_new, *threshold);
+    };
+  });
+
+  auto* worker = app.add_subcommand("worker", "");
+  worker->group("");  // hidden: the runner's worker processes
+  worker->callback([&action] { action = harness::worker_main; });
+}
+
 }  // namespace whirlbench::cli

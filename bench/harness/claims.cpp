@@ -1,0 +1,210 @@
+// The report's "paper claims" section, computed from a run's summaries (onset and evolution):
+// each claim of the paper's abstract and Section 5 with what the rigid closed forms, the
+// reference integrator at the same kappa and each engine show.
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <set>
+
+#include "harness/report.hpp"
+#include "harness/report_builder.hpp"
+
+namespace whirlbench::harness {
+namespace {
+
+const json* experiment(const json& doc, const std::string& name) {
+  for (const auto& e : doc.at("experiments")) {
+    if (e.at("name") == name) return &e;
+  }
+  return nullptr;
+}
+
+// Onset thresholds grouped by source: {source -> {(start, fixed value) -> [(varied, threshold)]}}.
+// vary = "mu" groups by xi; vary = "xi" groups by mu. Rolling starts only (the threshold on
+// omega_bar, eq 20's subject).
+using Series = std::map<double, std::vector<std::pair<double, double>>>;
+
+std::map<std::string, Series> onset_series(const json& rows, const std::string& vary) {
+  std::map<std::string, Series> out;
+  std::set<std::string> ref_done;
+  const std::string fixed = vary == "mu" ? "xi" : "mu";
+  for (const auto& r : rows) {
+    if (r.at("start") != "rolling") continue;
+    const double f = r.at(fixed).get<double>(), v = r.at(vary).get<double>();
+    const std::string src =
+        r.at("engine").get<std::string>() +
+        (r.at("engine") == "reference" ? std::string()
+                                       : std::string(" ") + r.at("setting").get<std::string>());
+    out[src][f].push_back({v, number_at(r, "threshold")});
+    const std::string rk = fmt_g(f) + "/" + fmt_g(v);
+    if (!ref_done.count(rk)) {
+      ref_done.insert(rk);
+      out["reference integrator"][f].push_back({v, number_at(r, "reference")});
+      out["eq 20 (rigid limit)"][f].push_back({v, r.at("eq20").get<double>()});
+    }
+  }
+  return out;
+}
+
+// "decreasing"/"increasing"/"flat"/"mixed" over each group; the evidence as text.
+std::pair<std::string, std::string> monotone(const Series& s, const std::string& vary,
+                                             const std::string& fixed) {
+  bool any = false, all_dec = true, all_inc = true;
+  std::string evidence;
+  for (auto [f, pts] : s) {
+    std::sort(pts.begin(), pts.end());
+    if (pts.size() < 2) continue;
+    any = true;
+    std::string e = fixed + " " + fmt_g(f) + ": ";
+    for (std::size_t i = 0; i < pts.size(); ++i) {
+      e += (i ? " -> " : "") + fmt_g(pts[i].second, 4);
+      if (i && !(pts[i].second < pts[i - 1].second)) all_dec = false;
+      if (i && !(pts[i].second > pts[i - 1].second)) all_inc = false;
+    }
+    e += " as " + vary + " " + fmt_g(pts.front().first) + " -> " + fmt_g(pts.back().first);
+    evidence += (evidence.empty() ? "" : "; ") + e;
+  }
+  if (!any) return {"no data", "needs at least two values of " + vary + " in the onset grid"};
+  return {all_dec ? "decreasing" : all_inc ? "increasing" : "mixed", evidence};
+}
+
+json trend_findings(const json* evo, const std::string& parameter, const std::string& favoured) {
+  json out = json::array();
+  if (!evo) return out;
+  for (const auto& t : evo->at("summary").at("trends")) {
+    if (t.at("parameter") != parameter) continue;
+    for (const auto& s : t.at("sources")) {
+      const std::string dir = s.at("direction").get<std::string>();
+      std::string fr;
+      for (std::size_t i = 0; i < s.at("precession_fraction").size(); ++i) {
+        const auto& f = s.at("precession_fraction")[i];
+        fr += (i ? ", " : "") + parameter + "=" + fmt_g(t.at("values")[i].get<double>()) + ": " +
+              (f.is_number() ? fmt_g(f.get<double>(), 3) : std::string("n/a"));
+      }
+      const std::string verdict = dir == favoured                      ? "supports"
+                                  : dir == "flat"                      ? "no effect seen"
+                                  : dir == "mixed" || dir == "no data" ? dir
+                                                                       : "contradicts";
+      out.push_back(json{{"source", s.at("source").get<std::string>() + " (evolution)"},
+                         {"verdict", verdict},
+                         {"evidence", "precession fraction over " +
+                                          std::to_string(t.at("grid_states").get<std::size_t>()) +
+                                          " initial states: " + fr + " (" + dir + ")"}});
+    }
+  }
+  return out;
+}
+
+json onset_findings(const json* onset, const std::string& vary, const std::string& wanted) {
+  json out = json::array();
+  if (!onset) return out;
+  const std::string fixed = vary == "mu" ? "xi" : "mu";
+  for (const auto& [src, s] : onset_series(onset->at("summary").at("thresholds"), vary)) {
+    const auto [dir, evidence] = monotone(s, vary, fixed);
+    const std::string verdict = dir == wanted                        ? "supports"
+                                : dir == "no data" || dir == "mixed" ? dir
+                                                                     : "contradicts";
+    out.push_back(json{{"source", src + " (onset)"},
+                       {"verdict", verdict},
+                       {"evidence", "threshold on omega_bar " + evidence}});
+  }
+  return out;
+}
+
+void append(json& into, const json& more) {
+  for (const auto& m : more) into.push_back(m);
+}
+
+}  // namespace
+
+json paper_claims(const json& doc) {
+  const json* onset = experiment(doc, "onset");
+  const json* evo = experiment(doc, "evolution");
+  json claims = json::array();
+
+  json f1 = json::array();
+  append(f1, onset_findings(onset, "mu", "decreasing"));
+  append(f1, trend_findings(evo, "mu", "increasing"));
+  claims.push_back(json{{"claim", "Friction favours precession"},
+                        {"how",
+                         "Onset: the threshold on omega_bar falls as mu rises (xi fixed). "
+                         "Evolution: the fraction of initial impact states that end in rolling "
+                         "precession rises with mu (other parameters at Fig 6's base)."},
+                        {"findings", f1}});
+
+  json f2 = trend_findings(evo, "eta", "increasing");
+  claims.push_back(json{{"claim", "Contact damping favours precession"},
+                        {"how",
+                         "Evolution: the precession fraction rises with eta. (eta does not "
+                         "enter eq 20: it acts only through the way impacts accumulate into "
+                         "contact.)"},
+                        {"findings", f2}});
+
+  json f3 = trend_findings(evo, "omegaB_over_omega", "decreasing");
+  claims.push_back(json{{"claim", "Bending stiffness opposes precession"},
+                        {"how",
+                         "Evolution: the precession fraction falls as omegaB/omega rises. (By "
+                         "eq 21 the dimensional spin threshold is proportional to omegaB.)"},
+                        {"findings", f3}});
+
+  json f4 = json::array();
+  append(f4, onset_findings(onset, "xi", "increasing"));
+  append(f4, trend_findings(evo, "xi", "decreasing"));
+  claims.push_back(json{{"claim", "Bending damping opposes precession"},
+                        {"how",
+                         "Onset: the threshold rises with xi (mu fixed). Evolution: the "
+                         "precession fraction falls as xi rises."},
+                        {"findings", f4}});
+
+  json f5 = json::array();
+  if (onset) {
+    std::map<std::string, std::vector<double>> dev;
+    std::map<std::string, std::string> worst;
+    std::set<std::string> ref_done;
+    for (const auto& r : onset->at("summary").at("thresholds")) {
+      const double lim = r.at("eq20").get<double>();
+      const std::string start = r.at("start").get<std::string>();
+      const std::string src =
+          r.at("engine").get<std::string>() +
+          (r.at("engine") == "reference" ? std::string()
+                                         : std::string(" ") + r.at("setting").get<std::string>()) +
+          " (" + start + " start)";
+      dev[src].push_back(number_at(r, "threshold") / lim - 1.0);
+      const std::string rk =
+          start + fmt_g(r.at("mu").get<double>()) + "/" + fmt_g(r.at("xi").get<double>());
+      if (!ref_done.count(rk)) {
+        ref_done.insert(rk);
+        dev["reference integrator (" + start + " start)"].push_back(
+            number_at(r, "reference") / lim - 1.0);
+      }
+    }
+    for (const auto& [src, d] : dev) {
+      double m = 0.0;
+      bool finite = !d.empty();
+      for (double x : d) {
+        if (!std::isfinite(x))
+          finite = false;
+        else
+          m = std::max(m, std::abs(x));
+      }
+      // 2 %: twice the onset experiment's 1 % tolerance, beyond the O(1/kappa) stiffness shift.
+      const std::string verdict = !finite     ? "not bracketed everywhere"
+                                  : m <= 0.02 ? "supports"
+                                              : "deviates";
+      f5.push_back(
+          json{{"source", src},
+               {"verdict", verdict},
+               {"evidence", "largest |threshold / eq 20 - 1| over " + std::to_string(d.size()) +
+                                " (mu, xi) points: " + fmt_g(100.0 * m, 3) + " %"}});
+    }
+  }
+  claims.push_back(json{{"claim", "Eq 20 is the onset of precession"},
+                        {"how",
+                         "Onset: each bisected threshold against eq 20, omega_bar_lim = xi/mu + "
+                         "sqrt(1 + (xi/mu)^2); 'supports' when every point is within 2 % (the "
+                         "finite-stiffness shift is O(1/kappa))."},
+                        {"findings", f5}});
+  return claims;
+}
+
+}  // namespace whirlbench::harness

@@ -1,0 +1,168 @@
+#include "harness/experiment.hpp"
+
+#include <cmath>
+
+#include "whirlbench/core/errors.hpp"
+
+namespace whirlbench::harness {
+
+json Case::canonical_json() const {
+  return json{{"experiment", experiment},      {"engine", engine.name},
+              {"variant", engine.variant},     {"scene", to_json(scene)},
+              {"settings", to_json(settings)}, {"params", params}};
+}
+
+std::string Case::id() const {
+  return stable_id(canonical_json());
+}
+
+Case Case::from_json(const json& j) {
+  Case c;
+  c.experiment = j.at("experiment").get<std::string>();
+  c.engine.name = j.at("engine").get<std::string>();
+  c.engine.variant = j.at("variant").get<std::string>();
+  c.scene = scene_from_json(j.at("scene"));
+  c.settings = settings_from_json(j.at("settings"));
+  c.params = j.at("params");
+  if (j.contains("label")) c.label = j.at("label").get<std::string>();
+  if (j.contains("order")) c.order = j.at("order").get<int>();
+  return c;
+}
+
+bool Check::passed() const {
+  return std::isfinite(value) && std::abs(value) <= tolerance;
+}
+
+json Check::to_json() const {
+  return json{{"name", name},      {"value", number(value)}, {"tolerance", tolerance},
+              {"unit", unit},      {"reason", reason},       {"gating", gating},
+              {"passed", passed()}};
+}
+
+void CaseResult::finalise() {
+  if (status == "skipped" || status == "unhealthy") return;
+  if (health.is_object() && health.value("issue", std::string("none")) != "none") {
+    status = "unhealthy";
+    if (reason.empty()) reason = health.value("reason", std::string());
+    return;
+  }
+  status = "passed";
+  std::string failed;
+  for (const auto& c : checks) {
+    if (c.gating && !c.passed()) failed += (failed.empty() ? "" : ", ") + c.name;
+  }
+  if (!failed.empty()) {
+    status = "failed";
+    reason = "outside tolerance: " + failed;
+  }
+}
+
+json CaseResult::to_json() const {
+  json checks_json = json::array();
+  for (const auto& c : checks) checks_json.push_back(c.to_json());
+  return json{{"status", status},     {"reason", reason},
+              {"measured", measured}, {"reference", reference},
+              {"errors", errors},     {"checks", checks_json},
+              {"health", health},     {"settings_used", settings_used},
+              {"series", series},     {"timing", timing}};
+}
+
+const std::vector<std::unique_ptr<Experiment>>& experiments() {
+  static const std::vector<std::unique_ptr<Experiment>> all = [] {
+    std::vector<std::unique_ptr<Experiment>> v;
+    v.push_back(make_restitution_experiment());
+    v.push_back(make_sticking_experiment());
+    v.push_back(make_onset_experiment());
+    v.push_back(make_transients_experiment());
+    v.push_back(make_evolution_experiment());
+    v.push_back(make_convergence_experiment());
+    return v;
+  }();
+  return all;
+}
+
+const Experiment* find_experiment(const std::string& name) {
+  for (const auto& e : experiments()) {
+    if (e->name() == name) return e.get();
+  }
+  return nullptr;
+}
+
+std::vector<ParamSpec> scene_parameters() {
+  // The project's documented SI scene (core/scene.hpp SiReference and ScaledParameters): M = 1 kg,
+  // R - r = 0.1 m, omegaB = 10 rad/s, r/(R - r) = 5 (r = 0.5 m, R = 0.6 m), kappa = 1e4
+  // (K = 1e6 N/m, T = pi sqrt(M/K) = 3.14 ms).
+  return {
+      {"mass", 1.0, 1.0, "kg", "disk mass M"},
+      {"gap", 0.1, 0.1, "m", "radial gap R - r"},
+      {"bending_frequency", 10.0, 10.0, "rad/s", "bending-mode frequency omegaB"},
+      {"radius_ratio", 5.0, 5.0, "1", "r / (R - r) (the paper gives none; chosen and stated)"},
+      {"kappa", 1.0e4, 1.0e4, "1", "scaled contact stiffness K / (M omegaB^2)"},
+      {"solver_iterations", 50, 50, "1", "constraint-solver iterations, where an engine has them"},
+      {"facets", 360, 360, "1", "facets of a faceted bore"},
+  };
+}
+
+namespace {
+
+std::string kind(const json& j) {
+  if (j.is_number()) return "number";
+  if (j.is_string()) return "string";
+  if (j.is_boolean()) return "boolean";
+  if (j.is_array()) return "array";
+  if (j.is_object()) return "table";
+  return "null";
+}
+
+std::string names(const std::vector<ParamSpec>& specs) {
+  std::string s;
+  for (const auto& p : specs) s += (s.empty() ? "" : ", ") + p.name;
+  return s;
+}
+
+}  // namespace
+
+json resolve_parameters(const std::string& table, const std::vector<ParamSpec>& specs,
+                        const json& overrides, bool quick) {
+  json out = json::object();
+  for (const auto& p : specs) out[p.name] = quick ? p.quick_value : p.default_value;
+  if (overrides.is_null()) return out;
+  if (!overrides.is_object()) {
+    throw InvalidParameter(table, overrides.dump(), "a table of parameters");
+  }
+  for (const auto& [key, value] : overrides.items()) {
+    const std::string where = table + "." + key;
+    const ParamSpec* spec = nullptr;
+    for (const auto& p : specs) {
+      if (p.name == key) spec = &p;
+    }
+    if (!spec) throw InvalidParameter(where, value.dump(), "a known parameter: " + names(specs));
+    const json& def = spec->default_value;
+    json v = value;
+    if (def.is_array() && !v.is_array()) v = json::array({v});
+    if (kind(v) != kind(def)) {
+      throw InvalidParameter(where, value.dump(), "a " + kind(def) + " like " + def.dump());
+    }
+    if (def.is_array()) {
+      if (v.empty()) throw InvalidParameter(where, value.dump(), "a non-empty array");
+      const std::string element = def.empty() ? "number" : kind(def.front());
+      for (const auto& e : v) {
+        if (kind(e) != element) {
+          throw InvalidParameter(where, value.dump(), "an array of " + element + "s");
+        }
+        if (e.is_number() && !std::isfinite(e.get<double>())) {
+          throw InvalidParameter(where, value.dump(), "finite numbers");
+        }
+      }
+    }
+    if (def.is_number_integer() && !(v.is_number_integer() || v.is_number_unsigned())) {
+      const double d = v.get<double>();
+      if (d != std::floor(d)) throw InvalidParameter(where, d, "an integer");
+      v = static_cast<long long>(d);
+    }
+    out[key] = v;
+  }
+  return out;
+}
+
+}  // namespace whirlbench::harness

@@ -1,0 +1,146 @@
+// The experiment registry and the case model.
+//
+// A Case is a value: experiment, engine (and its variant), scene (SI), EngineSettings and the
+// experiment's own parameters. Its identity is a hash of its canonical JSON, so it names the case
+// in results, lets --resume skip finished work and --shard K/N split work deterministically.
+// An experiment turns its parameters into cases, runs one case in isolation (in a worker process)
+// and summarises a set of results; all three are deterministic, and no timing enters a compared
+// field (wall time lives in each result's "timing" object).
+#pragma once
+
+#include <functional>
+#include <map>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "harness/json_util.hpp"
+#include "whirlbench/core/scene.hpp"
+#include "whirlbench/engines/engine.hpp"
+#include "whirlbench/engines/registry.hpp"
+
+namespace whirlbench::harness {
+
+// An engine as selected on the command line: "name" (default variant) or "name:variant".
+struct EngineChoice {
+  std::string name;
+  std::string variant;  // "" = the engine's default
+  std::string label() const { return variant.empty() ? name : name + ":" + variant; }
+};
+
+struct Case {
+  std::string experiment;
+  EngineChoice engine;
+  Scene scene;                       // SI
+  engines::EngineSettings settings;  // time_step resolved (never 0)
+  json params = json::object();      // the experiment's own parameters for this case
+  std::string label;                 // short description for progress lines and tables
+  int order = 0;                     // position in the experiment's case list (not in the id)
+
+  json canonical_json() const;           // {experiment, engine, variant, scene, settings, params}
+  std::string id() const;                // stable_id(canonical_json())
+  static Case from_json(const json& j);  // inverse of canonical_json (+ label, order if present)
+};
+
+// A pass/fail check: |value| <= tolerance, with the tolerance's reason. Gating checks decide the
+// case's status; informational ones are shown beside it (measurements over deliberately coarse
+// settings, where missing the target is the finding).
+struct Check {
+  std::string name;
+  double value = 0.0;
+  double tolerance = 0.0;
+  std::string unit;
+  std::string reason;
+  bool gating = true;
+  bool passed() const;  // finite value with |value| <= tolerance
+  json to_json() const;
+};
+
+struct CaseResult {
+  // passed | failed | unhealthy | skipped. unhealthy: the run failed a health check or the
+  // engine threw; skipped: the engine cannot do what the case asks (UnsupportedFeature).
+  std::string status = "passed";
+  std::string reason;
+  json measured = json::object();   // what the engine produced
+  json reference = json::object();  // the yardsticks: reference integrator, closed forms
+  json errors = json::object();     // measured against reference; "primary" is the headline
+  std::vector<Check> checks;
+  json health = json::object();  // {"issue", "reason", "time_s"}
+  json settings_used = json::object();
+  json series = json::object();  // curves for plots (decimated)
+  json timing = json::object();  // wall times: excluded from every comparison
+
+  // Sets status from health and the gating checks (unless skipped/unhealthy already).
+  void finalise();
+  json to_json() const;
+};
+
+// Declared parameters of an experiment, with defaults and the --quick values.
+struct ParamSpec {
+  std::string name;
+  json default_value;
+  json quick_value;
+  std::string unit;  // "1" for dimensionless
+  std::string description;
+};
+
+struct ToleranceSpec {
+  std::string name;
+  double value = 0.0;
+  std::string unit;
+  std::string reason;
+  bool gating = true;
+};
+
+struct RunContext;
+class ReportBuilder;
+
+class Experiment {
+ public:
+  virtual ~Experiment() = default;
+  virtual std::string name() const = 0;
+  virtual std::string description() const = 0;
+  virtual std::vector<ParamSpec> parameters() const = 0;
+  virtual std::vector<ToleranceSpec> tolerances() const = 0;
+  // The cases for these parameter values (validated: throws InvalidParameter) and engines.
+  virtual std::vector<Case> cases(const json& params, const json& scene_params,
+                                  const std::vector<EngineChoice>& engines) const = 0;
+  // Runs one case in isolation. Never throws for an engine's failure: that is a result.
+  virtual CaseResult run(const Case& c, RunContext& ctx) const = 0;
+  // Summary computed from the results (each the JSON of one case record); no timing used.
+  virtual json summarise(const json& params, const std::vector<json>& records) const = 0;
+  // The experiment's section of the report: tables and figures from the records and the summary
+  // (experiment_doc holds "params", "tolerances" and "summary").
+  virtual void report(ReportBuilder& out, const json& experiment_doc,
+                      const std::vector<json>& records) const = 0;
+};
+
+// What a case may use while it runs: the engines found, caches of yardstick computations
+// (deterministic values: a cache changes time, never a result).
+struct RunContext {
+  const engines::Registry* registry = nullptr;
+  std::map<std::string, json> cache;
+};
+
+// The registry of experiments, in the order they are listed, run and reported.
+const std::vector<std::unique_ptr<Experiment>>& experiments();
+const Experiment* find_experiment(const std::string& name);  // nullptr if unknown
+
+// Common scene parameters ("scene" table of a config file): the SI reference scene and the
+// scaled stiffness and radius ratio shared by every experiment.
+std::vector<ParamSpec> scene_parameters();
+
+// Parameter resolution: defaults (or quick values) overridden by a config object; unknown keys
+// and wrongly typed values throw InvalidParameter naming "<table>.<key>".
+json resolve_parameters(const std::string& table, const std::vector<ParamSpec>& specs,
+                        const json& overrides, bool quick);
+
+// One factory per experiments/<name>.cpp (explicit, so a static library keeps them all).
+std::unique_ptr<Experiment> make_restitution_experiment();
+std::unique_ptr<Experiment> make_sticking_experiment();
+std::unique_ptr<Experiment> make_onset_experiment();
+std::unique_ptr<Experiment> make_transients_experiment();
+std::unique_ptr<Experiment> make_evolution_experiment();
+std::unique_ptr<Experiment> make_convergence_experiment();
+
+}  // namespace whirlbench::harness

@@ -1,0 +1,318 @@
+// Experiment "convergence": error against the time step h for each engine and contact mapping,
+// the observed order, and the work-precision curve (wall time per simulated second against
+// error), so a user can pick the cheapest setting that meets a tolerance. Two measures:
+//   impact: one oblique impact in reverse slip (u- = 0.5, v- = 0.5), the error of (u+, v+)
+//           against the reference integrator at the same kappa, mean over onset phases;
+//   precession: Omega_bar at tau = 1 from a sliding start in Fig 7's case (c), against the
+//           reference integrator.
+// The time per simulated second is measured on a steady rolling contact after a warm-up (it is
+// written in "timing", never compared).
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <map>
+#include <tuple>
+
+#include "harness/experiment.hpp"
+#include "harness/report_builder.hpp"
+#include "harness/scenarios.hpp"
+#include "harness/stats.hpp"
+#include "whirlbench/core/errors.hpp"
+
+namespace whirlbench::harness {
+namespace {
+
+// 0.5 %: the restitution experiment's target, used here to mark the cheapest setting that meets
+// it; informational, since the grid deliberately reaches steps too coarse to meet it.
+constexpr double kTarget = 0.005;
+
+class Convergence final : public Experiment {
+ public:
+  std::string name() const override { return "convergence"; }
+  std::string description() const override {
+    return "Error against h for each engine and mapping (an oblique impact, and Omega_bar in a "
+           "precession transient), the observed order, and work-precision (wall time per "
+           "simulated second against error).";
+  }
+  std::vector<ParamSpec> parameters() const override {
+    return {
+        {"h_over_T", json::array({0.2, 0.1, 0.05, 0.02, 0.01, 0.005}), json::array({0.1, 0.02}),
+         "1", "time steps / T"},
+        {"mappings", json::array({"textbook", "matched"}), json::array({"textbook", "matched"}), "",
+         "contact mappings"},
+        {"measures", json::array({"impact", "precession"}), json::array({"impact", "precession"}),
+         "", "what is measured"},
+        {"mu", 0.2, 0.2, "1", "friction"},
+        {"eta", 0.1, 0.1, "1", "contact damping"},
+        {"xi", 0.1, 0.1, "1", "bending damping"},
+        {"impact_u0", 0.5, 0.5, "1", "impact: u-"},
+        {"impact_v0", 0.5, 0.5, "1", "impact: v- (reverse slip throughout)"},
+        {"phases", 4, 2, "1", "impact: onset phases"},
+        {"omega_bar", 2.5, 2.5, "1", "precession: scaled spin"},
+        {"Omega_bar_0", 2.0, 2.0, "1", "precession: initial orbital rate (case c)"},
+        {"precession_tau", 1.0, 1.0, "1/omegaB", "precession: when Omega_bar is compared"},
+        {"timing_simulated_s", 0.2, 0.05, "s", "steady rolling run timed for work-precision"},
+    };
+  }
+  std::vector<ToleranceSpec> tolerances() const override {
+    return {{"error_vs_reference", kTarget, "1 (relative)",
+             "0.5 % (the restitution target), marking the cheapest setting that meets it; "
+             "informational: the grid reaches steps too coarse to meet it on purpose",
+             false}};
+  }
+
+  std::vector<Case> cases(const json& pr, const json& sp,
+                          const std::vector<EngineChoice>& engines) const override {
+    const int phases = pr.at("phases").get<int>();
+    if (phases < 1 || phases > 64) throw InvalidParameter("convergence.phases", phases, "[1, 64]");
+    require_positive("convergence.timing_simulated_s", pr.at("timing_simulated_s").get<double>());
+    std::vector<Case> out;
+    for (const auto& measure : pr.at("measures").get<std::vector<std::string>>()) {
+      if (measure != "impact" && measure != "precession") {
+        throw InvalidParameter("convergence.measures", measure, "impact, precession");
+      }
+      for (const auto& e : engines) {
+        const bool ref = e.name == "reference";
+        const auto ms = ref ? std::vector<std::string>{"matched"}
+                            : pr.at("mappings").get<std::vector<std::string>>();
+        for (const auto& m : ms) {
+          for (double h : pr.at("h_over_T").get<std::vector<double>>()) {
+            Case c;
+            c.experiment = name();
+            c.engine = e;
+            c.scene = make_scene(sp, pr.at("mu").get<double>(), pr.at("eta").get<double>(),
+                                 pr.at("xi").get<double>(),
+                                 measure == "impact" ? 2.0 : pr.at("omega_bar").get<double>());
+            c.settings = make_settings(sp, c.scene, h, m, "exact", e.variant);
+            c.params = json{{"measure", measure},
+                            {"h_over_T", h},
+                            {"phases", phases},
+                            {"u0", pr.at("impact_u0")},
+                            {"v0", pr.at("impact_v0")},
+                            {"Omega_bar_0", pr.at("Omega_bar_0")},
+                            {"tau", pr.at("precession_tau")},
+                            {"timing_simulated_s", pr.at("timing_simulated_s")}};
+            c.label = measure + " h=" + step_label(h) + (ref ? "" : " " + m);
+            out.push_back(std::move(c));
+          }
+        }
+      }
+    }
+    return out;
+  }
+
+  CaseResult run(const Case& c, RunContext& ctx) const override {
+    return guarded([&] {
+      CaseResult r;
+      const auto& pr = c.params;
+      const ModelParameters p = model_parameters(c.scene);
+      const double wB = c.scene.bending_frequency;
+      r.health = healthy_json();
+      double err = kNaN;
+      if (pr.at("measure") == "impact") {
+        const double u0 = pr.at("u0").get<double>(), v0 = pr.at("v0").get<double>();
+        auto engine = make_engine(ctx, c);
+        const auto st = engines::measure_impact(*engine, c.scene, c.settings, u0, v0,
+                                                pr.at("phases").get<int>());
+        r.health = st.health.ok() ? healthy_json() : health_json(st.health);
+        if (is_healthy(r.health) && !st.all_observed) {
+          r.health = json{{"issue", "no_impact"},
+                          {"reason", "an impact did not begin and end within the run"},
+                          {"time_s", nullptr}};
+        }
+        if (!st.per_phase.empty())
+          r.settings_used = settings_used_json(st.per_phase.front().run.settings_used);
+        std::vector<double> up, vp;
+        for (const auto& obs : st.per_phase) {
+          if (!obs.observed) continue;
+          up.push_back(obs.contact.u_plus);
+          vp.push_back(obs.contact.v_plus);
+        }
+        const std::string key =
+            "convergence/impact/" + canonical(json{{"s", to_json(c.scene)}, {"u", u0}, {"v", v0}});
+        if (!ctx.cache.count(key)) {
+          const ContactEvent ref = engines::reference_impact(c.scene, u0, v0);
+          ctx.cache[key] = json{{"u_plus", ref.u_plus}, {"v_plus", ref.v_plus}};
+        }
+        const double ur = ctx.cache[key].at("u_plus").get<double>(),
+                     vr = ctx.cache[key].at("v_plus").get<double>();
+        const double du = mean(up) - ur, dv = mean(vp) - vr;
+        err = std::sqrt(du * du + dv * dv) / std::hypot(ur, vr);
+        r.measured = json{{"u_plus", number(mean(up))}, {"v_plus", number(mean(vp))}};
+        r.reference =
+            json{{"u_plus_reference_integrator", ur}, {"v_plus_reference_integrator", vr}};
+      } else {
+        const double W0 = pr.at("Omega_bar_0").get<double>(), tau = pr.at("tau").get<double>();
+        const ModelState z0 = state_in_contact(p, W0);
+        Scene s = c.scene;
+        s.initial = engines::initial_state(s, z0);
+        // The step that brackets tau: Omega_bar interpolated linearly between its two samples.
+        double prev_t = -1.0, prev_W = kNaN, W = kNaN;
+        engines::RunOptions o;
+        o.duration = 2.0 * tau / wB;
+        o.stop_on_outcome = false;
+        o.on_sample = [&](const engines::Sample& x) {
+          const double t = x.time * wB, w = Omega_bar_of(s, x);
+          if (std::isnan(W) && prev_t >= 0.0 && t >= tau)
+            W = prev_W + (w - prev_W) * (tau - prev_t) / (t - prev_t);
+          prev_t = t;
+          prev_W = w;
+        };
+        o.stop_when = [&](const engines::Observer&) { return !std::isnan(W); };
+        auto engine = make_engine(ctx, c);
+        const auto run = engines::run_engine(*engine, s, c.settings, o);
+        r.settings_used = settings_used_json(run.settings_used);
+        r.health = run.health.ok() ? healthy_json() : health_json(run.health);
+        IntegratorOptions io;
+        FullModel m(p, z0, io);
+        m.advance_to(tau);
+        const double Wr = orbital_rate(m.state());
+        err = (W - Wr) / Wr;
+        r.measured = json{{"Omega_bar", number(W)}};
+        r.reference = json{{"Omega_bar_reference_integrator", Wr}};
+      }
+      r.errors = json{{"primary", number(err)}, {"relative_vs_reference", number(err)}};
+      r.checks.push_back(
+          {"error_vs_reference", err, kTarget, "1", tolerances().front().reason, false});
+
+      // Work: a steady rolling contact (it starts rolling), timed through the interface and the
+      // observer (engines::run_engine), per simulated second.
+      if (is_healthy(r.health)) {
+        Scene s = c.scene;
+        s.initial = engines::state_in_contact_si(s, s.omega_bar());
+        engines::RunOptions o;
+        o.duration = pr.at("timing_simulated_s").get<double>();
+        o.stop_on_outcome = false;
+        auto engine = make_engine(ctx, c);
+        const auto t0 = std::chrono::steady_clock::now();
+        const auto run = engines::run_engine(*engine, s, c.settings, o);
+        const double wall =
+            std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        r.timing["wall_s_per_simulated_s"] = wall / std::max(run.time_end, 1e-300);
+        r.timing["timed_steps"] = run.steps;
+      }
+      r.finalise();
+      return r;
+    });
+  }
+
+  json summarise(const json&, const std::vector<json>& records) const override {
+    std::map<std::tuple<std::string, std::string, std::string>, std::vector<const json*>> groups;
+    for (const auto& r : records) {
+      groups[{engine_label(r),
+              r.at("case").at("engine") == "reference"
+                  ? std::string("exact integrator")
+                  : r.at("case").at("settings").at("mapping").get<std::string>(),
+              r.at("case").at("params").at("measure").get<std::string>()}]
+          .push_back(&r);
+    }
+    json rows = json::array();
+    for (auto& [k, recs] : groups) {
+      std::vector<double> hs, errs;
+      double cheapest = kNaN;  // the largest h that meets the target
+      for (const auto* r : recs) {
+        const double h = r->at("case").at("params").at("h_over_T").get<double>();
+        const double e = number_at(r->at("errors"), "relative_vs_reference");
+        hs.push_back(h);
+        errs.push_back(e);
+        if (std::isfinite(e) && std::abs(e) <= kTarget && !(h <= cheapest)) cheapest = h;
+      }
+      json pts = json::array();
+      for (std::size_t i = 0; i < hs.size(); ++i)
+        pts.push_back(json{{"h_over_T", hs[i]}, {"error", number(errs[i])}});
+      rows.push_back(json{{"engine", std::get<0>(k)},
+                          {"mapping", std::get<1>(k)},
+                          {"measure", std::get<2>(k)},
+                          {"observed_order", number(loglog_slope(hs, errs))},
+                          {"largest_h_meeting_target", number(cheapest)},
+                          {"points", pts}});
+    }
+    return json{{"groups", rows}};
+  }
+
+  void report(ReportBuilder& out, const json& doc,
+              const std::vector<json>& records) const override {
+    for (const std::string measure : {"impact", "precession"}) {
+      Plot p;
+      p.name = "convergence_" + measure;
+      p.caption = "Error against h/T (" + measure +
+                  (measure == "impact" ? ": |(u+, v+) - reference| / |reference|"
+                                       : ": |Omega_bar(tau = 1) / reference - 1|") +
+                  ", log-log); dashed: the 0.5 % target.";
+      std::string cmd = "plot " + fmt_g(kTarget) + " w l dt 2 lc rgb 'red' t '0.5 %'";
+      bool any = false;
+      int i = 0;
+      for (const auto& g : doc.at("summary").at("groups")) {
+        if (g.at("measure") != measure) continue;
+        std::string rows;
+        for (const auto& pt : g.at("points"))
+          rows += data_row({pt.at("h_over_T").get<double>(), std::abs(number_at(pt, "error"))});
+        const std::string name = std::string("g") + std::to_string(i++);
+        p.data.push_back({name, rows});
+        cmd +=
+            ", $" + name + " w lp t " +
+            gp_quote(g.at("engine").get<std::string>() + " " + g.at("mapping").get<std::string>() +
+                     " (order " + fmt_g(number_at(g, "observed_order"), 2) + ")");
+        any = true;
+      }
+      p.script =
+          "set logscale xy\nset format y '10^{%T}'\nset xlabel 'h / T'\nset ylabel '|relative "
+          "error|'\nset grid\nset key bottom right\n" +
+          cmd + "\n";
+      if (any) out.plot(p);
+
+      // Work-precision: wall time per simulated second against error (from the timing fields).
+      Plot w;
+      w.name = "work_precision_" + measure;
+      w.caption =
+          "Work-precision (" + measure +
+          "): wall time per simulated second of a steady rolling "
+          "contact against the error, one point per h (smaller h: more work). Timings from this "
+          "run's worker processes running concurrently: compare within one run only.";
+      std::map<std::string, std::string> series;
+      for (const auto& r : records) {
+        const auto& prm = r.at("case").at("params");
+        if (prm.at("measure") != measure) continue;
+        const double t = number_at(r.at("timing"), "wall_s_per_simulated_s");
+        const std::string label =
+            engine_label(r) +
+            (r.at("case").at("engine") == "reference"
+                 ? std::string()
+                 : std::string(" ") + r.at("case").at("settings").at("mapping").get<std::string>());
+        series[label] +=
+            data_row({std::abs(number_at(r.at("errors"), "relative_vs_reference")), t});
+      }
+      std::string wcmd = "plot ";
+      i = 0;
+      for (const auto& [label, rows] : series) {
+        const std::string name = std::string("w") + std::to_string(i++);
+        w.data.push_back({name, rows});
+        wcmd += std::string(i > 1 ? ", " : "") + "$" + name + " w lp t " + gp_quote(label);
+      }
+      w.script =
+          "set logscale xy\nset format x '10^{%T}'\nset xlabel '|relative error|'\nset ylabel "
+          "'wall s per simulated s'\n"
+          "set grid\nset key top right\nset arrow from " +
+          fmt_g(kTarget) + ", graph 0 to " + fmt_g(kTarget) +
+          ", graph 1 nohead dt 2 lc rgb 'red'\n" + wcmd + "\n";
+      if (!series.empty()) out.plot(w);
+    }
+    std::vector<std::vector<std::string>> t;
+    for (const auto& g : doc.at("summary").at("groups")) {
+      const double hmax = number_at(g, "largest_h_meeting_target");
+      t.push_back({g.at("engine").get<std::string>(), g.at("mapping").get<std::string>(),
+                   g.at("measure").get<std::string>(), fmt_g(number_at(g, "observed_order"), 3),
+                   std::isfinite(hmax) ? step_label(hmax) : "none in the grid"});
+    }
+    out.table({"engine", "mapping", "measure", "observed order in h", "largest h meeting 0.5 %"},
+              t);
+  }
+};
+
+}  // namespace
+
+std::unique_ptr<Experiment> make_convergence_experiment() {
+  return std::make_unique<Convergence>();
+}
+
+}  // namespace whirlbench::harness

@@ -1,0 +1,471 @@
+// Experiment "onset": the precession threshold (eq 20) found by bisection for each engine.
+//   rolling start: the threshold on omega_bar, from rolling contact at Omega_bar_0 = omega_bar;
+//   sliding start: the threshold on Omega_bar_0 at a fixed omega_bar above eq 20 (Fig 7, cases
+//   c and d: below omega_bar_lim the orbit decays to loss of contact, above it rises to rolling).
+// Against eq 20 (rigid limit), the finite-stiffness rolling threshold (core), and the reference
+// integrator's own bisection at the same kappa. Each trial holds long enough for the slow escape
+// near the threshold: the distance d from the threshold grows like exp(2 mu beta tau), so a
+// trial at relative distance d needs tau ~ ln(1/d) / (2 mu beta) to decide.
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <optional>
+
+#include "harness/experiment.hpp"
+#include "harness/report_builder.hpp"
+#include "harness/scenarios.hpp"
+#include "harness/stats.hpp"
+#include "whirlbench/core/errors.hpp"
+#include "whirlbench/core/precession.hpp"
+
+namespace whirlbench::harness {
+namespace {
+
+// 1 % of omega_bar_lim between the engine's and the reference's final brackets (0 when they
+// overlap): a user placing the onset needs it to about 1 %; the bisection's own resolution is
+// carried by the brackets.
+constexpr double kThresholdTolerance = 0.01;
+constexpr double kKeepTau = 5.0;  // rolling this long (scaled time) decides "contact kept"
+
+struct Trial {
+  double value = kNaN;
+  bool kept = false;
+  std::string decided_by;
+  double tau = 0.0;  // scaled time the trial ran
+};
+
+struct Bisection {
+  bool bracketed = false;
+  double lo = kNaN, hi = kNaN;  // lo: contact lost, hi: contact kept
+  std::vector<Trial> trials;
+  json health = healthy_json();
+  json settings_used = json::object();
+  bool unhealthy() const { return health.value("issue", std::string("none")) != "none"; }
+};
+
+json trials_json(const std::vector<Trial>& ts) {
+  json a = json::array();
+  for (const auto& t : ts) {
+    a.push_back(
+        json{{"value", t.value}, {"kept", t.kept}, {"decided_by", t.decided_by}, {"tau", t.tau}});
+  }
+  return a;
+}
+
+// The bisection on `value` (omega_bar for a rolling start, Omega_bar_0 for a sliding start).
+template <class TrialFn>
+Bisection bisect(double lim, double bracket, int iterations, double upper_limit, TrialFn trial) {
+  Bisection b;
+  const double floor_value = 0.5 * (1.0 + lim);  // contact needs Omega_bar > 1 (eq 16)
+  double lo = std::max(lim * (1.0 - bracket), floor_value);
+  double hi = std::min(lim * (1.0 + bracket), upper_limit);
+  auto run = [&](double v) {
+    Trial t = trial(v, b);
+    b.trials.push_back(t);
+    return t.kept;
+  };
+  bool lo_ok = false, hi_ok = false;
+  for (int k = 0; k < 4 && !b.unhealthy(); ++k) {
+    if (!lo_ok) lo_ok = !run(lo);
+    if (b.unhealthy()) break;
+    if (!hi_ok) hi_ok = run(hi);
+    if (lo_ok && hi_ok) break;
+    if (!lo_ok) lo = 0.5 * (1.0 + lo);
+    if (!hi_ok) hi = std::min(hi * 1.3, upper_limit);
+  }
+  if (!(lo_ok && hi_ok) || b.unhealthy()) return b;
+  b.bracketed = true;
+  for (int i = 0; i < iterations && !b.unhealthy(); ++i) {
+    const double mid = 0.5 * (lo + hi);
+    (run(mid) ? hi : lo) = mid;
+  }
+  b.lo = lo;
+  b.hi = hi;
+  return b;
+}
+
+struct OnsetSetup {
+  std::string start;  // rolling | sliding
+  double mu, xi, eta;
+  double omega_bar;  // sliding start: fixed; rolling start: set per trial
+  double hold_tau;
+};
+
+class Onset final : public Experiment {
+ public:
+  std::string name() const override { return "onset"; }
+  std::string description() const override {
+    return "Precession threshold by bisection: on omega_bar from a rolling start, and on "
+           "Omega_bar_0 from a sliding start at fixed omega_bar; against eq 20, the "
+           "finite-stiffness rolling threshold and the reference integrator's bisection at the "
+           "same kappa, over a grid of (mu, xi).";
+  }
+  std::vector<ParamSpec> parameters() const override {
+    return {
+        {"mu", json::array({0.1, 0.2, 0.4}), json::array({0.2}), "1", "friction coefficients"},
+        {"xi", json::array({0.05, 0.1, 0.2}), json::array({0.1}), "1", "bending damping ratios"},
+        {"eta", 0.1, 0.1, "1", "contact damping ratio"},
+        {"starts", json::array({"rolling", "sliding"}), json::array({"rolling", "sliding"}), "",
+         "rolling: threshold on omega_bar; sliding: threshold on Omega_bar_0"},
+        {"sliding_spin_factor", 1.5, 1.5, "1", "sliding start: omega_bar = factor x eq 20"},
+        {"bracket", 0.15, 0.15, "1", "initial bracket: eq 20 x (1 -/+ bracket)"},
+        {"iterations", 6, 4, "1", "bisection steps for each engine"},
+        {"reference_iterations", 10, 8, "1", "bisection steps for the reference integrator"},
+        {"tau_cap", 200.0, 100.0, "1/omegaB", "longest hold of one trial"},
+        {"h_over_T", json::array({0.02}), json::array({0.02}), "1", "time steps / T"},
+        {"mappings", json::array({"matched"}), json::array({"matched"}), "", "contact mappings"},
+        {"bores", json::array({"exact"}), json::array({"exact"}), "", "bore representations"},
+    };
+  }
+  std::vector<ToleranceSpec> tolerances() const override {
+    return {{"threshold_vs_reference", kThresholdTolerance, "omega_bar_lim (relative)",
+             "1 % of eq 20's value between the engine's and the reference's final brackets (0 "
+             "when they overlap): the bisection resolution is carried by the brackets",
+             true}};
+  }
+
+  std::vector<Case> cases(const json& pr, const json& sp,
+                          const std::vector<EngineChoice>& engines) const override {
+    const auto mus = pr.at("mu").get<std::vector<double>>();
+    const auto xis = pr.at("xi").get<std::vector<double>>();
+    for (double mu : mus) require_positive("onset.mu", mu);
+    for (double xi : xis) require_in_range("onset.xi", xi, 0.0, 1.0, true, false);
+    const int it = pr.at("iterations").get<int>(), rit = pr.at("reference_iterations").get<int>();
+    if (it < 1 || it > 30) throw InvalidParameter("onset.iterations", it, "[1, 30]");
+    if (rit < 1 || rit > 40) throw InvalidParameter("onset.reference_iterations", rit, "[1, 40]");
+    const double bracket = pr.at("bracket").get<double>();
+    require_in_range("onset.bracket", bracket, 0.0, 0.9, false, false);
+    const double factor = pr.at("sliding_spin_factor").get<double>();
+    require_in_range("onset.sliding_spin_factor", factor, 1.0 + bracket, 100.0, false, true);
+    std::vector<Case> out;
+    for (const auto& start : pr.at("starts").get<std::vector<std::string>>()) {
+      if (start != "rolling" && start != "sliding") {
+        throw InvalidParameter("onset.starts", start, "rolling, sliding");
+      }
+      for (double mu : mus) {
+        for (double xi : xis) {
+          const double lim = *precession_limit(mu, xi);
+          // The engine's bisection resolves the threshold to d = 2 bracket / 2^iterations; the
+          // hold lets a trial at that distance escape: (ln(1/d) + 3) / (2 mu beta).
+          const double beta = std::sqrt(1.0 + (xi / mu) * (xi / mu));
+          const double d = 2.0 * bracket / std::pow(2.0, rit);
+          const double hold =
+              std::min(pr.at("tau_cap").get<double>(),
+                       std::max(2.0 * kKeepTau, (std::log(1.0 / d) + 3.0) / (2.0 * mu * beta)));
+          const double omega_bar = start == "rolling" ? lim : factor * lim;
+          for (const auto& e : engines) {
+            const bool ref = e.name == "reference";
+            const auto ms = ref ? std::vector<std::string>{"matched"}
+                                : pr.at("mappings").get<std::vector<std::string>>();
+            const auto bs = ref ? std::vector<std::string>{"exact"}
+                                : pr.at("bores").get<std::vector<std::string>>();
+            for (const auto& m : ms) {
+              for (const auto& b : bs) {
+                for (double h : pr.at("h_over_T").get<std::vector<double>>()) {
+                  Case c;
+                  c.experiment = name();
+                  c.engine = e;
+                  c.scene = make_scene(sp, mu, pr.at("eta").get<double>(), xi, omega_bar);
+                  c.settings = make_settings(sp, c.scene, h, m, b, e.variant);
+                  c.params = json{{"start", start},
+                                  {"mu", mu},
+                                  {"xi", xi},
+                                  {"omega_bar_lim_eq20", lim},
+                                  {"bracket", bracket},
+                                  {"iterations", it},
+                                  {"reference_iterations", rit},
+                                  {"hold_tau", hold},
+                                  {"h_over_T", h}};
+                  c.label = start + " mu=" + fmt_g(mu) + " xi=" + fmt_g(xi) +
+                            " h=" + step_label(h) + (ref ? "" : " " + m + "/" + b);
+                  out.push_back(std::move(c));
+                }
+              }
+            }
+          }
+        }
+      }
+    }
+    return out;
+  }
+
+  // Spin for a scaled omega_bar on the scene's geometry (omega < 0).
+  static Scene with_omega_bar(Scene s, double omega_bar) {
+    s.spin = -omega_bar * s.gap() * s.bending_frequency / s.disk_radius;
+    return s;
+  }
+
+  static Trial engine_trial(const Case& c, RunContext& ctx, double omega_bar, double Omega0,
+                            double hold_tau, Bisection& b) {
+    Trial t;
+    const Scene s = with_omega_bar(c.scene, omega_bar);
+    const double wB = s.bending_frequency;
+    auto engine = make_engine(ctx, c);
+    engines::RunOptions o;
+    o.duration = hold_tau / wB;
+    o.hold = kKeepTau / wB;  // rolling this long: kept
+    o.stop_on_outcome = true;
+    o.stop_when = [](const engines::Observer& ob) {
+      const auto& cs = ob.contacts();
+      return !cs.empty() && cs.front().ended;  // the disk left the wall
+    };
+    Scene start = s;
+    start.initial = engines::state_in_contact_si(s, Omega0);
+    const auto run = engines::run_engine(*engine, start, c.settings, o);
+    if (b.settings_used.empty()) b.settings_used = settings_used_json(run.settings_used);
+    t.tau = run.time_end * wB;
+    if (!run.health.ok()) {
+      b.health = health_json(run.health);
+      t.decided_by = "unhealthy";
+      return t;
+    }
+    if (!run.contacts.empty() && run.contacts.front().ended) {
+      t.decided_by = "left the wall";
+      return t;
+    }
+    if (run.outcome == Outcome::rolling_precession) {
+      t.kept = true;
+      t.decided_by = "rolled for 5 tau";
+      return t;
+    }
+    // Undecided within the hold: Omega_bar's drift decides (the sliding dynamics is monotone:
+    // above the equilibrium omega_bar_lim it rises to rolling, below it falls to loss).
+    t.kept = run.rolling || Omega_bar_of(s, run.last) > Omega0;
+    t.decided_by = "drift after the hold";
+    return t;
+  }
+
+  static Trial reference_trial(const Case& c, double omega_bar, double Omega0, double hold_tau) {
+    Trial t;
+    const Scene s = with_omega_bar(c.scene, omega_bar);
+    const ModelParameters p = model_parameters(s);
+    IntegratorOptions o;
+    o.tau_max = hold_tau + 1.0;
+    FullModel m(p, state_in_contact(p, Omega0), o);
+    double rolling_since = -1.0;
+    const double dt = 0.05;
+    while (m.tau() < hold_tau) {
+      m.advance_to(m.tau() + dt);
+      const auto& cs = m.contacts();
+      if (!cs.empty() && cs.front().ended) {
+        t.decided_by = "left the wall";
+        t.tau = m.tau();
+        return t;
+      }
+      if (m.phase() == ContactPhase::stick) {
+        if (rolling_since < 0.0) rolling_since = m.tau();
+        if (m.tau() - rolling_since >= kKeepTau) {
+          t.kept = true;
+          t.decided_by = "rolled for 5 tau";
+          t.tau = m.tau();
+          return t;
+        }
+      } else {
+        rolling_since = -1.0;
+      }
+    }
+    t.kept = m.phase() == ContactPhase::stick || orbital_rate(m.state()) > Omega0;
+    t.decided_by = "drift after the hold";
+    t.tau = m.tau();
+    return t;
+  }
+
+  CaseResult run(const Case& c, RunContext& ctx) const override {
+    return guarded([&] {
+      CaseResult r;
+      const auto& pr = c.params;
+      const std::string start = pr.at("start").get<std::string>();
+      const double mu = pr.at("mu").get<double>(), xi = pr.at("xi").get<double>();
+      const double lim = pr.at("omega_bar_lim_eq20").get<double>();
+      const double bracket = pr.at("bracket").get<double>(), hold = pr.at("hold_tau").get<double>();
+      const double omega_fixed = c.scene.omega_bar();
+      const bool rolling = start == "rolling";
+      const double upper = rolling ? 100.0 * lim : 0.98 * omega_fixed;
+
+      const Bisection eng =
+          bisect(lim, bracket, pr.at("iterations").get<int>(), upper, [&](double v, Bisection& b) {
+            return rolling ? engine_trial(c, ctx, v, v, hold, b)
+                           : engine_trial(c, ctx, omega_fixed, v, hold, b);
+          });
+      // The reference integrator's bisection at the same kappa (cached: engines share it).
+      const std::string key = "onset/" + canonical(json{{"s", to_json(c.scene)}, {"p", pr}});
+      if (!ctx.cache.count(key)) {
+        const Bisection ref = bisect(lim, bracket, pr.at("reference_iterations").get<int>(), upper,
+                                     [&](double v, Bisection&) {
+                                       return rolling ? reference_trial(c, v, v, hold)
+                                                      : reference_trial(c, omega_fixed, v, hold);
+                                     });
+        ctx.cache[key] = json{{"bracketed", ref.bracketed},
+                              {"lo", number(ref.lo)},
+                              {"hi", number(ref.hi)},
+                              {"trials", trials_json(ref.trials)}};
+      }
+      const json& ref = ctx.cache[key];
+      r.health = eng.health;
+      r.settings_used = eng.settings_used;
+      const double mid = 0.5 * (eng.lo + eng.hi);
+      const double rlo = number_at(ref, "lo"), rhi = number_at(ref, "hi");
+      const double rmid = 0.5 * (rlo + rhi);
+      const auto finite_k = rolling_threshold_finite_stiffness(mu, xi, c.scene.kappa());
+      r.measured = json{{"bracketed", eng.bracketed},
+                        {"threshold_lo", number(eng.lo)},
+                        {"threshold_hi", number(eng.hi)},
+                        {"threshold", number(mid)},
+                        {"trials", eng.trials.size()}};
+      r.reference =
+          json{{"threshold_eq20", lim},
+               {"threshold_finite_kappa_rolling", number(rolling && finite_k ? *finite_k : kNaN)},
+               {"reference_lo", number(rlo)},
+               {"reference_hi", number(rhi)},
+               {"reference_threshold", number(rmid)},
+               {"reference_bracketed", ref.at("bracketed")},
+               {"omega_bar_fixed", rolling ? json(nullptr) : json(omega_fixed)},
+               {"kappa", c.scene.kappa()}};
+      const double gap = std::max({0.0, eng.lo - rhi, rlo - eng.hi}) / lim;
+      r.errors = json{{"primary", number((mid - rmid) / lim)},
+                      {"relative_vs_reference", number((mid - rmid) / lim)},
+                      {"bracket_gap_vs_reference", number(eng.bracketed ? gap : kNaN)},
+                      {"relative_vs_eq20", number(mid / lim - 1.0)},
+                      {"reference_vs_eq20", number(rmid / lim - 1.0)}};
+      r.series = json{{"trials", trials_json(eng.trials)}, {"reference_trials", ref.at("trials")}};
+      r.checks.push_back({"threshold_vs_reference", eng.bracketed ? gap : kNaN, kThresholdTolerance,
+                          "omega_bar_lim", tolerances().front().reason, true});
+      if (!eng.bracketed && r.reason.empty())
+        r.reason = "the engine's trials did not bracket a threshold";
+      r.finalise();
+      if (!eng.bracketed && r.status == "failed")
+        r.reason = "the engine's trials did not bracket a threshold";
+      return r;
+    });
+  }
+
+  json summarise(const json&, const std::vector<json>& records) const override {
+    json rows = json::array();
+    for (const auto& r : records) {
+      const auto& pr = r.at("case").at("params");
+      rows.push_back(
+          json{{"engine", engine_label(r)},
+               {"setting", setting_label(r)},
+               {"start", pr.at("start")},
+               {"mu", pr.at("mu")},
+               {"xi", pr.at("xi")},
+               {"h_over_T", pr.at("h_over_T")},
+               {"status", r.at("status")},
+               {"lo", r.at("measured").value("threshold_lo", json(nullptr))},
+               {"hi", r.at("measured").value("threshold_hi", json(nullptr))},
+               {"threshold", r.at("measured").value("threshold", json(nullptr))},
+               {"reference_lo", r.at("reference").value("reference_lo", json(nullptr))},
+               {"reference_hi", r.at("reference").value("reference_hi", json(nullptr))},
+               {"reference", r.at("reference").value("reference_threshold", json(nullptr))},
+               {"eq20", pr.at("omega_bar_lim_eq20")},
+               {"finite_kappa",
+                r.at("reference").value("threshold_finite_kappa_rolling", json(nullptr))}});
+    }
+    return json{{"thresholds", rows}};
+  }
+
+  void report(ReportBuilder& out, const json& doc, const std::vector<json>&) const override {
+    const auto& rows = doc.at("summary").at("thresholds");
+    for (const std::string start : {"rolling", "sliding"}) {
+      std::map<std::string, std::string> series;
+      std::map<double, std::vector<double>> ref;  // xi/mu -> (ref, lim)
+      bool any = false;
+      for (const auto& r : rows) {
+        if (r.at("start") != start) continue;
+        any = true;
+        const double a = r.at("xi").get<double>() / r.at("mu").get<double>();
+        const double lim = r.at("eq20").get<double>();
+        auto v = [&](const char* k) { return number_at(r, k) / lim; };
+        ref[a] = {v("reference"), v("reference_lo"), v("reference_hi")};
+        std::string label =
+            r.at("engine").get<std::string>() + (r.at("engine") == "reference"
+                                                     ? std::string()
+                                                     : " " + r.at("setting").get<std::string>());
+        series[label] += data_row({a, v("threshold"), v("lo"), v("hi")});
+      }
+      if (!any) continue;
+      Plot p;
+      p.name = "onset_" + start;
+      p.caption =
+          std::string(start == "rolling" ? "Threshold on omega_bar from a rolling start"
+                                         : "Threshold on Omega_bar_0 from a sliding start") +
+          ", divided by eq 20's value, against xi/mu: 1 is eq 20 (rigid limit); circles: "
+          "the reference integrator's bisection at the same kappa; bars: final brackets.";
+      std::string refd;
+      for (const auto& [a, v] : ref) refd += data_row({a, v[0], v[1], v[2]});
+      p.data = {{"ref", refd}};
+      std::string cmd =
+          "plot 1 w l lw 2 lc rgb 'black' t 'eq 20', $ref u 1:2:3:4 w yerrorbars pt 6 ps 1.8 lc "
+          "rgb 'black' t 'reference integrator'";
+      int i = 0;
+      for (const auto& [label, d] : series) {
+        const std::string blk = std::string("e") + std::to_string(i++);
+        p.data.push_back({blk, d});
+        cmd += ", $" + blk + " u ($1*(1+0.02*" + std::to_string(i) + ")):2:3:4 w yerrorbars pt " +
+               std::to_string(i + 4) + " t " + gp_quote(label);
+      }
+      p.script =
+          "set logscale x\nset xlabel 'xi / mu'\nset ylabel 'threshold / eq 20'\nset grid\n"
+          "set key top right\n" +
+          cmd + "\n";
+      out.plot(p);
+
+      // Eq 20 itself against xi/mu, with every engine's thresholds.
+      Plot q;
+      q.name = "onset_" + start + "_absolute";
+      q.caption =
+          "The same thresholds unscaled: eq 20, omega_bar_lim = xi/mu + sqrt(1 + (xi/mu)^2), "
+          "against xi/mu (line) with each engine's bisection midpoints.";
+      std::string curve;
+      for (int k = 0; k <= 200; ++k) {
+        const double a = std::pow(10.0, -1.5 + 2.5 * k / 200.0);
+        curve += data_row({a, a + std::sqrt(1.0 + a * a)});
+      }
+      q.data = {{"eq20", curve}};
+      std::string qcmd = "plot $eq20 w l lw 2 lc rgb 'black' t 'eq 20'";
+      i = 0;
+      std::map<std::string, std::string> abs_series;
+      for (const auto& r : rows) {
+        if (r.at("start") != start) continue;
+        const double a = r.at("xi").get<double>() / r.at("mu").get<double>();
+        std::string label =
+            r.at("engine").get<std::string>() + (r.at("engine") == "reference"
+                                                     ? std::string()
+                                                     : " " + r.at("setting").get<std::string>());
+        abs_series[label] += data_row({a, number_at(r, "threshold")});
+      }
+      for (const auto& [label, d] : abs_series) {
+        const std::string blk = std::string("a") + std::to_string(i++);
+        q.data.push_back({blk, d});
+        qcmd += ", $" + blk + " w p pt " + std::to_string(i + 4) + " ps 1.4 t " + gp_quote(label);
+      }
+      q.script =
+          "set logscale x\nset xlabel 'xi / mu'\nset ylabel 'threshold'\nset grid\nset key top "
+          "left\n" +
+          qcmd + "\n";
+      out.plot(q);
+    }
+    std::vector<std::vector<std::string>> table;
+    for (const auto& r : rows) {
+      auto br = [&](const char* lo, const char* hi) {
+        return "[" + fmt_g(number_at(r, lo), 5) + ", " + fmt_g(number_at(r, hi), 5) + "]";
+      };
+      table.push_back({r.at("engine").get<std::string>(), r.at("setting").get<std::string>(),
+                       r.at("start").get<std::string>(), fmt_g(r.at("mu").get<double>()),
+                       fmt_g(r.at("xi").get<double>()), fmt_g(r.at("eq20").get<double>(), 5),
+                       fmt_g(number_at(r, "finite_kappa"), 5), br("reference_lo", "reference_hi"),
+                       br("lo", "hi"), r.at("status").get<std::string>()});
+    }
+    out.table({"engine", "mapping/bore", "start", "mu", "xi", "eq 20", "finite kappa (rolling)",
+               "reference bracket", "engine bracket", "status"},
+              table);
+  }
+};
+
+}  // namespace
+
+std::unique_ptr<Experiment> make_onset_experiment() {
+  return std::make_unique<Onset>();
+}
+
+}  // namespace whirlbench::harness

@@ -1,0 +1,313 @@
+// Experiment "restitution": normal impacts (mu = 0) on the bore wall. The measured coefficient
+// of restitution, as the mean over several contact-onset phases within one step, against the
+// reference integrator at the same kappa (the yardstick) and against X(eta) (eq 7, the rigid
+// limit), over eta x h/T x contact mapping x bore x engine.
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <set>
+#include <tuple>
+
+#include "harness/experiment.hpp"
+#include "harness/report_builder.hpp"
+#include "harness/scenarios.hpp"
+#include "harness/stats.hpp"
+#include "whirlbench/core/errors.hpp"
+#include "whirlbench/core/impact_law.hpp"
+
+namespace whirlbench::harness {
+namespace {
+
+// 0.5 %: the acceptance level of the matched mapping at h <= T/50 (engine plugins' suite); it is
+// applied to every setting so the summary shows which settings reach it.
+constexpr double kRestitutionTolerance = 0.005;
+
+class Restitution final : public Experiment {
+ public:
+  std::string name() const override { return "restitution"; }
+  std::string description() const override {
+    return "Normal impacts (mu = 0): restitution X as the mean over contact-onset phases within "
+           "a step, against the reference integrator at the same kappa and against X(eta) "
+           "(eq 7); grid eta x h/T x contact mapping x bore x engine.";
+  }
+  std::vector<ParamSpec> parameters() const override {
+    return {
+        {"eta", json::array({0.01, 0.05, 0.1, 0.2, 0.4, 0.6}), json::array({0.1, 0.4}), "1",
+         "contact damping ratios"},
+        {"h_over_T", json::array({0.1, 0.05, 0.02, 0.01}), json::array({0.05, 0.02}), "1",
+         "time steps as fractions of T = pi sqrt(M/K)"},
+        {"mappings", json::array({"textbook", "matched"}), json::array({"textbook", "matched"}), "",
+         "contact mappings (ERP/CFM from K and c, or discretisation-matched)"},
+        {"bores", json::array({"exact", "faceted"}), json::array({"exact"}), "",
+         "bore representations"},
+        {"phases", 8, 4, "1", "contact-onset phases per case, spread evenly over one step"},
+        {"u0", 0.5, 0.5, "1", "normal speed before impact, units of r |omega|"},
+        {"omega_bar", 2.0, 2.0, "1", "scaled spin (sets r |omega|, the speed unit)"},
+        {"xi", 0.1, 0.1, "1", "bending damping ratio"},
+    };
+  }
+  std::vector<ToleranceSpec> tolerances() const override {
+    return {{"restitution_vs_reference", kRestitutionTolerance, "1 (relative)",
+             "0.5 %: the acceptance level of the matched mapping at h <= T/50 (engine suite); "
+             "applied to every setting so the table shows which settings reach it",
+             true}};
+  }
+
+  std::vector<Case> cases(const json& pr, const json& sp,
+                          const std::vector<EngineChoice>& engines) const override {
+    const auto etas = pr.at("eta").get<std::vector<double>>();
+    const auto hs = pr.at("h_over_T").get<std::vector<double>>();
+    const auto mappings = pr.at("mappings").get<std::vector<std::string>>();
+    const auto bores = pr.at("bores").get<std::vector<std::string>>();
+    const int phases = pr.at("phases").get<int>();
+    if (phases < 1 || phases > 64) throw InvalidParameter("restitution.phases", phases, "[1, 64]");
+    const double u0 = pr.at("u0").get<double>();
+    require_positive("restitution.u0", u0);
+    std::vector<Case> out;
+    for (const auto& e : engines) {
+      const bool ref = e.name == "reference";
+      // The reference engine integrates exactly: no contact mapping, an analytic bore only.
+      const std::vector<std::string> ms = ref ? std::vector<std::string>{"matched"} : mappings;
+      const std::vector<std::string> bs = ref ? std::vector<std::string>{"exact"} : bores;
+      for (const auto& m : ms) {
+        for (const auto& b : bs) {
+          for (double h : hs) {
+            for (double eta : etas) {
+              Case c;
+              c.experiment = name();
+              c.engine = e;
+              c.scene = make_scene(sp, 0.0, eta, pr.at("xi").get<double>(),
+                                   pr.at("omega_bar").get<double>());
+              c.settings = make_settings(sp, c.scene, h, m, b, e.variant);
+              c.params = json{{"eta", eta}, {"h_over_T", h}, {"phases", phases}, {"u0", u0}};
+              c.label =
+                  "eta=" + fmt_g(eta) + " h=" + step_label(h) + (ref ? "" : " " + m + "/" + b);
+              out.push_back(std::move(c));
+            }
+          }
+        }
+      }
+    }
+    return out;
+  }
+
+  CaseResult run(const Case& c, RunContext& ctx) const override {
+    return guarded([&] {
+      CaseResult r;
+      const double u0 = c.params.at("u0").get<double>();
+      const int phases = c.params.at("phases").get<int>();
+      auto engine = make_engine(ctx, c);
+      // Onset phases (k + 1/2)/phases within the step (engines' shared measure_impact).
+      const auto st = engines::measure_impact(*engine, c.scene, c.settings, u0, 0.0, phases);
+      r.health = st.health.ok() ? healthy_json() : health_json(st.health);
+      if (is_healthy(r.health) && !st.all_observed) {
+        r.health = json{{"issue", "no_impact"},
+                        {"reason", "an impact did not begin and end within the run"},
+                        {"time_s", nullptr}};
+      }
+      if (!st.per_phase.empty())
+        r.settings_used = settings_used_json(st.per_phase.front().run.settings_used);
+      std::vector<double> X, onset_u;
+      for (const auto& obs : st.per_phase) {
+        if (!obs.observed) continue;
+        X.push_back(obs.restitution);
+        onset_u.push_back(obs.contact.u_minus);
+      }
+      const std::string key = "restitution/" + canonical(json{{"s", to_json(c.scene)}, {"u0", u0}});
+      if (!ctx.cache.count(key)) {
+        const ContactEvent ref = engines::reference_impact(c.scene, u0, 0.0);
+        ctx.cache[key] =
+            json{{"X", ref.u_plus / ref.u_minus}, {"duration", ref.tau_exit - ref.tau_onset}};
+      }
+      const double X_ref = ctx.cache[key].at("X").get<double>();
+      const double X_rigid = restitution_coefficient(c.scene.contact_damping);
+      const double Xm = mean(X);
+      r.measured = json{{"X_mean", number(Xm)},
+                        {"X_std", number(stddev(X))},
+                        {"X_min", number(min_of(X))},
+                        {"X_max", number(max_of(X))},
+                        {"phases_observed", X.size()},
+                        {"max_contacts_per_impact", st.max_contacts},
+                        {"u_minus_mean", number(mean(onset_u))}};
+      r.reference = json{{"X_reference_integrator", X_ref},
+                         {"X_rigid_eq7", X_rigid},
+                         {"contact_duration_tau", ctx.cache[key].at("duration")},
+                         {"kappa", c.scene.kappa()}};
+      const double err_ref = Xm / X_ref - 1.0;
+      r.errors = json{{"primary", number(err_ref)},
+                      {"relative_vs_reference", number(err_ref)},
+                      {"relative_vs_rigid", number(Xm / X_rigid - 1.0)},
+                      {"phase_spread", number((max_of(X) - min_of(X)) / X_ref)}};
+      r.series = json{{"X_by_phase", X}};
+      r.checks.push_back({"restitution_vs_reference", err_ref, kRestitutionTolerance,
+                          "1 (relative)", tolerances().front().reason, true});
+      r.finalise();
+      return r;
+    });
+  }
+
+  json summarise(const json&, const std::vector<json>& records) const override {
+    // Per engine, setting and h: the largest |error| over eta; per engine, setting and eta: the
+    // observed order of the error in h and its sign.
+    struct Key {
+      std::string engine, setting;
+      double h;
+      bool operator<(const Key& o) const {
+        return std::tie(engine, setting, h) < std::tie(o.engine, o.setting, o.h);
+      }
+    };
+    std::map<Key, std::vector<const json*>> by_h;
+    std::map<std::tuple<std::string, std::string, double>, std::vector<const json*>> by_eta;
+    for (const auto& rec : records) {
+      const auto& pr = rec.at("case").at("params");
+      const std::string e = engine_label(rec), s = setting_label(rec);
+      by_h[{e, s, pr.at("h_over_T").get<double>()}].push_back(&rec);
+      by_eta[{e, s, pr.at("eta").get<double>()}].push_back(&rec);
+    }
+    json rows = json::array();
+    for (const auto& [k, recs] : by_h) {
+      double worst = 0.0;
+      int passed = 0, total = 0;
+      for (const auto* r : recs) {
+        const double err = number_at(r->at("errors"), "relative_vs_reference");
+        if (std::isfinite(err)) worst = std::max(worst, std::abs(err));
+        passed += r->at("status") == "passed";
+        ++total;
+      }
+      rows.push_back(json{{"engine", k.engine},
+                          {"setting", k.setting},
+                          {"h_over_T", k.h},
+                          {"max_abs_error_vs_reference", worst},
+                          {"passed", passed},
+                          {"total", total}});
+    }
+    json orders = json::array();
+    for (const auto& [k, recs] : by_eta) {
+      std::vector<double> hs, errs;
+      int negative = 0, positive = 0;
+      for (const auto* r : recs) {
+        const double err = number_at(r->at("errors"), "relative_vs_reference");
+        hs.push_back(r->at("case").at("params").at("h_over_T").get<double>());
+        errs.push_back(err);
+        if (std::isfinite(err)) (err < 0 ? negative : positive)++;
+      }
+      orders.push_back(json{{"engine", std::get<0>(k)},
+                            {"setting", std::get<1>(k)},
+                            {"eta", std::get<2>(k)},
+                            {"observed_order", number(loglog_slope(hs, errs))},
+                            {"error_sign", negative && !positive   ? "negative"
+                                           : positive && !negative ? "positive"
+                                                                   : "mixed"}});
+    }
+    return json{{"by_step", rows}, {"orders", orders}};
+  }
+
+  void report(ReportBuilder& out, const json& doc,
+              const std::vector<json>& records) const override {
+    const auto& pr = doc.at("params");
+    const auto hs = pr.at("h_over_T").get<std::vector<double>>();
+    const auto etas = pr.at("eta").get<std::vector<double>>();
+    // The figure against eta uses h = T/50 when it is in the grid, else the finest step.
+    double h_plot = *std::min_element(hs.begin(), hs.end());
+    for (double h : hs) {
+      if (std::abs(h - 0.02) < 1e-12) h_plot = h;
+    }
+    double eta_plot = etas[etas.size() / 2];
+    for (double e : etas) {
+      if (std::abs(e - 0.1) < 1e-12) eta_plot = e;
+    }
+
+    std::map<std::string, std::string> by_series_eta, by_series_h;
+    std::map<double, double> ref_by_eta;
+    for (const auto& rec : records) {
+      const auto& p = rec.at("case").at("params");
+      const std::string series =
+          engine_label(rec) +
+          (rec.at("case").at("engine") == "reference" ? std::string() : " " + setting_label(rec));
+      const double eta = p.at("eta").get<double>(), h = p.at("h_over_T").get<double>();
+      const double Xm = number_at(rec.at("measured"), "X_mean");
+      ref_by_eta[eta] = number_at(rec.at("reference"), "X_reference_integrator");
+      if (std::abs(h - h_plot) < 1e-12) {
+        by_series_eta[series] += data_row({eta, Xm, number_at(rec.at("measured"), "X_min"),
+                                           number_at(rec.at("measured"), "X_max")});
+      }
+      if (std::abs(eta - eta_plot) < 1e-12) {
+        by_series_h[series] +=
+            data_row({h, std::abs(number_at(rec.at("errors"), "relative_vs_reference"))});
+      }
+    }
+
+    Plot a;
+    a.name = "restitution_vs_eta";
+    a.caption =
+        "Restitution X against eta at h = " + step_label(h_plot) +
+        ": eq 7 (rigid limit, line), the reference integrator at kappa = " +
+        fmt_g(records.empty() ? kNaN : number_at(records.front().at("reference"), "kappa")) +
+        " (circles), each engine and setting (mean over onset phases, bars: spread).";
+    std::string rigid;
+    for (int i = 0; i <= 100; ++i) {
+      const double eta = 0.95 * i / 100.0;
+      rigid += data_row({eta, restitution_coefficient(eta)});
+    }
+    std::string refd;
+    for (const auto& [eta, X] : ref_by_eta) refd += data_row({eta, X});
+    a.data = {{"rigid", rigid}, {"ref", refd}};
+    std::string cmd =
+        "plot $rigid w l lw 2 lc rgb 'black' t 'X({/Symbol h}), eq 7', "
+        "$ref w p pt 6 ps 1.6 lc rgb 'black' t 'reference integrator'";
+    int i = 0;
+    for (const auto& [series, rows] : by_series_eta) {
+      const std::string blk = std::string("s") + std::to_string(i++);
+      a.data.push_back({blk, rows});
+      cmd += ", $" + blk + " u 1:2:3:4 w yerrorlines t " + gp_quote(series);
+    }
+    a.script =
+        "set xlabel 'contact damping {/Symbol h}'\nset ylabel 'restitution X'\n"
+        "set key top right\nset grid\n" +
+        cmd + "\n";
+    out.plot(a);
+
+    Plot b;
+    b.name = "restitution_error_vs_h";
+    b.caption = "|X / X_reference - 1| against h/T at eta = " + fmt_g(eta_plot) +
+                " (log-log); the dashed line is the 0.5 % tolerance.";
+    std::string bcmd =
+        "plot " + fmt_g(kRestitutionTolerance) + " w l dt 2 lc rgb 'red' t 'tolerance'";
+    i = 0;
+    for (const auto& [series, rows] : by_series_h) {
+      const std::string blk = std::string("h") + std::to_string(i++);
+      b.data.push_back({blk, rows});
+      bcmd += ", $" + blk + " w lp t " + gp_quote(series);
+    }
+    b.script =
+        "set logscale xy\nset format y '10^{%T}'\nset xlabel 'h / T'\n"
+        "set ylabel '|relative error vs reference|'\nset key bottom right\nset grid\n" +
+        bcmd + "\n";
+    out.plot(b);
+
+    std::vector<std::vector<std::string>> rows;
+    for (const auto& r : doc.at("summary").at("by_step")) {
+      rows.push_back({r.at("engine").get<std::string>(), r.at("setting").get<std::string>(),
+                      step_label(r.at("h_over_T").get<double>()),
+                      fmt_g(100.0 * r.at("max_abs_error_vs_reference").get<double>(), 3) + " %",
+                      std::to_string(r.at("passed").get<int>()) + "/" +
+                          std::to_string(r.at("total").get<int>())});
+    }
+    out.table({"engine", "mapping/bore", "h", "max |error| over eta", "passed"}, rows);
+    std::vector<std::vector<std::string>> orows;
+    for (const auto& r : doc.at("summary").at("orders")) {
+      orows.push_back({r.at("engine").get<std::string>(), r.at("setting").get<std::string>(),
+                       fmt_g(r.at("eta").get<double>()), fmt_g(number_at(r, "observed_order"), 3),
+                       r.at("error_sign").get<std::string>()});
+    }
+    out.table({"engine", "mapping/bore", "eta", "observed order in h", "sign of error"}, orows);
+  }
+};
+
+}  // namespace
+
+std::unique_ptr<Experiment> make_restitution_experiment() {
+  return std::make_unique<Restitution>();
+}
+
+}  // namespace whirlbench::harness

@@ -1,0 +1,320 @@
+// Experiment "sticking": the tangential impact map at fixed u-, mu and eta, sweeping v- across
+// and beyond the sticking plateau 1 -/+ q (q = mu (1 + X) u-, eqs 8-10). Measured v+ against the
+// reference integrator at the same kappa and against eqs 8-10; the regime of each impact; the
+// plateau edges each engine produces against 1 -/+ q.
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <tuple>
+
+#include "harness/experiment.hpp"
+#include "harness/report_builder.hpp"
+#include "harness/scenarios.hpp"
+#include "harness/stats.hpp"
+#include "whirlbench/core/errors.hpp"
+#include "whirlbench/core/impact_law.hpp"
+
+namespace whirlbench::harness {
+namespace {
+
+// 5 % of the plateau half-width q: fine enough to place each regime boundary to a twentieth of
+// the plateau, coarse enough for the O(kappa^-1/2) curvature and bending effects shared by engine
+// and reference (the comparison is at the same kappa).
+constexpr double kVplusTolerance = 0.05;  // in units of q
+
+class Sticking final : public Experiment {
+ public:
+  std::string name() const override { return "sticking"; }
+  std::string description() const override {
+    return "Tangential impact map: v- swept across and beyond the sticking plateau 1 -/+ q at "
+           "fixed u-, mu, eta; v+ against the reference integrator and eqs 8-10, the regime of "
+           "each impact and the plateau edges each engine produces.";
+  }
+  std::vector<ParamSpec> parameters() const override {
+    return {
+        {"u0", 0.5, 0.5, "1", "normal speed before impact, units of r |omega|"},
+        {"mu", 0.2, 0.2, "1", "friction coefficient"},
+        {"eta", 0.1, 0.1, "1", "contact damping ratio"},
+        {"xi", 0.1, 0.1, "1", "bending damping ratio"},
+        {"omega_bar", 2.0, 2.0, "1", "scaled spin"},
+        {"points", 21, 7, "1", "v- values, evenly over [1 - span q, 1 + span q]"},
+        {"span", 2.0, 2.0, "1", "half-width of the sweep in units of q"},
+        {"h_over_T", json::array({0.02}), json::array({0.02}), "1", "time steps / T"},
+        {"mappings", json::array({"textbook", "matched"}), json::array({"matched"}), "",
+         "contact mappings"},
+        {"bores", json::array({"exact"}), json::array({"exact"}), "", "bore representations"},
+        {"phases", 4, 2, "1", "contact-onset phases per case"},
+    };
+  }
+  std::vector<ToleranceSpec> tolerances() const override {
+    return {
+        {"v_plus_vs_reference", kVplusTolerance, "q (plateau half-width)",
+         "5 % of q: places each regime boundary to a twentieth of the plateau; the O(kappa^-1/2) "
+         "effects of curvature and bending are shared with the reference at the same kappa",
+         true}};
+  }
+
+  std::vector<Case> cases(const json& pr, const json& sp,
+                          const std::vector<EngineChoice>& engines) const override {
+    const double u0 = pr.at("u0").get<double>(), mu = pr.at("mu").get<double>();
+    const double eta = pr.at("eta").get<double>();
+    require_positive("sticking.u0", u0);
+    require_positive("sticking.mu", mu);
+    const int points = pr.at("points").get<int>();
+    if (points < 2 || points > 1000) throw InvalidParameter("sticking.points", points, "[2, 1000]");
+    const int phases = pr.at("phases").get<int>();
+    if (phases < 1 || phases > 64) throw InvalidParameter("sticking.phases", phases, "[1, 64]");
+    const double span = pr.at("span").get<double>();
+    require_positive("sticking.span", span);
+    const double q = mu * (1.0 + restitution_coefficient(eta)) * u0;  // eqs 8-10
+    std::vector<Case> out;
+    for (const auto& e : engines) {
+      const bool ref = e.name == "reference";
+      const auto ms = ref ? std::vector<std::string>{"matched"}
+                          : pr.at("mappings").get<std::vector<std::string>>();
+      const auto bs =
+          ref ? std::vector<std::string>{"exact"} : pr.at("bores").get<std::vector<std::string>>();
+      for (const auto& m : ms) {
+        for (const auto& b : bs) {
+          for (double h : pr.at("h_over_T").get<std::vector<double>>()) {
+            for (int i = 0; i < points; ++i) {
+              const double v0 = 1.0 + span * q * (2.0 * i / (points - 1) - 1.0);
+              Case c;
+              c.experiment = name();
+              c.engine = e;
+              c.scene = make_scene(sp, mu, eta, pr.at("xi").get<double>(),
+                                   pr.at("omega_bar").get<double>());
+              c.settings = make_settings(sp, c.scene, h, m, b, e.variant);
+              c.params =
+                  json{{"u0", u0}, {"v0", v0}, {"q", q}, {"h_over_T", h}, {"phases", phases}};
+              c.label = "v-=" + fmt_g(v0) + " h=" + step_label(h) + (ref ? "" : " " + m + "/" + b);
+              out.push_back(std::move(c));
+            }
+          }
+        }
+      }
+    }
+    return out;
+  }
+
+  CaseResult run(const Case& c, RunContext& ctx) const override {
+    return guarded([&] {
+      CaseResult r;
+      const double u0 = c.params.at("u0").get<double>(), v0 = c.params.at("v0").get<double>();
+      const double q = c.params.at("q").get<double>();
+      const int phases = c.params.at("phases").get<int>();
+      auto engine = make_engine(ctx, c);
+      const auto st = engines::measure_impact(*engine, c.scene, c.settings, u0, v0, phases);
+      r.health = st.health.ok() ? healthy_json() : health_json(st.health);
+      if (is_healthy(r.health) && !st.all_observed) {
+        r.health = json{{"issue", "no_impact"},
+                        {"reason", "an impact did not begin and end within the run"},
+                        {"time_s", nullptr}};
+      }
+      if (!st.per_phase.empty())
+        r.settings_used = settings_used_json(st.per_phase.front().run.settings_used);
+      std::vector<double> vplus, vminus, uminus;
+      int stuck = 0;
+      std::map<std::string, int> votes;
+      for (const auto& obs : st.per_phase) {
+        if (!obs.observed) continue;
+        vplus.push_back(obs.contact.v_plus);
+        vminus.push_back(obs.contact.v_minus);
+        uminus.push_back(obs.contact.u_minus);
+        const bool s = obs.contact.time_sticking > 0.0;
+        stuck += s;
+        votes[std::string(
+            to_string(classify_regime(obs.contact.v_minus, obs.contact.v_plus, s)))]++;
+      }
+      const std::string key =
+          "sticking/" + canonical(json{{"s", to_json(c.scene)}, {"u0", u0}, {"v0", v0}});
+      if (!ctx.cache.count(key)) {
+        const ContactEvent ref = engines::reference_impact(c.scene, u0, v0);
+        ctx.cache[key] =
+            json{{"v_plus", ref.v_plus},
+                 {"u_plus", ref.u_plus},
+                 {"regime", to_string(classify_regime(v0, ref.v_plus, ref.time_sticking > 0.0))},
+                 {"time_sticking_tau", ref.time_sticking}};
+      }
+      const json& ref = ctx.cache[key];
+      const auto rigid = apply_impact_law(c.scene.friction, c.scene.contact_damping, u0, v0);
+      // The majority regime over the phases.
+      std::string regime = "none";
+      int best = 0;
+      for (const auto& [g, n] : votes) {
+        if (n > best) {
+          best = n;
+          regime = g;
+        }
+      }
+      const double vp = mean(vplus);
+      r.measured = json{{"v_plus_mean", number(vp)},
+                        {"v_plus_spread", number(max_of(vplus) - min_of(vplus))},
+                        {"v_minus_mean", number(mean(vminus))},
+                        {"u_minus_mean", number(mean(uminus))},
+                        {"regime", regime},
+                        {"phases_sticking", stuck},
+                        {"phases_observed", vplus.size()}};
+      r.reference = json{{"v_plus_reference_integrator", ref.at("v_plus")},
+                         {"regime_reference_integrator", ref.at("regime")},
+                         {"v_plus_rigid_eqs8_10", rigid.v_plus},
+                         {"regime_rigid", to_string(rigid.regime)},
+                         {"q", q}};
+      const double err = (vp - ref.at("v_plus").get<double>()) / q;
+      r.errors =
+          json{{"primary", number(err)},
+               {"v_plus_vs_reference_over_q", number(err)},
+               {"v_plus_vs_rigid_over_q", number((vp - rigid.v_plus) / q)},
+               {"regime_agrees_with_reference", regime == ref.at("regime").get<std::string>()}};
+      r.checks.push_back(
+          {"v_plus_vs_reference", err, kVplusTolerance, "q", tolerances().front().reason, true});
+      r.finalise();
+      return r;
+    });
+  }
+
+  json summarise(const json&, const std::vector<json>& records) const override {
+    // Per engine, setting and h: regime agreement with the reference, and the plateau edges:
+    // bracketed between the last slipping and first sticking v- (and by the slip lines' fit).
+    std::map<std::tuple<std::string, std::string, double>, std::vector<const json*>> groups;
+    for (const auto& r : records) {
+      groups[{engine_label(r), setting_label(r),
+              r.at("case").at("params").at("h_over_T").get<double>()}]
+          .push_back(&r);
+    }
+    json rows = json::array();
+    for (auto& [k, recs] : groups) {
+      std::sort(recs.begin(), recs.end(), [](const json* a, const json* b) {
+        return a->at("case").at("params").at("v0").get<double>() <
+               b->at("case").at("params").at("v0").get<double>();
+      });
+      int agree = 0, n = 0;
+      std::vector<double> rev_q, fwd_q;
+      auto edges = [&](const char* field, const char* where) {
+        double lo_last_rev = kNaN, lo_first_stick = kNaN, hi_last_stick = kNaN, hi_first_fwd = kNaN;
+        for (const auto* r : recs) {
+          const double v0 = r->at("case").at("params").at("v0").get<double>();
+          const auto& src = r->at(where);
+          if (!src.contains(field) || !src.at(field).is_string()) continue;
+          const std::string g = src.at(field).get<std::string>();
+          if (g == "reverse_slip") lo_last_rev = v0;
+          if (g == "stick" && std::isnan(lo_first_stick)) lo_first_stick = v0;
+          if (g == "stick") hi_last_stick = v0;
+          if (g == "forward_slip" && std::isnan(hi_first_fwd)) hi_first_fwd = v0;
+        }
+        return json{{"lower", json::array({number(lo_last_rev), number(lo_first_stick)})},
+                    {"upper", json::array({number(hi_last_stick), number(hi_first_fwd)})}};
+      };
+      double q = kNaN;
+      for (const auto* r : recs) {
+        q = r->at("case").at("params").at("q").get<double>();
+        const std::string g = r->at("measured").value("regime", std::string());
+        ++n;
+        agree += r->at("errors").value("regime_agrees_with_reference", false);
+        const double v0 = r->at("case").at("params").at("v0").get<double>();
+        const double vp = number_at(r->at("measured"), "v_plus_mean");
+        if (g == "reverse_slip") rev_q.push_back(vp - v0);
+        if (g == "forward_slip") fwd_q.push_back(v0 - vp);
+      }
+      rows.push_back(json{{"engine", std::get<0>(k)},
+                          {"setting", std::get<1>(k)},
+                          {"h_over_T", std::get<2>(k)},
+                          {"q", number(q)},
+                          {"regime_agreement", agree},
+                          {"impacts", n},
+                          {"edges_engine", edges("regime", "measured")},
+                          {"edges_reference", edges("regime_reference_integrator", "reference")},
+                          {"lower_edge_from_slip_line", number(1.0 - mean(rev_q))},
+                          {"upper_edge_from_slip_line", number(1.0 + mean(fwd_q))},
+                          {"rigid_edges", json::array({number(1.0 - q), number(1.0 + q)})}});
+    }
+    return json{{"groups", rows}};
+  }
+
+  void report(ReportBuilder& out, const json& doc,
+              const std::vector<json>& records) const override {
+    const auto& pr = doc.at("params");
+    const double u0 = pr.at("u0").get<double>(), mu = pr.at("mu").get<double>();
+    const double eta = pr.at("eta").get<double>();
+    const double q = mu * (1.0 + restitution_coefficient(eta)) * u0;
+    const double span = pr.at("span").get<double>();
+    Plot p;
+    p.name = "sticking_tangential_map";
+    p.caption = "Tangential impact map v+ against v- at u- = " + fmt_g(u0) + ", mu = " + fmt_g(mu) +
+                ", eta = " + fmt_g(eta) +
+                ": eqs 8-10 (line) with the plateau v+ = 1 between "
+                "1 - q and 1 + q (dashed, q = " +
+                fmt_g(q) +
+                "), the reference integrator at "
+                "the same kappa (circles), and each engine and setting.";
+    std::string rigid, refd;
+    for (int i = 0; i <= 400; ++i) {
+      const double v = 1.0 + 1.1 * span * q * (2.0 * i / 400.0 - 1.0);
+      rigid += data_row({v, apply_impact_law(mu, eta, u0, v).v_plus});
+    }
+    std::map<std::string, std::string> series;
+    std::map<double, double> ref;
+    for (const auto& r : records) {
+      const double v0 = r.at("case").at("params").at("v0").get<double>();
+      ref[v0] = number_at(r.at("reference"), "v_plus_reference_integrator");
+      const std::string label =
+          engine_label(r) +
+          (r.at("case").at("engine") == "reference"
+               ? std::string()
+               : " " + setting_label(r) +
+                     " h=" + step_label(r.at("case").at("params").at("h_over_T").get<double>()));
+      series[label] += data_row({v0, number_at(r.at("measured"), "v_plus_mean")});
+    }
+    for (const auto& [v, vp] : ref) refd += data_row({v, vp});
+    p.data = {{"rigid", rigid}, {"ref", refd}};
+    std::string cmd =
+        "plot $rigid w l lw 2 lc rgb 'black' t 'eqs 8-10', $ref w p pt 6 ps 1.8 lc rgb 'black' t "
+        "'reference integrator'";
+    int i = 0;
+    for (const auto& [label, rows] : series) {
+      const std::string blk = std::string("e") + std::to_string(i++);
+      p.data.push_back({blk, rows});
+      cmd += ", $" + blk + " w lp pt " + std::to_string(i + 1) + " t " + gp_quote(label);
+    }
+    p.script =
+        "set xlabel 'v^-'\nset ylabel 'v^+'\nset grid\nset key top left\n"
+        "set arrow from " +
+        fmt_g(1 - q, 8) + ", graph 0 to " + fmt_g(1 - q, 8) +
+        ", graph 1 nohead dt 2 lc rgb 'gray40'\n"
+        "set arrow from " +
+        fmt_g(1 + q, 8) + ", graph 0 to " + fmt_g(1 + q, 8) +
+        ", graph 1 nohead dt 2 lc rgb 'gray40'\n" + cmd + "\n";
+    out.plot(p);
+
+    std::vector<std::vector<std::string>> rows;
+    for (const auto& g : doc.at("summary").at("groups")) {
+      auto br = [](const json& e) {
+        return "[" + fmt_g(number_at(json{{"v", e[0]}}, "v")) + ", " +
+               fmt_g(number_at(json{{"v", e[1]}}, "v")) + "]";
+      };
+      rows.push_back(
+          {g.at("engine").get<std::string>(), g.at("setting").get<std::string>(),
+           step_label(g.at("h_over_T").get<double>()),
+           std::to_string(g.at("regime_agreement").get<int>()) + "/" +
+               std::to_string(g.at("impacts").get<int>()),
+           br(g.at("edges_engine").at("lower")) + " / " + br(g.at("edges_engine").at("upper")),
+           br(g.at("edges_reference").at("lower")) + " / " +
+               br(g.at("edges_reference").at("upper")),
+           fmt_g(number_at(g, "lower_edge_from_slip_line")) + " / " +
+               fmt_g(number_at(g, "upper_edge_from_slip_line")),
+           fmt_g(1.0 - q) + " / " + fmt_g(1.0 + q)});
+    }
+    out.table({"engine", "mapping/bore", "h", "regime agrees with reference",
+               "plateau edges (engine, bracket)", "plateau edges (reference, bracket)",
+               "edges from the slip lines", "1 - q / 1 + q (rigid)"},
+              rows);
+  }
+};
+
+}  // namespace
+
+std::unique_ptr<Experiment> make_sticking_experiment() {
+  return std::make_unique<Sticking>();
+}
+
+}  // namespace whirlbench::harness

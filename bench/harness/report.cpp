@@ -1,0 +1,506 @@
+#include "harness/report.hpp"
+
+#include <fcntl.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <map>
+#include <set>
+#include <sstream>
+
+#include "harness/experiment.hpp"
+#include "harness/png.hpp"
+#include "harness/report_builder.hpp"
+#include "harness/results.hpp"
+
+extern char** environ;
+
+namespace whirlbench::harness {
+namespace fs = std::filesystem;
+
+std::string data_row(const std::vector<double>& values) {
+  std::string s;
+  char buf[40];
+  for (std::size_t i = 0; i < values.size(); ++i) {
+    if (std::isfinite(values[i])) {
+      std::snprintf(buf, sizeof buf, "%.17g", values[i]);
+    } else {
+      std::snprintf(buf, sizeof buf, "NaN");
+    }
+    if (i) s += ' ';
+    s += buf;
+  }
+  return s + "\n";
+}
+
+std::string gp_quote(const std::string& s) {
+  std::string q = "'";
+  for (char c : s) {
+    if (c == '\'') q += '\'';
+    q += c;
+  }
+  return q + "'";
+}
+
+std::string html_escape(const std::string& s) {
+  std::string o;
+  for (char c : s) {
+    switch (c) {
+      case '&':
+        o += "&amp;";
+        break;
+      case '<':
+        o += "&lt;";
+        break;
+      case '>':
+        o += "&gt;";
+        break;
+      case '"':
+        o += "&quot;";
+        break;
+      default:
+        o += c;
+    }
+  }
+  return o;
+}
+
+namespace {
+
+std::string base64(const std::string& in) {
+  static const char* t = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+  std::string out;
+  out.reserve((in.size() + 2) / 3 * 4);
+  std::size_t i = 0;
+  for (; i + 2 < in.size(); i += 3) {
+    const unsigned v = (static_cast<unsigned char>(in[i]) << 16) |
+                       (static_cast<unsigned char>(in[i + 1]) << 8) |
+                       static_cast<unsigned char>(in[i + 2]);
+    out += t[(v >> 18) & 63];
+    out += t[(v >> 12) & 63];
+    out += t[(v >> 6) & 63];
+    out += t[v & 63];
+  }
+  if (i < in.size()) {
+    unsigned v = static_cast<unsigned char>(in[i]) << 16;
+    if (i + 1 < in.size()) v |= static_cast<unsigned char>(in[i + 1]) << 8;
+    out += t[(v >> 18) & 63];
+    out += t[(v >> 12) & 63];
+    out += i + 1 < in.size() ? t[(v >> 6) & 63] : '=';
+    out += '=';
+  }
+  return out;
+}
+
+// Runs a program found on PATH with stdout/stderr to a file; returns its exit status (-1: could
+// not start).
+int run_program(const std::vector<std::string>& argv, const fs::path& log) {
+  posix_spawn_file_actions_t fa;
+  posix_spawn_file_actions_init(&fa);
+  posix_spawn_file_actions_addopen(&fa, 1, log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  posix_spawn_file_actions_adddup2(&fa, 1, 2);
+  posix_spawn_file_actions_addopen(&fa, 0, "/dev/null", O_RDONLY, 0);
+  std::vector<char*> args;
+  for (const auto& a : argv) args.push_back(const_cast<char*>(a.c_str()));
+  args.push_back(nullptr);
+  pid_t pid = 0;
+  const int rc = posix_spawnp(&pid, argv[0].c_str(), &fa, nullptr, args.data(), environ);
+  posix_spawn_file_actions_destroy(&fa);
+  if (rc != 0) return -1;
+  int status = 0;
+  if (waitpid(pid, &status, 0) < 0) return -1;
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+const char* kCss = R"CSS(
+body{font-family:system-ui,-apple-system,"DejaVu Sans",sans-serif;margin:0;color:#1d2330;background:#fff}
+main{max-width:1100px;margin:0 auto;padding:1em 2em 4em}
+h1{font-size:1.6em;margin-bottom:.2em} h2{border-bottom:2px solid #dde;padding-bottom:.2em;margin-top:2em}
+h3{margin-top:1.5em} nav{background:#f3f4f8;padding:.6em 2em;position:sticky;top:0;border-bottom:1px solid #dde;font-size:.92em}
+nav a{margin-right:1em;color:#2a4a9a;text-decoration:none}
+table{border-collapse:collapse;margin:.6em 0 1.2em;font-size:.88em}
+th,td{border:1px solid #d5d8e0;padding:.25em .55em;text-align:left;vertical-align:top}
+th{background:#f3f4f8} td.num{text-align:right;font-variant-numeric:tabular-nums}
+.passed{background:#e3f4e1}.failed{background:#fbe3e1}.unhealthy{background:#fff0c8}.skipped{background:#eceef2}
+.banner{background:#fff4d6;border:1px solid #e9c96b;padding:.6em 1em;margin:1em 0;font-weight:600}
+.warn{background:#fbe3e1;border:1px solid #d99;padding:.5em 1em;margin:.6em 0}
+figure{margin:1em 0 1.6em} figure img{max-width:100%;border:1px solid #e2e4ea}
+figcaption{font-size:.88em;color:#445;max-width:760px}
+code{background:#f3f4f8;padding:0 .25em;font-size:.9em} details{margin:.5em 0 1em}
+.claim{border-left:4px solid #8aa0d6;padding:.1em 1em;margin:1em 0;background:#f8f9fc}
+.small{font-size:.85em;color:#556}
+)CSS";
+
+// Checks, once the page has loaded, that every plot decoded and drew: each <img class=plot> must
+// be complete with a natural width, and drawn onto a canvas it must show at least three colours
+// with some pixels off the background. The result goes into data attributes of <body> and the
+// title, where a headless browser (the report test) reads it back; script errors are recorded
+// the same way.
+const char* kScript = R"JS(
+(function(){
+  var errors = [];
+  function note(msg){ errors.push(String(msg)); document.body.setAttribute('data-errors', JSON.stringify(errors)); }
+  window.addEventListener('error', function(e){ note(e.message || 'error'); });
+  function check(){
+    var imgs = document.querySelectorAll('img.plot');
+    var drawn = 0, blank = 0, broken = 0;
+    for (var k = 0; k < imgs.length; k++) {
+      var img = imgs[k];
+      if (!img.complete || img.naturalWidth === 0) { broken++; img.setAttribute('data-drawn', 'broken'); continue; }
+      var c = document.createElement('canvas');
+      c.width = img.naturalWidth; c.height = img.naturalHeight;
+      var g = c.getContext('2d');
+      g.drawImage(img, 0, 0);
+      var d = g.getImageData(0, 0, c.width, c.height).data;
+      var bg = d[0] + ',' + d[1] + ',' + d[2], seen = {}, colours = 0, off = 0, n = 0;
+      for (var i = 0; i < d.length; i += 4) {
+        var key = d[i] + ',' + d[i+1] + ',' + d[i+2];
+        if (!(key in seen)) { seen[key] = 1; colours++; }
+        if (key !== bg) off++;
+        n++;
+      }
+      var ok = colours >= 3 && off / n > 0.005;
+      if (ok) drawn++; else blank++;
+      img.setAttribute('data-drawn', ok ? 'yes' : 'blank');
+      img.setAttribute('data-colours', colours);
+    }
+    var b = document.body;
+    b.setAttribute('data-plots-total', imgs.length);
+    b.setAttribute('data-plots-drawn', drawn);
+    b.setAttribute('data-plots-blank', blank);
+    b.setAttribute('data-plots-broken', broken);
+    b.setAttribute('data-report-checked', 'yes');
+    document.title = document.title + ' [plots drawn ' + drawn + '/' + imgs.length + ']';
+  }
+  window.addEventListener('load', function(){ try { check(); } catch (e) { note(e); } });
+})();
+)JS";
+
+class HtmlBuilder final : public ReportBuilder {
+ public:
+  HtmlBuilder(const fs::path& plot_dir, bool gnuplot) : plot_dir_(plot_dir), gnuplot_(gnuplot) {}
+  void heading(const std::string& t) override { html_ += "<h3>" + html_escape(t) + "</h3>\n"; }
+  void text(const std::string& t) override { html_ += "<p>" + html_escape(t) + "</p>\n"; }
+  void html(const std::string& raw) override { html_ += raw; }
+  void table(const std::vector<std::string>& header,
+             const std::vector<std::vector<std::string>>& rows) override {
+    html_ += "<table><tr>";
+    for (const auto& h : header) html_ += "<th>" + html_escape(h) + "</th>";
+    html_ += "</tr>\n";
+    for (const auto& r : rows) {
+      html_ += "<tr>";
+      for (const auto& c : r) {
+        const std::string cls = c == "passed" || c == "failed" || c == "unhealthy" || c == "skipped"
+                                    ? " class=\"" + c + "\""
+                                    : "";
+        html_ += "<td" + cls + ">" + html_escape(c) + "</td>";
+      }
+      html_ += "</tr>\n";
+    }
+    html_ += "</table>\n";
+  }
+  void plot(const Plot& p) override {
+    ++plots_;
+    std::string body;
+    if (!gnuplot_) {
+      html_ += "<div class=\"warn\">Figure \"" + html_escape(p.caption) +
+               "\" not drawn: gnuplot was not found on PATH (Debian: gnuplot-nox).</div>\n";
+      ++failed_;
+      return;
+    }
+    fs::create_directories(plot_dir_);
+    const fs::path gp = plot_dir_ / (p.name + ".gp"), png = plot_dir_ / (p.name + ".png"),
+                   log = plot_dir_ / (p.name + ".log");
+    std::string script = "set terminal pngcairo size " + std::to_string(p.width) + "," +
+                         std::to_string(p.height) + " enhanced font 'DejaVu Sans,10'\n";
+    script += "set output " + gp_quote(png.string()) + "\n";
+    for (const auto& [name, rows] : p.data) {
+      script +=
+          "$" + name + " << EOD\n" + (rows.empty() ? std::string("NaN NaN\n") : rows) + "EOD\n";
+    }
+    script += p.script + "\nunset output\n";
+    write_file_atomic(gp, script);
+    std::error_code ec;
+    fs::remove(png, ec);
+    const int rc = run_program({"gnuplot", gp.string()}, log);
+    std::string bytes;
+    if (rc == 0 && fs::exists(png)) bytes = read_text_file(png);
+    std::string why;
+    if (rc != 0 || bytes.empty()) {
+      why = "gnuplot failed (" + std::to_string(rc) +
+            "): " + (fs::exists(log) ? read_text_file(log).substr(0, 600) : std::string());
+    } else if (png_support()) {
+      const auto st = png_stats(bytes);
+      if (!st.drawn()) {
+        why = "the image is blank (" + std::to_string(st.distinct_colours) + " colours)";
+      }
+    }
+    if (!why.empty()) {
+      ++failed_;
+      html_ += "<div class=\"warn\">Figure \"" + html_escape(p.name) +
+               "\" could not be drawn: " + html_escape(why) + "</div>\n";
+      return;
+    }
+    fs::remove(log, ec);
+    html_ += "<figure><img class=\"plot\" alt=\"" + html_escape(p.name) + "\" width=\"" +
+             std::to_string(p.width) + "\" src=\"data:image/png;base64," + base64(bytes) +
+             "\"><figcaption>" + html_escape(p.caption) + " <span class=\"small\">(plots/" +
+             html_escape(p.name) + ".gp)</span></figcaption></figure>\n";
+  }
+  void markdown(const std::string& line) override { md_ += line + "\n"; }
+
+  std::string take_html() { return std::exchange(html_, std::string()); }
+  std::string take_markdown() { return std::exchange(md_, std::string()); }
+  int plots() const { return plots_; }
+  int failed() const { return failed_; }
+
+ private:
+  fs::path plot_dir_;
+  bool gnuplot_;
+  std::string html_, md_;
+  int plots_ = 0, failed_ = 0;
+};
+
+std::string td(const std::string& s, const std::string& cls = "") {
+  return "<td" + (cls.empty() ? std::string() : " class=\"" + cls + "\"") + ">" + html_escape(s) +
+         "</td>";
+}
+
+std::string status_counts(const json& c) {
+  std::string s;
+  for (const char* k : {"passed", "failed", "unhealthy", "skipped"}) {
+    const int n = c.value(k, 0);
+    if (n) s += (s.empty() ? "" : ", ") + std::to_string(n) + " " + k;
+  }
+  return s.empty() ? "no cases" : s;
+}
+
+}  // namespace
+
+bool gnuplot_available() {
+  const char* path = std::getenv("PATH");
+  if (!path) return false;
+  std::stringstream ss(path);
+  std::string dir;
+  while (std::getline(ss, dir, ':')) {
+    if (!dir.empty() && ::access((fs::path(dir) / "gnuplot").c_str(), X_OK) == 0) return true;
+  }
+  return false;
+}
+
+void write_report(const fs::path& dir, const json& doc) {
+  const bool gp = gnuplot_available();
+  HtmlBuilder b(dir / "plots", gp);
+  const auto& run = doc.value("run", json::object());
+  const bool quick = run.value("quick", false);
+  const auto& prov = doc.at("provenance");
+  const auto& cases = doc.at("cases");
+
+  // Engines in order of first appearance.
+  std::vector<std::string> engines;
+  for (const auto& r : cases) {
+    const std::string e = r.at("engine").get<std::string>();
+    if (std::find(engines.begin(), engines.end(), e) == engines.end()) engines.push_back(e);
+  }
+
+  std::string html =
+      "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\">\n"
+      "<meta name=\"viewport\" content=\"width=device-width, initial-scale=1\">\n"
+      "<title>whirlbench validation report</title>\n<style>" +
+      std::string(kCss) +
+      "</style>\n</head><body>\n<nav><a href=\"#summary\">Summary</a>"
+      "<a href=\"#claims\">Paper claims</a>";
+  for (const auto& e : doc.at("experiments")) {
+    const std::string n = e.at("name").get<std::string>();
+    html += "<a href=\"#" + n + "\">" + n + "</a>";
+  }
+  html += "<a href=\"#provenance\">Provenance</a></nav>\n<main>\n";
+  html += "<h1>whirlbench validation report</h1>\n<p class=\"small\">whirlbench " +
+          html_escape(prov.value("whirlbench_version", std::string("?"))) + " (commit " +
+          html_escape(prov.value("whirlbench_commit", std::string("?"))) + "), " +
+          html_escape(run.value("date", prov.value("date", std::string()))) + ". Command: <code>" +
+          html_escape(run.value("command", std::string())) + "</code></p>\n";
+  if (quick) {
+    html +=
+        "<div class=\"banner\">This is the QUICK suite (--quick): the grids are shrunk so the "
+        "whole suite runs in well under a minute. Run without --quick for the default grids."
+        "</div>\n";
+  }
+  if (run.contains("shard") && run.value("shard", std::string("1/1")) != "1/1") {
+    html += "<div class=\"banner\">This is shard " +
+            html_escape(run.at("shard").get<std::string>()) +
+            " of a sharded run: join the shards with whirlbench merge.</div>\n";
+  }
+  if (!gp) {
+    html +=
+        "<div class=\"warn\">gnuplot was not found on PATH: the figures are missing from this "
+        "report (install Debian's gnuplot-nox and run <code>whirlbench report DIR</code>).</div>\n";
+  }
+
+  // Summary per engine and experiment.
+  std::string md = "# whirlbench validation summary\n\n";
+  md += std::string("whirlbench ") + prov.value("whirlbench_version", std::string("?")) + " (" +
+        prov.value("whirlbench_commit", std::string("?")) + "), " +
+        run.value("date", std::string()) + (quick ? ", QUICK suite" : "") + ".\n\n";
+  html +=
+      "<h2 id=\"summary\">Summary</h2>\n<p>Each case passes when every gating check is within "
+      "the tolerance its experiment states (listed with its reason in each section). "
+      "Unhealthy: the run failed a health check (NaN, energy gain, tunnelling, ...) or the "
+      "engine failed; skipped: the engine cannot do what the case asks.</p>\n";
+  html += "<table><tr><th>engine</th>";
+  md += "| engine |";
+  for (const auto& e : doc.at("experiments")) {
+    html += "<th>" + html_escape(e.at("name").get<std::string>()) + "</th>";
+    md += " " + e.at("name").get<std::string>() + " |";
+  }
+  html += "<th>all</th></tr>\n";
+  md += " all |\n|---|";
+  for (std::size_t i = 0; i <= doc.at("experiments").size(); ++i) md += "---|";
+  md += "\n";
+  for (const auto& eng : engines) {
+    html += "<tr><td>" + html_escape(eng) + "</td>";
+    md += "| " + eng + " |";
+    json total = json::object();
+    for (const auto& e : doc.at("experiments")) {
+      json c = json::object();
+      for (const auto& r : cases) {
+        if (r.at("engine") == eng && r.at("experiment") == e.at("name")) {
+          const auto s = r.at("status").get<std::string>();
+          c[s] = c.value(s, 0) + 1;
+          total[s] = total.value(s, 0) + 1;
+        }
+      }
+      const std::string cls = c.value("unhealthy", 0) ? "unhealthy"
+                              : c.value("failed", 0)  ? "failed"
+                              : c.value("passed", 0)  ? "passed"
+                                                      : "skipped";
+      html += td(status_counts(c), cls);
+      md += " " + status_counts(c) + " |";
+    }
+    html += td(status_counts(total)) + "</tr>\n";
+    md += " " + status_counts(total) + " |\n";
+  }
+  html += "</table>\n";
+  // Engines and settings.
+  html +=
+      "<table><tr><th>engine</th><th>version</th><th>precision</th><th>variants</th>"
+      "<th>limitations</th></tr>\n";
+  for (const auto& e : prov.value("engines", json::array())) {
+    std::string vars, lims;
+    for (const auto& v : e.value("variants", json::array()))
+      vars += (vars.empty() ? "" : ", ") + v.get<std::string>();
+    for (const auto& v : e.value("limitations", json::array()))
+      lims += (lims.empty() ? "" : "; ") + v.get<std::string>();
+    html += "<tr>" + td(e.value("name", std::string())) + td(e.value("version", std::string())) +
+            td(e.value("precision", std::string())) + td(vars) + td(lims) + "</tr>\n";
+  }
+  html += "</table>\n";
+
+  // Paper claims.
+  const json claims = paper_claims(doc);
+  html +=
+      "<h2 id=\"claims\">Paper claims</h2>\n<p>Computed from this run's results: each claim of "
+      "the paper with what the rigid closed forms, the reference integrator at the same "
+      "kappa, and each engine show.</p>\n";
+  md += "\n## Paper claims (computed from the results)\n\n";
+  for (const auto& c : claims) {
+    html += "<div class=\"claim\"><h3>" + html_escape(c.at("claim").get<std::string>()) +
+            "</h3>\n<p>" + html_escape(c.at("how").get<std::string>()) +
+            "</p>\n<table><tr><th>source</th><th>verdict</th>"
+            "<th>evidence</th></tr>\n";
+    md += "### " + c.at("claim").get<std::string>() + "\n\n";
+    for (const auto& f : c.at("findings")) {
+      html += "<tr>" + td(f.at("source").get<std::string>()) +
+              td(f.at("verdict").get<std::string>()) + td(f.at("evidence").get<std::string>()) +
+              "</tr>\n";
+      md += "- **" + f.at("source").get<std::string>() +
+            "**: " + f.at("verdict").get<std::string>() + " (" +
+            f.at("evidence").get<std::string>() + ")\n";
+    }
+    html += "</table></div>\n";
+    md += "\n";
+  }
+
+  // Experiments.
+  for (const auto& e : doc.at("experiments")) {
+    const std::string name = e.at("name").get<std::string>();
+    const Experiment* x = find_experiment(name);
+    std::vector<json> recs;
+    for (const auto& r : cases) {
+      if (r.at("experiment") == name) recs.push_back(r);
+    }
+    html += "<h2 id=\"" + html_escape(name) + "\">" + html_escape(name) + "</h2>\n<p>" +
+            html_escape(e.at("description").get<std::string>()) +
+            "</p>\n<p>Cases: " + html_escape(status_counts(e.at("counts"))) + ".</p>\n";
+    // Grid and tolerances.
+    html += "<details open><summary>Grid" + std::string(quick ? " (quick suite)" : "") +
+            " and tolerances</summary><table><tr><th>parameter</th><th>value</th></tr>\n";
+    for (const auto& [k, v] : e.at("params").items())
+      html += "<tr>" + td(k) + td(v.dump()) + "</tr>";
+    html += "<tr>" + td("scene") + td(e.at("scene_params").dump()) + "</tr></table>\n";
+    html += "<table><tr><th>tolerance</th><th>value</th><th>gating</th><th>reason</th></tr>\n";
+    for (const auto& t : e.at("tolerances")) {
+      html += "<tr>" + td(t.at("name").get<std::string>()) +
+              td(fmt_g(t.at("value").get<double>()) + " " + t.at("unit").get<std::string>()) +
+              td(t.at("gating").get<bool>() ? "yes" : "no (informational)") +
+              td(t.at("reason").get<std::string>()) + "</tr>\n";
+    }
+    html += "</table></details>\n";
+    if (x && !recs.empty()) {
+      try {
+        x->report(b, e, recs);
+      } catch (const std::exception& ex) {
+        b.html("<div class=\"warn\">This section could not be drawn: " + html_escape(ex.what()) +
+               "</div>\n");
+      }
+      html += b.take_html();
+      const std::string emd = b.take_markdown();
+      if (!emd.empty()) md += "## " + name + "\n\n" + emd + "\n";
+    }
+    // Every case with its command.
+    html += "<details><summary>All " + std::to_string(recs.size()) +
+            " cases (status, headline error, command that reproduces each alone)</summary>"
+            "<table><tr><th>engine</th><th>case</th><th>status</th><th>error</th><th>reason</th>"
+            "<th>command</th></tr>\n";
+    for (const auto& r : recs) {
+      const auto st = r.at("status").get<std::string>();
+      html += "<tr>" + td(r.at("engine").get<std::string>()) +
+              td(r.at("label").get<std::string>()) + td(st, st) +
+              td(fmt_g(number_at(r.at("errors"), "primary"), 3)) +
+              td(r.at("reason").get<std::string>()) + "<td><code>" +
+              html_escape(r.at("command").get<std::string>()) + "</code></td></tr>\n";
+    }
+    html += "</table></details>\n";
+  }
+
+  // Provenance.
+  html += "<h2 id=\"provenance\">Provenance</h2>\n<table>";
+  html += "<tr>" + td("whirlbench") +
+          td(prov.value("whirlbench_version", std::string()) + " commit " +
+             prov.value("whirlbench_commit", std::string())) +
+          "</tr>";
+  html += "<tr>" + td("compiler") + td(prov.value("compiler", std::string())) + "</tr>";
+  const auto& m = prov.value("machine", json::object());
+  html += "<tr>" + td("machine") +
+          td(m.value("sysname", std::string()) + " " + m.value("release", std::string()) + " " +
+             m.value("machine", std::string()) + ", " + m.value("cpu", std::string()) + " (" +
+             m.value("nodename", std::string()) + ")") +
+          "</tr>";
+  html += "<tr>" + td("run") + td(run.dump()) + "</tr></table>\n";
+  html +=
+      "<p class=\"small\">Every case's settings as the engine used them are in results.json "
+      "(settings_used). Figures: " +
+      std::to_string(b.plots()) + " drawn by gnuplot" +
+      (b.failed() ? ", " + std::to_string(b.failed()) + " FAILED" : std::string()) + ".</p>\n";
+  html += "</main>\n<script>" + std::string(kScript) + "</script>\n</body></html>\n";
+  write_file_atomic(dir / "report.html", html);
+  md += "\nFull report: report.html. Results: results.json, csv/.\n";
+  write_file_atomic(dir / "summary.md", md);
+}
+
+}  // namespace whirlbench::harness

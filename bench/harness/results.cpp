@@ -1,0 +1,288 @@
+#include "harness/results.hpp"
+
+#include <sys/utsname.h>
+
+#include <algorithm>
+#include <chrono>
+#include <ctime>
+#include <fstream>
+#include <map>
+#include <sstream>
+
+#include "whirlbench/core/errors.hpp"
+#include "whirlbench/version.hpp"
+
+namespace whirlbench::harness {
+
+json units_table() {
+  return json{
+      {"case.scene.mass", "kg"},
+      {"case.scene.disk_radius", "m"},
+      {"case.scene.bore_radius", "m"},
+      {"case.scene.contact_stiffness", "N/m"},
+      {"case.scene.contact_damping", "1 (eta: c = 2 eta sqrt(M K))"},
+      {"case.scene.friction", "1 (Coulomb mu)"},
+      {"case.scene.spin", "rad/s (negative: clockwise)"},
+      {"case.scene.bending_frequency", "rad/s"},
+      {"case.scene.bending_damping", "1 (xi)"},
+      {"case.scene.initial.rho", "m"},
+      {"case.scene.initial.theta", "rad"},
+      {"case.scene.initial.rho_dot", "m/s"},
+      {"case.scene.initial.theta_dot", "rad/s"},
+      {"case.settings.time_step", "s"},
+      {"case.settings.reference_rtol", "1"},
+      {"health.time_s", "s"},
+      {"timing.wall_s", "s"},
+      {"timing.wall_s_per_simulated_s", "s of wall time per s of simulated time"},
+      {"u, v (u0, v0, u_minus, v_plus, ...)", "r |omega| (paper eq 6)"},
+      {"tau, *_tau", "1 / omegaB (scaled time)"},
+      {"Omega_bar, omega_bar", "omegaB; omega_bar = r |omega| / ((R - r) omegaB)"},
+      {"x, y (orbits)", "R - r"},
+      {"h_over_T", "T = pi sqrt(M / K)"},
+      {"kappa", "1 (K / (M omegaB^2))"},
+      {"relative_* errors", "1 (ratio - 1)"},
+  };
+}
+
+json make_record(const Case& c, const CaseResult& r, const std::string& command) {
+  json rec = r.to_json();
+  rec["id"] = c.id();
+  rec["order"] = c.order;
+  rec["experiment"] = c.experiment;
+  rec["engine"] = c.engine.label();
+  rec["label"] = c.label;
+  rec["command"] = command;
+  rec["case"] = c.canonical_json();
+  return rec;
+}
+
+namespace {
+
+std::string cpu_model() {
+  std::ifstream in("/proc/cpuinfo");
+  std::string line;
+  while (std::getline(in, line)) {
+    if (line.rfind("model name", 0) == 0) {
+      const auto p = line.find(':');
+      if (p != std::string::npos) return line.substr(p + 2);
+    }
+  }
+  return "unknown";
+}
+
+}  // namespace
+
+std::string iso_date_utc() {
+  const std::time_t t = std::chrono::system_clock::to_time_t(std::chrono::system_clock::now());
+  std::tm tm{};
+  gmtime_r(&t, &tm);
+  char buf[32];
+  std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", &tm);
+  return buf;
+}
+
+json provenance(const engines::Registry& registry, const std::vector<EngineChoice>& engines) {
+  utsname u{};
+  uname(&u);
+  json eng = json::array();
+  std::vector<std::string> seen;
+  for (const auto& e : engines) {
+    if (std::find(seen.begin(), seen.end(), e.name) != seen.end()) continue;
+    seen.push_back(e.name);
+    const auto info = registry.info(e.name);
+    std::string path;
+    for (const auto& p : registry.plugins()) {
+      if (p.loaded && p.name == e.name) path = p.path;
+    }
+    eng.push_back(json{{"name", info.name},
+                       {"version", info.version},
+                       {"precision", info.precision},
+                       {"variants", info.variants},
+                       {"limitations", info.limitations},
+                       {"thread_safe", info.thread_safe},
+                       {"plugin", path}});
+  }
+  return json{
+      {"whirlbench_version", kVersion},
+      {"whirlbench_commit", kGitCommit},
+      {"compiler", std::string("GCC ") + __VERSION__ + ", C++ " + std::to_string(__cplusplus)},
+      {"machine",
+       {{"sysname", u.sysname},
+        {"release", u.release},
+        {"version", u.version},
+        {"machine", u.machine},
+        {"nodename", u.nodename},
+        {"cpu", cpu_model()}}},
+      {"date", iso_date_utc()},
+      {"engines", eng}};
+}
+
+json build_document(const json& prov, const json& run_info,
+                    const std::vector<ExperimentPlan>& plans, std::vector<json> records) {
+  std::map<std::string, int> rank;
+  for (std::size_t i = 0; i < experiments().size(); ++i) {
+    rank[experiments()[i]->name()] = static_cast<int>(i);
+  }
+  std::sort(records.begin(), records.end(), [&](const json& a, const json& b) {
+    const int ra = rank[a.at("experiment").get<std::string>()];
+    const int rb = rank[b.at("experiment").get<std::string>()];
+    if (ra != rb) return ra < rb;
+    const int oa = a.at("order").get<int>(), ob = b.at("order").get<int>();
+    if (oa != ob) return oa < ob;
+    return a.at("id").get<std::string>() < b.at("id").get<std::string>();
+  });
+  json exps = json::array();
+  for (const auto& plan : plans) {
+    std::vector<json> mine;
+    for (const auto& r : records) {
+      if (r.at("experiment") == plan.experiment->name()) mine.push_back(r);
+    }
+    json tol = json::array();
+    for (const auto& t : plan.experiment->tolerances()) {
+      tol.push_back(json{{"name", t.name},
+                         {"value", t.value},
+                         {"unit", t.unit},
+                         {"reason", t.reason},
+                         {"gating", t.gating}});
+    }
+    json counts = {{"passed", 0}, {"failed", 0}, {"unhealthy", 0}, {"skipped", 0}};
+    for (const auto& r : mine)
+      counts[r.at("status").get<std::string>()] =
+          counts.value(r.at("status").get<std::string>(), 0) + 1;
+    exps.push_back(json{{"name", plan.experiment->name()},
+                        {"description", plan.experiment->description()},
+                        {"params", plan.params},
+                        {"scene_params", plan.scene_params},
+                        {"tolerances", tol},
+                        {"counts", counts},
+                        {"summary", plan.experiment->summarise(plan.params, mine)}});
+  }
+  return json{{"schema", kSchemaName},  {"schema_version", kSchemaVersion},
+              {"units", units_table()}, {"provenance", prov},
+              {"run", run_info},        {"experiments", exps},
+              {"cases", records}};
+}
+
+namespace {
+
+void flatten(const json& j, const std::string& prefix, std::map<std::string, std::string>& out) {
+  if (j.is_object()) {
+    for (const auto& [k, v] : j.items()) flatten(v, prefix.empty() ? k : prefix + "." + k, out);
+  } else if (j.is_number()) {
+    out[prefix] = j.dump();
+  } else if (j.is_string()) {
+    out[prefix] = j.get<std::string>();
+  } else if (j.is_boolean()) {
+    out[prefix] = j.get<bool>() ? "true" : "false";
+  } else if (j.is_null()) {
+    out[prefix] = "";
+  }
+  // Arrays (series, per-phase values) are left to the JSON document.
+}
+
+std::string csv_field(const std::string& s) {
+  if (s.find_first_of(",\"\n") == std::string::npos) return s;
+  std::string q = "\"";
+  for (char c : s) {
+    if (c == '"') q += '"';
+    q += c;
+  }
+  return q + "\"";
+}
+
+}  // namespace
+
+std::string csv_for_experiment(const json& doc, const std::string& experiment) {
+  std::vector<std::map<std::string, std::string>> rows;
+  std::vector<std::string> columns = {"id", "engine", "label", "status", "reason"};
+  std::vector<std::string> extra;
+  for (const auto& rec : doc.at("cases")) {
+    if (rec.at("experiment") != experiment) continue;
+    std::map<std::string, std::string> row;
+    row["id"] = rec.at("id").get<std::string>();
+    row["engine"] = rec.at("engine").get<std::string>();
+    row["label"] = rec.at("label").get<std::string>();
+    row["status"] = rec.at("status").get<std::string>();
+    row["reason"] = rec.at("reason").get<std::string>();
+    std::map<std::string, std::string> f;
+    flatten(rec.at("case").at("params"), "params", f);
+    flatten(rec.at("case").at("settings"), "settings", f);
+    flatten(rec.at("measured"), "measured", f);
+    flatten(rec.at("reference"), "reference", f);
+    flatten(rec.at("errors"), "errors", f);
+    flatten(rec.at("health"), "health", f);
+    for (auto& [k, v] : f) {
+      if (std::find(extra.begin(), extra.end(), k) == extra.end()) extra.push_back(k);
+      row[k] = v;
+    }
+    rows.push_back(std::move(row));
+  }
+  columns.insert(columns.end(), extra.begin(), extra.end());
+  std::ostringstream os;
+  for (std::size_t i = 0; i < columns.size(); ++i) os << (i ? "," : "") << csv_field(columns[i]);
+  os << "\n";
+  for (const auto& row : rows) {
+    for (std::size_t i = 0; i < columns.size(); ++i) {
+      const auto it = row.find(columns[i]);
+      os << (i ? "," : "") << (it == row.end() ? "" : csv_field(it->second));
+    }
+    os << "\n";
+  }
+  return os.str();
+}
+
+void write_document(const std::filesystem::path& dir, const json& doc) {
+  for (const auto& e : doc.at("experiments")) {
+    const std::string name = e.at("name").get<std::string>();
+    write_file_atomic(dir / "csv" / (name + ".csv"), csv_for_experiment(doc, name));
+  }
+  write_file_atomic(dir / "results.json", doc.dump(1) + "\n");
+}
+
+json load_document(const std::filesystem::path& p) {
+  const auto file = std::filesystem::is_directory(p) ? p / "results.json" : p;
+  if (!std::filesystem::exists(file)) {
+    throw InvalidParameter("results", file.string(),
+                           "an existing results.json (whirlbench run --out)");
+  }
+  json doc = read_json_file(file);
+  if (!doc.is_object() || doc.value("schema", std::string()) != kSchemaName) {
+    throw InvalidParameter("results", file.string(), std::string("a ") + kSchemaName + " document");
+  }
+  if (doc.value("schema_version", 0) != kSchemaVersion) {
+    throw InvalidParameter("results.schema_version", doc.value("schema_version", 0),
+                           std::to_string(kSchemaVersion));
+  }
+  return doc;
+}
+
+int exit_status(const json& records) {
+  bool failed = false, unhealthy = false;
+  for (const auto& r : records) {
+    const auto s = r.at("status").get<std::string>();
+    failed |= s == "failed";
+    unhealthy |= s == "unhealthy";
+  }
+  return unhealthy ? 3 : failed ? 1 : 0;
+}
+
+namespace {
+void strip_timing(json& j) {
+  if (j.is_object()) {
+    j.erase("timing");
+    for (auto& [k, v] : j.items()) strip_timing(v);
+  } else if (j.is_array()) {
+    for (auto& v : j) strip_timing(v);
+  }
+}
+}  // namespace
+
+json comparable(const json& doc) {
+  json d = doc;
+  d.erase("run");
+  if (d.contains("provenance")) d["provenance"].erase("date");
+  strip_timing(d);
+  return d;
+}
+
+}  // namespace whirlbench::harness

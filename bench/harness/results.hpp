@@ -1,0 +1,61 @@
+// Results: one JSON document per run (schema "whirlbench-results", version below; described by
+// bench/harness/results.schema.json), per-case files written as cases finish, CSV per experiment
+// and provenance.
+//
+// Layout of an output directory:
+//   DIR/cases/<id>.json   one record per finished case (written atomically as it finishes)
+//   DIR/results.json      the run document, assembled from the records at the end
+//   DIR/csv/<experiment>.csv
+//   DIR/report.html, DIR/summary.md, DIR/plots/  (harness/report.hpp)
+#pragma once
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "harness/experiment.hpp"
+
+namespace whirlbench::harness {
+
+inline constexpr const char* kSchemaName = "whirlbench-results";
+inline constexpr int kSchemaVersion = 1;
+
+// The units of every quantity that is not dimensionless, by field name.
+json units_table();
+
+// One experiment as planned: its resolved parameters and the common scene parameters.
+struct ExperimentPlan {
+  const Experiment* experiment = nullptr;
+  json params;
+  json scene_params;
+};
+
+// The record of one case: what it is (id, canonical case, command) and its result.
+json make_record(const Case& c, const CaseResult& r, const std::string& command);
+
+// Provenance of this build and machine, and of the engines used.
+json provenance(const engines::Registry& registry, const std::vector<EngineChoice>& engines);
+
+// The run document. Records are ordered by experiment (registry order) and case order, whatever
+// order they finished in. Summaries are recomputed from the records.
+json build_document(const json& provenance, const json& run_info,
+                    const std::vector<ExperimentPlan>& plans, std::vector<json> records);
+
+// Writes results.json and the CSV files.
+void write_document(const std::filesystem::path& dir, const json& doc);
+std::string csv_for_experiment(const json& doc, const std::string& experiment);
+
+// Loads DIR/results.json (or a results file given directly); throws InvalidParameter for a
+// missing file or a document of another schema or version.
+json load_document(const std::filesystem::path& dir_or_file);
+
+// Exit status of a set of records: 3 if any is unhealthy, else 1 if any failed, else 0.
+int exit_status(const json& records);
+
+// The document with everything that legitimately differs between equivalent runs removed:
+// "run", provenance.date and every "timing" object (used by compare-style checks and tests).
+json comparable(const json& doc);
+
+std::string iso_date_utc();
+
+}  // namespace whirlbench::harness

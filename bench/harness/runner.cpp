@@ -1,0 +1,661 @@
+#include "harness/runner.hpp"
+
+#include <fcntl.h>
+#include <poll.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <toml++/toml.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <csignal>
+#include <cstdio>
+#include <cstring>
+#include <iostream>
+#include <map>
+#include <set>
+#include <thread>
+
+#include "harness/report.hpp"
+#include "whirlbench/core/errors.hpp"
+
+namespace whirlbench::harness {
+namespace fs = std::filesystem;
+using Clock = std::chrono::steady_clock;
+
+namespace {
+
+json toml_to_json(const toml::node& n) {
+  if (const auto* t = n.as_table()) {
+    json o = json::object();
+    for (const auto& [k, v] : *t) o[std::string(k.str())] = toml_to_json(v);
+    return o;
+  }
+  if (const auto* a = n.as_array()) {
+    json arr = json::array();
+    for (const auto& v : *a) arr.push_back(toml_to_json(v));
+    return arr;
+  }
+  if (const auto* i = n.as_integer()) return json(static_cast<long long>(i->get()));
+  if (const auto* f = n.as_floating_point()) return json(f->get());
+  if (const auto* s = n.as_string()) return json(s->get());
+  if (const auto* b = n.as_boolean()) return json(b->get());
+  throw InvalidParameter("config", "a date or time value", "numbers, strings, booleans, arrays");
+}
+
+json parse_set_value(const std::string& text) {
+  try {
+    const auto t = toml::parse("v = " + text);
+    return toml_to_json(*t.get("v"));
+  } catch (const toml::parse_error&) {
+  }
+  // Bare words and comma-separated lists: mappings=matched, engines=a,b, eta=0.1,0.2.
+  json arr = json::array();
+  std::size_t start = 0;
+  while (start <= text.size()) {
+    const auto comma = text.find(',', start);
+    const std::string item =
+        text.substr(start, comma == std::string::npos ? std::string::npos : comma - start);
+    try {
+      std::size_t used = 0;
+      const double d = std::stod(item, &used);
+      if (used == item.size()) {
+        arr.push_back(d);
+      } else {
+        arr.push_back(item);
+      }
+    } catch (const std::exception&) {
+      arr.push_back(item);
+    }
+    if (comma == std::string::npos) break;
+    start = comma + 1;
+  }
+  return arr.size() == 1 ? arr.front() : arr;
+}
+
+std::string shell_quote(const std::string& s) {
+  if (!s.empty() && s.find_first_not_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ"
+                                        "0123456789_-./:=,+@%") == std::string::npos) {
+    return s;
+  }
+  std::string q = "'";
+  for (char c : s) {
+    if (c == '\'') {
+      q += "'\\''";
+    } else {
+      q += c;
+    }
+  }
+  return q + "'";
+}
+
+std::vector<std::string> split_commas(const std::vector<std::string>& in) {
+  std::vector<std::string> out;
+  for (const auto& s : in) {
+    std::size_t start = 0;
+    while (true) {
+      const auto c = s.find(',', start);
+      const std::string item =
+          s.substr(start, c == std::string::npos ? std::string::npos : c - start);
+      if (!item.empty()) out.push_back(item);
+      if (c == std::string::npos) break;
+      start = c + 1;
+    }
+  }
+  return out;
+}
+
+std::atomic<bool> g_interrupted{false};
+extern "C" void on_interrupt(int) {
+  g_interrupted = true;
+}
+
+std::string self_executable() {
+  std::vector<char> buf(4096);
+  const ssize_t n = ::readlink("/proc/self/exe", buf.data(), buf.size() - 1);
+  if (n <= 0) throw std::runtime_error("cannot find the whirlbench executable (/proc/self/exe)");
+  return std::string(buf.data(), static_cast<std::size_t>(n));
+}
+
+// --- progress --------------------------------------------------------------------------------
+
+class Progress {
+ public:
+  explicit Progress(std::size_t total) : total_(total), tty_(::isatty(2) == 1) {}
+  void done(const std::string& what, const std::string& status, double wall_s) {
+    ++done_;
+    if (tty_) {
+      if (status == "unhealthy" || status == "failed") {
+        std::fprintf(stderr, "\r\033[K  %s: %s\n", status.c_str(), what.c_str());
+      }
+      draw(what);
+    } else {
+      std::fprintf(stderr, "[%zu/%zu] %-9s %s (%.2f s)\n", done_, total_, status.c_str(),
+                   what.c_str(), wall_s);
+    }
+  }
+  void tick() {
+    if (tty_ && Clock::now() - last_draw_ > std::chrono::milliseconds(500)) draw(last_);
+  }
+  void finish() {
+    if (tty_ && total_ > 0) std::fprintf(stderr, "\n");
+  }
+
+ private:
+  void draw(const std::string& what) {
+    last_ = what;
+    last_draw_ = Clock::now();
+    const double elapsed = std::chrono::duration<double>(Clock::now() - start_).count();
+    const int width = 30;
+    const int fill = total_ ? static_cast<int>(width * done_ / total_) : width;
+    std::string bar(static_cast<std::size_t>(fill), '#');
+    bar.resize(width, '.');
+    std::string eta = "--";
+    if (done_ > 0 && done_ < total_) {
+      eta = fmt_g(elapsed / static_cast<double>(done_) * static_cast<double>(total_ - done_), 3) +
+            " s";
+    } else if (done_ == total_) {
+      eta = "0 s";
+    }
+    std::fprintf(stderr, "\r\033[K[%s] %zu/%zu  %.0f s elapsed, ~%s left  %.40s", bar.c_str(),
+                 done_, total_, elapsed, eta.c_str(), what.c_str());
+    std::fflush(stderr);
+  }
+  std::size_t total_, done_ = 0;
+  bool tty_;
+  Clock::time_point start_ = Clock::now(), last_draw_{};
+  std::string last_;
+};
+
+// --- worker pool -----------------------------------------------------------------------------
+
+struct Worker {
+  pid_t pid = -1;
+  int to = -1, from = -1;
+  std::string buffer;
+  int current = -1;  // index into the pending list, -1 when idle
+  Clock::time_point started{};
+};
+
+Worker spawn_worker(const std::string& exe) {
+  int in[2], out[2];
+  if (::pipe2(in, O_CLOEXEC) != 0 || ::pipe2(out, O_CLOEXEC) != 0) {
+    throw std::runtime_error(std::string("pipe: ") + std::strerror(errno));
+  }
+  const pid_t pid = ::fork();
+  if (pid < 0) throw std::runtime_error(std::string("fork: ") + std::strerror(errno));
+  if (pid == 0) {
+    ::dup2(in[0], 0);
+    ::dup2(out[1], 1);
+    ::signal(SIGINT, SIG_DFL);
+    ::execl(exe.c_str(), exe.c_str(), "worker", static_cast<char*>(nullptr));
+    ::_exit(127);
+  }
+  ::close(in[0]);
+  ::close(out[1]);
+  Worker w;
+  w.pid = pid;
+  w.to = in[1];
+  w.from = out[0];
+  return w;
+}
+
+bool send_line(int fd, const std::string& line) {
+  std::size_t done = 0;
+  while (done < line.size()) {
+    const ssize_t n = ::write(fd, line.data() + done, line.size() - done);
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) return false;
+    done += static_cast<std::size_t>(n);
+  }
+  return true;
+}
+
+std::string describe_exit(int status) {
+  if (WIFSIGNALED(status)) {
+    return std::string("killed by signal ") + std::to_string(WTERMSIG(status)) + " (" +
+           strsignal(WTERMSIG(status)) + ")";
+  }
+  if (WIFEXITED(status)) return "exited with status " + std::to_string(WEXITSTATUS(status));
+  return "stopped";
+}
+
+}  // namespace
+
+void parse_shard(const std::string& text, int& k, int& n) {
+  const auto slash = text.find('/');
+  try {
+    if (slash == std::string::npos) throw std::invalid_argument("no slash");
+    std::size_t a = 0, b = 0;
+    k = std::stoi(text.substr(0, slash), &a);
+    n = std::stoi(text.substr(slash + 1), &b);
+    if (a != slash || b != text.size() - slash - 1) throw std::invalid_argument("trailing");
+  } catch (const std::exception&) {
+    throw InvalidParameter("--shard", text, "K/N with integers 1 <= K <= N");
+  }
+  if (n < 1 || k < 1 || k > n) throw InvalidParameter("--shard", text, "K/N with 1 <= K <= N");
+}
+
+json load_config(const std::string& file, const std::vector<std::string>& sets) {
+  json cfg = json::object();
+  if (!file.empty()) {
+    if (!fs::exists(file)) throw InvalidParameter("--config", file, "an existing TOML file");
+    try {
+      cfg = toml_to_json(toml::parse_file(file));
+    } catch (const toml::parse_error& e) {
+      throw InvalidParameter("--config", file,
+                             std::string("valid TOML (") + std::string(e.description()) + ")");
+    }
+  }
+  for (const auto& s : sets) {
+    const auto eq = s.find('=');
+    const auto dot = s.find('.');
+    if (eq == std::string::npos || dot == std::string::npos || dot > eq || dot == 0 ||
+        dot + 1 == eq) {
+      throw InvalidParameter("--set", s, "TABLE.KEY=VALUE (e.g. restitution.eta=0.1,0.2)");
+    }
+    cfg[s.substr(0, dot)][s.substr(dot + 1, eq - dot - 1)] = parse_set_value(s.substr(eq + 1));
+  }
+  for (const auto& [table, v] : cfg.items()) {
+    if (table != "scene" && !find_experiment(table)) {
+      std::string known = "scene";
+      for (const auto& e : experiments()) known += ", " + e->name();
+      throw InvalidParameter("config table", table, "one of: " + known);
+    }
+    if (!v.is_object()) throw InvalidParameter("config table", table, "a table of parameters");
+  }
+  return cfg;
+}
+
+std::vector<EngineChoice> resolve_engines(const engines::Registry& registry,
+                                          const std::vector<std::string>& specs_in) {
+  auto specs = split_commas(specs_in);
+  std::vector<EngineChoice> out;
+  const auto names = registry.engine_names();
+  auto known = [&] {
+    std::string k;
+    for (const auto& n : names) k += (k.empty() ? "" : ", ") + n;
+    return k;
+  };
+  if (specs.empty() || (specs.size() == 1 && specs[0] == "all")) {
+    for (const auto& n : names) out.push_back({n, ""});
+    return out;
+  }
+  for (const auto& s : specs) {
+    const auto colon = s.find(':');
+    const std::string name = s.substr(0, colon);
+    if (!registry.has(name)) throw InvalidParameter("--engines", s, "an engine found: " + known());
+    if (colon == std::string::npos) {
+      out.push_back({name, ""});
+      continue;
+    }
+    const std::string variant = s.substr(colon + 1);
+    const auto variants = registry.info(name).variants;
+    if (variant == "*") {
+      if (variants.empty()) out.push_back({name, ""});
+      for (const auto& v : variants) out.push_back({name, v});
+      continue;
+    }
+    if (std::find(variants.begin(), variants.end(), variant) == variants.end()) {
+      std::string vs;
+      for (const auto& v : variants) vs += (vs.empty() ? "" : ", ") + v;
+      throw InvalidParameter("--engines", s,
+                             "a variant of " + name + ": " + (vs.empty() ? "none" : vs));
+    }
+    out.push_back({name, variant});
+  }
+  // Duplicates would be the same cases twice.
+  std::vector<EngineChoice> unique;
+  for (const auto& e : out) {
+    if (std::none_of(unique.begin(), unique.end(),
+                     [&](const EngineChoice& u) { return u.label() == e.label(); })) {
+      unique.push_back(e);
+    }
+  }
+  return unique;
+}
+
+Plan make_plan(const engines::Registry& registry, const RunOptions& o) {
+  Plan plan;
+  plan.engines = resolve_engines(registry, o.engines);
+  const json cfg = load_config(o.config_file, o.sets);
+  const json scene_params =
+      resolve_parameters("scene", scene_parameters(), cfg.value("scene", json()), o.quick);
+
+  std::vector<const Experiment*> selected;
+  for (const auto& name : split_commas(o.experiments)) {
+    const Experiment* e = find_experiment(name);
+    if (!e) {
+      std::string known;
+      for (const auto& x : experiments()) known += (known.empty() ? "" : ", ") + x->name();
+      throw InvalidParameter("experiment", name, "one of: " + known);
+    }
+    selected.push_back(e);
+  }
+  std::vector<const Experiment*> ordered;
+  for (const auto& e : experiments()) {
+    if (selected.empty() ||
+        std::find(selected.begin(), selected.end(), e.get()) != selected.end()) {
+      ordered.push_back(e.get());
+    }
+  }
+
+  std::string config_abs;
+  if (!o.config_file.empty()) config_abs = fs::absolute(o.config_file).lexically_normal().string();
+  std::set<std::string> seen;
+  std::vector<Case> all;
+  std::vector<std::string> commands;
+  for (const Experiment* e : ordered) {
+    ExperimentPlan ep{
+        e, resolve_parameters(e->name(), e->parameters(), cfg.value(e->name(), json()), o.quick),
+        scene_params};
+    auto cs = e->cases(ep.params, scene_params, plan.engines);
+    int order = 0;
+    for (auto& c : cs) {
+      validate(c.scene);
+      c.order = order++;
+      const std::string id = c.id();
+      if (!seen.insert(id).second) continue;  // the same case twice (e.g. a repeated value)
+      std::string cmd =
+          "whirlbench run " + e->name() + " --engines " + shell_quote(c.engine.label());
+      if (o.quick) cmd += " --quick";
+      if (!config_abs.empty()) cmd += " --config " + shell_quote(config_abs);
+      for (const auto& s : o.sets) cmd += " --set " + shell_quote(s);
+      cmd += " --case " + id + " --out whirlbench-case-" + id;
+      all.push_back(std::move(c));
+      commands.push_back(std::move(cmd));
+    }
+    plan.experiments.push_back(std::move(ep));
+  }
+  plan.total_before_filter = all.size();
+
+  std::set<std::string> wanted(o.only_cases.begin(), o.only_cases.end());
+  std::set<std::string> found;
+  for (std::size_t i = 0; i < all.size(); ++i) {
+    const std::string id = all[i].id();
+    if (!wanted.empty()) {
+      if (!wanted.count(id)) continue;
+      found.insert(id);
+    }
+    // Deterministic slice: the case's id (a hash) modulo N.
+    if (o.shard_n > 1 &&
+        static_cast<int>(std::stoull(id, nullptr, 16) %
+                         static_cast<unsigned long long>(o.shard_n)) != o.shard_k - 1) {
+      continue;
+    }
+    plan.cases.push_back(all[i]);
+    plan.commands.push_back(commands[i]);
+  }
+  for (const auto& w : wanted) {
+    if (!found.count(w)) {
+      throw InvalidParameter("--case", w,
+                             "the id of a case of the selected experiments and engines");
+    }
+  }
+  return plan;
+}
+
+int worker_main() {
+  // The protocol owns the original stdout; anything an engine prints goes to stderr.
+  const int proto = ::dup(1);
+  ::dup2(2, 1);
+  FILE* out = ::fdopen(proto, "w");
+  if (!out) return 2;
+  auto registry = engines::Registry::discover();
+  RunContext ctx;
+  ctx.registry = &registry;
+  std::string line;
+  while (std::getline(std::cin, line)) {
+    if (line.empty()) continue;
+    json reply;
+    const auto t0 = Clock::now();
+    std::string id;
+    try {
+      const json msg = json::parse(line);
+      id = msg.at("id").get<std::string>();
+      const Case c = Case::from_json(msg.at("case"));
+      const Experiment* e = find_experiment(c.experiment);
+      if (!e) throw std::runtime_error("unknown experiment " + c.experiment);
+      if (c.id() != id) throw std::runtime_error("case id mismatch in the worker");
+      CaseResult r = e->run(c, ctx);
+      r.timing["wall_s"] = std::chrono::duration<double>(Clock::now() - t0).count();
+      reply = json{{"id", id}, {"result", r.to_json()}};
+    } catch (const std::exception& ex) {
+      CaseResult r;
+      r.status = "unhealthy";
+      r.reason = std::string("the worker could not run the case: ") + ex.what();
+      r.health = json{{"issue", "exception"}, {"reason", ex.what()}, {"time_s", nullptr}};
+      reply = json{{"id", id}, {"result", r.to_json()}};
+    }
+    const std::string text = reply.dump() + "\n";
+    std::fwrite(text.data(), 1, text.size(), out);
+    std::fflush(out);
+  }
+  std::fclose(out);
+  return 0;
+}
+
+int run_command(const RunOptions& o) {
+  const auto t_start = Clock::now();
+  if (o.jobs < 0) throw InvalidParameter("--jobs", o.jobs, "[0, inf) (0: the number of cores)");
+  if (!(o.case_timeout_s > 0.0))
+    throw InvalidParameter("--case-timeout", o.case_timeout_s, "(0, inf) s");
+  if (fs::exists(o.out) && !fs::is_directory(o.out)) {
+    throw InvalidParameter("--out", o.out.string(), "a directory (it exists as a file)");
+  }
+  auto registry = engines::Registry::discover();
+  const Plan plan = make_plan(registry, o);  // every bad input is found before any output
+  for (const auto& p : registry.plugins()) {
+    if (!p.loaded)
+      std::fprintf(stderr, "whirlbench: plugin %s not loaded: %s\n", p.path.c_str(),
+                   p.error.c_str());
+  }
+
+  fs::create_directories(o.out / "cases");
+  std::vector<json> records(plan.cases.size());
+  std::vector<std::size_t> pending;
+  std::size_t resumed = 0;
+  for (std::size_t i = 0; i < plan.cases.size(); ++i) {
+    const auto file = o.out / "cases" / (plan.cases[i].id() + ".json");
+    if (o.resume && fs::exists(file)) {
+      try {
+        json rec = read_json_file(file);
+        if (rec.at("case") == plan.cases[i].canonical_json()) {
+          rec["order"] = plan.cases[i].order;
+          rec["command"] = plan.commands[i];
+          rec["label"] = plan.cases[i].label;
+          records[i] = std::move(rec);
+          ++resumed;
+          continue;
+        }
+      } catch (const std::exception&) {
+        // An unreadable record is run again.
+      }
+    }
+    pending.push_back(i);
+  }
+
+  int jobs =
+      o.jobs > 0 ? o.jobs : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  jobs = static_cast<int>(std::min<std::size_t>(static_cast<std::size_t>(jobs), pending.size()));
+  std::fprintf(stderr, "whirlbench: %zu cases (%zu already done), %d worker process%s, out %s\n",
+               plan.cases.size(), resumed, jobs, jobs == 1 ? "" : "es", o.out.string().c_str());
+
+  struct sigaction sa {};
+  sa.sa_handler = on_interrupt;
+  sigemptyset(&sa.sa_mask);
+  struct sigaction old_int {
+  }, old_term{}, old_pipe{};
+  sigaction(SIGINT, &sa, &old_int);
+  sigaction(SIGTERM, &sa, &old_term);
+  struct sigaction ign {};
+  ign.sa_handler = SIG_IGN;
+  sigaction(SIGPIPE, &ign, &old_pipe);
+
+  Progress progress(pending.size());
+  const std::string exe = jobs > 0 ? self_executable() : std::string();
+  std::vector<Worker> workers;
+  std::size_t next = 0, finished = 0;
+
+  auto finish_case = [&](std::size_t pi, const json& result) {
+    const std::size_t i = pending[pi];
+    const Case& c = plan.cases[i];
+    CaseResult dummy;
+    json rec = make_record(c, dummy, plan.commands[i]);
+    for (const auto& [k, v] : result.items()) rec[k] = v;
+    write_file_atomic(o.out / "cases" / (c.id() + ".json"), rec.dump(1) + "\n");
+    progress.done(c.experiment + " " + c.engine.label() + " " + c.label,
+                  rec.at("status").get<std::string>(), rec.at("timing").value("wall_s", 0.0));
+    records[i] = std::move(rec);
+    ++finished;
+  };
+  auto crashed_result = [](const std::string& why) {
+    CaseResult r;
+    r.status = "unhealthy";
+    r.reason = "the worker process " + why + " while running the case";
+    r.health = json{{"issue", "worker_died"}, {"reason", r.reason}, {"time_s", nullptr}};
+    return r.to_json();
+  };
+  auto assign = [&](Worker& w) {
+    if (next >= pending.size()) {
+      if (w.to >= 0) ::close(w.to);
+      w.to = -1;
+      w.current = -1;
+      return;
+    }
+    const std::size_t i = pending[next];
+    const json msg = {{"id", plan.cases[i].id()}, {"case", plan.cases[i].canonical_json()}};
+    w.current = static_cast<int>(next++);
+    w.started = Clock::now();
+    if (!send_line(w.to, msg.dump() + "\n")) {
+      // The worker is gone; its EOF is handled by the poll loop.
+    }
+  };
+
+  for (int j = 0; j < jobs; ++j) {
+    workers.push_back(spawn_worker(exe));
+    assign(workers.back());
+  }
+
+  while (finished < pending.size() && !g_interrupted) {
+    std::vector<pollfd> fds;
+    for (auto& w : workers) fds.push_back({w.from, POLLIN, 0});
+    const int n = ::poll(fds.data(), fds.size(), 200);
+    progress.tick();
+    if (n < 0 && errno != EINTR)
+      throw std::runtime_error(std::string("poll: ") + std::strerror(errno));
+    for (std::size_t k = 0; k < workers.size(); ++k) {
+      Worker& w = workers[k];
+      bool dead = false;
+      if (n > 0 && (fds[k].revents & (POLLIN | POLLHUP | POLLERR))) {
+        char buf[65536];
+        const ssize_t got = ::read(w.from, buf, sizeof buf);
+        if (got > 0) {
+          w.buffer.append(buf, static_cast<std::size_t>(got));
+          std::size_t nl;
+          while ((nl = w.buffer.find('\n')) != std::string::npos) {
+            const std::string line = w.buffer.substr(0, nl);
+            w.buffer.erase(0, nl + 1);
+            if (w.current < 0) continue;
+            json reply;
+            try {
+              reply = json::parse(line);
+            } catch (const std::exception&) {
+              reply = json{{"id", ""}, {"result", crashed_result("wrote an unreadable reply")}};
+            }
+            const std::size_t pi = static_cast<std::size_t>(w.current);
+            finish_case(pi, reply.at("result"));
+            assign(w);
+          }
+        } else if (got == 0 || (got < 0 && errno != EINTR && errno != EAGAIN)) {
+          dead = true;
+        }
+      }
+      const bool timed_out =
+          w.current >= 0 &&
+          std::chrono::duration<double>(Clock::now() - w.started).count() > o.case_timeout_s;
+      if (timed_out) ::kill(w.pid, SIGKILL);
+      if (dead || timed_out) {
+        int status = 0;
+        ::waitpid(w.pid, &status, 0);
+        ::close(w.from);
+        if (w.to >= 0) ::close(w.to);
+        const int current = w.current;
+        w = Worker{};
+        if (current >= 0) {
+          const std::string why =
+              timed_out ? "was stopped after --case-timeout " + fmt_g(o.case_timeout_s) + " s"
+                        : describe_exit(status);
+          finish_case(static_cast<std::size_t>(current), crashed_result(why));
+        }
+        if (next < pending.size()) {
+          w = spawn_worker(exe);
+          assign(w);
+        }
+      }
+    }
+    // Drop workers that have finished (stdin closed and exited).
+    workers.erase(
+        std::remove_if(workers.begin(), workers.end(), [](const Worker& w) { return w.pid < 0; }),
+        workers.end());
+  }
+  for (auto& w : workers) {
+    if (w.to >= 0) ::close(w.to);
+    if (g_interrupted) ::kill(w.pid, SIGTERM);
+    int status = 0;
+    ::waitpid(w.pid, &status, 0);
+    ::close(w.from);
+  }
+  progress.finish();
+  sigaction(SIGINT, &old_int, nullptr);
+  sigaction(SIGTERM, &old_term, nullptr);
+  sigaction(SIGPIPE, &old_pipe, nullptr);
+  if (g_interrupted) {
+    std::fprintf(stderr,
+                 "whirlbench: interrupted; %zu of %zu cases are in %s; rerun with --resume\n",
+                 finished + resumed, plan.cases.size(), (o.out / "cases").string().c_str());
+    return 130;
+  }
+
+  json run_info = {
+      {"date", iso_date_utc()},
+      {"command", o.command_line},
+      {"jobs", jobs},
+      {"shard", std::to_string(o.shard_k) + "/" + std::to_string(o.shard_n)},
+      {"quick", o.quick},
+      {"config_file", o.config_file},
+      {"sets", o.sets},
+      {"cases_planned", plan.cases.size()},
+      {"cases_in_full_plan", plan.total_before_filter},
+      {"cases_resumed", resumed},
+      {"wall_time_s", std::chrono::duration<double>(Clock::now() - t_start).count()},
+  };
+  const json doc =
+      build_document(provenance(registry, plan.engines), run_info, plan.experiments, records);
+  write_document(o.out, doc);
+  const int status = exit_status(doc.at("cases"));
+  if (o.report) {
+    try {
+      write_report(o.out, doc);
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "whirlbench: the report could not be written: %s\n", e.what());
+    }
+  }
+  const auto& cases = doc.at("cases");
+  int counts[4] = {0, 0, 0, 0};
+  for (const auto& r : cases) {
+    const auto s = r.at("status").get<std::string>();
+    counts[s == "passed" ? 0 : s == "failed" ? 1 : s == "unhealthy" ? 2 : 3]++;
+  }
+  std::fprintf(stderr,
+               "whirlbench: %d passed, %d failed, %d unhealthy, %d skipped; results in %s "
+               "(%.1f s)\n",
+               counts[0], counts[1], counts[2], counts[3], o.out.string().c_str(),
+               std::chrono::duration<double>(Clock::now() - t_start).count());
+  return status;
+}
+
+}  // namespace whirlbench::harness

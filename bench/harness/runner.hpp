@@ -1,0 +1,61 @@
+// The runner: plans cases from experiments, engines and configuration, runs them in worker
+// processes (the same executable, hidden `worker` subcommand: cases on stdin, result lines on
+// stdout), writes each record as it finishes, and assembles the run document and report.
+//
+// Worker processes rather than threads: an engine that is not thread safe (ODE's Debian build,
+// EngineInfo::thread_safe == false) never has two worlds stepping at once in one process, and a
+// crashing engine takes down one worker (the case is recorded as unhealthy), not the run.
+// Results do not depend on --jobs: each case runs in isolation from its canonical description and
+// the records are ordered by experiment and case order.
+#pragma once
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "harness/results.hpp"
+
+namespace whirlbench::harness {
+
+struct RunOptions {
+  std::vector<std::string> experiments;  // empty: all
+  std::vector<std::string> engines;      // empty: every engine found, default variants
+  std::string config_file;               // TOML scenario file (SI)
+  std::vector<std::string> sets;         // "table.key=value" overrides
+  std::filesystem::path out = "results";
+  int jobs = 0;  // 0: number of cores
+  bool quick = false;
+  bool resume = false;
+  int shard_k = 1, shard_n = 1;
+  std::vector<std::string> only_cases;  // --case ID: run only these cases
+  double case_timeout_s = 900.0;        // a case running longer is killed and unhealthy
+  bool report = true;
+  std::string command_line;  // as invoked, for the run document
+};
+
+// A planned run: every case with its experiment plan and reproduction command.
+struct Plan {
+  std::vector<ExperimentPlan> experiments;
+  std::vector<Case> cases;            // after --shard and --case filtering
+  std::vector<std::string> commands;  // one per case
+  std::vector<EngineChoice> engines;
+  std::size_t total_before_filter = 0;
+};
+
+// The configuration: TOML file (tables "scene" and one per experiment) merged with --set.
+json load_config(const std::string& file, const std::vector<std::string>& sets);
+
+// Resolves engines ("name", "name:variant", "name:*", "all") against the registry.
+std::vector<EngineChoice> resolve_engines(const engines::Registry& registry,
+                                          const std::vector<std::string>& specs);
+
+Plan make_plan(const engines::Registry& registry, const RunOptions& options);
+
+// `whirlbench run`: returns the exit status.
+int run_command(const RunOptions& options);
+// `whirlbench worker` (hidden): the worker loop.
+int worker_main();
+// Parses "K/N" (1 <= K <= N); throws InvalidParameter.
+void parse_shard(const std::string& text, int& k, int& n);
+
+}  // namespace whirlbench::harness

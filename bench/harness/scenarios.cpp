@@ -1,0 +1,113 @@
+#include "harness/scenarios.hpp"
+
+#include <cmath>
+#include <exception>
+
+#include "whirlbench/core/errors.hpp"
+
+namespace whirlbench::harness {
+
+Scene make_scene(const json& sp, double mu, double eta, double xi, double omega_bar) {
+  ScaledParameters p;
+  p.mu = mu;
+  p.eta = eta;
+  p.xi = xi;
+  p.omega_bar = omega_bar;
+  p.kappa = sp.at("kappa").get<double>();
+  p.radius_ratio = sp.at("radius_ratio").get<double>();
+  SiReference si;
+  si.mass = sp.at("mass").get<double>();
+  si.gap = sp.at("gap").get<double>();
+  si.bending_frequency = sp.at("bending_frequency").get<double>();
+  return Scene::from_scaled(p, si);
+}
+
+engines::EngineSettings make_settings(const json& sp, const Scene& s, double h_over_T,
+                                      const std::string& mapping, const std::string& bore,
+                                      const std::string& variant) {
+  require_in_range("h_over_T", h_over_T, 0.0, 1.0, false, true);
+  engines::EngineSettings e;
+  e.time_step = h_over_T * s.contact_time_scale();
+  e.mapping = engines::parse_contact_mapping(mapping);
+  e.bore = engines::parse_bore_kind(bore);
+  e.facets = sp.at("facets").get<int>();
+  e.solver_iterations = sp.at("solver_iterations").get<int>();
+  e.variant = variant;
+  return e;
+}
+
+double Omega_bar_of(const Scene& s, const engines::Sample& x) {
+  const auto p = engines::polar(x);
+  return p.rho > 0.0 ? p.tangential_velocity / p.rho / s.bending_frequency : 0.0;
+}
+
+double orbital_rate(const ModelState& z) {
+  const double r2 = z.x * z.x + z.y * z.y;
+  return r2 > 0.0 ? (z.x * z.vy - z.y * z.vx) / r2 : 0.0;
+}
+
+void scaled_position(const Scene& s, const engines::Sample& sample, double& x, double& y) {
+  x = sample.x / s.gap();
+  y = sample.y / s.gap();
+}
+
+engines::EnginePtr make_engine(const RunContext& ctx, const Case& c) {
+  return ctx.registry->create(c.engine.name);
+}
+
+json health_json(const engines::Health& h) {
+  return json{
+      {"issue", engines::to_string(h.issue)}, {"reason", h.reason}, {"time_s", number(h.time)}};
+}
+
+json healthy_json() {
+  return json{{"issue", "none"}, {"reason", ""}, {"time_s", 0.0}};
+}
+
+bool is_healthy(const json& h) {
+  return h.value("issue", std::string("none")) == "none";
+}
+
+ImpactRegime classify_regime(double v_minus, double v_plus, bool stuck) {
+  if (stuck) return ImpactRegime::stick;
+  return v_plus > v_minus ? ImpactRegime::reverse_slip : ImpactRegime::forward_slip;
+}
+
+CaseResult guarded(const std::function<CaseResult()>& body) {
+  try {
+    return body();
+  } catch (const engines::UnsupportedFeature& e) {
+    CaseResult r;
+    r.status = "skipped";
+    r.reason = std::string("unsupported by the engine: ") + e.what();
+    r.health = healthy_json();
+    return r;
+  } catch (const std::exception& e) {
+    CaseResult r;
+    r.status = "unhealthy";
+    r.reason = std::string("the run threw: ") + e.what();
+    r.health = json{{"issue", "engine_failure"}, {"reason", e.what()}, {"time_s", nullptr}};
+    return r;
+  }
+}
+
+std::string engine_label(const json& rec) {
+  const std::string v = rec.at("case").value("variant", std::string());
+  const std::string n = rec.at("case").at("engine").get<std::string>();
+  return v.empty() ? n : n + ":" + v;
+}
+
+std::string setting_label(const json& rec) {
+  // The reference engine integrates exactly: contact mapping and bore kind do not apply.
+  if (rec.at("case").at("engine") == "reference") return "exact integrator";
+  const auto& s = rec.at("case").at("settings");
+  return s.at("mapping").get<std::string>() + "/" + s.at("bore").get<std::string>();
+}
+
+json settings_used_json(const std::map<std::string, std::string>& used) {
+  json j = json::object();
+  for (const auto& [k, v] : used) j[k] = v;
+  return j;
+}
+
+}  // namespace whirlbench::harness

@@ -1,0 +1,58 @@
+// Scenario helpers for the experiments, on top of the engines' shared scenarios
+// (whirlbench/engines/scenarios.hpp: impacts at chosen onset phases, runs from continuous
+// contact, the exact integrator's answers) and run loop (whirlbench/engines/run.hpp). Only the
+// Engine interface, the Registry and the Observer are used: no engine's native header.
+#pragma once
+
+#include <functional>
+#include <string>
+
+#include "harness/experiment.hpp"
+#include "whirlbench/core/full_model.hpp"
+#include "whirlbench/core/impact_law.hpp"
+#include "whirlbench/engines/observer.hpp"
+#include "whirlbench/engines/run.hpp"
+#include "whirlbench/engines/scaling.hpp"
+#include "whirlbench/engines/scenarios.hpp"
+
+namespace whirlbench::harness {
+
+using engines::model_parameters;
+
+// The SI scene for scaled groups on the common scene parameters (mass, gap, omegaB, r/(R - r),
+// kappa from scene_params). Spin negative (core/conventions.hpp); initial state at rest.
+Scene make_scene(const json& scene_params, double mu, double eta, double xi, double omega_bar);
+
+// Settings for a scene with h = h_over_T * T, T = pi sqrt(M/K) (s).
+engines::EngineSettings make_settings(const json& scene_params, const Scene& s, double h_over_T,
+                                      const std::string& mapping, const std::string& bore,
+                                      const std::string& variant);
+
+// The scaled orbital rate Omega_bar = theta_dot / omegaB of a sample (Section 4).
+double Omega_bar_of(const Scene& s, const engines::Sample& sample);
+// Scaled orbital rate theta' = (x vy - y vx) / |z|^2 of a scaled state of the integrator.
+double orbital_rate(const ModelState& z);
+// A sample's position in units of R - r.
+void scaled_position(const Scene& s, const engines::Sample& sample, double& x, double& y);
+
+// A fresh engine instance for a case (the registry throws InvalidParameter for an unknown one).
+engines::EnginePtr make_engine(const RunContext& ctx, const Case& c);
+
+json health_json(const engines::Health& h);
+json healthy_json();
+bool is_healthy(const json& health);
+
+// Regime of an impact from its record: stick if it stuck at all, else the slip's direction
+// (eqs 8-10: reverse slip raises v, forward slip lowers it).
+ImpactRegime classify_regime(double v_minus, double v_plus, bool stuck);
+
+// Catches what an engine may throw while a case runs and records it: UnsupportedFeature ->
+// skipped, anything else -> unhealthy, with the message.
+CaseResult guarded(const std::function<CaseResult()>& body);
+
+// Helpers for summaries.
+std::string engine_label(const json& record);   // "bullet", "ode:quickstep"
+std::string setting_label(const json& record);  // "matched/exact" ("exact integrator": reference)
+json settings_used_json(const std::map<std::string, std::string>& used);
+
+}  // namespace whirlbench::harness
