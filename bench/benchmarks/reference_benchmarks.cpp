@@ -64,8 +64,8 @@ BENCHMARK_CAPTURE(BM_FlightMap, exact, FlightMethod::exact)->MinWarmUpTime(kWarm
 BENCHMARK_CAPTURE(BM_FlightMap, appendix_b, FlightMethod::appendix_b)->MinWarmUpTime(kWarmUp);
 
 // Item: one impact of a sequence (impact law + flight map) in a run of a few hundred impacts from
-// a first impact to the hand-over to continuous contact; "impacts" counts them per run (289: the
-// restitution X(0.02) = 0.94 takes that many impacts to bring u from 1 to u_min = 1e-8).
+// a first impact to the hand-over to continuous contact; "impacts" counts them per run (about 290:
+// the restitution X(0.02) = 0.94 takes that many impacts to bring u from 1 to u_min = 1e-8).
 void BM_ImpactSequence(benchmark::State& state) {
   const double mu = 0.2, eta = 0.02, xi = 0.01, omega_bar = 3.0, u0 = 1.0, v0 = 0.0;
   SequenceOptions options;
@@ -98,8 +98,8 @@ BENCHMARK(BM_PrecessionEvolution)->MinWarmUpTime(kWarmUp);
 
 // Item: one contact of the full model (eqs 1-5) at kappa = 1e4 and rtol = 1e-10, integrated
 // exactly through every event from just before a first impact to the outcome (rolling
-// precession, declared after rolling_hold = 50 of sticking); "contacts" counts them per run (57)
-// and the time per iteration is one whole run.
+// precession, declared after rolling_hold = 50 of sticking); "contacts" counts them per run (about
+// 57) and the time per iteration is one whole run.
 void BM_Simulate(benchmark::State& state) {
   ModelParameters p;
   p.mu = 0.2;
