@@ -2,12 +2,17 @@
 // an independent numerical solution of z'' + 2 xi z' + z = 0 (Boost.Odeint, Dormand-Prince 5(4)
 // with dense output, tolerance 1e-12) with its own event location, over many random states:
 // every return is found at the right time, no return is missed, no false return is reported.
+// Slow flights from the wall (inward speed 1e-2 down to 1e-12, dipping inside by only ~speed^2)
+// are beyond any double-precision integrator; they are proved against a 50-digit Taylor-series
+// solution of the same equation, to the last bits of the double-precision return time.
 #include <gtest/gtest.h>
 
 #include <array>
 #include <boost/math/tools/toms748_solve.hpp>
+#include <boost/multiprecision/cpp_bin_float.hpp>
 #include <boost/numeric/odeint.hpp>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <optional>
 #include <random>
@@ -192,6 +197,240 @@ TEST(FreeFlight, StatesOnOrJustOutsideTheWallMatchOdeint) {
   }
   EXPECT_GT(returns, total / 5);
   EXPECT_LT(ambiguous, total / 50);
+}
+
+// ---- Slow flights: a 50-digit reference ----
+//
+// A flight leaving the wall with inward speed U dips inside it by only ~U^2, so |z|^2 - 1 along
+// it must be resolved far below the rounding of |z|^2 itself (1e-24 at U = 1e-12). The reference
+// solves z'' + 2 xi z' + z = 0 in 50-digit arithmetic by Taylor series (no closed form involved)
+// and locates the crossing by its own scan for the extrema of |z|^2.
+using Real = boost::multiprecision::cpp_bin_float_50;
+
+// One Cartesian component q of the solution (the components decouple) and its rate q'.
+struct Component {
+  Real q, v;
+};
+
+// The component after time h, from the Taylor series of the solution about the start: with
+// q(t) = sum c_k t^k the equation gives c_{k+2} = -(2 xi (k + 1) c_{k+1} + c_k) / ((k + 1)(k + 2)),
+// here for the terms u_k = c_k h^k. Summed until two successive terms of q' fall below 1e-55 of
+// the state's size (the type carries ~50 digits; h <= 1/4 makes the terms fall like 4^-k / k!).
+Component taylor_advance(const Real& xi, const Component& s, const Real& h) {
+  constexpr int kMaxTerms = 200;
+  static const std::vector<Real> inverse = [] {  // 1 / ((k + 1)(k + 2))
+    std::vector<Real> r;
+    for (int k = 0; k < kMaxTerms; ++k) r.push_back(Real(1) / ((k + 1) * (k + 2)));
+    return r;
+  }();
+  if (h == 0) return s;
+  const Real small_term = Real(1.0e-55) * (1 + abs(s.q) + abs(s.v)) * h;
+  const Real damping = 2 * xi * h, h2 = h * h;
+  Real u_k = s.q, u_k1 = s.v * h;   // u_k, u_{k+1}
+  Real q = u_k + u_k1, v_h = u_k1;  // q and h q'
+  bool small_before = false;
+  for (int k = 0; k < kMaxTerms; ++k) {
+    const Real u_k2 = -(damping * u_k1 * (k + 1) + h2 * u_k) * inverse[k];
+    const Real dv_h = u_k2 * (k + 2);
+    q += u_k2;
+    v_h += dv_h;
+    const bool small = abs(dv_h) < small_term;
+    if (small && small_before) break;
+    small_before = small;
+    u_k = u_k1;
+    u_k1 = u_k2;
+  }
+  return {q, v_h / h};
+}
+
+struct SeriesPoint {
+  Component x, y;
+  Real radius2_minus_one() const { return x.q * x.q + y.q * y.q - 1; }
+  Real radial_rate() const { return x.q * x.v + y.q * y.v; }  // |z| |z|' = Re(conj(z) z')
+  Real energy() const { return x.q * x.q + y.q * y.q + x.v * x.v + y.v * y.v; }
+};
+
+// The 50-digit solution from the exact double-precision start state, kept at nodes 1/4 apart
+// and evaluated between them by one Taylor step.
+class SeriesFlight {
+ public:
+  SeriesFlight(double xi, const FreeFlightState& s) : xi_(xi) {
+    nodes_.push_back({{Real(s.x), Real(s.vx)}, {Real(s.y), Real(s.vy)}});
+  }
+  SeriesPoint at(const Real& tau) {
+    const auto n = static_cast<std::size_t>(floor(tau * 4));
+    while (nodes_.size() <= n) {
+      const SeriesPoint& last = nodes_.back();
+      const Real h(0.25);
+      nodes_.push_back({taylor_advance(xi_, last.x, h), taylor_advance(xi_, last.y, h)});
+    }
+    const Real h = tau - Real(n) / 4;
+    return {taylor_advance(xi_, nodes_[n].x, h), taylor_advance(xi_, nodes_[n].y, h)};
+  }
+
+ private:
+  Real xi_;
+  std::vector<SeriesPoint> nodes_;
+};
+
+// A maximum of |z|^2 within this distance below 1 counts as touching the wall: the convention
+// next_wall_crossing documents, applied to the reference so that both answer the same question.
+constexpr double kGrazeConvention = 8.0 * std::numeric_limits<double>::epsilon();
+
+struct SeriesReference {
+  bool decided = false;     // false: neither a crossing nor proof of none within the horizon
+  std::optional<Real> tau;  // the first outward crossing (or touch) of |z| = 1
+};
+
+// Scans cells of 1/16 (the extrema of |z|^2 in the cases tested are at least 0.35 apart, found
+// with cells of 1/256, so no cell holds two) for sign changes of Re(conj(z) z'), locates each
+// extremum to 150 bits, and looks for the first rise of |z|^2 - 1 from below zero to zero or above.
+// No return is proved by the energy E = |z|^2 + |z'|^2, which never increases (dE/dtau = -4 xi
+// |z'|^2): once E < 1 the disk never reaches the wall. Undamped, |z|^2 has period pi: two periods
+// without a crossing prove there is none.
+SeriesReference series_reference(double xi, SeriesFlight& flight) {
+  SeriesReference ref;
+  auto g = [&flight](const Real& t) { return flight.at(t).radius2_minus_one(); };
+  auto d = [&flight](const Real& t) { return flight.at(t).radial_rate(); };
+  auto solve = [](auto f, const Real& lo, const Real& hi, const Real& f_lo, const Real& f_hi) {
+    std::uintmax_t iterations = 300;
+    const auto r = boost::math::tools::toms748_solve(
+        f, lo, hi, f_lo, f_hi, boost::math::tools::eps_tolerance<Real>(150), iterations);
+    return Real((r.first + r.second) / 2);
+  };
+  auto found = [&](const Real& t) {
+    ref.decided = true;
+    ref.tau = t;
+  };
+  // A piece [lo, hi] on which |z| rises; at_maximum: hi is a maximum of |z|.
+  auto rising_piece = [&](const Real& lo, const Real& hi, const Real& g_lo, const Real& g_hi,
+                          bool at_maximum) {
+    if (!(g_lo < 0)) return false;
+    if (g_hi >= 0) {
+      found(solve(g, lo, hi, g_lo, g_hi));
+      return true;
+    }
+    if (at_maximum && g_hi >= -kGrazeConvention) {
+      found(hi);
+      return true;
+    }
+    return false;
+  };
+  const Real cell = Real(1) / 16;
+  const Real horizon = xi == 0.0 ? Real(2 * 3.14159265358979) : Real(40);
+  Real t0 = 0;
+  SeriesPoint p0 = flight.at(t0);
+  Real g0 = p0.radius2_minus_one(), d0 = p0.radial_rate();
+  while (t0 < horizon) {
+    const Real t1 = t0 + cell;
+    const SeriesPoint p1 = flight.at(t1);
+    const Real g1 = p1.radius2_minus_one(), d1 = p1.radial_rate();
+    if ((d0 < 0) != (d1 < 0)) {
+      const Real te = solve(d, t0, t1, d0, d1);
+      const Real ge = g(te);
+      if (d0 > 0 && rising_piece(t0, te, g0, ge, true)) return ref;
+      if (d1 > 0 && rising_piece(te, t1, ge, g1, false)) return ref;
+    } else if (d0 > 0 && rising_piece(t0, t1, g0, g1, false)) {
+      return ref;
+    }
+    if (xi > 0.0 && p1.energy() < 1) {
+      ref.decided = true;
+      return ref;
+    }
+    t0 = t1;
+    g0 = g1;
+    d0 = d1;
+  }
+  ref.decided = xi == 0.0;
+  return ref;
+}
+
+// The return time to a few ulps: the closed form evaluates |z|^2 - 1 to a few ulps of its largest
+// term, and near a slow flight's return the terms share their signs (a dip of U^2 is not the
+// difference of two numbers of size 1), so that is a few ulps of |d|z|^2/dtau| tau; TOMS 748 then
+// ends on adjacent doubles. Measured worst: 3.6 ulps (8.0e-16).
+constexpr double kSlowTimeTolerance = 8.0 * std::numeric_limits<double>::epsilon();
+// At azimuth 0 each component of the state keeps its relative precision (~4 roundings: sine,
+// cosine, exponential, products); the radial speed U is their sum with terms up to
+// 2 v^2 / (v^2 - 1) U (6.5 U at v = 1.2), so <~ 26 ulps. Measured worst: 8 ulps (1.8e-15).
+constexpr double kSlowSpeedTolerance = 32.0 * std::numeric_limits<double>::epsilon();
+// At azimuth 0.7 the components are of size |z'| and the radial speed U << |z'| is what is left
+// of their sum: the rounding of the double-precision state itself, a few ulps of |z'|, is the
+// floor. Measured worst: 0.8 ulp of |z'| (1.8e-16 |z'|).
+constexpr double kRotatedSpeedTolerance = 8.0 * std::numeric_limits<double>::epsilon();
+
+TEST(FreeFlight, SlowFlightsFromTheWallMatchA50DigitSeriesSolution) {
+  // Leaving the wall at inward speed U: with |v| > 1 the orbit presses outward and is back after
+  // ~2 U / (v^2 - 1); with |v| < 1 an undamped orbit is back just before the opposite side
+  // (tau ~ pi), having risen above the wall by only ~U^2, and a damped one never returns. At the
+  // circular-orbit speed |v| = 1 the dip is decided by U^2 - 2 xi U alone (undamped: back at
+  // tau = atan(2 / U)). At azimuth 0.7 the start is on the wall only to rounding (|z0|^2 - 1 ~
+  // 1e-16, which outweighs U^2 for U < 1e-8): outside, such a start may cross inward first or
+  // stay outside for a whole period; inside, the undamped maximum near the opposite side can fall
+  // just short of the wall (a touch, by the grazing convention).
+  const std::array<double, 3> xis{0.0, 0.1, 0.5};
+  const std::array<double, 2> azimuths{0.0, 0.7};
+  const std::array<double, 6> tangential{3.0, 1.2, 1.0, 0.5, -0.8, -2.0};
+  Sampler rnd;
+  double worst_time = 0.0, worst_speed = 0.0, worst_rotated_speed = 0.0;
+  int short_returns = 0, late_returns = 0, none = 0;
+  for (double xi : xis) {
+    for (double theta : azimuths) {
+      for (double v : tangential) {
+        for (int decade = 2; decade <= 12; ++decade) {
+          const double u = std::pow(10.0, -decade);
+          const FreeFlightState s = rnd.polar(1.0, theta, -u, v);
+          SCOPED_TRACE(testing::Message()
+                       << "xi=" << xi << " azimuth=" << theta << " v=" << v << " u=" << u);
+          SeriesFlight flight(xi, s);
+          const SeriesReference ref = series_reference(xi, flight);
+          ASSERT_TRUE(ref.decided) << "the reference reached its horizon undecided";
+          const std::optional<double> tau = next_wall_crossing(xi, s);
+          ASSERT_EQ(tau.has_value(), ref.tau.has_value())
+              << "closed form " << (tau ? *tau : -1.0) << " vs reference "
+              << (ref.tau ? static_cast<double>(*ref.tau) : -1.0);
+          if (!tau) {
+            ++none;
+            continue;
+          }
+          const double tau_ref = static_cast<double>(*ref.tau);
+          ++(tau_ref < 0.5 ? short_returns : late_returns);
+          const double time_error = std::abs(static_cast<double>((*tau - *ref.tau) / *ref.tau));
+          EXPECT_LE(time_error, kSlowTimeTolerance) << *tau << " vs " << tau_ref;
+          worst_time = std::max(worst_time, time_error);
+          // The state there against the reference at the same (double) time, which isolates
+          // the state's own error from the time's: the radial speed, formed exactly from it.
+          const FreeFlightState at = propagate_free_flight(xi, s, *tau);
+          const Real x(at.x), y(at.y), vx(at.vx), vy(at.vy);
+          const double speed = static_cast<double>((x * vx + y * vy) / sqrt(x * x + y * y));
+          const SeriesPoint p = flight.at(Real(*tau));
+          const double speed_ref =
+              static_cast<double>(p.radial_rate() / sqrt(p.radius2_minus_one() + 1));
+          const double speed_error = std::abs(speed - speed_ref);
+          if (theta == 0.0) {
+            EXPECT_LE(speed_error, kSlowSpeedTolerance * speed_ref) << speed << " vs " << speed_ref;
+            worst_speed = std::max(worst_speed, speed_error / speed_ref);
+          } else {
+            const double scale = std::hypot(at.vx, at.vy);
+            EXPECT_LE(speed_error, kRotatedSpeedTolerance * scale) << speed << " vs " << speed_ref;
+            worst_rotated_speed = std::max(worst_rotated_speed, speed_error / scale);
+          }
+        }
+      }
+    }
+  }
+  // Every kind of outcome occurs often: short returns, returns near the opposite side (or after a
+  // period outside), and no return.
+  EXPECT_GT(short_returns, 100);
+  EXPECT_GT(late_returns, 50);
+  EXPECT_GT(none, 100);
+  RecordProperty("worst_relative_time_error", testing::PrintToString(worst_time));
+  RecordProperty("worst_relative_speed_error", testing::PrintToString(worst_speed));
+  RecordProperty("worst_rotated_speed_error", testing::PrintToString(worst_rotated_speed));
+  std::printf(
+      "slow flights: %d short returns, %d late, %d none; worst relative error of the time %.3g, "
+      "of the radial speed %.3g (azimuth 0), %.3g of |z'| (azimuth 0.7)\n",
+      short_returns, late_returns, none, worst_time, worst_speed, worst_rotated_speed);
 }
 
 TEST(FreeFlight, PropagationMatchesOdeint) {
