@@ -39,9 +39,12 @@ std::string data_row(const std::vector<double>& values) {
 }
 
 std::string gp_quote(const std::string& s) {
+  // Single-quoted (a quote is doubled); the characters gnuplot's enhanced text mode would read
+  // as markup (subscript _, superscript ^, ...) are escaped so labels print as written.
   std::string q = "'";
   for (char c : s) {
     if (c == '\'') q += '\'';
+    if (c == '_' || c == '^' || c == '@' || c == '&' || c == '~' || c == '{' || c == '}') q += '\\';
     q += c;
   }
   return q + "'";

@@ -35,7 +35,7 @@ class ReportBuilder {
 
 // Rows of a gnuplot datablock: numbers in full precision, NaN written as NaN (gnuplot skips it).
 std::string data_row(const std::vector<double>& values);
-// A gnuplot string literal (single-quoted, quotes doubled).
+// A gnuplot string literal (single-quoted, quotes doubled, enhanced-text markup escaped).
 std::string gp_quote(const std::string& s);
 std::string html_escape(const std::string& s);
 

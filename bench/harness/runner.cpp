@@ -543,7 +543,15 @@ int run_command(const RunOptions& o) {
   while (finished < pending.size() && !g_interrupted) {
     std::vector<pollfd> fds;
     for (auto& w : workers) fds.push_back({w.from, POLLIN, 0});
-    const int n = ::poll(fds.data(), fds.size(), 200);
+    // Wake at least every 200 ms (progress), and at the nearest case deadline.
+    double wait_ms = 200.0;
+    for (const auto& w : workers) {
+      if (w.current < 0) continue;
+      const double left =
+          o.case_timeout_s - std::chrono::duration<double>(Clock::now() - w.started).count();
+      wait_ms = std::min(wait_ms, std::max(0.0, 1000.0 * left));
+    }
+    const int n = ::poll(fds.data(), fds.size(), static_cast<int>(std::ceil(wait_ms)));
     progress.tick();
     if (n < 0 && errno != EINTR)
       throw std::runtime_error(std::string("poll: ") + std::strerror(errno));

@@ -175,20 +175,29 @@ class Convergence final : public Experiment {
       r.checks.push_back(
           {"error_vs_reference", err, kTarget, "1", tolerances().front().reason, false});
 
-      // Work: a steady rolling contact (it starts rolling), timed through the interface and the
-      // observer (engines::run_engine), per simulated second.
+      // Work: a steady rolling contact (it starts rolling), stepped through the interface and
+      // the observer (engines::run_engine); the clock starts at the first sample, after reset.
       if (is_healthy(r.health)) {
         Scene s = c.scene;
         s.initial = engines::state_in_contact_si(s, s.omega_bar());
         engines::RunOptions o;
         o.duration = pr.at("timing_simulated_s").get<double>();
         o.stop_on_outcome = false;
+        std::chrono::steady_clock::time_point t0{};
+        double first_time = 0.0;
+        bool started = false;
+        o.on_sample = [&](const engines::Sample& x) {
+          if (started) return;
+          started = true;
+          first_time = x.time;
+          t0 = std::chrono::steady_clock::now();
+        };
         auto engine = make_engine(ctx, c);
-        const auto t0 = std::chrono::steady_clock::now();
         const auto run = engines::run_engine(*engine, s, c.settings, o);
         const double wall =
             std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-        r.timing["wall_s_per_simulated_s"] = wall / std::max(run.time_end, 1e-300);
+        const double simulated = run.time_end - first_time;
+        if (simulated > 0.0) r.timing["wall_s_per_simulated_s"] = wall / simulated;
         r.timing["timed_steps"] = run.steps;
       }
       r.finalise();

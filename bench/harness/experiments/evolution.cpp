@@ -441,7 +441,8 @@ class Evolution final : public Experiment {
           "integrator.";
       std::string script = "set multiplot layout 1," + std::to_string(panels) +
                            "\nset xlabel 'v0'\nset ylabel 'u0'\n"
-                           "set logscale y\nset offsets 0.3,0.3,0.1,0.1\nset key off\n";
+                           "set logscale y\nset offsets graph 0.08, graph 0.08, graph 0.08, graph "
+                           "0.08\nset key off\n";
       auto panel = [&](const std::string& title, const std::string& field, const json& cells,
                        bool crosses) {
         std::string cmd = "set title " + gp_quote(title) + "\nplot ";

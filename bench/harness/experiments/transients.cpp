@@ -305,7 +305,7 @@ class Transients final : public Experiment {
     }
     const double lim = *precession_limit(pr.at("mu").get<double>(), pr.at("xi").get<double>());
     p.script =
-        "set xlabel 'tau = omegaB t'\nset ylabel 'Omega_bar'\nset grid\nset key outside right\n"
+        "set xlabel 'tau = omegaB t'\nset ylabel 'Omega\\_bar'\nset grid\nset key outside right\n"
         "set arrow from graph 0, first " +
         fmt_g(lim, 8) + " to graph 1, first " + fmt_g(lim, 8) +
         " nohead dt 3\nset arrow from graph 0, first " +

@@ -1,0 +1,375 @@
+// Purpose: the harness as a user drives it. Results must not depend on --jobs (1 against 2
+// worker processes, compared field by field with only the run's own record and wall times taken
+// out), shards 1/2 and 2/2 merged must equal the full run, --resume must skip finished cases,
+// bad input must exit 2 leaving no output, a case's reproduction command must reproduce it, and
+// compare must list exactly the cases that changed. Also the parameter resolution and the case
+// identity as library functions. Runs use the reference engine and tiny grids (seconds).
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <set>
+#include <sstream>
+#include <string>
+
+#include "harness/experiment.hpp"
+#include "harness/results.hpp"
+#include "harness/runner.hpp"
+#include "whirlbench/core/errors.hpp"
+
+namespace fs = std::filesystem;
+using whirlbench::harness::json;
+
+namespace {
+
+struct Result {
+  int status = -1;
+  std::string out, err;
+};
+
+fs::path fresh_dir(const std::string& name) {
+  const fs::path d = fs::path(::testing::TempDir()) /
+                     ("whirlbench_harness_" + name + "_" + std::to_string(::getpid()));
+  fs::remove_all(d);
+  fs::create_directories(d);
+  return d;
+}
+
+std::string slurp(const fs::path& p) {
+  std::ifstream in(p);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+// Runs the whirlbench executable with the build tree's plugins only.
+Result run_wb(const std::string& args, const fs::path& scratch) {
+  const auto o = scratch / "stdout.txt", e = scratch / "stderr.txt";
+  const std::string cmd = std::string("WHIRLBENCH_ENGINE_PATH= '") + WHIRLBENCH_EXE + "' " + args +
+                          " > '" + o.string() + "' 2> '" + e.string() + "'";
+  const int rc = std::system(cmd.c_str());
+  Result r;
+  r.status = WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
+  r.out = slurp(o);
+  r.err = slurp(e);
+  return r;
+}
+
+// A tiny plan over every experiment with the reference engine: thirteen cases.
+const std::string kTiny =
+    "--engines reference --quick --no-report "
+    "--set restitution.eta=0.1,0.4 --set restitution.h_over_T=0.05 "
+    "--set sticking.points=3 --set onset.starts=rolling --set onset.iterations=2 "
+    "--set onset.reference_iterations=3 --set transients.Omega_bar_0=2.0,1.4 "
+    "--set evolution.vary_mu=0.2 --set evolution.vary_eta=0.005 "
+    "--set evolution.vary_omegaB_over_omega=1.15 --set evolution.vary_xi=0.1 "
+    "--set evolution.map_u0=0.5 --set evolution.map_v0=0.0,1.0 --set evolution.tau_max=40 "
+    "--set convergence.h_over_T=0.1 --set convergence.timing_simulated_s=0.01";
+
+json load(const fs::path& dir) {
+  return whirlbench::harness::load_document(dir);
+}
+
+std::set<std::string> ids(const json& doc) {
+  std::set<std::string> s;
+  for (const auto& c : doc.at("cases")) s.insert(c.at("id").get<std::string>());
+  return s;
+}
+
+}  // namespace
+
+TEST(Harness, ResultsDoNotDependOnJobs) {
+  const auto d = fresh_dir("jobs");
+  const auto a = run_wb("run " + kTiny + " --jobs 1 --out '" + (d / "j1").string() + "'", d);
+  ASSERT_EQ(a.status, 0) << a.err;
+  const auto b = run_wb("run " + kTiny + " --jobs 2 --out '" + (d / "j2").string() + "'", d);
+  ASSERT_EQ(b.status, 0) << b.err;
+  const json one = load(d / "j1"), two = load(d / "j2");
+  ASSERT_GE(one.at("cases").size(), 12u);
+  EXPECT_EQ(one.at("run").at("jobs"), 1);
+  EXPECT_EQ(two.at("run").at("jobs"), 2);
+  // Bit for bit: the documents without the run record, the date and the wall times.
+  EXPECT_EQ(whirlbench::harness::comparable(one).dump(),
+            whirlbench::harness::comparable(two).dump());
+  // Every experiment contributed, in registry order, each case once.
+  std::vector<std::string> order;
+  for (const auto& c : one.at("cases")) {
+    const auto e = c.at("experiment").get<std::string>();
+    if (order.empty() || order.back() != e) order.push_back(e);
+  }
+  EXPECT_EQ(order, (std::vector<std::string>{"restitution", "sticking", "onset", "transients",
+                                             "evolution", "convergence"}));
+  EXPECT_EQ(ids(one).size(), one.at("cases").size());
+}
+
+TEST(Harness, ResultsDoNotDependOnJobsWithAnEngineThatIsNotThreadSafe) {
+  // ODE (Debian's build is not thread safe; quickstep reorders rows with a global generator) in
+  // 1 and 2 worker processes.
+  const auto d = fresh_dir("jobs_ode");
+  const auto e = run_wb("engines", d);
+  if (e.out.find("\node ") == std::string::npos && e.out.find("ode ") == std::string::npos) {
+    GTEST_SKIP()
+        << "the ODE plugin is not built here: only the reference engine's runs are compared";
+  }
+  const std::string args =
+      "run sticking restitution --engines ode:step,ode:quickstep --quick --no-report "
+      "--set sticking.points=4 --set restitution.eta=0.1";
+  // Exit status 0 or 1 (an engine may miss a tolerance); 2 would be bad input.
+  ASSERT_NE(run_wb(args + " --jobs 1 --out '" + (d / "j1").string() + "'", d).status, 2);
+  ASSERT_NE(run_wb(args + " --jobs 2 --out '" + (d / "j2").string() + "'", d).status, 2);
+  const json one = load(d / "j1"), two = load(d / "j2");
+  ASSERT_GE(one.at("cases").size(), 8u);
+  EXPECT_EQ(whirlbench::harness::comparable(one).dump(),
+            whirlbench::harness::comparable(two).dump());
+}
+
+TEST(Harness, ShardsMergeIntoTheFullRun) {
+  const auto d = fresh_dir("shards");
+  ASSERT_EQ(run_wb("run " + kTiny + " --jobs 2 --out '" + (d / "full").string() + "'", d).status,
+            0);
+  ASSERT_EQ(run_wb("run " + kTiny + " --jobs 1 --shard 1/2 --out '" + (d / "s1").string() + "'", d)
+                .status,
+            0);
+  ASSERT_EQ(run_wb("run " + kTiny + " --jobs 1 --shard 2/2 --out '" + (d / "s2").string() + "'", d)
+                .status,
+            0);
+  const auto m = run_wb("merge '" + (d / "merged").string() + "' '" + (d / "s1").string() + "' '" +
+                            (d / "s2").string() + "'",
+                        d);
+  ASSERT_EQ(m.status, 0) << m.err;
+  const json full = load(d / "full"), s1 = load(d / "s1"), s2 = load(d / "s2"),
+             merged = load(d / "merged");
+  // The slices are disjoint, both non-empty, and together the full plan.
+  const auto i1 = ids(s1), i2 = ids(s2), all = ids(full);
+  EXPECT_FALSE(i1.empty());
+  EXPECT_FALSE(i2.empty());
+  for (const auto& id : i1) EXPECT_FALSE(i2.count(id)) << id;
+  std::set<std::string> u = i1;
+  u.insert(i2.begin(), i2.end());
+  EXPECT_EQ(u, all);
+  EXPECT_EQ(whirlbench::harness::comparable(merged).dump(),
+            whirlbench::harness::comparable(full).dump());
+  // The same slice twice is the same slice.
+  ASSERT_EQ(run_wb("run " + kTiny + " --jobs 2 --shard 1/2 --out '" + (d / "s1b").string() + "'", d)
+                .status,
+            0);
+  EXPECT_EQ(ids(load(d / "s1b")), i1);
+}
+
+TEST(Harness, ResumeSkipsFinishedCases) {
+  const auto d = fresh_dir("resume");
+  const auto out = d / "r";
+  ASSERT_EQ(run_wb("run " + kTiny + " --out '" + out.string() + "'", d).status, 0);
+  const json first = load(out);
+  const std::size_t n = first.at("cases").size();
+  // An interrupted run: one case file and the run document are missing.
+  const std::string lost = first.at("cases")[3].at("id").get<std::string>();
+  const std::string kept = first.at("cases")[0].at("id").get<std::string>();
+  const std::string kept_before = slurp(out / "cases" / (kept + ".json"));
+  fs::remove(out / "cases" / (lost + ".json"));
+  fs::remove(out / "results.json");
+  const auto again = run_wb("run " + kTiny + " --resume --out '" + out.string() + "'", d);
+  ASSERT_EQ(again.status, 0) << again.err;
+  const json second = load(out);
+  EXPECT_EQ(second.at("run").at("cases_resumed"), n - 1);
+  EXPECT_TRUE(fs::exists(out / "cases" / (lost + ".json")));
+  // A finished case was not run again: its file, wall time included, is untouched.
+  EXPECT_EQ(slurp(out / "cases" / (kept + ".json")), kept_before);
+  EXPECT_EQ(whirlbench::harness::comparable(second).dump(),
+            whirlbench::harness::comparable(first).dump());
+}
+
+TEST(Harness, BadInputExitsTwoAndWritesNothing) {
+  const auto d = fresh_dir("bad");
+  std::ofstream(d / "broken.toml") << "[restitution\neta = 0.1\n";
+  std::ofstream(d / "unknown.toml") << "[nosuch]\nx = 1\n";
+  const std::vector<std::string> bad = {
+      "run nosuch",
+      "run restitution --engines nosuch",
+      "run restitution --engines reference:nosuch",
+      "run restitution --engines reference --set restitution.nosuch=1",
+      "run restitution --engines reference --set restitution.eta=fast",
+      "run restitution --engines reference --set restitution.eta=1.5",
+      "run restitution --engines reference --set restitution.h_over_T=0",
+      "run restitution --engines reference --set noequals",
+      "run restitution --engines reference --shard 3/2",
+      "run restitution --engines reference --shard x",
+      "run restitution --engines reference --jobs -1",
+      "run restitution --engines reference --config '" + (d / "missing.toml").string() + "'",
+      "run restitution --engines reference --config '" + (d / "broken.toml").string() + "'",
+      "run restitution --engines reference --config '" + (d / "unknown.toml").string() + "'",
+      "run restitution --engines reference --case 0123456789abcdef",
+      "run restitution --engines reference --quick --nosuchflag",
+  };
+  for (const auto& args : bad) {
+    const auto out = d / "out";
+    fs::remove_all(out);
+    const auto r = run_wb(args + " --out '" + out.string() + "'", d);
+    EXPECT_EQ(r.status, 2) << args << "\n" << r.err;
+    EXPECT_FALSE(fs::exists(out)) << args << ": output written for bad input";
+    EXPECT_NE(r.err.find("whirlbench"), std::string::npos) << args << ": no message";
+  }
+  EXPECT_EQ(run_wb("report '" + (d / "nothing").string() + "'", d).status, 2);
+  EXPECT_EQ(
+      run_wb("merge '" + (d / "m").string() + "' '" + (d / "nothing").string() + "'", d).status, 2);
+  EXPECT_FALSE(fs::exists(d / "m"));
+  EXPECT_EQ(run_wb("compare '" + (d / "a").string() + "' '" + (d / "b").string() + "'", d).status,
+            2);
+}
+
+TEST(Harness, ExitStatusNamesFailureAndUnhealthyRuns) {
+  const auto d = fresh_dir("status");
+  // A case that cannot finish within its time limit is stopped and recorded as unhealthy.
+  const auto slow = run_wb(
+      "run onset --engines reference --quick --set onset.starts=rolling "
+      "--case-timeout 0.001 --no-report --out '" +
+          (d / "slow").string() + "'",
+      d);
+  EXPECT_EQ(slow.status, 3) << slow.err;
+  const json doc = load(d / "slow");
+  ASSERT_FALSE(doc.at("cases").empty());
+  EXPECT_EQ(doc.at("cases")[0].at("status"), "unhealthy");
+  EXPECT_NE(doc.at("cases")[0].at("reason").get<std::string>().find("case-timeout"),
+            std::string::npos);
+  // A tolerance no run can meet at a step of T: the restitution error there is far above 0.5 %
+  // for every engine, the reference's sampled observation included.
+  const auto coarse = run_wb(
+      "run restitution --engines reference --set restitution.eta=0.4 "
+      "--set restitution.h_over_T=1 --set restitution.phases=2 "
+      "--no-report --out '" +
+          (d / "coarse").string() + "'",
+      d);
+  const json c = load(d / "coarse");
+  const std::string st = c.at("cases")[0].at("status").get<std::string>();
+  EXPECT_EQ(coarse.status, st == "unhealthy" ? 3 : st == "failed" ? 1 : 0);
+  EXPECT_NE(st, "passed") << c.at("cases")[0].at("errors").dump();
+}
+
+TEST(Harness, EachCaseCarriesTheCommandThatReproducesIt) {
+  const auto d = fresh_dir("repro");
+  ASSERT_EQ(run_wb("run " + kTiny + " --out '" + (d / "all").string() + "'", d).status, 0);
+  const json all = load(d / "all");
+  for (const std::size_t k : {std::size_t{1}, all.at("cases").size() - 1}) {
+    const json& rec = all.at("cases")[k];
+    std::string cmd = rec.at("command").get<std::string>();
+    ASSERT_EQ(cmd.rfind("whirlbench run ", 0), 0u) << cmd;
+    const auto out = cmd.find(" --out ");
+    ASSERT_NE(out, std::string::npos);
+    cmd = cmd.substr(std::string("whirlbench ").size(), out - std::string("whirlbench ").size());
+    const auto r =
+        run_wb(cmd + " --no-report --out '" + (d / ("one" + std::to_string(k))).string() + "'", d);
+    ASSERT_NE(r.status, 2) << cmd << "\n" << r.err;
+    const json one = load(d / ("one" + std::to_string(k)));
+    ASSERT_EQ(one.at("cases").size(), 1u) << cmd;
+    json a = rec, b = one.at("cases")[0];
+    a.erase("timing");
+    b.erase("timing");
+    a.erase("order");
+    b.erase("order");
+    EXPECT_EQ(a.dump(), b.dump()) << cmd;
+  }
+}
+
+TEST(Harness, CompareListsTheChangedCases) {
+  const auto d = fresh_dir("compare");
+  const std::string base = "run restitution --engines reference --quick --no-report";
+  ASSERT_EQ(run_wb(base + " --out '" + (d / "old").string() + "'", d).status, 0);
+  // The same results: nothing changed.
+  const auto same =
+      run_wb("compare '" + (d / "old").string() + "' '" + (d / "old").string() + "'", d);
+  EXPECT_EQ(same.status, 0) << same.out;
+  EXPECT_NE(same.out.find("0 cases changed"), std::string::npos) << same.out;
+  // An "upgrade": one case's error moves by 10 tolerances, another's status flips, a third
+  // moves by a hair (below the threshold).
+  json doc = load(d / "old");
+  auto& cases = doc.at("cases");
+  ASSERT_GE(cases.size(), 3u);
+  const std::string moved = cases[0].at("id"), flipped = cases[1].at("id"),
+                    hair = cases[2].at("id");
+  cases[0]["errors"]["primary"] = cases[0]["errors"]["primary"].get<double>() + 0.05;
+  cases[1]["status"] = "failed";
+  cases[2]["errors"]["primary"] = cases[2]["errors"]["primary"].get<double>() + 1e-6;
+  fs::create_directories(d / "new");
+  std::ofstream(d / "new" / "results.json") << doc.dump(1);
+  const auto r = run_wb("compare '" + (d / "old").string() + "' '" + (d / "new").string() + "'", d);
+  EXPECT_EQ(r.status, 1) << r.out;
+  EXPECT_NE(r.out.find("changed  " + moved), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("changed  " + flipped), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("passed -> failed"), std::string::npos) << r.out;
+  EXPECT_EQ(r.out.find(hair), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("2 cases changed"), std::string::npos) << r.out;
+  // Another grid: the cases of each side only are listed as removed and added.
+  ASSERT_EQ(run_wb(base + " --set restitution.eta=0.1,0.2 --out '" + (d / "grid").string() + "'", d)
+                .status,
+            0);
+  const auto g =
+      run_wb("compare '" + (d / "old").string() + "' '" + (d / "grid").string() + "'", d);
+  EXPECT_EQ(g.status, 1);
+  EXPECT_NE(g.out.find("removed"), std::string::npos) << g.out;
+  EXPECT_NE(g.out.find("added"), std::string::npos) << g.out;
+}
+
+TEST(Harness, ListAndEnginesDescribeWhatIsThere) {
+  const auto d = fresh_dir("list");
+  const auto l = run_wb("list", d);
+  EXPECT_EQ(l.status, 0);
+  for (const auto& e : whirlbench::harness::experiments()) {
+    EXPECT_NE(l.out.find(e->name() + "\n"), std::string::npos) << e->name();
+    for (const auto& t : e->tolerances())
+      EXPECT_NE(l.out.find(t.reason), std::string::npos) << t.name;
+  }
+  const auto e = run_wb("engines", d);
+  EXPECT_EQ(e.status, 0);
+  EXPECT_NE(e.out.find("reference"), std::string::npos) << e.out;
+  EXPECT_NE(e.out.find("precision float64"), std::string::npos) << e.out;
+}
+
+TEST(HarnessLibrary, ParametersResolveWithNamedErrors) {
+  using whirlbench::harness::resolve_parameters;
+  const auto* rest = whirlbench::harness::find_experiment("restitution");
+  ASSERT_NE(rest, nullptr);
+  const json def = resolve_parameters("restitution", rest->parameters(), json(), false);
+  const json quick = resolve_parameters("restitution", rest->parameters(), json(), true);
+  EXPECT_GT(def.at("eta").size(), quick.at("eta").size());
+  // A scalar where a list is expected is a list of one.
+  const json one = resolve_parameters("restitution", rest->parameters(), json{{"eta", 0.3}}, false);
+  EXPECT_EQ(one.at("eta"), json::array({0.3}));
+  try {
+    resolve_parameters("restitution", rest->parameters(), json{{"etta", 0.3}}, false);
+    FAIL() << "an unknown key was accepted";
+  } catch (const whirlbench::InvalidParameter& e) {
+    EXPECT_EQ(e.parameter(), "restitution.etta");
+    EXPECT_NE(std::string(e.what()).find("eta"), std::string::npos);  // names the known keys
+  }
+  EXPECT_THROW(resolve_parameters("restitution", rest->parameters(), json{{"phases", 2.5}}, false),
+               whirlbench::InvalidParameter);
+  EXPECT_THROW(resolve_parameters("restitution", rest->parameters(), json{{"mappings", 3}}, false),
+               whirlbench::InvalidParameter);
+}
+
+TEST(HarnessLibrary, CaseIdentityIsItsCanonicalForm) {
+  const auto* rest = whirlbench::harness::find_experiment("restitution");
+  const json sp =
+      resolve_parameters("scene", whirlbench::harness::scene_parameters(), json(), true);
+  const json pr = resolve_parameters("restitution", rest->parameters(), json(), true);
+  const auto cases = rest->cases(pr, sp, {{"reference", ""}});
+  ASSERT_GE(cases.size(), 2u);
+  std::set<std::string> seen;
+  for (const auto& c : cases) {
+    EXPECT_EQ(c.id().size(), 16u);
+    EXPECT_TRUE(seen.insert(c.id()).second) << "two cases share an id";
+    // Through JSON and back (as a worker receives it): the same identity.
+    const auto back = whirlbench::harness::Case::from_json(json::parse(c.canonical_json().dump()));
+    EXPECT_EQ(back.id(), c.id());
+  }
+  // Any change to what the case is changes its id; its label and order do not.
+  auto c = cases.front();
+  const std::string id = c.id();
+  c.label = "another label";
+  c.order = 99;
+  EXPECT_EQ(c.id(), id);
+  c.settings.time_step *= 1.0 + 1e-15;
+  EXPECT_NE(c.id(), id);
+}
