@@ -159,15 +159,15 @@ const char* kScript = R"JS(
       c.width = img.naturalWidth; c.height = img.naturalHeight;
       var g = c.getContext('2d');
       g.drawImage(img, 0, 0);
-      var d = g.getImageData(0, 0, c.width, c.height).data;
-      var bg = d[0] + ',' + d[1] + ',' + d[2], seen = {}, colours = 0, off = 0, n = 0;
-      for (var i = 0; i < d.length; i += 4) {
-        var key = d[i] + ',' + d[i+1] + ',' + d[i+2];
-        if (!(key in seen)) { seen[key] = 1; colours++; }
-        if (key !== bg) off++;
-        n++;
+      var px = new Uint32Array(g.getImageData(0, 0, c.width, c.height).data.buffer);
+      var n = px.length, need = Math.ceil(0.005 * n), bg = px[0], seen = new Set(), off = 0;
+      // Stops as soon as the image has shown three colours and enough pixels off the background.
+      for (var i = 0; i < n && (seen.size < 3 || off <= need); i++) {
+        seen.add(px[i]);
+        if (px[i] !== bg) off++;
       }
-      var ok = colours >= 3 && off / n > 0.005;
+      var colours = seen.size;
+      var ok = colours >= 3 && off > need;
       if (ok) drawn++; else blank++;
       img.setAttribute('data-drawn', ok ? 'yes' : 'blank');
       img.setAttribute('data-colours', colours);
@@ -221,7 +221,13 @@ class HtmlBuilder final : public ReportBuilder {
                    log = plot_dir_ / (p.name + ".log");
     std::string script = "set terminal pngcairo size " + std::to_string(p.width) + "," +
                          std::to_string(p.height) + " enhanced font 'DejaVu Sans,10'\n";
-    script += "set output " + gp_quote(png.string()) + "\n";
+    // A file name is not text to typeset: quoted, not escaped.
+    std::string file = "'";
+    for (char c : png.string()) {
+      if (c == '\'') file += '\'';
+      file += c;
+    }
+    script += "set output " + file + "'\n";
     for (const auto& [name, rows] : p.data) {
       script +=
           "$" + name + " << EOD\n" + (rows.empty() ? std::string("NaN NaN\n") : rows) + "EOD\n";
