@@ -253,6 +253,8 @@ void register_harness_commands(CLI::App& app, Action& action) {
   run->add_option("--case-timeout", opts->case_timeout_s, "Seconds before a case is stopped")
       ->capture_default_str();
   run->add_flag("--no-report", *no_report, "Do not write report.html and summary.md");
+  run->add_flag("--list-cases", opts->list_cases,
+                "Print the planned cases (id, experiment, engine, case) and stop");
   run->callback([&action, opts, shard, no_report] {
     action = [opts, shard, no_report] {
       harness::RunOptions o = *opts;

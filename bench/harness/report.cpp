@@ -406,7 +406,9 @@ void write_report(const fs::path& dir, const json& doc) {
     for (const auto& v : e.value("limitations", json::array()))
       lims += (lims.empty() ? "" : "; ") + v.get<std::string>();
     html += "<tr>" + td(e.value("name", std::string())) + td(e.value("version", std::string())) +
-            td(e.value("precision", std::string())) + td(vars) + td(lims) + "</tr>\n";
+            td(e.value("precision", std::string())) + td(vars) + "<td><details><summary>" +
+            std::to_string(e.value("limitations", json::array()).size()) + " stated</summary>" +
+            html_escape(lims) + "</details></td></tr>\n";
   }
   html += "</table>\n";
 

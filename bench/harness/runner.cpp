@@ -448,6 +448,19 @@ int run_command(const RunOptions& o) {
   }
   auto registry = engines::Registry::discover();
   const Plan plan = make_plan(registry, o);  // every bad input is found before any output
+  if (o.list_cases) {
+    std::map<std::string, int> per;
+    for (std::size_t i = 0; i < plan.cases.size(); ++i) {
+      const Case& c = plan.cases[i];
+      std::printf("%s  %-12s %-16s %s\n", c.id().c_str(), c.experiment.c_str(),
+                  c.engine.label().c_str(), c.label.c_str());
+      per[c.experiment + " " + c.engine.label()]++;
+    }
+    for (const auto& [k, n] : per) std::fprintf(stderr, "%5d  %s\n", n, k.c_str());
+    std::fprintf(stderr, "%zu cases (of %zu in the full plan)\n", plan.cases.size(),
+                 plan.total_before_filter);
+    return 0;
+  }
   for (const auto& p : registry.plugins()) {
     if (!p.loaded)
       std::fprintf(stderr, "whirlbench: plugin %s not loaded: %s\n", p.path.c_str(),

@@ -30,6 +30,7 @@ struct RunOptions {
   std::vector<std::string> only_cases;  // --case ID: run only these cases
   double case_timeout_s = 900.0;        // a case running longer is killed and unhealthy
   bool report = true;
+  bool list_cases = false;   // print the plan (one case per line) and stop
   std::string command_line;  // as invoked, for the run document
 };
 

@@ -311,6 +311,32 @@ TEST(Harness, CompareListsTheChangedCases) {
   EXPECT_NE(g.out.find("added"), std::string::npos) << g.out;
 }
 
+TEST(Harness, ScenarioFileAndSetOverrideTheGrids) {
+  const auto d = fresh_dir("config");
+  const auto cfg = d / "scenario.toml";
+  std::ofstream(cfg) << "# SI scene and a restitution grid\n[scene]\nkappa = 5000.0\nmass = 2.0\n"
+                        "[restitution]\neta = [0.2, 0.3]\nh_over_T = 0.05\nphases = 2\n";
+  const auto r =
+      run_wb("run restitution --engines reference --no-report --config '" + cfg.string() +
+                 "' --set restitution.eta=0.25 --out '" + (d / "o").string() + "'",
+             d);
+  ASSERT_EQ(r.status, 0) << r.err;
+  const json doc = load(d / "o");
+  ASSERT_EQ(doc.at("cases").size(), 1u);  // --set replaced the file's two values by one
+  const auto& c = doc.at("cases")[0].at("case");
+  EXPECT_EQ(c.at("params").at("eta"), 0.25);
+  EXPECT_EQ(c.at("params").at("phases"), 2);
+  EXPECT_EQ(c.at("scene").at("mass"), 2.0);
+  // K = kappa M omegaB^2 with omegaB = 10 rad/s (the documented scene).
+  EXPECT_DOUBLE_EQ(c.at("scene").at("contact_stiffness").get<double>(), 5000.0 * 2.0 * 100.0);
+  const std::string cmd = doc.at("cases")[0].at("command");
+  EXPECT_NE(cmd.find("--config " + fs::absolute(cfg).lexically_normal().string()),
+            std::string::npos)
+      << cmd;
+  EXPECT_NE(cmd.find("--set restitution.eta=0.25"), std::string::npos) << cmd;
+  EXPECT_EQ(doc.at("experiments")[0].at("params").at("eta"), json::array({0.25}));
+}
+
 TEST(Harness, ListAndEnginesDescribeWhatIsThere) {
   const auto d = fresh_dir("list");
   const auto l = run_wb("list", d);

@@ -64,14 +64,33 @@ Bisection bisect(double lim, double bracket, int iterations, double upper_limit,
     b.trials.push_back(t);
     return t.kept;
   };
+  // Grow the bracket until its ends disagree: a kept lower end becomes the upper end and the
+  // lower end moves down; a lost upper end becomes the lower end and the upper end moves up
+  // (each move twice the current width).
   bool lo_ok = false, hi_ok = false;
-  for (int k = 0; k < 4 && !b.unhealthy(); ++k) {
-    if (!lo_ok) lo_ok = !run(lo);
+  for (int k = 0; k < 6 && !(lo_ok && hi_ok) && !b.unhealthy(); ++k) {
+    const double w = hi - lo;
+    if (!lo_ok) {
+      if (run(lo)) {
+        hi = lo;
+        hi_ok = true;
+        if (lo <= floor_value) break;
+        lo = std::max(floor_value, lo - 2.0 * w);
+      } else {
+        lo_ok = true;
+      }
+    }
     if (b.unhealthy()) break;
-    if (!hi_ok) hi_ok = run(hi);
-    if (lo_ok && hi_ok) break;
-    if (!lo_ok) lo = 0.5 * (1.0 + lo);
-    if (!hi_ok) hi = std::min(hi * 1.3, upper_limit);
+    if (!hi_ok) {
+      if (run(hi)) {
+        hi_ok = true;
+      } else {
+        lo = hi;
+        lo_ok = true;
+        if (hi >= upper_limit) break;
+        hi = std::min(upper_limit, hi + 2.0 * w);
+      }
+    }
   }
   if (!(lo_ok && hi_ok) || b.unhealthy()) return b;
   b.bracketed = true;
@@ -108,9 +127,10 @@ class Onset final : public Experiment {
         {"starts", json::array({"rolling", "sliding"}), json::array({"rolling", "sliding"}), "",
          "rolling: threshold on omega_bar; sliding: threshold on Omega_bar_0"},
         {"sliding_spin_factor", 1.5, 1.5, "1", "sliding start: omega_bar = factor x eq 20"},
-        {"bracket", 0.15, 0.15, "1", "initial bracket: eq 20 x (1 -/+ bracket)"},
-        {"iterations", 6, 4, "1", "bisection steps for each engine"},
-        {"reference_iterations", 10, 8, "1", "bisection steps for the reference integrator"},
+        {"bracket", 0.02, 0.05, "1",
+         "initial bracket eq 20 x (1 -/+ bracket), widened until it brackets the threshold"},
+        {"iterations", 10, 4, "1", "bisection steps for each engine"},
+        {"reference_iterations", 12, 6, "1", "bisection steps for the reference integrator"},
         {"tau_cap", 200.0, 100.0, "1/omegaB", "longest hold of one trial"},
         {"h_over_T", json::array({0.02}), json::array({0.02}), "1", "time steps / T"},
         {"mappings", json::array({"matched"}), json::array({"matched"}), "", "contact mappings"},

@@ -166,19 +166,22 @@ class Restitution final : public Experiment {
     }
     json rows = json::array();
     for (const auto& [k, recs] : by_h) {
-      double worst = 0.0;
-      int passed = 0, total = 0;
+      double worst = kNaN;  // NaN when no case of the group measured anything (all skipped)
+      int passed = 0, total = 0, skipped = 0;
       for (const auto* r : recs) {
         const double err = number_at(r->at("errors"), "relative_vs_reference");
-        if (std::isfinite(err)) worst = std::max(worst, std::abs(err));
+        if (std::isfinite(err))
+          worst = std::isnan(worst) ? std::abs(err) : std::max(worst, std::abs(err));
         passed += r->at("status") == "passed";
+        skipped += r->at("status") == "skipped";
         ++total;
       }
       rows.push_back(json{{"engine", k.engine},
                           {"setting", k.setting},
                           {"h_over_T", k.h},
-                          {"max_abs_error_vs_reference", worst},
+                          {"max_abs_error_vs_reference", number(worst)},
                           {"passed", passed},
+                          {"skipped", skipped},
                           {"total", total}});
     }
     json orders = json::array();
@@ -289,7 +292,9 @@ class Restitution final : public Experiment {
     for (const auto& r : doc.at("summary").at("by_step")) {
       rows.push_back({r.at("engine").get<std::string>(), r.at("setting").get<std::string>(),
                       step_label(r.at("h_over_T").get<double>()),
-                      fmt_g(100.0 * r.at("max_abs_error_vs_reference").get<double>(), 3) + " %",
+                      r.value("skipped", 0) == r.at("total").get<int>()
+                          ? std::string("skipped (unsupported)")
+                          : fmt_g(100.0 * number_at(r, "max_abs_error_vs_reference"), 3) + " %",
                       std::to_string(r.at("passed").get<int>()) + "/" +
                           std::to_string(r.at("total").get<int>())});
     }
