@@ -10,9 +10,10 @@
 
 int main(int argc, char** argv) {
   using namespace whirlbench::cli;
-  CLI::App app{"whirlbench: exact reference and physics-engine validation bench for drillstring whirl"};
-  app.set_version_flag("--version", std::string("whirlbench ") + whirlbench::kVersion + " (commit " +
-                                        whirlbench::kGitCommit + ")");
+  CLI::App app{
+      "whirlbench: exact reference and physics-engine validation bench for drillstring whirl"};
+  app.set_version_flag("--version", std::string("whirlbench ") + whirlbench::kVersion +
+                                        " (commit " + whirlbench::kGitCommit + ")");
   app.require_subcommand(1);
   Action action;
   register_reference_commands(app, action);

@@ -23,7 +23,8 @@ std::string range_text(double lo, double hi, bool lo_closed, bool hi_closed) {
     if (std::isinf(b)) return std::string(b > 0 ? "inf" : "-inf");
     return format_value(b);
   };
-  return std::string(lo_closed ? "[" : "(") + bound(lo) + ", " + bound(hi) + (hi_closed ? "]" : ")");
+  return std::string(lo_closed ? "[" : "(") + bound(lo) + ", " + bound(hi) +
+         (hi_closed ? "]" : ")");
 }
 
 }  // namespace

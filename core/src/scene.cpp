@@ -16,12 +16,18 @@ double Scene::kappa() const {
 double Scene::alpha() const {
   return friction > 0.0 ? bending_damping / friction : std::numeric_limits<double>::infinity();
 }
-double Scene::beta() const { return std::sqrt(1.0 + alpha() * alpha()); }
-double Scene::radius_ratio() const { return disk_radius / gap(); }
+double Scene::beta() const {
+  return std::sqrt(1.0 + alpha() * alpha());
+}
+double Scene::radius_ratio() const {
+  return disk_radius / gap();
+}
 double Scene::contact_damping_coefficient() const {
   return 2.0 * contact_damping * std::sqrt(mass * contact_stiffness);
 }
-double Scene::contact_time_scale() const { return kPi * std::sqrt(mass / contact_stiffness); }
+double Scene::contact_time_scale() const {
+  return kPi * std::sqrt(mass / contact_stiffness);
+}
 
 ScaledParameters Scene::scaled() const {
   ScaledParameters p;

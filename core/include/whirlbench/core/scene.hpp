@@ -19,12 +19,12 @@ struct InitialState {
 // Dimensionless description of a scene (the paper's groups). Lengths by L = R - r, time by
 // omegaB, so a scaled scene maps onto many SI scenes; Scene::from_scaled picks one.
 struct ScaledParameters {
-  double mu = 0.2;             // Coulomb friction coefficient (eqs 4-5)
-  double eta = 0.1;            // contact damping ratio, c = 2 eta sqrt(M K) (eq 3), in [0, 1)
-  double xi = 0.1;             // bending-mode damping ratio (eqs 1-2), in [0, 1)
-  double omega_bar = 2.0;      // r |omega| / ((R - r) omegaB), > 0 (Section 4)
-  double kappa = 1.0e4;        // K / (M omegaB^2), scaled contact stiffness
-  double radius_ratio = 5.0;   // r / (R - r): not given by the paper; engines need it
+  double mu = 0.2;            // Coulomb friction coefficient (eqs 4-5)
+  double eta = 0.1;           // contact damping ratio, c = 2 eta sqrt(M K) (eq 3), in [0, 1)
+  double xi = 0.1;            // bending-mode damping ratio (eqs 1-2), in [0, 1)
+  double omega_bar = 2.0;     // r |omega| / ((R - r) omegaB), > 0 (Section 4)
+  double kappa = 1.0e4;       // K / (M omegaB^2), scaled contact stiffness
+  double radius_ratio = 5.0;  // r / (R - r): not given by the paper; engines need it
 };
 
 // SI reference values used to turn a ScaledParameters into a Scene. The defaults are the project's
@@ -36,24 +36,24 @@ struct SiReference {
 };
 
 struct Scene {
-  double mass = 1.0;                   // M (kg)
-  double disk_radius = 0.5;            // r (m)
-  double bore_radius = 0.6;            // R (m), > r
-  double contact_stiffness = 1.0e6;    // K (N/m)
-  double contact_damping = 0.1;        // eta, dimensionless damping ratio in [0, 1)
-  double friction = 0.2;               // mu, dimensionless, >= 0
-  double spin = -4.0;                  // omega (rad/s), constant; negative by convention
-  double bending_frequency = 10.0;     // omegaB (rad/s), > 0
-  double bending_damping = 0.1;        // xi, dimensionless damping ratio in [0, 1)
-  InitialState initial{};              // SI initial state of the disk centre
+  double mass = 1.0;                 // M (kg)
+  double disk_radius = 0.5;          // r (m)
+  double bore_radius = 0.6;          // R (m), > r
+  double contact_stiffness = 1.0e6;  // K (N/m)
+  double contact_damping = 0.1;      // eta, dimensionless damping ratio in [0, 1)
+  double friction = 0.2;             // mu, dimensionless, >= 0
+  double spin = -4.0;                // omega (rad/s), constant; negative by convention
+  double bending_frequency = 10.0;   // omegaB (rad/s), > 0
+  double bending_damping = 0.1;      // xi, dimensionless damping ratio in [0, 1)
+  InitialState initial{};            // SI initial state of the disk centre
 
   // Dimensionless groups.
   double gap() const { return bore_radius - disk_radius; }  // L = R - r (m)
-  double omega_bar() const;     // r |omega| / (L omegaB)
-  double kappa() const;         // K / (M omegaB^2)
-  double alpha() const;         // xi / mu (Section 4); infinite when mu = 0
-  double beta() const;          // sqrt(1 + alpha^2)
-  double radius_ratio() const;  // r / L
+  double omega_bar() const;                                 // r |omega| / (L omegaB)
+  double kappa() const;                                     // K / (M omegaB^2)
+  double alpha() const;                        // xi / mu (Section 4); infinite when mu = 0
+  double beta() const;                         // sqrt(1 + alpha^2)
+  double radius_ratio() const;                 // r / L
   double contact_damping_coefficient() const;  // c = 2 eta sqrt(M K) (N s/m)
   double contact_time_scale() const;           // T = pi sqrt(M / K) (s)
   ScaledParameters scaled() const;
