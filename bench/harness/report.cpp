@@ -12,6 +12,8 @@
 #include <map>
 #include <set>
 #include <sstream>
+#include <thread>
+#include <utility>
 
 #include "harness/experiment.hpp"
 #include "harness/png.hpp"
@@ -100,9 +102,9 @@ std::string base64(const std::string& in) {
   return out;
 }
 
-// Runs a program found on PATH with stdout/stderr to a file; returns its exit status (-1: could
+// Starts a program found on PATH with stdout and stderr to a file; returns its pid (-1: could
 // not start).
-int run_program(const std::vector<std::string>& argv, const fs::path& log) {
+pid_t start_program(const std::vector<std::string>& argv, const fs::path& log) {
   posix_spawn_file_actions_t fa;
   posix_spawn_file_actions_init(&fa);
   posix_spawn_file_actions_addopen(&fa, 1, log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
@@ -114,9 +116,16 @@ int run_program(const std::vector<std::string>& argv, const fs::path& log) {
   pid_t pid = 0;
   const int rc = posix_spawnp(&pid, argv[0].c_str(), &fa, nullptr, args.data(), environ);
   posix_spawn_file_actions_destroy(&fa);
-  if (rc != 0) return -1;
+  return rc == 0 ? pid : -1;
+}
+
+// Waits for a started program; its exit status (-1: it did not exit normally).
+int wait_program(pid_t pid) {
+  if (pid < 0) return -1;
   int status = 0;
-  if (waitpid(pid, &status, 0) < 0) return -1;
+  while (waitpid(pid, &status, 0) < 0) {
+    if (errno != EINTR) return -1;
+  }
   return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
 }
 
@@ -207,9 +216,10 @@ class HtmlBuilder final : public ReportBuilder {
     }
     html_ += "</table>\n";
   }
+  // Figures are drawn by gnuplot processes running concurrently (as many as there are cores);
+  // the HTML holds a marker for each until finish() has collected them all.
   void plot(const Plot& p) override {
     ++plots_;
-    std::string body;
     if (!gnuplot_) {
       html_ += "<div class=\"warn\">Figure \"" + html_escape(p.caption) +
                "\" not drawn: gnuplot was not found on PATH (Debian: gnuplot-nox).</div>\n";
@@ -217,13 +227,18 @@ class HtmlBuilder final : public ReportBuilder {
       return;
     }
     fs::create_directories(plot_dir_);
-    const fs::path gp = plot_dir_ / (p.name + ".gp"), png = plot_dir_ / (p.name + ".png"),
-                   log = plot_dir_ / (p.name + ".log");
+    Pending f;
+    f.name = p.name;
+    f.caption = p.caption;
+    f.width = p.width;
+    f.gp = plot_dir_ / (p.name + ".gp");
+    f.png = plot_dir_ / (p.name + ".png");
+    f.log = plot_dir_ / (p.name + ".log");
     std::string script = "set terminal pngcairo size " + std::to_string(p.width) + "," +
                          std::to_string(p.height) + " enhanced font 'DejaVu Sans,10'\n";
     // A file name is not text to typeset: quoted, not escaped.
     std::string file = "'";
-    for (char c : png.string()) {
+    for (char c : f.png.string()) {
       if (c == '\'') file += '\'';
       file += c;
     }
@@ -233,34 +248,31 @@ class HtmlBuilder final : public ReportBuilder {
           "$" + name + " << EOD\n" + (rows.empty() ? std::string("NaN NaN\n") : rows) + "EOD\n";
     }
     script += p.script + "\nunset output\n";
-    write_file_atomic(gp, script);
+    write_file_atomic(f.gp, script);
     std::error_code ec;
-    fs::remove(png, ec);
-    const int rc = run_program({"gnuplot", gp.string()}, log);
-    std::string bytes;
-    if (rc == 0 && fs::exists(png)) bytes = read_text_file(png);
-    std::string why;
-    if (rc != 0 || bytes.empty()) {
-      why = "gnuplot failed (" + std::to_string(rc) +
-            "): " + (fs::exists(log) ? read_text_file(log).substr(0, 600) : std::string());
-    } else if (png_support()) {
-      const auto st = png_stats(bytes);
-      if (!st.drawn()) {
-        why = "the image is blank (" + std::to_string(st.distinct_colours) + " colours)";
-      }
-    }
-    if (!why.empty()) {
-      ++failed_;
-      html_ += "<div class=\"warn\">Figure \"" + html_escape(p.name) +
-               "\" could not be drawn: " + html_escape(why) + "</div>\n";
-      return;
-    }
-    fs::remove(log, ec);
-    html_ += "<figure><img class=\"plot\" alt=\"" + html_escape(p.name) + "\" width=\"" +
-             std::to_string(p.width) + "\" src=\"data:image/png;base64," + base64(bytes) +
-             "\"><figcaption>" + html_escape(p.caption) + " <span class=\"small\">(plots/" +
-             html_escape(p.name) + ".gp)</span></figcaption></figure>\n";
+    fs::remove(f.png, ec);
+    // Keep at most `cores` gnuplot processes running.
+    std::size_t running = 0;
+    for (const auto& q : pending_) running += !q.done;
+    if (running >= slots_) collect_oldest();
+    f.pid = start_program({"gnuplot", f.gp.string()}, f.log);
+    f.marker = "\x01FIGURE" + std::to_string(pending_.size()) + "\x01";
+    html_ += f.marker;
+    pending_.push_back(std::move(f));
   }
+
+  // Waits for every figure and puts each (or why it failed) in place of its marker.
+  void finish(std::string& html) {
+    for (auto& f : pending_) {
+      if (!f.done) collect(f);
+    }
+    for (const auto& f : pending_) {
+      const auto at = html.find(f.marker);
+      if (at != std::string::npos) html.replace(at, f.marker.size(), f.html);
+    }
+    pending_.clear();
+  }
+
   void markdown(const std::string& line) override { md_ += line + "\n"; }
 
   std::string take_html() { return std::exchange(html_, std::string()); }
@@ -269,6 +281,54 @@ class HtmlBuilder final : public ReportBuilder {
   int failed() const { return failed_; }
 
  private:
+  struct Pending {
+    std::string name, caption, marker, html;
+    int width = 0;
+    fs::path gp, png, log;
+    pid_t pid = -1;
+    bool done = false;
+  };
+
+  void collect_oldest() {
+    for (auto& f : pending_) {
+      if (!f.done) {
+        collect(f);
+        return;
+      }
+    }
+  }
+
+  void collect(Pending& f) {
+    const int rc = wait_program(f.pid);
+    f.done = true;
+    std::string bytes;
+    if (rc == 0 && fs::exists(f.png)) bytes = read_text_file(f.png);
+    std::string why;
+    if (rc != 0 || bytes.empty()) {
+      why = "gnuplot failed (" + std::to_string(rc) +
+            "): " + (fs::exists(f.log) ? read_text_file(f.log).substr(0, 600) : std::string());
+    } else if (png_support()) {
+      const auto st = png_stats(bytes);
+      if (!st.drawn()) {
+        why = "the image is blank (" + std::to_string(st.distinct_colours) + " colours)";
+      }
+    }
+    if (!why.empty()) {
+      ++failed_;
+      f.html = "<div class=\"warn\">Figure \"" + html_escape(f.name) +
+               "\" could not be drawn: " + html_escape(why) + "</div>\n";
+      return;
+    }
+    std::error_code ec;
+    fs::remove(f.log, ec);
+    f.html = "<figure><img class=\"plot\" alt=\"" + html_escape(f.name) + "\" width=\"" +
+             std::to_string(f.width) + "\" src=\"data:image/png;base64," + base64(bytes) +
+             "\"><figcaption>" + html_escape(f.caption) + " <span class=\"small\">(plots/" +
+             html_escape(f.name) + ".gp)</span></figcaption></figure>\n";
+  }
+
+  std::vector<Pending> pending_;
+  std::size_t slots_ = std::max(1u, std::thread::hardware_concurrency());
   fs::path plot_dir_;
   bool gnuplot_;
   std::string html_, md_;
@@ -503,6 +563,7 @@ void write_report(const fs::path& dir, const json& doc) {
              m.value("nodename", std::string()) + ")") +
           "</tr>";
   html += "<tr>" + td("run") + td(run.dump()) + "</tr></table>\n";
+  b.finish(html);  // every figure drawn (or its failure stated) before they are counted
   html +=
       "<p class=\"small\">Every case's settings as the engine used them are in results.json "
       "(settings_used). Figures: " +

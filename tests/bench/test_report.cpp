@@ -123,17 +123,25 @@ TEST_F(Report, IsOneSelfContainedFileWithEveryFigure) {
   EXPECT_NE(md.find("Paper claims"), std::string::npos);
 }
 
-TEST_F(Report, EveryPlotDecodesAndDrawsInChromiumWithoutErrors) {
-  if (!fs::exists(kChromium))
+// One Chromium launch renders the page, writes the screenshot and dumps the DOM after the
+// page's script has run.
+TEST_F(Report, RendersInChromiumWithEveryPlotDrawnAndNoErrors) {
+  if (!fs::exists(kChromium)) {
     GTEST_SKIP() << "Chromium is not installed at " << kChromium << ": the report was NOT rendered";
-  ASSERT_EQ(status_, 0);
-  const fs::path dom = dir_.string() + "_dom.html", log = dir_.string() + "_dom.log";
-  ASSERT_EQ(chromium("--dump-dom", dom, log), 0) << slurp(log);
+  }
+  ASSERT_EQ(status_, 0) << slurp(dir_.string() + ".log");
+  const fs::path dom = dir_.string() + "_dom.html", log = dir_.string() + "_chromium.log",
+                 shot = dir_.string() + "_shot.png";
+  ASSERT_EQ(
+      chromium("--window-size=1280,2400 --screenshot='" + shot.string() + "' --dump-dom", dom, log),
+      0)
+      << slurp(log);
   const std::string page = slurp(dom);
   int figures = 0;
-  for (std::size_t p = html_.find("<img class=\"plot\""); p != std::string::npos;
-       p = html_.find("<img class=\"plot\"", p + 1))
+  for (auto p = html_.find("<img class=\"plot\""); p != std::string::npos;
+       p = html_.find("<img class=\"plot\"", p + 1)) {
     ++figures;
+  }
   ASSERT_GT(figures, 10);
   EXPECT_EQ(attribute(page, "data-report-checked"), "yes") << "the page's check did not run";
   EXPECT_EQ(attribute(page, "data-plots-total"), std::to_string(figures));
@@ -145,19 +153,10 @@ TEST_F(Report, EveryPlotDecodesAndDrawsInChromiumWithoutErrors) {
   const std::string l = slurp(log);
   EXPECT_EQ(l.find("Uncaught"), std::string::npos) << l;
   EXPECT_EQ(l.find(":CONSOLE("), std::string::npos) << l;
-}
 
-TEST_F(Report, ScreenshotIsNotBlank) {
-  if (!fs::exists(kChromium))
-    GTEST_SKIP() << "Chromium is not installed at " << kChromium << ": the report was NOT rendered";
-  if (!whirlbench::harness::png_support())
-    GTEST_SKIP() << "built without libpng: the screenshot cannot be decoded";
-  ASSERT_EQ(status_, 0);
-  const fs::path shot = dir_.string() + "_shot.png", log = dir_.string() + "_shot.log";
-  ASSERT_EQ(chromium("--window-size=1280,2400 --screenshot='" + shot.string() + "'",
-                     dir_.string() + "_shot.out", log),
-            0)
-      << slurp(log);
+  if (!whirlbench::harness::png_support()) {
+    GTEST_SKIP() << "built without libpng: the screenshot was written but NOT decoded";
+  }
   const auto st = whirlbench::harness::png_stats(slurp(shot));
   ASSERT_TRUE(st.decoded) << st.error;
   EXPECT_EQ(st.width, 1280);
