@@ -75,6 +75,13 @@ std::string html_escape(const std::string& s) {
   return o;
 }
 
+std::string series_colour(int i) {
+  static const char* palette[] = {"#1f77b4", "#ff7f0e", "#2ca02c", "#d62728", "#9467bd", "#8c564b",
+                                  "#e377c2", "#7f7f7f", "#bcbd22", "#17becf", "#000080", "#808000"};
+  const int n = static_cast<int>(sizeof palette / sizeof palette[0]);
+  return std::string("rgb '") + palette[((i % n) + n) % n] + "'";
+}
+
 namespace {
 
 std::string base64(const std::string& in) {

@@ -38,5 +38,7 @@ std::string data_row(const std::vector<double>& values);
 // A gnuplot string literal (single-quoted, quotes doubled, enhanced-text markup escaped).
 std::string gp_quote(const std::string& s);
 std::string html_escape(const std::string& s);
+// A distinct colour for the i-th series (a fixed palette of 12, then repeating), as "rgb '#...'".
+std::string series_colour(int i);
 
 }  // namespace whirlbench::harness

@@ -83,7 +83,8 @@ class Evolution final : public Experiment {
         {"map_v0", json::array({-1.0, -0.5, 0.0, 0.5, 1.0, 1.5}), json::array({0.0, 1.0}), "1",
          "outcome map: v0"},
         {"trend_u0", json::array({0.3, 1.0}), json::array({0.5}), "1", "trend grid: u0"},
-        {"trend_v0", json::array({-0.5, 0.5, 1.5}), json::array({0.0}), "1", "trend grid: v0"},
+        {"trend_v0", json::array({-1.0, -0.5, 0.0, 0.5, 1.0, 1.5}), json::array({0.0}), "1",
+         "trend grid: v0"},
         {"tau_max", 150.0, 80.0, "1/omegaB", "longest run (undecided beyond)"},
         {"hold", 20.0, 20.0, "1/omegaB", "rolling this long decides rolling precession"},
         {"orbit_sample_tau", 0.1, 0.1, "1/omegaB", "orbit sampling interval"},
@@ -428,47 +429,80 @@ class Evolution final : public Experiment {
       const std::vector<std::string> colours = {"#1b9e77", "#d95f02", "#7570b3",
                                                 "#e7298a", "#999999", "#000000"};
       const std::size_t panels = maps.size() + 2;
+      const std::size_t cols = std::min<std::size_t>(panels, 4),
+                        rows_n = (panels + cols - 1) / cols;
+      // Cells on an index grid (one column per v0, one row per u0), labelled with the values.
+      auto sorted_unique = [](std::vector<double> v) {
+        std::sort(v.begin(), v.end());
+        v.erase(std::unique(v.begin(), v.end()), v.end());
+        return v;
+      };
+      const auto vs = sorted_unique(pr.at("map_v0").get<std::vector<double>>());
+      const auto us = sorted_unique(pr.at("map_u0").get<std::vector<double>>());
+      auto index_of = [](const std::vector<double>& axis, double x) {
+        for (std::size_t i = 0; i < axis.size(); ++i) {
+          if (same(axis[i], x)) return static_cast<double>(i);
+        }
+        return kNaN;
+      };
+      auto tics = [](const std::vector<double>& axis) {
+        std::string t = "(";
+        for (std::size_t i = 0; i < axis.size(); ++i) {
+          t += (i ? ", " : "") + gp_quote(fmt_g(axis[i], 3)) + " " + std::to_string(i);
+        }
+        return t + ")";
+      };
       Plot p;
       p.name = "evolution_outcome_map";
-      p.width = static_cast<int>(std::min<std::size_t>(1500, 330 * panels));
-      p.height = 420;
+      p.width = static_cast<int>(300 * cols);
+      p.height = static_cast<int>(300 * rows_n + 60);
       p.caption =
           "Outcome over initial impact states (u0, v0) at Fig 6's base parameters: the rigid "
-          "impact "
-          "map, the reference integrator at kappa = " +
+          "impact map, the reference integrator at kappa = " +
           fmt_g(records.empty() ? kNaN : number_at(records.front().at("reference"), "kappa")) +
           ", and each engine; a cross marks an engine cell that disagrees with the reference "
           "integrator.";
-      std::string script = "set multiplot layout 1," + std::to_string(panels) +
-                           "\nset xlabel 'v0'\nset ylabel 'u0'\n"
-                           "set logscale y\nset offsets graph 0.08, graph 0.08, graph 0.08, graph "
-                           "0.08\nset key off\n";
+      std::string script = "set multiplot layout " + std::to_string(rows_n) + "," +
+                           std::to_string(cols) + "\nset xlabel 'v0'\nset ylabel 'u0'\n" +
+                           "set xtics " + tics(vs) + "\nset ytics " + tics(us) + "\n" +
+                           "set xrange [-0.6:" + fmt_g(static_cast<double>(vs.size()) - 0.4) +
+                           "]\nset yrange [-0.6:" + fmt_g(static_cast<double>(us.size()) - 0.4) +
+                           "]\nset style fill solid 1.0 noborder\n" + "set key off\n";
+      bool first_panel = true;
       auto panel = [&](const std::string& title, const std::string& field, const json& cells,
                        bool crosses) {
-        std::string cmd = "set title " + gp_quote(title) + "\nplot ";
+        std::string cmd = "set title " + gp_quote(title) + "\n";
+        if (first_panel) cmd += "set key below font ',8' maxrows 3\n";
+        cmd += "plot ";
         bool first = true;
         for (std::size_t o = 0; o < outcomes.size(); ++o) {
           std::string rows;
           for (const auto& cell : cells) {
-            if (cell.at(field) == outcomes[o])
-              rows += data_row({cell.at("v0").get<double>(), cell.at("u0").get<double>()});
+            if (cell.at(field) == outcomes[o]) {
+              rows += data_row({index_of(vs, cell.at("v0").get<double>()),
+                                index_of(us, cell.at("u0").get<double>()), 0.45, 0.45});
+            }
           }
           const std::string name = std::string("m") + std::to_string(p.data.size());
           p.data.push_back({name, rows});
-          cmd += std::string(first ? "" : ", ") + "$" + name + " w p pt 5 ps 3 lc rgb '" +
-                 colours[o] + "' t " + gp_quote(outcomes[o]);
+          cmd += std::string(first ? "" : ", ") + "$" + name + " w boxxyerror lc rgb '" +
+                 colours[o] + "' t " + (first_panel ? gp_quote(outcomes[o]) : std::string("''"));
           first = false;
         }
         if (crosses) {
           std::string rows;
           for (const auto& cell : cells) {
-            if (cell.at("engine") != cell.at("reference"))
-              rows += data_row({cell.at("v0").get<double>(), cell.at("u0").get<double>()});
+            if (cell.at("engine") != cell.at("reference")) {
+              rows += data_row({index_of(vs, cell.at("v0").get<double>()),
+                                index_of(us, cell.at("u0").get<double>())});
+            }
           }
           const std::string name = std::string("m") + std::to_string(p.data.size());
           p.data.push_back({name, rows});
           cmd += ", $" + name + " w p pt 2 ps 2.5 lw 2 lc rgb 'black' notitle";
         }
+        if (first_panel) cmd += "\nset key off";
+        first_panel = false;
         script += cmd + "\n";
       };
       panel("impact map (rigid)", "impact_map", maps.front().at("cells"), false);

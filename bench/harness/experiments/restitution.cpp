@@ -284,7 +284,7 @@ class Restitution final : public Experiment {
     }
     b.script =
         "set logscale xy\nset format y '10^{%T}'\nset xlabel 'h / T'\n"
-        "set ylabel '|relative error vs reference|'\nset key bottom right\nset grid\n" +
+        "set ylabel '|relative error vs reference|'\nset key outside right font ',9'\nset grid\n" +
         bcmd + "\n";
     out.plot(b);
 

@@ -42,8 +42,10 @@ class Transients final : public Experiment {
         {"xi", 0.1, 0.1, "1", "bending damping ratio"},
         {"eta", 0.1, 0.1, "1", "contact damping ratio"},
         {"omega_bar", 2.5, 2.5, "1", "scaled spin (eq 20 gives 1.618 at mu 0.2, xi 0.1)"},
-        {"Omega_bar_0", json::array({3.2, 2.0, 1.4}), json::array({3.2, 2.0, 1.4}), "1",
-         "initial orbital rates: cases (b), (c), (d) of Fig 7"},
+        {"Omega_bar_0", json::array({3.2, 2.8, 2.2, 1.8, 1.5, 1.3}), json::array({3.2, 2.0, 1.4}),
+         "1",
+         "initial orbital rates: Fig 7's cases (b) above the spin, (c) between eq 20 and the spin, "
+         "(d) below eq 20"},
         {"sample_tau", 0.02, 0.02, "1/omegaB", "sampling interval of Omega_bar(tau)"},
         {"tau_after", 2.0, 1.0, "1/omegaB", "how long to follow past the event"},
         {"tau_max", 40.0, 40.0, "1/omegaB", "longest run"},
@@ -267,12 +269,21 @@ class Transients final : public Experiment {
     p.caption = "Omega_bar(tau) from sliding starts (mu = " + fmt_g(pr.at("mu").get<double>()) +
                 ", xi = " + fmt_g(pr.at("xi").get<double>()) +
                 ", omega_bar = " + fmt_g(pr.at("omega_bar").get<double>()) +
-                "): corrected eqs 22-24 (thick grey), the "
-                "reference integrator at the same kappa (black dashed) and each engine. Dotted: "
-                "eq 20 and the spin.";
+                "), one curve per start Omega_bar_0: corrected eqs 22-24 (thick grey), the "
+                "reference integrator at the same kappa (black dashed) and each engine (one colour "
+                "each). Dotted: eq 20 and the spin.";
     std::string cmd = "plot ";
     int i = 0;
     std::map<double, bool> refs_done;
+    std::map<std::string, int> colour;
+    Plot e;
+    e.name = "transients_error";
+    e.width = 900;
+    e.caption =
+        "|Omega_bar(engine) - Omega_bar(reference integrator)| along each transient "
+        "(log scale; a curve ends when either loses contact). The dashed line is the "
+        "0.01 tolerance.";
+    std::string ecmd = "plot ";
     for (const auto& r : records) {
       const auto& s = r.at("series");
       if (!s.contains("tau")) continue;
@@ -297,11 +308,26 @@ class Transients final : public Experiment {
       }
       const std::string blk = std::string("e") + std::to_string(i++);
       p.data.push_back({blk, rows});
-      cmd += ", $" + blk + " w l lw 1.2 t " +
-             gp_quote(engine_label(r) +
-                      (r.at("case").at("engine") == "reference" ? std::string()
-                                                                : " " + setting_label(r)) +
-                      " Omega0=" + fmt_g(W0));
+      // One colour and one legend entry per engine and setting, whatever the start.
+      const std::string label =
+          engine_label(r) +
+          (r.at("case").at("engine") == "reference" ? std::string() : " " + setting_label(r));
+      const auto [it, fresh] = colour.emplace(label, static_cast<int>(colour.size()) + 1);
+      cmd += ", $" + blk + " w l lw 1.2 lc " + series_colour(it->second - 1) + " t " +
+             (fresh ? gp_quote(label) : std::string("''"));
+      std::string diff;
+      for (std::size_t k = 0; k < s.at("tau").size(); ++k) {
+        const auto& a = s.at("Omega_bar")[k];
+        const auto& b = s.at("Omega_bar_reference")[k];
+        if (a.is_number() && b.is_number()) {
+          diff +=
+              data_row({s.at("tau")[k].get<double>(), std::abs(a.get<double>() - b.get<double>())});
+        }
+      }
+      const std::string dblk = std::string("d") + std::to_string(i);
+      e.data.push_back({dblk, diff});
+      ecmd += std::string(ecmd.size() > 5 ? ", " : "") + "$" + dblk + " w l lw 1 lc " +
+              series_colour(it->second - 1) + " t " + (fresh ? gp_quote(label) : std::string("''"));
     }
     const double lim = *precession_limit(pr.at("mu").get<double>(), pr.at("xi").get<double>());
     p.script =
@@ -313,6 +339,11 @@ class Transients final : public Experiment {
         fmt_g(pr.at("omega_bar").get<double>(), 8) + " nohead dt 3\n" + cmd + "\n";
     p.width = 900;
     if (i > 0) out.plot(p);
+    e.script =
+        "set logscale y\nset format y '10^{%T}'\nset xlabel 'tau = omegaB t'\n"
+        "set ylabel '|dOmega\\_bar| vs reference'\nset grid\nset key outside right\n" +
+        ecmd + ", " + fmt_g(kOmegaTolerance) + " w l dt 2 lc rgb 'red' t 'tolerance'\n";
+    if (i > 0) out.plot(e);
     std::vector<std::vector<std::string>> t;
     for (const auto& r : doc.at("summary").at("rows")) {
       t.push_back({r.at("engine").get<std::string>(), r.at("setting").get<std::string>(),
