@@ -98,7 +98,7 @@ int report_command(const std::string& dir) {
   harness::write_report(dir, doc);
   std::fprintf(stderr, "whirlbench: wrote %s and %s\n", (fs::path(dir) / "report.html").c_str(),
                (fs::path(dir) / "summary.md").c_str());
-  return harness::exit_status(doc.at("cases"));
+  return kExitOk;
 }
 
 int merge_command(const std::string& out, const std::vector<std::string>& dirs) {

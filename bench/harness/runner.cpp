@@ -122,6 +122,19 @@ std::string self_executable() {
 
 // --- progress --------------------------------------------------------------------------------
 
+// "<1 s", "42 s", "3 min 07 s".
+std::string duration(double s) {
+  char buf[48];
+  if (s < 1.0) return "<1 s";
+  if (s < 120.0) {
+    std::snprintf(buf, sizeof buf, "%.0f s", s);
+  } else {
+    const long t = std::lround(s);
+    std::snprintf(buf, sizeof buf, "%ld min %02ld s", t / 60, t % 60);
+  }
+  return buf;
+}
+
 class Progress {
  public:
   explicit Progress(std::size_t total) : total_(total), tty_(::isatty(2) == 1) {}
@@ -155,13 +168,12 @@ class Progress {
     bar.resize(width, '.');
     std::string eta = "--";
     if (done_ > 0 && done_ < total_) {
-      eta = fmt_g(elapsed / static_cast<double>(done_) * static_cast<double>(total_ - done_), 3) +
-            " s";
+      eta = duration(elapsed / static_cast<double>(done_) * static_cast<double>(total_ - done_));
     } else if (done_ == total_) {
       eta = "0 s";
     }
-    std::fprintf(stderr, "\r\033[K[%s] %zu/%zu  %.0f s elapsed, ~%s left  %.40s", bar.c_str(),
-                 done_, total_, elapsed, eta.c_str(), what.c_str());
+    std::fprintf(stderr, "\r\033[K[%s] %zu/%zu  %s elapsed, ~%s left  %.40s", bar.c_str(), done_,
+                 total_, duration(elapsed).c_str(), eta.c_str(), what.c_str());
     std::fflush(stderr);
   }
   std::size_t total_, done_ = 0;
@@ -468,6 +480,10 @@ int run_command(const RunOptions& o) {
   }
 
   fs::create_directories(o.out / "cases");
+  // The run document is written only when every planned case has finished: an old one would
+  // otherwise describe this directory after an interruption.
+  std::error_code ec;
+  fs::remove(o.out / "results.json", ec);
   std::vector<json> records(plan.cases.size());
   std::vector<std::size_t> pending;
   std::size_t resumed = 0;
