@@ -198,7 +198,8 @@ class Restitution final : public Experiment {
                             {"setting", std::get<1>(k)},
                             {"eta", std::get<2>(k)},
                             {"observed_order", number(loglog_slope(hs, errs))},
-                            {"error_sign", negative && !positive   ? "negative"
+                            {"error_sign", !negative && !positive  ? "no data"
+                                           : negative && !positive ? "negative"
                                            : positive && !negative ? "positive"
                                                                    : "mixed"}});
     }

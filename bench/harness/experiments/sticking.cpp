@@ -21,6 +21,19 @@ namespace {
 // the plateau, coarse enough for the O(kappa^-1/2) curvature and bending effects shared by engine
 // and reference (the comparison is at the same kappa).
 constexpr double kVplusTolerance = 0.05;  // in units of q
+// Regime of an impact, the same rule for every source (engine, reference integrator): stick when
+// |v+ - 1| <= kStickBand q, else the direction of the change in v (eqs 8-10). 2 % of q is above
+// the offset of v+ from 1 that a sticking contact leaves at finite stiffness (about 2e-4 for the
+// reference integrator, 8e-4 for ODE at the default scene, i.e. 0.1-0.5 % of q) and places each
+// plateau edge to 2 % of q. The observer's own sticking time is not used: near an edge the disk
+// sticks for less than a step at the very end of the contact, which a sampled slip misses.
+constexpr double kStickBand = 0.02;
+
+std::string regime_from_v_plus(double v_minus, double v_plus, double q) {
+  if (!std::isfinite(v_plus)) return "none";
+  if (std::abs(v_plus - 1.0) <= kStickBand * q) return "stick";
+  return v_plus > v_minus ? "reverse_slip" : "forward_slip";
+}
 
 class Sticking final : public Experiment {
  public:
@@ -115,57 +128,44 @@ class Sticking final : public Experiment {
         r.settings_used = settings_used_json(st.per_phase.front().run.settings_used);
       std::vector<double> vplus, vminus, uminus;
       int stuck = 0;
-      std::map<std::string, int> votes;
       for (const auto& obs : st.per_phase) {
         if (!obs.observed) continue;
         vplus.push_back(obs.contact.v_plus);
         vminus.push_back(obs.contact.v_minus);
         uminus.push_back(obs.contact.u_minus);
-        const bool s = obs.contact.time_sticking > 0.0;
-        stuck += s;
-        votes[std::string(
-            to_string(classify_regime(obs.contact.v_minus, obs.contact.v_plus, s)))]++;
+        stuck += obs.contact.time_sticking > 0.0;
       }
       const std::string key =
           "sticking/" + canonical(json{{"s", to_json(c.scene)}, {"u0", u0}, {"v0", v0}});
       if (!ctx.cache.count(key)) {
         const ContactEvent ref = engines::reference_impact(c.scene, u0, v0);
-        ctx.cache[key] =
-            json{{"v_plus", ref.v_plus},
-                 {"u_plus", ref.u_plus},
-                 {"regime", to_string(classify_regime(v0, ref.v_plus, ref.time_sticking > 0.0))},
-                 {"time_sticking_tau", ref.time_sticking}};
+        ctx.cache[key] = json{{"v_plus", ref.v_plus},
+                              {"u_plus", ref.u_plus},
+                              {"time_sticking_tau", ref.time_sticking}};
       }
       const json& ref = ctx.cache[key];
       const auto rigid = apply_impact_law(c.scene.friction, c.scene.contact_damping, u0, v0);
-      // The majority regime over the phases.
-      std::string regime = "none";
-      int best = 0;
-      for (const auto& [g, n] : votes) {
-        if (n > best) {
-          best = n;
-          regime = g;
-        }
-      }
+      const std::string regime = regime_from_v_plus(v0, mean(vplus), q);
+      const std::string ref_regime = regime_from_v_plus(v0, ref.at("v_plus").get<double>(), q);
       const double vp = mean(vplus);
       r.measured = json{{"v_plus_mean", number(vp)},
                         {"v_plus_spread", number(max_of(vplus) - min_of(vplus))},
                         {"v_minus_mean", number(mean(vminus))},
                         {"u_minus_mean", number(mean(uminus))},
                         {"regime", regime},
-                        {"phases_sticking", stuck},
+                        {"phases_with_sticking_samples", stuck},
                         {"phases_observed", vplus.size()}};
       r.reference = json{{"v_plus_reference_integrator", ref.at("v_plus")},
-                         {"regime_reference_integrator", ref.at("regime")},
+                         {"regime_reference_integrator", ref_regime},
+                         {"time_sticking_tau_reference_integrator", ref.at("time_sticking_tau")},
                          {"v_plus_rigid_eqs8_10", rigid.v_plus},
                          {"regime_rigid", to_string(rigid.regime)},
                          {"q", q}};
       const double err = (vp - ref.at("v_plus").get<double>()) / q;
-      r.errors =
-          json{{"primary", number(err)},
-               {"v_plus_vs_reference_over_q", number(err)},
-               {"v_plus_vs_rigid_over_q", number((vp - rigid.v_plus) / q)},
-               {"regime_agrees_with_reference", regime == ref.at("regime").get<std::string>()}};
+      r.errors = json{{"primary", number(err)},
+                      {"v_plus_vs_reference_over_q", number(err)},
+                      {"v_plus_vs_rigid_over_q", number((vp - rigid.v_plus) / q)},
+                      {"regime_agrees_with_reference", regime == ref_regime}};
       r.checks.push_back(
           {"v_plus_vs_reference", err, kVplusTolerance, "q", tolerances().front().reason, true});
       r.finalise();
@@ -304,6 +304,11 @@ class Sticking final : public Experiment {
                fmt_g(number_at(g, "upper_edge_from_slip_line")),
            fmt_g(1.0 - q) + " / " + fmt_g(1.0 + q)});
     }
+    out.text(
+        "Regimes, the same rule for every source: stick when |v+ - 1| <= 0.02 q, else reverse or "
+        "forward slip by the sign of v+ - v-. Edges are bracketed by the last slipping and first "
+        "sticking v- of the sweep, and estimated from the slip lines (v+ - v- averaged over the "
+        "slipping impacts).");
     out.table({"engine", "mapping/bore", "h", "regime agrees with reference",
                "plateau edges (engine, bracket)", "plateau edges (reference, bracket)",
                "edges from the slip lines", "1 - q / 1 + q (rigid)"},
