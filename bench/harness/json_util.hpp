@@ -34,7 +34,9 @@ void write_file_atomic(const std::filesystem::path& path, const std::string& con
 std::string read_text_file(const std::filesystem::path& path);
 json read_json_file(const std::filesystem::path& path);
 
-// The core Scene in SI units (keys name the field; units in core/scene.hpp).
+// The core Scene in SI units (keys name the field; units in core/scene.hpp). This is the
+// canonical form a case's identity is hashed from: exactly the Scene's fields, sorted, nothing
+// derived (common/scene_io's scene JSON adds units and scaled groups for people to read).
 json to_json(const Scene& s);
 Scene scene_from_json(const json& j);
 json to_json(const engines::EngineSettings& s);
