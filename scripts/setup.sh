@@ -10,7 +10,7 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev
   libcli11-dev nlohmann-json3-dev libtomlplusplus-dev libfmt-dev libtbb-dev
   libbullet-dev libode-dev libmujoco-dev
-  gnuplot-nox
+  gnuplot-nox libpng-dev
   chromium
 )
 
