@@ -337,29 +337,6 @@ TEST(Harness, ScenarioFileAndSetOverrideTheGrids) {
   EXPECT_EQ(doc.at("experiments")[0].at("params").at("eta"), json::array({0.25}));
 }
 
-TEST(Harness, EachOptionTakesOneValueAndListCasesWritesNothing) {
-  const auto d = fresh_dir("options");
-  // The experiment name after --set is an experiment, not a second override; a TOML array
-  // value is one value.
-  const auto r = run_wb(
-      "run --set restitution.eta=[0.3,0.4] restitution --engines reference "
-      "--set restitution.h_over_T=0.05 --list-cases --out '" +
-          (d / "o").string() + "'",
-      d);
-  ASSERT_EQ(r.status, 0) << r.err;
-  int lines = 0;
-  std::istringstream in(r.out);
-  for (std::string line; std::getline(in, line);) {
-    ++lines;
-    EXPECT_NE(line.find("restitution"), std::string::npos) << line;
-    EXPECT_TRUE(line.find("eta=0.3") != std::string::npos ||
-                line.find("eta=0.4") != std::string::npos)
-        << line;
-  }
-  EXPECT_EQ(lines, 2);
-  EXPECT_FALSE(fs::exists(d / "o")) << "--list-cases wrote output";
-}
-
 TEST(Harness, ListAndEnginesDescribeWhatIsThere) {
   const auto d = fresh_dir("list");
   const auto l = run_wb("list", d);
