@@ -241,19 +241,15 @@ void register_harness_commands(CLI::App& app, Action& action) {
       app.add_subcommand("run", "Run experiments (default: all) on engines (default: all found)");
   run->add_option("experiments", opts->experiments, "Experiments to run (see `whirlbench list`)");
   run->add_option("--engines", opts->engines, "Engines: name, name:variant, name:* (comma list)")
-      ->delimiter(',')
-      ->allow_extra_args(false);
+      ->delimiter(',');
   run->add_option("--config", opts->config_file, "Scenario file (TOML, SI units)");
-  // One value per occurrence (repeat the option), so a following experiment name is not taken.
-  run->add_option("--set", opts->sets, "Override TABLE.KEY=VALUE (repeatable)")
-      ->allow_extra_args(false);
+  run->add_option("--set", opts->sets, "Override TABLE.KEY=VALUE (repeatable)");
   run->add_option("--out", opts->out, "Output directory")->capture_default_str();
   run->add_option("--jobs,-j", opts->jobs, "Worker processes (default: number of cores)");
   run->add_flag("--quick", opts->quick, "The quick suite: shrunken grids (well under a minute)");
   run->add_flag("--resume", opts->resume, "Skip cases already finished in --out");
   run->add_option("--shard", *shard, "Run slice K of N (K/N), deterministic; join with merge");
-  run->add_option("--case", opts->only_cases, "Run only the case with this id (repeatable)")
-      ->allow_extra_args(false);
+  run->add_option("--case", opts->only_cases, "Run only the case with this id (repeatable)");
   run->add_option("--case-timeout", opts->case_timeout_s, "Seconds before a case is stopped")
       ->capture_default_str();
   run->add_flag("--no-report", *no_report, "Do not write report.html and summary.md");
