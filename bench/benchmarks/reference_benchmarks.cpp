@@ -98,8 +98,8 @@ BENCHMARK(BM_PrecessionEvolution)->MinWarmUpTime(kWarmUp);
 
 // Item: one contact of the full model (eqs 1-5) at kappa = 1e4 and rtol = 1e-10, integrated
 // exactly through every event from just before a first impact to the outcome (rolling
-// precession, declared after rolling_hold = 50 of sticking); "contacts" counts them per run (about
-// 57) and the time per iteration is one whole run.
+// precession, declared as soon as the stick-phase certificate proves it); "contacts" counts them
+// per run (about 57) and the time per iteration is one whole run.
 void BM_Simulate(benchmark::State& state) {
   ModelParameters p;
   p.mu = 0.2;

@@ -328,6 +328,47 @@ TEST(FullModel, EveryOutcome) {
   }
 }
 
+// Rolling precession is declared as soon as it is certain (the stick phase's energy certificate
+// in full_model.cpp): whenever run() declares it, continuing the same model for 100 (twice the
+// fixed hold the integrator used before the certificate) must keep the disk sticking with no new
+// contact event. The grid straddles eq 20 (0.9 to 1.5 times the limit), where sticking is
+// temporary and the certificate must not fire, and covers impacts that end in stick-slip chatter.
+TEST(FullModel, RollingIsDeclaredOnlyWhenCertainAndItLasts) {
+  int certified = 0, not_rolling = 0;
+  for (const double mu : {0.1, 0.3}) {
+    for (const double xi : {0.05, 0.1}) {
+      for (const double eta : {0.005, 0.1}) {
+        for (const double factor : {0.9, 1.02, 1.1, 1.5}) {
+          for (const double v0 : {0.5, 1.0}) {
+            const double ratio = xi / mu;
+            const double omega_bar = factor * (ratio + std::sqrt(1.0 + ratio * ratio));  // eq 20
+            const ModelParameters p = params(mu, eta, xi, omega_bar, 1.0e4);
+            FullModel model(p, state_before_impact(p, 0.5, v0), IntegratorOptions{});
+            const ModelResult r = model.run();
+            SCOPED_TRACE(::testing::Message() << "mu " << mu << " xi " << xi << " eta " << eta
+                                              << " omega_bar " << omega_bar << " v0 " << v0);
+            if (r.outcome != Outcome::rolling_precession) {
+              ++not_rolling;
+              continue;
+            }
+            if (r.reason.find("certain") == std::string::npos) continue;
+            ++certified;
+            const std::size_t n = model.contacts().size();
+            for (double tau = r.tau_end + 0.5; tau <= r.tau_end + 100.0; tau += 0.5) {
+              model.advance_to(tau);
+              ASSERT_EQ(model.phase(), ContactPhase::stick) << "at tau " << tau << ": " << r.reason;
+            }
+            EXPECT_EQ(model.contacts().size(), n);
+          }
+        }
+      }
+    }
+  }
+  // Both kinds occur on this grid (below the limit contact is lost; above it the disk rolls).
+  EXPECT_GT(certified, 8);
+  EXPECT_GT(not_rolling, 4);
+}
+
 TEST(FullModel, InitialStates) {
   const ModelParameters p = impacting();
   const ModelState b = state_before_impact(p, 0.5, -0.25);

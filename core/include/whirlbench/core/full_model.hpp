@@ -20,8 +20,12 @@
 //
 // Outcomes of run() (ModelResult::reason says which rule decided):
 //   loss_of_contact     in flight, and the closed-form flight never reaches the wall again (exact);
-//   rolling_precession  sticking with a positive friction margin mu N - |F*| and |rho'| below
-//                       rolling_speed_tol, held for rolling_hold;
+//   rolling_precession  sticking, and certain to stick for ever: over the energy sublevel set of
+//                       the stick phase (its radial energy can only fall) the contact stays
+//                       pressed and the needed friction inside the cone (full_model.cpp,
+//                       certain_rolling_margin); or, as a fallback, sticking with a positive
+//                       friction margin mu N - |F*| and |rho'| below rolling_speed_tol, held for
+//                       rolling_hold;
 //   grazing_orbit       xi = 0 and the orbit cannot press on the wall: a touch; or eta > 0,
 //                       omega_bar <= 1 and |v_t| <= 1 at an onset (friction cannot raise |v_t|
 //                       above 1); or u- < grazing_speed_tol with |v_t| <= 1; or, at a limit, u-
@@ -91,8 +95,9 @@ struct IntegratorOptions {
   double tau_max = 2000.0;           // time limit: reaching it gives Outcome::undecided
   int max_contacts = 100000;         // contact limit: reaching it gives Outcome::undecided
   double trajectory_interval = 0.0;  // > 0: record a sample every so much scaled time
-  // Rolling precession is declared after sticking continuously this long with a friction margin
-  // and a radial speed below rolling_speed_tol (scaled).
+  // Rolling precession is declared as soon as it is certain (see the outcomes above), or else
+  // after sticking continuously this long with a friction margin and a radial speed below
+  // rolling_speed_tol (scaled).
   double rolling_hold = 50.0;
   double rolling_speed_tol = 1.0e-7;
   // xi = 0 only: impacts whose normal speed u- falls below this (units of r |omega|) with
