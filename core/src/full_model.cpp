@@ -108,6 +108,17 @@ constexpr double kNoise = 64.0 * kEps;
 constexpr double kMaxContactStep = 0.05;
 // Samples per accepted step at which the event functions are checked (besides its ends).
 constexpr int kSamplesPerStep = 4;
+// TOMS 748 on a bracketed simple root converges to full precision in 10 to 20 evaluations; this
+// bound never binds and only guards against an endless loop on a pathological function.
+constexpr std::uintmax_t kRootIterations = 200;
+// A peak (penetration, normal force) is located to 40 bits of its time: at the maximum the value
+// is flat, so its error is quadratic in the time's, far below rounding. The iteration bound, as
+// kRootIterations, never binds.
+constexpr int kPeakTimeBits = 40;
+constexpr std::uintmax_t kPeakIterations = 100;
+// The smallest first trial step (scaled time) when an observation integrates from the last
+// accepted step: the controller grows it at once; it only keeps a zero step hint from stalling.
+constexpr double kMinObservationStep = 1.0e-6;
 
 enum class Event { none, exit, slip_zero, cone_plus, cone_minus };
 
@@ -275,7 +286,7 @@ struct FullModel::Impl {
     rhs.kappa = p.kappa;
     rhs.damping = 2.0 * p.eta * std::sqrt(p.kappa);
     rhs.mu = p.mu;
-    rhs.evaluations = &rhs_count;
+    bind_counters();
     // A first step well inside the contact's period 2 pi / sqrt(kappa); the controller adapts it.
     dt_hint = 0.01 / std::sqrt(1.0 + p.kappa);
     next_sample = tau0;
@@ -470,7 +481,7 @@ struct FullModel::Impl {
       if (h.value > kNoise * h.scale) {
         if (!(h_prev < 0.0)) return tt;  // tangent at the exit: re-enter at the first sample
         auto f = [&H](double x) { return H(x).value; };
-        std::uintmax_t it = 200;
+        std::uintmax_t it = kRootIterations;
         const auto r = boost::math::tools::toms748_solve(
             f, t_prev, tt, h_prev, h.value,
             boost::math::tools::eps_tolerance<double>(std::numeric_limits<double>::digits), it);
@@ -480,6 +491,13 @@ struct FullModel::Impl {
       h_prev = h.value;
     }
     return std::nullopt;
+  }
+
+  // The right-hand sides count their evaluations into this model's counter (again after a copy,
+  // whose right-hand sides would otherwise count into the original's).
+  void bind_counters() {
+    rhs.evaluations = &rhs_count;
+    previous.rhs.evaluations = &rhs_count;
   }
 
   void decide(Outcome out, std::string why, double t) {
@@ -659,7 +677,7 @@ struct FullModel::Impl {
       dense.calc_state(t, y);
       return event_value(e, y, rhs).value;
     };
-    std::uintmax_t it = 200;
+    std::uintmax_t it = kRootIterations;
     const auto r = boost::math::tools::toms748_solve(
         f, a, b, fa, fb,
         boost::math::tools::eps_tolerance<double>(std::numeric_limits<double>::digits), it);
@@ -740,9 +758,10 @@ struct FullModel::Impl {
           dense.calc_state(t, y);
           return derivative(y);
         };
-        std::uintmax_t it = 100;
+        std::uintmax_t it = kPeakIterations;
         const auto r = boost::math::tools::toms748_solve(
-            f, ts[k - 1], ts[k], da, db, boost::math::tools::eps_tolerance<double>(40), it);
+            f, ts[k - 1], ts[k], da, db, boost::math::tools::eps_tolerance<double>(kPeakTimeBits),
+            it);
         Vec y;
         dense.calc_state(0.5 * (r.first + r.second), y);
         peak = std::max(peak, value(y));
@@ -838,8 +857,9 @@ struct FullModel::Impl {
     controlled.reset();
     ContactRhs counted = r;
     counted.evaluations = &rhs_count;
-    odeint::integrate_adaptive(controlled, counted, y, ta, tb,
-                               std::min(tb - ta, std::max(dense.current_time_step(), 1e-6)));
+    odeint::integrate_adaptive(
+        controlled, counted, y, ta, tb,
+        std::min(tb - ta, std::max(dense.current_time_step(), kMinObservationStep)));
   }
 
   void set_flight_observation(const FreeFlightState& s) {
@@ -954,8 +974,22 @@ FullModel::FullModel(const ModelParameters& p, const ModelState& initial,
   require_finite("vx", initial.vx);
   require_finite("vy", initial.vy);
   require_finite("tau0", tau0);
-  impl_ = std::make_shared<Impl>(p, initial, options, tau0);
+  impl_ = std::make_unique<Impl>(p, initial, options, tau0);
 }
+
+FullModel::FullModel(const FullModel& other) : impl_(std::make_unique<Impl>(*other.impl_)) {
+  impl_->bind_counters();
+}
+FullModel& FullModel::operator=(const FullModel& other) {
+  if (this != &other) {
+    impl_ = std::make_unique<Impl>(*other.impl_);
+    impl_->bind_counters();
+  }
+  return *this;
+}
+FullModel::FullModel(FullModel&&) noexcept = default;
+FullModel& FullModel::operator=(FullModel&&) noexcept = default;
+FullModel::~FullModel() = default;
 
 void FullModel::advance_to(double tau) {
   require_finite("tau", tau);

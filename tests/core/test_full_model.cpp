@@ -369,6 +369,37 @@ TEST(FullModel, RollingIsDeclaredOnlyWhenCertainAndItLasts) {
   EXPECT_GT(not_rolling, 4);
 }
 
+// A copy is an independent model: advancing the copy leaves the original where it was, and both
+// continue exactly (bit for bit) as an uncopied model does, rhs evaluations included.
+TEST(FullModel, CopiesAreIndependentAndContinueExactly) {
+  const ModelParameters p = impacting();
+  const ModelState s0 = state_before_impact(p, 1.0, 0.5);
+  FullModel straight(p, s0, IntegratorOptions{});
+  FullModel original(p, s0, IntegratorOptions{});
+  straight.advance_to(0.7);
+  original.advance_to(0.7);
+  FullModel copy = original;
+  copy.advance_to(3.0);
+  EXPECT_EQ(original.tau(), 0.7);
+  EXPECT_EQ(original.state().x, straight.state().x);
+  EXPECT_EQ(original.rhs_evaluations(), straight.rhs_evaluations());
+  straight.advance_to(3.0);
+  original.advance_to(3.0);
+  for (const FullModel* m : {&original, &copy}) {
+    EXPECT_EQ(m->state().x, straight.state().x);
+    EXPECT_EQ(m->state().vy, straight.state().vy);
+    EXPECT_EQ(m->contacts().size(), straight.contacts().size());
+    EXPECT_EQ(m->rhs_evaluations(), straight.rhs_evaluations());
+  }
+  FullModel assigned(p, s0, IntegratorOptions{});
+  assigned = copy;
+  assigned.advance_to(5.0);
+  EXPECT_EQ(copy.tau(), 3.0);
+  straight.advance_to(5.0);
+  EXPECT_EQ(assigned.state().y, straight.state().y);
+  EXPECT_EQ(assigned.rhs_evaluations(), straight.rhs_evaluations());
+}
+
 TEST(FullModel, InitialStates) {
   const ModelParameters p = impacting();
   const ModelState b = state_before_impact(p, 0.5, -0.25);

@@ -125,6 +125,13 @@ class FullModel {
  public:
   FullModel(const ModelParameters& p, const ModelState& initial, const IntegratorOptions& options,
             double tau0 = 0.0);
+  // Value semantics: a copy is an independent model at the same point of the same integration
+  // (advancing one never moves the other), and continues exactly as the original would.
+  FullModel(const FullModel& other);
+  FullModel& operator=(const FullModel& other);
+  FullModel(FullModel&&) noexcept;
+  FullModel& operator=(FullModel&&) noexcept;
+  ~FullModel();
 
   // Integrates exactly (through every event) to the given time (>= tau()).
   void advance_to(double tau);
@@ -146,7 +153,7 @@ class FullModel {
 
  private:
   struct Impl;
-  std::shared_ptr<Impl> impl_;
+  std::unique_ptr<Impl> impl_;
 };
 
 // Initial states used by the command line and the tests.
