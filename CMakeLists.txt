@@ -19,15 +19,24 @@ option(WHIRLBENCH_BUILD_ENGINES "Build the physics-engine plugins that are found
 option(WHIRLBENCH_BUILD_BENCH "Build the whirlbench executable and benchmarks" ON)
 option(WHIRLBENCH_BUILD_TESTS "Build the test suites" ${PROJECT_IS_TOP_LEVEL})
 
-# The commit is recorded in every result (provenance); a tarball build says "unknown".
+# The commit is recorded in every result (provenance) and in --version: the header that carries
+# it is written at every build (cmake/WriteVersion.cmake), so it never goes stale; a tarball build
+# says "unknown".
 find_package(Git QUIET)
-set(WHIRLBENCH_GIT_COMMIT "unknown")
-if(GIT_FOUND AND EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/.git")
-  execute_process(COMMAND "${GIT_EXECUTABLE}" describe --always --dirty --abbrev=12
-                  WORKING_DIRECTORY "${CMAKE_CURRENT_SOURCE_DIR}"
-                  OUTPUT_VARIABLE WHIRLBENCH_GIT_COMMIT OUTPUT_STRIP_TRAILING_WHITESPACE
-                  ERROR_QUIET)
-endif()
+set(WHIRLBENCH_VERSION_HEADER "${CMAKE_BINARY_DIR}/generated/whirlbench/version.hpp")
+set(WHIRLBENCH_VERSION_ARGS -DSOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR}
+    -DOUTPUT=${WHIRLBENCH_VERSION_HEADER} -DPROJECT_VERSION=${PROJECT_VERSION}
+    -DGIT_EXECUTABLE=${GIT_EXECUTABLE})
+execute_process(COMMAND "${CMAKE_COMMAND}" ${WHIRLBENCH_VERSION_ARGS}
+                -P "${CMAKE_CURRENT_SOURCE_DIR}/cmake/WriteVersion.cmake")
+add_custom_target(whirlbench_version
+  COMMAND "${CMAKE_COMMAND}" ${WHIRLBENCH_VERSION_ARGS}
+          -P "${CMAKE_CURRENT_SOURCE_DIR}/cmake/WriteVersion.cmake"
+  BYPRODUCTS "${WHIRLBENCH_VERSION_HEADER}"
+  COMMENT "whirlbench: version header from git describe")
+add_library(whirlbench_version_header INTERFACE)
+target_include_directories(whirlbench_version_header INTERFACE "${CMAKE_BINARY_DIR}/generated")
+add_dependencies(whirlbench_version_header whirlbench_version)
 
 # Plugins land in one folder of the build tree so the executable finds them without installing.
 set(WHIRLBENCH_PLUGIN_BUILD_DIR "${CMAKE_BINARY_DIR}/plugins")

@@ -4,8 +4,6 @@ find_package(fmt REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(TOMLPP REQUIRED IMPORTED_TARGET tomlplusplus)
 
-configure_file(src/version.hpp.in "${CMAKE_CURRENT_BINARY_DIR}/generated/whirlbench/version.hpp" @ONLY)
-
 # Shared command-line pieces: scene files (TOML, SI), JSON output, error reporting.
 file(GLOB WHIRLBENCH_COMMON_SOURCES CONFIGURE_DEPENDS common/*.cpp)
 # `whirlbench reference ...`: the paper's maps and the exact integrator from the command line.
@@ -15,10 +13,9 @@ file(GLOB WHIRLBENCH_HARNESS_SOURCES CONFIGURE_DEPENDS harness/*.cpp harness/exp
 
 add_library(whirlbench_cli STATIC ${WHIRLBENCH_COMMON_SOURCES} ${WHIRLBENCH_REFERENCE_SOURCES}
                                   ${WHIRLBENCH_HARNESS_SOURCES})
-target_include_directories(whirlbench_cli PUBLIC
-  "${CMAKE_CURRENT_SOURCE_DIR}" "${CMAKE_CURRENT_BINARY_DIR}/generated")
-target_link_libraries(whirlbench_cli PUBLIC whirlbench::core CLI11::CLI11 nlohmann_json::nlohmann_json
-                                            fmt::fmt PkgConfig::TOMLPP)
+target_include_directories(whirlbench_cli PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}")
+target_link_libraries(whirlbench_cli PUBLIC whirlbench::core whirlbench_version_header CLI11::CLI11
+                                            nlohmann_json::nlohmann_json fmt::fmt PkgConfig::TOMLPP)
 if(TARGET whirlbench::engines)
   target_link_libraries(whirlbench_cli PUBLIC whirlbench::engines)
 endif()

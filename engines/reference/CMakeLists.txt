@@ -2,5 +2,4 @@
 # behind the Engine interface, so every experiment and test can run with no third-party engine.
 # It needs nothing beyond whirlbench itself and is always built.
 whirlbench_add_engine_plugin(reference SOURCES plugin.cpp engine_impl.cpp)
-target_compile_definitions(whirlbench_engine_reference PRIVATE
-  WHIRLBENCH_REFERENCE_VERSION="${PROJECT_VERSION}+${WHIRLBENCH_GIT_COMMIT}")
+target_link_libraries(whirlbench_engine_reference PRIVATE whirlbench_version_header)

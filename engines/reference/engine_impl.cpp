@@ -7,10 +7,7 @@
 
 #include "whirlbench/core/errors.hpp"
 #include "whirlbench/engines/scaling.hpp"
-
-#ifndef WHIRLBENCH_REFERENCE_VERSION
-#define WHIRLBENCH_REFERENCE_VERSION "unknown"
-#endif
+#include "whirlbench/version.hpp"
 
 namespace whirlbench::engines::reference {
 
@@ -26,7 +23,7 @@ std::string text(double x) {
 EngineInfo ReferenceEngine::info() const {
   EngineInfo i;
   i.name = "reference";
-  i.version = std::string("whirlbench ") + WHIRLBENCH_REFERENCE_VERSION;
+  i.version = std::string("whirlbench ") + kVersion + "+" + kGitCommit;
   i.precision = "float64";
   i.variants = {};
   i.limitations = {
