@@ -73,22 +73,36 @@ ImpactRegime classify_regime(double v_minus, double v_plus, bool stuck) {
   return v_plus > v_minus ? ImpactRegime::reverse_slip : ImpactRegime::forward_slip;
 }
 
+void record_run_measures(CaseResult& r, const engines::RunCollector& runs) {
+  const engines::ContactPointStats& cp = runs.contact_points();
+  r.measured["contact_points_max"] = cp.points_max;
+  r.measured["contact_points_mean"] = number(cp.mean());
+  const engines::ModelDeviations& d = runs.deviations();
+  r.errors["friction_power_ratio_max"] = number(d.friction_power_ratio_max);
+  r.errors["slip_in_cone_max"] = number(d.slip_in_cone_max);
+  r.errors["normal_force_error"] = number(d.normal_force_error());
+  r.errors["restitution_excess_max"] = number(d.restitution_excess_max);
+}
+
 CaseResult guarded(const std::function<CaseResult()>& body) {
+  // Every engine run of the case reports to this collector (engines/run.hpp).
+  const engines::RunCollector runs;
+  CaseResult r;
   try {
-    return body();
+    r = body();
   } catch (const engines::UnsupportedFeature& e) {
-    CaseResult r;
+    r = CaseResult{};
     r.status = "skipped";
     r.reason = std::string("unsupported by the engine: ") + e.what();
     r.health = healthy_json();
-    return r;
   } catch (const std::exception& e) {
-    CaseResult r;
+    r = CaseResult{};
     r.status = "unhealthy";
     r.reason = std::string("the run threw: ") + e.what();
     r.health = json{{"issue", "engine_failure"}, {"reason", e.what()}, {"time_s", nullptr}};
-    return r;
   }
+  record_run_measures(r, runs);
+  return r;
 }
 
 std::string engine_label(const json& rec) {

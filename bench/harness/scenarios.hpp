@@ -46,9 +46,16 @@ bool is_healthy(const json& health);
 // (eqs 8-10: reverse slip raises v, forward slip lowers it).
 ImpactRegime classify_regime(double v_minus, double v_plus, bool stuck);
 
-// Catches what an engine may throw while a case runs and records it: UnsupportedFeature ->
-// skipped, anything else -> unhealthy, with the message.
+// Runs a case's body: catches what an engine may throw and records it (UnsupportedFeature ->
+// skipped, anything else -> unhealthy, with the message), and writes what every engine run of the
+// body measured (record_run_measures), whatever the experiment.
 CaseResult guarded(const std::function<CaseResult()>& body);
+
+// Into measured: contact_points_max and contact_points_mean (the engine's contact points per step
+// over the steps in contact, null mean without contact); into errors: the contact-model
+// deviations of engines/observer.hpp ModelDeviations (friction_power_ratio_max, slip_in_cone_max,
+// normal_force_error, restitution_excess_max; null when not measured).
+void record_run_measures(CaseResult& r, const engines::RunCollector& runs);
 
 // Helpers for summaries.
 std::string engine_label(const json& record);   // "bullet", "ode:quickstep"

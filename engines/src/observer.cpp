@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <deque>
+#include <limits>
 #include <sstream>
 
 #include "whirlbench/core/flight_law.hpp"
@@ -89,6 +90,10 @@ struct Observer::Impl {
   double rolling_since = 0.0;
 
   double speed_max = 0.0;  // fastest |v| seen (m/s)
+  double c_kv = 0.0;       // Kelvin-Voigt damping 2 eta sqrt(M K) (N s/m), eq 3
+
+  ContactPointStats points;
+  ModelDeviations deviations;
 
   Impl(const Scene& s, const ObserverOptions& o) : scene(s), opt(o) {
     L = s.gap();
@@ -98,6 +103,7 @@ struct Observer::Impl {
     M = s.mass;
     K = s.contact_stiffness;
     impact_duration = contact_duration(s.contact_damping) * std::sqrt(M / K);
+    c_kv = 2.0 * s.contact_damping * std::sqrt(M * K);
   }
 
   void fail(HealthIssue issue, const std::string& reason, double time) {
@@ -230,7 +236,12 @@ void Observer::Impl::end_contact(const Sample& s) {
     const double vn_minus = c.u_minus * spin_speed, vn_plus = c.u_plus * spin_speed;
     const double external = external_accel_max * duration;
     const double allowed = std::sqrt(1.0 + opt.energy_gain_tolerance) * vn_minus + external;
-    if (vn_plus > allowed) {
+    deviations.restitution_excess_max =
+        std::fmax(deviations.restitution_excess_max, (vn_plus - allowed) / vn_minus);
+    // A non-Coulomb engine's normal force may carry its friction (see the file comment): the
+    // gain is a health failure there only without friction.
+    const bool gated = opt.coulomb_friction || !(scene.friction > 0.0);
+    if (gated && vn_plus > allowed) {
       fail(HealthIssue::energy_gain,
            "normal speed " + num(vn_plus) + " m/s at exit exceeds " + num(vn_minus) +
                " m/s at onset (restitution " + num(vn_plus / vn_minus) + "; allowed " +
@@ -251,8 +262,20 @@ void Observer::Impl::add(const Sample& s) {
   }
   const PolarKinematics p = polar(s);
   const double d = p.rho - L;
-  const double slip = p.tangential_velocity - spin_speed;
+  // The step's slip: the end velocity's slip in the radial frames at the step's two ends (the
+  // previous sample's azimuth and this one's; see the file comment). slip_near is the value of
+  // that range nearest to zero (0 when the range spans it).
+  const double slip_end = p.tangential_velocity - spin_speed;
+  double slip_start = slip_end;
+  if (have_last) {
+    const double rho_last = std::hypot(last.x, last.y);
+    if (rho_last > 0.0) slip_start = (s.vy * last.x - s.vx * last.y) / rho_last - spin_speed;
+  }
+  const double slip_near = slip_start * slip_end <= 0.0                ? 0.0
+                           : std::abs(slip_start) < std::abs(slip_end) ? slip_start
+                                                                       : slip_end;
   const double stick_slip = opt.stick_slip_threshold * spin_speed;
+  const bool stuck = std::abs(slip_near) < stick_slip;
   const double dt = have_last ? s.time - last.time : 0.0;
 
   // Checks that do not depend on the contact state.
@@ -295,7 +318,10 @@ void Observer::Impl::add(const Sample& s) {
     c.samples += 1;
     c.peak_penetration = std::max(c.peak_penetration, s.penetration);
     c.peak_normal_force = std::max(c.peak_normal_force, s.normal_force);
-    if (std::abs(slip) < stick_slip && c.samples > 1) c.time_sticking += dt;
+    if (stuck && c.samples > 1) c.time_sticking += dt;
+    points.steps_in_contact += 1;
+    points.points_sum += s.contact_points;
+    points.points_max = std::max(points.points_max, s.contact_points);
     force_t3 = force_t2;
     force_n3 = force_n2;
     force_t2 = force_t1;
@@ -311,16 +337,31 @@ void Observer::Impl::add(const Sample& s) {
     while (theta_history.size() > 2 && theta_history.front().first < s.time - opt.omega_history) {
       theta_history.pop_front();
     }
-    // Friction must oppose the slip (or hold the stick); power along the slip is unphysical.
-    const double power = s.friction_force * slip;
-    if (std::abs(slip) > stick_slip &&
-        power > opt.friction_work_tolerance * s.normal_force * spin_speed) {
+    // Friction must oppose the slip (or hold the stick); power along the slip in every frame of
+    // the step is unphysical for a Coulomb contact.
+    const double power = std::min(s.friction_force * slip_start, s.friction_force * slip_end);
+    const double power_scale = s.normal_force * spin_speed;
+    if (!stuck) {
+      deviations.friction_power_ratio_max =
+          std::fmax(deviations.friction_power_ratio_max, power / power_scale);
+    }
+    if (opt.coulomb_friction && !stuck && power > opt.friction_work_tolerance * power_scale) {
       fail(HealthIssue::friction_positive_work,
-           "friction " + num(s.friction_force) + " N along the slip " + num(slip) + " m/s (power " +
-               num(power) + " W, normal force " + num(s.normal_force) + " N)",
+           "friction " + num(s.friction_force) + " N along the slip " + num(slip_start) + " to " +
+               num(slip_end) + " m/s over the step's frames (power at least " + num(power) +
+               " W, normal force " + num(s.normal_force) + " N)",
            s.time);
     }
-    if (std::abs(slip) < stick_slip) {
+    // Inside the friction cone a Coulomb contact sticks: the slip there is a model deviation.
+    if (std::abs(s.friction_force) < (1.0 - 1.0e-3) * scene.friction * s.normal_force) {
+      deviations.slip_in_cone_max =
+          std::fmax(deviations.slip_in_cone_max, std::abs(slip_near) / spin_speed);
+    }
+    // The normal force against the Kelvin-Voigt force of the sample's own penetration (eq 3).
+    const double n_kv = std::max(0.0, K * s.penetration + c_kv * p.radial_velocity);
+    deviations.normal_force_abs_error_sum += std::abs(s.normal_force - n_kv);
+    deviations.normal_force_kv_sum += n_kv;
+    if (stuck) {
       if (!rolling) rolling_since = s.time;
       rolling = true;
     } else {
@@ -386,6 +427,36 @@ const Health& Observer::health() const {
 }
 bool Observer::in_contact() const {
   return impl_->in_contact;
+}
+ContactPointStats Observer::contact_points() const {
+  return impl_->points;
+}
+ModelDeviations Observer::deviations() const {
+  return impl_->deviations;
+}
+
+double ContactPointStats::mean() const {
+  return steps_in_contact > 0
+             ? static_cast<double>(points_sum) / static_cast<double>(steps_in_contact)
+             : std::numeric_limits<double>::quiet_NaN();
+}
+void ContactPointStats::merge(const ContactPointStats& o) {
+  steps_in_contact += o.steps_in_contact;
+  points_sum += o.points_sum;
+  points_max = std::max(points_max, o.points_max);
+}
+
+double ModelDeviations::normal_force_error() const {
+  return normal_force_kv_sum > 0.0 ? normal_force_abs_error_sum / normal_force_kv_sum
+                                   : std::numeric_limits<double>::quiet_NaN();
+}
+void ModelDeviations::merge(const ModelDeviations& o) {
+  // fmax ignores a NaN (nothing measured) on either side.
+  friction_power_ratio_max = std::fmax(friction_power_ratio_max, o.friction_power_ratio_max);
+  slip_in_cone_max = std::fmax(slip_in_cone_max, o.slip_in_cone_max);
+  normal_force_abs_error_sum += o.normal_force_abs_error_sum;
+  normal_force_kv_sum += o.normal_force_kv_sum;
+  restitution_excess_max = std::fmax(restitution_excess_max, o.restitution_excess_max);
 }
 
 std::optional<double> Observer::Omega_bar(double window) const {

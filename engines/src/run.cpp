@@ -9,6 +9,7 @@ namespace whirlbench::engines {
 
 namespace {
 constexpr std::uint64_t kFnvPrime = 0x100000001b3ULL;
+thread_local RunCollector* t_collector = nullptr;  // the innermost live collector
 
 std::uint64_t mix_bytes(std::uint64_t h, const void* data, std::size_t n) {
   const auto* p = static_cast<const unsigned char*>(data);
@@ -26,6 +27,18 @@ std::uint64_t mix(std::uint64_t h, double x) {
 }
 }  // namespace
 
+RunCollector::RunCollector() : outer_(t_collector) {
+  t_collector = this;
+}
+RunCollector::~RunCollector() {
+  t_collector = outer_;
+}
+void RunCollector::add(const RunSummary& run) {
+  points_.merge(run.contact_points);
+  deviations_.merge(run.deviations);
+  ++runs_;
+}
+
 std::uint64_t hash_sample(std::uint64_t h, const Sample& s) {
   for (double x : {s.time, s.x, s.y, s.z, s.vx, s.vy, s.vz, s.spin, s.tilt_rate, s.penetration,
                    s.normal_force, s.friction_force, s.slip_velocity}) {
@@ -42,7 +55,11 @@ RunSummary run_engine(Engine& engine, const Scene& scene, const EngineSettings& 
   out.info = engine.info();
   out.settings_used = engine.settings_used();
   out.time_step = settings.resolved_time_step(scene);
-  Observer observer(scene, options.observer);
+  // Health gates what the engine declares it models (observer.hpp): a declared non-Coulomb
+  // friction is measured, not failed.
+  ObserverOptions observer_options = options.observer;
+  observer_options.coulomb_friction = out.info.coulomb_friction;
+  Observer observer(scene, observer_options);
   // hold <= 0: rolling never decides the outcome.
   const double hold = options.hold > 0.0 ? options.hold : std::numeric_limits<double>::infinity();
   std::uint64_t hash = kFnvOffset;
@@ -100,6 +117,9 @@ RunSummary run_engine(Engine& engine, const Scene& scene, const EngineSettings& 
   const double window = options.hold > 0.0 ? options.hold : 0.1 * options.duration;
   out.Omega_bar = observer.Omega_bar(window);
   out.outcome = observer.outcome(hold, options.flight_limit);
+  out.contact_points = observer.contact_points();
+  out.deviations = observer.deviations();
+  for (RunCollector* c = t_collector; c != nullptr; c = c->outer()) c->add(out);
   out.reason = ended;
   if (!out.health.ok()) {
     out.reason += " (" + out.health.reason + ")";

@@ -30,3 +30,11 @@ target_compile_definitions(engines_test_conformance PRIVATE
   WHIRLBENCH_TEST_PLUGIN_DIR="${WHIRLBENCH_PLUGIN_BUILD_DIR}"
   WHIRLBENCH_TEST_PLUGIN_TARGETS="${plugin_targets}")
 add_dependencies(engines_test_conformance whirlbench_engine_plugins)
+
+# The observer's health checks against synthetic streams, and per engine plugin the default
+# suite's evolution cases that a frame error once turned unhealthy.
+whirlbench_add_gtest(engines_test_observer_health SOURCES test_observer_health.cpp
+                     LIBS whirlbench::engines LABELS "engines;conformance")
+target_compile_definitions(engines_test_observer_health PRIVATE
+  WHIRLBENCH_TEST_PLUGIN_DIR="${WHIRLBENCH_PLUGIN_BUILD_DIR}")
+add_dependencies(engines_test_observer_health whirlbench_engine_plugins)

@@ -19,7 +19,19 @@
 //     exit likewise: u+ > 0 inward.
 //   - Slip = rho theta_dot - r |omega| = v_t - r |omega| from the disk centre's kinematics (the
 //     contact point on the disk's surface, core/conventions.hpp), whatever point an engine uses.
-//     The disk sticks (rolls) while |slip| < stick_slip_threshold r |omega|.
+//     A sample reports the velocity at the end of a step and the friction that acted during it;
+//     the frame in which that friction acted is the radial frame somewhere within the step: at
+//     its start for an engine that finds its contacts before it solves (Bullet, ODE, MuJoCo), at
+//     its end for one that samples an exact solution (the reference). The step's slip is
+//     therefore the end velocity's slip over the frames the step swept, from the azimuth of the
+//     previous sample to that of this one: slip_a = v.e_theta(theta_a) - r |omega| at either end
+//     (the range between them bounds every frame of the step: v.e_theta varies monotonically
+//     over the step's small turn unless v is radial within it, where the variation is second
+//     order). At the exit of a hard impact the frame turns by dtheta = v_t h / rho a step, and
+//     the two ends differ by v_r dtheta: 0.028 m/s against a stick threshold of 4.3e-4 m/s at
+//     the default scene, so the end frame alone would turn a stuck contact into a slipping one.
+//     The disk sticks (rolls) when the step's slip comes within stick_slip_threshold r |omega| of
+//     zero in some frame of the step (min |slip_a|, or a sign change between the two ends).
 //   - Continuous contact: Omega_bar = theta_dot / omegaB averaged over a window (from the
 //     unwrapped azimuth), rolling or sliding from the slip of the last sample.
 //
@@ -28,10 +40,24 @@
 //   - energy_gain: across an impact (a contact with an observed onset and lasting at most
 //     impact_duration_factor times the Kelvin-Voigt contact duration, eq 25 corrected), the
 //     normal speed at exit exceeds sqrt(1 + energy_gain_tolerance) times that at onset plus what
-//     the external radial acceleration (centrifugal, bending) can add over the contact.
-//   - friction_positive_work: friction along the slip, friction_force * slip >
-//     friction_work_tolerance * N * r |omega| while the disk slips (friction accelerating the
-//     slip instead of opposing it).
+//     the external radial acceleration (centrifugal, bending) can add over the contact. For an
+//     engine without Coulomb friction it is a health check on frictionless scenes (mu = 0) only:
+//     with friction such an engine's normal force carries a friction term (MuJoCo's), and the
+//     gain is measured instead (ModelDeviations::restitution_excess_max).
+//
+// Model deviations, measured on every run and never a health issue (ModelDeviations): the
+// largest friction power along the slip relative to N r |omega|, the largest slip while the
+// friction force is inside the Coulomb cone (|F| < mu N: a Coulomb contact sticks there), the
+// normal force against the Kelvin-Voigt force of the sample's own penetration, and the largest
+// normal-speed excess across an impact. They describe an engine's contact model; they gate
+// health only where a declared Coulomb engine must not show them (above).
+//
+// Contact points: per sample with a wall force, the engine's Sample::contact_points; their
+// maximum and mean over those samples (ContactPointStats).
+//   - friction_positive_work: friction along the slip in every frame of the step,
+//     friction_force * slip_a > friction_work_tolerance * N * r |omega| at both ends a, while the
+//     disk slips (friction accelerating the slip instead of opposing it). Only for an engine that
+//     declares Coulomb friction (ObserverOptions::coulomb_friction); otherwise it is measured.
 //   - tunnelling: max(penetration, d) above penetration_bound_factor times the largest physical
 //     penetration: v sqrt(M/K) (the undamped rigid-limit peak for the fastest speed v seen) plus
 //     M v^2 / (L K) (the static penetration of steady contact at that speed).
@@ -45,6 +71,7 @@
 //   - engine_failure: the engine threw while stepping or observing (recorded by the caller).
 #pragma once
 
+#include <limits>
 #include <memory>
 #include <optional>
 #include <string>
@@ -115,6 +142,43 @@ struct ObserverOptions {
   double flight_recheck_interval = 1.0e-3;
   // The current contact's azimuth is kept this long (s) for Omega_bar(window <= omega_history).
   double omega_history = 10.0;
+  // The engine's friction obeys Coulomb's law (EngineInfo::coulomb_friction; run_engine sets it
+  // from the engine's info). false: friction along the slip, and normal-energy gain across an
+  // impact with friction, are measured (ModelDeviations), not health failures.
+  bool coulomb_friction = true;
+};
+
+// The engine's contact points per step, over the samples with a wall force (normal_force > 0).
+struct ContactPointStats {
+  long steps_in_contact = 0;  // samples with a wall force
+  long points_sum = 0;        // sum of Sample::contact_points over them
+  int points_max = 0;         // the most points in one sample
+  // Mean points per sample in contact; NaN when there was no contact.
+  double mean() const;
+  void merge(const ContactPointStats& other);
+};
+
+// Measured differences between the engine's contact model and the paper's (Kelvin-Voigt wall,
+// Coulomb friction), over the samples in contact. Each is NaN when nothing was measured.
+struct ModelDeviations {
+  // max over slipping samples of min over the step's frames of friction_force * slip / (N r
+  // |omega|) (1): > 0 when friction pushed along the slip; a Coulomb contact gives <= 0.
+  double friction_power_ratio_max = std::numeric_limits<double>::quiet_NaN();
+  // max |slip| / (r |omega|) (1), the step's frame nearest to stick, over samples whose friction
+  // is inside the cone (|F| < (1 - 1e-3) mu N): a Coulomb contact sticks there, so this is the
+  // observer's stick threshold or less.
+  double slip_in_cone_max = std::numeric_limits<double>::quiet_NaN();
+  // The normal force against the Kelvin-Voigt force N_kv = max(0, K d + c d') of the sample's
+  // own penetration d (Sample::penetration) and its rate d' (the radial velocity), eq 3 with
+  // c = 2 eta sqrt(M K): sums over the samples in contact (N), for normal_force_error().
+  double normal_force_abs_error_sum = 0.0;  // sum |N - N_kv| (N)
+  double normal_force_kv_sum = 0.0;         // sum N_kv (N)
+  // max over impacts of (u+ - allowed) / u- (1), allowed the energy-gain check's bound: > 0
+  // when the normal speed at exit exceeds it (a health failure where that check applies).
+  double restitution_excess_max = std::numeric_limits<double>::quiet_NaN();
+  // sum |N - N_kv| / sum N_kv (1): the relative L1 error of the normal force; NaN without contact.
+  double normal_force_error() const;
+  void merge(const ModelDeviations& other);
 };
 
 class Observer {
@@ -135,6 +199,8 @@ class Observer {
   const std::vector<ObservedContact>& contacts() const;  // the last one may be ongoing
   const Health& health() const;                          // the first issue found
   bool in_contact() const;                               // the last sample had a wall force
+  ContactPointStats contact_points() const;              // over the samples with a wall force
+  ModelDeviations deviations() const;                    // measured so far
 
   // Continuous contact: the orbital rate Omega_bar = theta_dot / omegaB averaged over the last
   // window (s) of the current contact (std::nullopt when not in contact or the contact is

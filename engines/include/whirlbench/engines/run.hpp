@@ -22,6 +22,7 @@ struct RunOptions {
   double hold = 0.0;            // s of continuous rolling contact for rolling_precession (0: none)
   double flight_limit = 0.0;    // s in flight after the last contact before loss_of_contact
   bool stop_on_outcome = true;  // stop once rolling_precession or loss_of_contact is decided
+  // The observer's options; run_engine sets coulomb_friction from the engine's EngineInfo.
   ObserverOptions observer;
   // Called with every sample (the one after reset first), before the observer sees it.
   std::function<void(const Sample&)> on_sample;
@@ -45,11 +46,37 @@ struct RunSummary {
   std::optional<double> Omega_bar;  // over the last `hold` s (or 10 % of the run) in contact
   EngineInfo info;
   std::map<std::string, std::string> settings_used;
+  ContactPointStats contact_points;  // the engine's contact points per step in contact
+  ModelDeviations deviations;        // measured contact-model deviations (observer.hpp)
+};
+
+// Collects what every run_engine on this thread measures while it is alive (the runs of one
+// bench case: several onset phases, a bisection): contact points per step and the model
+// deviations, merged over the runs. Collectors nest; each run adds to every live one.
+class RunCollector {
+ public:
+  RunCollector();
+  ~RunCollector();
+  RunCollector(const RunCollector&) = delete;
+  RunCollector& operator=(const RunCollector&) = delete;
+
+  const ContactPointStats& contact_points() const { return points_; }
+  const ModelDeviations& deviations() const { return deviations_; }
+  int runs() const { return runs_; }
+  void add(const RunSummary& run);
+  RunCollector* outer() const { return outer_; }  // the collector live when this one began
+
+ private:
+  ContactPointStats points_;
+  ModelDeviations deviations_;
+  int runs_ = 0;
+  RunCollector* outer_ = nullptr;
 };
 
 // Resets the engine from the scene and settings (exceptions from reset propagate: they mean the
-// engine refuses the case), then steps and observes until an end condition. Exceptions thrown by
-// step() or observe() end the run as unhealthy (engine_failure).
+// engine refuses the case), builds the observer with options.observer and coulomb_friction taken
+// from the engine's EngineInfo, then steps and observes until an end condition. Exceptions thrown
+// by step() or observe() end the run as unhealthy (engine_failure).
 RunSummary run_engine(Engine& engine, const Scene& scene, const EngineSettings& settings,
                       const RunOptions& options);
 
