@@ -10,6 +10,7 @@ add_library(whirlbench_engines STATIC
   ${CMAKE_CURRENT_LIST_DIR}/src/scaling.cpp
   ${CMAKE_CURRENT_LIST_DIR}/src/run.cpp
   ${CMAKE_CURRENT_LIST_DIR}/src/scenarios.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/src/bore_polygon.cpp
 )
 add_library(whirlbench::engines ALIAS whirlbench_engines)
 target_include_directories(whirlbench_engines PUBLIC

@@ -131,25 +131,23 @@ double exact_penetration(double x, double y, double disk_radius, double bore_rad
 // Faceted bore
 
 FacetedBore::FacetedBore(double bore_radius, int facets, double height)
-    : radius_(bore_radius), facets_(facets) {
-  require_positive("bore_radius", bore_radius);
+    : polygon_(bore_radius, facets) {
   require_positive("height", height);
-  if (facets < 3) throw InvalidParameter("facets", facets, "[3, inf)");
-  const int N = facets;
-  const double corner_radius = bore_radius / std::cos(kPi / N);  // tangent at facet centres
+  const int N = polygon_.facets();
   const double z = 0.5 * height;
   mesh_ =
       std::make_unique<btTriangleMesh>(/*use32bitIndices=*/true, /*use4componentVertices=*/true);
+  // The shared polygon's corners (bore_polygon.hpp): facet k spans corners k - 1 and k.
   auto corner = [&](int k, double zk) {
-    const double phi = (2.0 * k - 1.0) * kPi / N;  // corners at odd multiples of pi/N
-    return btVector3(to_bt(corner_radius * std::cos(phi)), to_bt(corner_radius * std::sin(phi)),
-                     to_bt(zk));
+    double x = 0.0, y = 0.0;
+    polygon_.corner(k, x, y);
+    return btVector3(to_bt(x), to_bt(y), to_bt(zk));
   };
   for (int k = 0; k < N; ++k) {
-    // Facet k spans the corners at (2k - 1) pi/N and (2k + 1) pi/N. Seen from the axis the corner
-    // a precedes b counter-clockwise; (a_bot, b_top, b_bot) then has its normal towards the axis.
-    const btVector3 a_bot = corner(k, -z), a_top = corner(k, z);
-    const btVector3 b_bot = corner(k + 1, -z), b_top = corner(k + 1, z);
+    // Seen from the axis the corner a precedes b counter-clockwise; (a_bot, b_top, b_bot) then has
+    // its normal towards the axis.
+    const btVector3 a_bot = corner(k - 1, -z), a_top = corner(k - 1, z);
+    const btVector3 b_bot = corner(k, -z), b_top = corner(k, z);
     mesh_->addTriangle(a_bot, b_top, b_bot, /*removeDuplicateVertices=*/false);
     mesh_->addTriangle(a_bot, a_top, b_top, /*removeDuplicateVertices=*/false);
   }
@@ -159,18 +157,8 @@ FacetedBore::FacetedBore(double bore_radius, int facets, double height)
 
 FacetedBore::~FacetedBore() = default;
 
-double FacetedBore::sagitta() const {
-  return radius_ * (1.0 - std::cos(kPi / facets_));
-}
-
 double FacetedBore::penetration(double x, double y, double disk_radius) const {
-  const double rho = std::hypot(x, y);
-  if (!std::isfinite(rho)) return std::numeric_limits<double>::quiet_NaN();
-  const double theta = std::atan2(y, x);
-  const double pitch = 2.0 * kPi / facets_;
-  const double phi = pitch * std::nearbyint(theta / pitch);  // nearest facet centre
-  // Facet plane: points q with q . m = R, m = (cos phi, sin phi); the disk reaches p . m + r.
-  return std::max(0.0, rho * std::cos(theta - phi) + disk_radius - radius_);
+  return polygon_.penetration(x, y, disk_radius);
 }
 
 }  // namespace whirlbench::engines::bullet

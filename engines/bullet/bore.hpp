@@ -19,6 +19,8 @@
 #include <memory>
 #include <string>
 
+#include "whirlbench/engines/bore_polygon.hpp"
+
 namespace whirlbench::engines::bullet {
 
 // The exact circular wall of radius R as a Bullet shape. It has no triangles: collisions with the
@@ -84,13 +86,12 @@ struct ExactBoreCreateFunc final : btCollisionAlgorithmCreateFunc {
 // order. `create` must outlive the dispatcher's use of it.
 void register_exact_bore(btCollisionDispatcher& dispatcher, ExactBoreCreateFunc& create);
 
-// A wall of N flat facets, each tangent to the circle of radius R at its centre (the polygon
-// circumscribes the exact bore: it coincides with it at facet centres and lies outside it by up
-// to R (1/cos(pi/N) - 1) at the corners). Facet k is centred on the azimuth 2 pi k / N, so an
-// impact at theta = 0 meets a facet centre. Each facet is a rectangle of height `height` centred on
-// z = 0, split into two triangles (wound so that their normals point towards the axis; Bullet's
-// triangle-mesh collisions are two-sided). The mesh goes through btBvhTriangleMeshShape and
-// Bullet's own convex-concave pipeline (GJK per triangle, at most 4 manifold points per pair).
+// A wall of N flat facets, the project's one faceted bore (whirlbench/engines/bore_polygon.hpp:
+// corners on the circle of radius R, facet k centred on the azimuth 2 pi k / N, a facet's centre
+// the sagitta R (1 - cos(pi/N)) inside the circle). Each facet is a rectangle of height `height`
+// centred on z = 0, split into two triangles (wound so that their normals point towards the axis;
+// Bullet's triangle-mesh collisions are two-sided). The mesh goes through btBvhTriangleMeshShape
+// and Bullet's own convex-concave pipeline (GJK per triangle, at most 4 manifold points per pair).
 class FacetedBore {
  public:
   FacetedBore(double bore_radius, int facets, double height);  // R (m), N >= 3, height (m)
@@ -99,17 +100,15 @@ class FacetedBore {
   ~FacetedBore();
 
   btBvhTriangleMeshShape* shape() const { return shape_.get(); }
-  int facets() const { return facets_; }
-  // R (1 - cos(pi/N)) (m): how far a chord between two corners of the polygon through the
-  // corners dips inside that circle; the usual measure of a faceting error.
-  double sagitta() const;
-  // The deepest penetration (m, >= 0) of a disk of radius r centred at (x, y) beyond the plane of
-  // the facet nearest its azimuth (the facet the disk's deepest point faces); NaN if not finite.
+  int facets() const { return polygon_.facets(); }
+  // R (1 - cos(pi/N)) (m): how far a facet's centre lies inside the circle through its corners.
+  double sagitta() const { return polygon_.sagitta(); }
+  // The deepest penetration (m, >= 0) of a disk of radius r centred at (x, y) beyond the facets'
+  // planes (BorePolygon::penetration); NaN if not finite.
   double penetration(double x, double y, double disk_radius) const;
 
  private:
-  double radius_;
-  int facets_;
+  BorePolygon polygon_;
   std::unique_ptr<btTriangleMesh> mesh_;
   std::unique_ptr<btBvhTriangleMeshShape> shape_;
 };

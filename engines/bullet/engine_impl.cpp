@@ -331,7 +331,8 @@ void BulletEngine::reset(const Scene& scene, const EngineSettings& settings) {
   used_["wall_height"] = format(wall_height);
   if (settings.bore == BoreKind::faceted) {
     used_["facets"] = format(settings.facets);
-    used_["facet_placement"] = "tangent to the bore circle at facet centres, facet 0 at theta = 0";
+    used_["facet_placement"] =
+        "corners on the bore circle (inscribed, shared polygon), facet 0 at theta = 0";
     used_["facet_sagitta"] = format(native_->faceted_bore->sagitta());
     used_["mesh"] = "btBvhTriangleMeshShape, 2 triangles per facet, margin " +
                     format(static_cast<double>(bore_shape->getMargin()));

@@ -110,19 +110,19 @@ std::string ExactBore::description() const {
 }
 
 FacetedBore::FacetedBore(double bore_radius, int facets, double height)
-    : radius_(bore_radius), facets_(facets), height_(height) {
+    : polygon_(bore_radius, facets), height_(height) {
   ensure_ode_initialised();
-  const int N = facets_;
-  // Corners at the azimuths 2 pi (k + 1/2) / N on the circle of radius R: facet k, between
-  // corners k - 1 and k, is centred on the azimuth 2 pi k / N at distance R cos(pi / N).
-  const double corner_radius = radius_;
+  const int N = polygon_.facets();
+  // The shared polygon's corners (bore_polygon.hpp): facet k, between corners k - 1 and k, is
+  // centred on the azimuth 2 pi k / N at the apothem R cos(pi / N).
   vertices_.reserve(static_cast<std::size_t>(6 * N));
   for (int ring = 0; ring < 2; ++ring) {
     const double z = ring == 0 ? -0.5 * height_ : 0.5 * height_;
     for (int k = 0; k < N; ++k) {
-      const double a = 2.0 * kPi * (k + 0.5) / N;
-      vertices_.push_back(corner_radius * std::cos(a));
-      vertices_.push_back(corner_radius * std::sin(a));
+      double x = 0.0, y = 0.0;
+      polygon_.corner(k, x, y);
+      vertices_.push_back(x);
+      vertices_.push_back(y);
       vertices_.push_back(z);
     }
   }
@@ -147,24 +147,11 @@ FacetedBore::~FacetedBore() {
 }
 
 double FacetedBore::penetration(double x, double y, double disk_radius) const {
-  if (!std::isfinite(x) || !std::isfinite(y)) return std::numeric_limits<double>::quiet_NaN();
-  const double theta = std::atan2(y, x);
-  const auto nearest = static_cast<long>(std::lround(theta * facets_ / (2.0 * kPi)));
-  const double facet_distance = radius_ * std::cos(kPi / facets_);
-  double depth = 0.0;
-  for (long k = nearest - 1; k <= nearest + 1; ++k) {
-    const double a = 2.0 * kPi * static_cast<double>(k) / facets_;
-    depth = std::max(depth, x * std::cos(a) + y * std::sin(a) + disk_radius - facet_distance);
-  }
-  return depth;
-}
-
-double FacetedBore::sagitta() const {
-  return radius_ * (1.0 - std::cos(kPi / facets_));
+  return polygon_.penetration(x, y, disk_radius);
 }
 
 std::string FacetedBore::description() const {
-  return "faceted: ODE trimesh of " + std::to_string(facets_) +
+  return "faceted: ODE trimesh of " + std::to_string(polygon_.facets()) +
          " facets inscribed in the bore (corners on it), cylinder-trimesh collider";
 }
 

@@ -17,6 +17,8 @@
 #include <string>
 #include <vector>
 
+#include "whirlbench/engines/bore_polygon.hpp"
+
 namespace whirlbench::engines::ode {
 
 // The geometric penetration of a disk of radius r (m) centred at (x, y) (m) into the wall (m), >=
@@ -50,12 +52,9 @@ class ExactBore final : public Bore {
   dGeomID geom_ = nullptr;
 };
 
-// A wall of N flat facets whose corners lie on the circle of radius R (the polygon inscribed in
-// the exact bore, as a mesh sampled on the bore's surface would be): a facet's centre is
-// R (1 - cos(pi/N)) inside the circle (the sagitta). Inscribed rather than circumscribed, so that
-// a disk clear of the facets is also clear of the exact bore (d = rho - (R - r) < 0), as the
-// engine-neutral observer's flight checks assume. Facet k is centred on the azimuth 2 pi k / N, so
-// an impact at theta = 0 meets a facet centre. Each facet is a rectangle of height `height`
+// A wall of N flat facets, the project's one faceted bore (whirlbench/engines/bore_polygon.hpp:
+// corners on the circle of radius R, facet k centred on the azimuth 2 pi k / N, a facet's centre
+// the sagitta R (1 - cos(pi/N)) inside the circle). Each facet is a rectangle of height `height`
 // centred on z = 0, split into two triangles whose normals point towards the axis (ODE trimeshes
 // are one-sided).
 class FacetedBore final : public Bore {
@@ -70,13 +69,12 @@ class FacetedBore final : public Bore {
   double penetration(double x, double y, double disk_radius) const override;
   std::string description() const override;
 
-  int facets() const { return facets_; }
+  int facets() const { return polygon_.facets(); }
   // R (1 - cos(pi/N)): how far a facet's centre lies inside the circle through its corners (m).
-  double sagitta() const;
+  double sagitta() const { return polygon_.sagitta(); }
 
  private:
-  double radius_;
-  int facets_;
+  BorePolygon polygon_;
   double height_;
   std::vector<dReal> vertices_;     // 2N vertices (bottom ring, then top ring), x y z each
   std::vector<dTriIndex> indices_;  // 2N triangles; ODE reads both arrays in place

@@ -38,3 +38,10 @@ whirlbench_add_gtest(engines_test_observer_health SOURCES test_observer_health.c
 target_compile_definitions(engines_test_observer_health PRIVATE
   WHIRLBENCH_TEST_PLUGIN_DIR="${WHIRLBENCH_PLUGIN_BUILD_DIR}")
 add_dependencies(engines_test_observer_health whirlbench_engine_plugins)
+
+# The shared faceted-bore polygon, and per engine plugin that its faceted mesh is that polygon.
+whirlbench_add_gtest(engines_test_bore_polygon SOURCES test_bore_polygon.cpp
+                     LIBS whirlbench::engines LABELS engines)
+target_compile_definitions(engines_test_bore_polygon PRIVATE
+  WHIRLBENCH_TEST_PLUGIN_DIR="${WHIRLBENCH_PLUGIN_BUILD_DIR}")
+add_dependencies(engines_test_bore_polygon whirlbench_engine_plugins)
