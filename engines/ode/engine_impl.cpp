@@ -119,9 +119,12 @@ EngineInfo OdeEngine::info() const {
       "spin imposed by an inertia of 1e12 M r^2 reset to omega before every step: the friction "
       "row's effective mass is M (1 + 1e-12)",
       "bending force explicit: evaluated from the state at the start of each step",
-      "faceted bore: contact points and normals come from ODE's cylinder-trimesh collider "
-      "(several points per impact, each with the full K' and c'); MergeSphereContacts applies "
-      "to spheres only",
+      "faceted bore: contact points and normals come from ODE's cylinder-trimesh collider, "
+      "up to 60 points a step (mean 49) at 360 facets; K' and c' are shared among them (K'/n, c'/n "
+      "each): "
+      "restitution over 8 onset phases at eta 0.1, h = T/50 is 4.3 % below the exact bore's "
+      "(53 % below with the full K', c' on every point); MergeSphereContacts applies to "
+      "spheres only",
   };
   i.thread_safe = false;
   return i;
@@ -220,8 +223,10 @@ void OdeEngine::observe_initial_contacts(double nx, double ny) {
     const double cx = g.pos[0] - p[0], cy = g.pos[1] - p[1];
     const double separation = g.normal[0] * v[0] + g.normal[1] * v[1] + g.normal[2] * v[2] +
                               (cx * g.normal[1] - cy * g.normal[0]) * scene_.spin;
+    // K' and c' shared among the points, as step() hands them to ODE.
     const double f =
-        std::max(0.0, spring_damper_.stiffness * g.depth - spring_damper_.damping * separation);
+        std::max(0.0, spring_damper_.stiffness * g.depth - spring_damper_.damping * separation) /
+        static_cast<double>(contacts);
     fx += f * g.normal[0];
     fy += f * g.normal[1];
   }
@@ -264,8 +269,12 @@ void OdeEngine::step() {
     c.surface.mode = dContactSoftERP | dContactSoftCFM | dContactApprox1 | dContactMu2;
     c.surface.mu = scene_.friction;
     c.surface.mu2 = 0.0;  // no friction along the disk's axis
+    // The matched K', c' shared among the step's n contact points (K'/n, c'/n each): ERP is
+    // unchanged and CFM = 1 / (h K'/n + c'/n) = n CFM, so the rows together act as one spring
+    // and damper of K', c' on the mean depth (one point on the exact bore: n = 1). Without the
+    // share each of the faceted bore's 20-28 points carries the full K', c'.
     c.surface.soft_erp = erp_cfm_.erp;
-    c.surface.soft_cfm = erp_cfm_.cfm;
+    c.surface.soft_cfm = erp_cfm_.cfm * static_cast<double>(contacts);
     // fdir1 = z x normal: the in-plane tangent (normal is in the plane for the exact bore; for a
     // facet's rim contact it may tilt, so normalise, and fall back to ODE's choice if it is axial).
     const double tx = -c.geom.normal[1], ty = c.geom.normal[0];

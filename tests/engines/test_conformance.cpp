@@ -21,6 +21,7 @@
 #include <algorithm>
 #include <cmath>
 #include <iostream>
+#include <map>
 #include <sstream>
 #include <string>
 #include <thread>
@@ -510,10 +511,37 @@ TEST_P(Conformance, FacetedBoreRunsAndItsDeviationIsStated) {
   EXPECT_NE(fac.health.issue, HealthIssue::not_finite) << fac.health.reason;
   EXPECT_NE(fac.health.issue, HealthIssue::engine_failure) << fac.health.reason;
   const double sagitta = scene.bore_radius * (1.0 - std::cos(kPi / faceted.facets));
-  report("faceted360.restitution_vs_exact_bore", fac.restitution_mean / ex.restitution_mean - 1.0,
-         "phase spread " + fmt(fac.restitution_max - fac.restitution_min) + ", up to " +
-             std::to_string(fac.max_contacts) + " engine contacts per impact, sagitta " +
+  ContactPointStats points;
+  for (const auto& ph : fac.per_phase) points.merge(ph.run.contact_points);
+  const double deviation = fac.restitution_mean / ex.restitution_mean - 1.0;
+  const double spread = (fac.restitution_max - fac.restitution_min) / ex.restitution_mean;
+  report("faceted360.restitution_vs_exact_bore", deviation,
+         "restitution " + fmt(fac.restitution_min) + " to " + fmt(fac.restitution_max) +
+             " over 8 onset phases (exact bore " + fmt(ex.restitution_mean) + "), phase spread " +
+             fmt(spread) + ", up to " + std::to_string(fac.max_contacts) +
+             " engine contacts per impact, contact points per step max " +
+             std::to_string(points.points_max) + " mean " + fmt(points.mean(), 4) + ", sagitta " +
              fmt(sagitta) + " m, health " + to_string(fac.health.issue));
+  // The faceted bore's deviation, each engine's measured value with a band of 3 times its phase
+  // spread (1.5 spreads either side): (deviation, spread) measured 2026-12-18 with this test on
+  // the shared polygon (corners on R, 360 facets) and K, c shared among the step's contact
+  // points. ODE: restitution 0.706 to 0.714 (28-60 points a step, mean 49); before the share
+  // each point carried the full K', c' and it was 0.333 to 0.373 (-0.526). Bullet: 0.724 to
+  // 0.746 (1-2 points, mean 1.5; -0.025 before the share). Bullet float32: 0.731 to 0.740
+  // (1 point). An engine not listed is measured and reported only.
+  struct Band {
+    double deviation, spread;
+  };
+  const std::map<std::string, Band> measured_faceted = {
+      {"ode", {-0.043051, 0.010394}},
+      {"bullet", {-0.016057, 0.030712}},
+      {"bullet-float32", {-0.010637, 0.010969}},
+  };
+  EXPECT_TRUE(fac.health.ok()) << to_string(fac.health.issue) << ": " << fac.health.reason;
+  if (const auto it = measured_faceted.find(GetParam()); it != measured_faceted.end()) {
+    EXPECT_NEAR(deviation, it->second.deviation, 1.5 * it->second.spread)
+        << "faceted restitution deviation left its measured band";
+  }
   // Sustained rolling on the facets, against the exact bore.
   p.mu = 0.2;
   const Scene rolling = default_si_scene(p);
