@@ -81,46 +81,6 @@ void for_each_solved_point(const NativeScene& ns, F&& f) {
   }
 }
 
-// The sequential-impulse solver with the contact's stiffness and damping shared among the
-// step's contact points: before each solve, every point the solver will use (distance <= the
-// manifold's processing threshold, as convertContact) gets K_c / n and c_c / n, with K_c, c_c the
-// pair's combined values (btManifoldResult's own combination) and n the points of the step, so
-// the points together act as one spring and damper of K_c, c_c on their mean depth. Set anew at
-// every step (a point that persists in the manifold keeps what it was given). Used for the
-// faceted bore; the exact bore reports one point and keeps Bullet's plain solver.
-class SharedStiffnessSolver final : public btSequentialImpulseConstraintSolver {
- public:
-  btScalar solveGroup(btCollisionObject** bodies, int numBodies, btPersistentManifold** manifold,
-                      int numManifolds, btTypedConstraint** constraints, int numConstraints,
-                      const btContactSolverInfo& info, btIDebugDraw* debugDrawer,
-                      btDispatcher* dispatcher) override {
-    int n = 0;
-    for (int i = 0; i < numManifolds; ++i) {
-      const btPersistentManifold* m = manifold[i];
-      for (int j = 0; j < m->getNumContacts(); ++j) {
-        n += m->getContactPoint(j).getDistance() <= m->getContactProcessingThreshold() ? 1 : 0;
-      }
-    }
-    if (n > 0) {
-      for (int i = 0; i < numManifolds; ++i) {
-        btPersistentManifold* m = manifold[i];
-        const btScalar k =
-            btManifoldResult::calculateCombinedContactStiffness(m->getBody0(), m->getBody1());
-        const btScalar c =
-            btManifoldResult::calculateCombinedContactDamping(m->getBody0(), m->getBody1());
-        for (int j = 0; j < m->getNumContacts(); ++j) {
-          btManifoldPoint& pt = m->getContactPoint(j);
-          pt.m_combinedContactStiffness1 = k / btScalar(n);
-          pt.m_combinedContactDamping1 = c / btScalar(n);
-        }
-      }
-    }
-    return btSequentialImpulseConstraintSolver::solveGroup(
-        bodies, numBodies, manifold, numManifolds, constraints, numConstraints, info, debugDrawer,
-        dispatcher);
-  }
-};
-
 }  // namespace
 
 std::string bullet_version() {
@@ -166,11 +126,15 @@ EngineInfo BulletEngine::info() const {
       "contacts are detected at the start of a step: a contact begins one step after the disk "
       "first penetrates, and the solver uses the start-of-step normal",
       "faceted bore: Bullet keeps at most 4 points in a pair's manifold (1-2 a step at 360 "
-      "facets); K and c are shared among them (K/n, c/n each), which moved the restitution over "
-      "8 onset phases at eta 0.1, h = T/50 from 2.5 % to 1.6 % below the exact bore's and the "
-      "steady rolling normal force from 41 % to 28 % above it; the point it solves jumps "
-      "between neighbouring facets from step to step and normals tilt out of the plane near "
-      "triangle edges",
+      "facets), each with the full stiffness and damping; the point it solves jumps between "
+      "neighbouring facets from step to step and normals tilt out of the plane near triangle "
+      "edges",
+      "faceted bore: K and c are not shared among the points (K/n, c/n): measured over the "
+      "restitution grid (eta 0.01-0.6, h = T/100-T/10, matched), the share lowered the error at "
+      "eta >= 0.1 but made the wall's stiffness jump as the manifold alternates between 1 and 2 "
+      "points within an impact, which at eta 0.01 gained energy (restitution up to 1.087, "
+      "unhealthy at every step size; 1.028 at most without it) and raised the mean |error| from "
+      "1.40 % to 1.67 %",
       "faceted bore: the disk nearly fills the bore, so its bounding box holds hundreds of "
       "triangles and a step costs about a hundred times a step on the exact bore",
       "no restitution coefficient: restitution comes from the contact damping alone",
@@ -222,11 +186,7 @@ void BulletEngine::reset(const Scene& scene, const EngineSettings& settings) {
   ns->dispatcher = std::make_unique<btCollisionDispatcher>(ns->configuration.get());
   if (settings.bore == BoreKind::exact) register_exact_bore(*ns->dispatcher, ns->exact_create);
   ns->broadphase = std::make_unique<btDbvtBroadphase>();
-  if (settings.bore == BoreKind::faceted) {
-    ns->solver = std::make_unique<SharedStiffnessSolver>();
-  } else {
-    ns->solver = std::make_unique<btSequentialImpulseConstraintSolver>();
-  }
+  ns->solver = std::make_unique<btSequentialImpulseConstraintSolver>();
   ns->world = std::make_unique<btDiscreteDynamicsWorld>(ns->dispatcher.get(), ns->broadphase.get(),
                                                         ns->solver.get(), ns->configuration.get());
   ns->world->setGravity(btVector3(0, 0, 0));
@@ -317,10 +277,6 @@ void BulletEngine::reset(const Scene& scene, const EngineSettings& settings) {
     const double depth = -static_cast<double>(pt.getDistance());  // m, > 0 when penetrating
     initial_normal_force_ += std::max(0.0, sd.stiffness * depth - sd.damping * separation);
   });
-  // The faceted bore's solver shares K and c among the points (SharedStiffnessSolver).
-  if (settings.bore == BoreKind::faceted && initial_points_ > 1) {
-    initial_normal_force_ /= initial_points_;
-  }
 
   // Provenance: every setting actually used.
   const btScalar wall_k = BT_LARGE_FLOAT;

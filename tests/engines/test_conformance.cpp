@@ -524,17 +524,18 @@ TEST_P(Conformance, FacetedBoreRunsAndItsDeviationIsStated) {
              fmt(sagitta) + " m, health " + to_string(fac.health.issue));
   // The faceted bore's deviation, each engine's measured value with a band of 3 times its phase
   // spread (1.5 spreads either side): (deviation, spread) measured 2026-12-18 with this test on
-  // the shared polygon (corners on R, 360 facets) and K, c shared among the step's contact
-  // points. ODE: restitution 0.706 to 0.714 (28-60 points a step, mean 49); before the share
-  // each point carried the full K', c' and it was 0.333 to 0.373 (-0.526). Bullet: 0.724 to
-  // 0.746 (1-2 points, mean 1.5; -0.025 before the share). Bullet float32: 0.731 to 0.740
-  // (1 point). An engine not listed is measured and reported only.
+  // the shared polygon (corners on R, 360 facets) and K', c' shared among the step's contact
+  // points where the engine shares them (ODE). ODE: restitution 0.706 to 0.714 (up to 60 points
+  // a step, mean 49); before the share each point carried the full K', c' and it was 0.333 to
+  // 0.373 (-0.526). Bullet (no share, see its limitations): 0.716 to 0.746 (1-2 points a step,
+  // mean 1.4). Bullet float32: 0.731 to 0.740 (1 point). An engine not listed is measured and
+  // reported only.
   struct Band {
     double deviation, spread;
   };
   const std::map<std::string, Band> measured_faceted = {
       {"ode", {-0.043051, 0.010394}},
-      {"bullet", {-0.016057, 0.030712}},
+      {"bullet", {-0.025444, 0.041117}},
       {"bullet-float32", {-0.010637, 0.010969}},
   };
   EXPECT_TRUE(fac.health.ok()) << to_string(fac.health.issue) << ": " << fac.health.reason;
