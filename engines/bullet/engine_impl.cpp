@@ -125,9 +125,16 @@ EngineInfo BulletEngine::info() const {
       "omegaB h < 2)",
       "contacts are detected at the start of a step: a contact begins one step after the disk "
       "first penetrates, and the solver uses the start-of-step normal",
-      "faceted bore: Bullet keeps at most 4 points in a pair's manifold, each with the full "
-      "stiffness; the point it solves jumps between neighbouring facets from step to step and "
-      "normals tilt out of the plane near triangle edges",
+      "faceted bore: Bullet keeps at most 4 points in a pair's manifold (1-2 a step at 360 "
+      "facets), each with the full stiffness and damping; the point it solves jumps between "
+      "neighbouring facets from step to step and normals tilt out of the plane near triangle "
+      "edges",
+      "faceted bore: K and c are not shared among the points (K/n, c/n): measured over the "
+      "restitution grid (eta 0.01-0.6, h = T/100-T/10, matched), the share lowered the error at "
+      "eta >= 0.1 but made the wall's stiffness jump as the manifold alternates between 1 and 2 "
+      "points within an impact, which at eta 0.01 gained energy (restitution up to 1.087, "
+      "unhealthy at every step size; 1.028 at most without it) and raised the mean |error| from "
+      "1.40 % to 1.67 %",
       "faceted bore: the disk nearly fills the bore, so its bounding box holds hundreds of "
       "triangles and a step costs about a hundred times a step on the exact bore",
       "no restitution coefficient: restitution comes from the contact damping alone",
@@ -331,7 +338,8 @@ void BulletEngine::reset(const Scene& scene, const EngineSettings& settings) {
   used_["wall_height"] = format(wall_height);
   if (settings.bore == BoreKind::faceted) {
     used_["facets"] = format(settings.facets);
-    used_["facet_placement"] = "tangent to the bore circle at facet centres, facet 0 at theta = 0";
+    used_["facet_placement"] =
+        "corners on the bore circle (inscribed, shared polygon), facet 0 at theta = 0";
     used_["facet_sagitta"] = format(native_->faceted_bore->sagitta());
     used_["mesh"] = "btBvhTriangleMeshShape, 2 triangles per facet, margin " +
                     format(static_cast<double>(bore_shape->getMargin()));
