@@ -65,6 +65,63 @@ double undamped_limit_velocity(double mu, double eta, double u0, double v0) {
   return v0 < 1.0 ? v0 + Q : v0 - Q;
 }
 
+UndampedEvolution undamped_evolution(double mu, double eta, double omega_bar, double u0,
+                                     double v0) {
+  // The derivation is in impact_map.hpp (eqs 7-11 for the impacts and flights, eq 16 for the
+  // contact, eq 20 and Fig 7 as corrected for the stability of the precession).
+  require_in_range("mu", mu, 0.0, kInf, true, false);
+  require_in_range("eta", eta, 0.0, 1.0, true, false);
+  require_positive("omega_bar", omega_bar);
+  require_positive("u0", u0);
+  require_finite("v0", v0);
+  UndampedEvolution r;
+  if (eta == 0.0) {
+    // X = 1 (eq 7): u is kept by every impact and every flight (eq 11); the impacts never end.
+    r.outcome = Outcome::persistent_impacts;
+    r.friction_sum = mu > 0.0 ? kInf : 0.0;
+    r.v_inf = mu > 0.0 ? 1.0 : v0;
+    r.Omega_bar_0 = r.v_inf * omega_bar;
+    r.margin = r.friction_sum + v0 - 1.0 / omega_bar;
+    r.reason = "eta = 0: u never decays, the impacts never accumulate into contact";
+    return r;
+  }
+  const double X = restitution_coefficient(eta);     // eq 7
+  r.friction_sum = mu * (1.0 + X) * u0 / (1.0 - X);  // sum of eqs 8-10's q_p over p
+  r.v_inf = undamped_limit_velocity(mu, eta, u0, v0);
+  r.Omega_bar_0 = r.v_inf * omega_bar;  // Section 4's start
+  r.margin = v0 + r.friction_sum - 1.0 / omega_bar;
+  if (!(std::abs(r.Omega_bar_0) > 1.0)) {  // eq 16: N = Omega_bar_0^2 - 1 <= 0
+    r.outcome = Outcome::grazing_orbit;
+    r.reason = "|v_inf| omega_bar <= 1: no continuous contact, the orbit grazes the wall";
+    return r;
+  }
+  if (mu == 0.0) {
+    r.outcome = Outcome::undecided;
+    r.reason = "mu = 0, xi = 0: frictionless sliding on the wall forever";
+    return r;
+  }
+  // Eq 20 at xi = 0: omega_bar_lim = 1; Fig 7 (corrected): rolling iff omega_bar and
+  // Omega_bar_0 both exceed it.
+  if (omega_bar > 1.0 && r.Omega_bar_0 > 1.0) {
+    r.outcome = Outcome::rolling_precession;
+    r.reason = "v0 + Q > 1 / omega_bar and omega_bar > 1: contact, then rolling";
+  } else {
+    r.outcome = Outcome::grazing_orbit;
+    r.reason = "contact tends to |Omega_bar| = 1 only asymptotically (xi = 0): grazing";
+  }
+  return r;
+}
+
+long undamped_impacts_to_contact(double eta, double u0, double u_min) {
+  require_in_range("eta", eta, 0.0, 1.0, false, false);
+  require_positive("u0", u0);
+  require_positive("u_min", u_min);
+  const double X = restitution_coefficient(eta);
+  // u+ of impact n (1-based) is X^n u0 (eqs 7 and 11); the first n with X^n u0 < u_min.
+  const double n = std::floor(std::log(u_min / u0) / std::log(X)) + 1.0;
+  return std::max(1L, static_cast<long>(n));
+}
+
 SequenceResult impact_sequence(double mu, double eta, double xi, double omega_bar, double u0,
                                double v0, const SequenceOptions& options) {
   require_in_range("mu", mu, 0.0, kInf, true, false);

@@ -83,4 +83,48 @@ SequenceResult impact_sequence(double mu, double eta, double xi, double omega_ba
 // Requires mu >= 0, eta in (0, 1), u0 >= 0, v0 finite.
 double undamped_limit_velocity(double mu, double eta, double u0, double v0);
 
+// The outcome of a start at xi = 0 in closed form: when does a start (u0, v0) end in rolling
+// precession under the rigid impact map? Derivation (eqs 7-11, 16, 20, 22-23 as corrected):
+//   1. Flight (eq 11, xi = 0): the free orbit is an undamped isotropic oscillator, so the speed
+//      and the angular momentum about the bore's centre are kept from wall to wall: u and v
+//      before an impact equal u and v after the previous one, and every flight returns.
+//   2. Impacts (eqs 7-10): u_p = X^p u0, and impact p moves v towards 1 by at most its plateau
+//      half-width q_p = mu (1 + X) X^p u0, stopping at v = 1 (eq 9), where later impacts keep it.
+//      The q_p add up to Q = mu (1 + X) u0 / (1 - X), so v_inf = 1 if |1 - v0| <= Q, else
+//      v0 -/+ Q (undamped_limit_velocity). For eta = 0 (X = 1) u never decays: the impacts
+//      persist (v reaches 1 after finitely many impacts if mu > 0) and contact is never reached.
+//   3. Hand-over (Section 4, eq 16): the accumulated impacts become continuous contact with
+//      Omega_bar_0 = v_inf omega_bar, which needs |Omega_bar_0| > 1; otherwise the flights tend to
+//      half periods and the orbit only grazes the wall.
+//   4. Precession (Section 4, Fig 7 as corrected): at xi = 0, eq 20 gives omega_bar_lim = 1.
+//      Rolling is kept iff both omega_bar and Omega_bar_0 exceed omega_bar_lim: case (a)
+//      Omega_bar_0 = omega_bar, case (b) Omega_bar_0 > omega_bar > 1 (eq 22 down to omega_bar),
+//      case (c) 1 < Omega_bar_0 < omega_bar (eq 23 up to omega_bar). Every other start with
+//      |Omega_bar_0| > 1 tends to |Omega_bar| = 1 only asymptotically (the fixed points of eqs 22
+//      and 23 are +/-1 at xi = 0): grazing. Without friction (mu = 0) nothing changes v, and a
+//      contact with |v0| omega_bar > 1 slides forever (undecided).
+// Since 1/omega_bar < 1 <= v_inf whenever |1 - v0| <= Q or v0 > 1 + Q, steps 2-4 collapse to
+//      rolling precession  <=>  mu > 0, eta > 0, omega_bar > 1 and v0 + Q > 1 / omega_bar,
+// with Q = mu (1 + X(eta)) u0 / (1 - X(eta)) falling as eta rises (X falls from 1 to 0), so at
+// xi = 0 the set of starts that end in rolling shrinks as eta rises, while the number of
+// impacts before contact, ln(u_min / u0) / ln X, falls.
+struct UndampedEvolution {
+  Outcome outcome = Outcome::undecided;  // rolling_precession, grazing_orbit,
+                                         // persistent_impacts (eta = 0) or undecided (mu = 0)
+  double friction_sum = 0.0;             // Q = mu (1 + X) u0 / (1 - X); +inf for eta = 0
+  double v_inf = 0.0;                    // the limit of v (v0 moved by Q towards 1; 1 if reached)
+  double Omega_bar_0 = 0.0;              // v_inf omega_bar at the hand-over
+  double margin = 0.0;                   // v0 + Q - 1 / omega_bar: rolling needs > 0 (and
+                                         // omega_bar > 1, mu > 0, eta > 0)
+  std::string reason;
+};
+
+// The closed form above. Requires mu >= 0, eta in [0, 1), omega_bar > 0, u0 > 0, v0 finite.
+UndampedEvolution undamped_evolution(double mu, double eta, double omega_bar, double u0, double v0);
+
+// Impacts that impact_sequence computes at xi = 0 before handing over to contact: the first
+// n with X^n u0 < u_min, n = floor(ln(u_min / u0) / ln X) + 1 (1 if u0 X < u_min already).
+// Requires eta in (0, 1), u0 > 0, u_min > 0.
+long undamped_impacts_to_contact(double eta, double u0, double u_min);
+
 }  // namespace whirlbench
