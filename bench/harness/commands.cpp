@@ -49,8 +49,10 @@ int list_command() {
   for (const auto& e : harness::experiments()) {
     std::printf("%s\n  %s\n", e->name().c_str(), e->description().c_str());
     for (const auto& p : e->parameters()) {
-      std::printf("    %-18s default %s, quick %s%s%s  %s\n", p.name.c_str(),
-                  p.default_value.dump().c_str(), p.quick_value.dump().c_str(),
+      const std::string extended =
+          p.extended_value.is_null() ? "" : ", extended " + p.extended_value.dump();
+      std::printf("    %-18s default %s, quick %s%s%s%s  %s\n", p.name.c_str(),
+                  p.default_value.dump().c_str(), p.quick_value.dump().c_str(), extended.c_str(),
                   p.unit.empty() || p.unit == "1" ? "" : " ", p.unit == "1" ? "" : p.unit.c_str(),
                   p.description.c_str());
     }
@@ -247,6 +249,9 @@ void register_harness_commands(CLI::App& app, Action& action) {
   run->add_option("--out", opts->out, "Output directory")->capture_default_str();
   run->add_option("--jobs,-j", opts->jobs, "Worker processes (default: number of cores)");
   run->add_flag("--quick", opts->quick, "The quick suite: shrunken grids (well under a minute)");
+  run->add_option("--suite", opts->suite,
+                  "Suite: default, quick (= --quick) or extended (the engine users' sweeps)")
+      ->capture_default_str();
   run->add_flag("--resume", opts->resume, "Skip cases already finished in --out");
   run->add_option("--shard", *shard, "Run slice K of N (K/N), deterministic; join with merge");
   run->add_option("--case", opts->only_cases, "Run only the case with this id (repeatable)");

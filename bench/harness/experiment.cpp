@@ -122,10 +122,46 @@ std::string names(const std::vector<ParamSpec>& specs) {
 
 }  // namespace
 
+Suite parse_suite(const std::string& name) {
+  if (name == "default") return Suite::standard;
+  if (name == "quick") return Suite::quick;
+  if (name == "extended") return Suite::extended;
+  throw InvalidParameter("suite", name, "one of: default, quick, extended");
+}
+
+std::string to_string(Suite suite) {
+  switch (suite) {
+    case Suite::standard:
+      return "default";
+    case Suite::quick:
+      return "quick";
+    case Suite::extended:
+      return "extended";
+  }
+  return "default";
+}
+
+const json& ParamSpec::value_in(Suite suite) const {
+  switch (suite) {
+    case Suite::quick:
+      return quick_value;
+    case Suite::extended:
+      return extended_value.is_null() ? default_value : extended_value;
+    case Suite::standard:
+      break;
+  }
+  return default_value;
+}
+
 json resolve_parameters(const std::string& table, const std::vector<ParamSpec>& specs,
                         const json& overrides, bool quick) {
+  return resolve_parameters(table, specs, overrides, quick ? Suite::quick : Suite::standard);
+}
+
+json resolve_parameters(const std::string& table, const std::vector<ParamSpec>& specs,
+                        const json& overrides, Suite suite) {
   json out = json::object();
-  for (const auto& p : specs) out[p.name] = quick ? p.quick_value : p.default_value;
+  for (const auto& p : specs) out[p.name] = p.value_in(suite);
   if (overrides.is_null()) return out;
   if (!overrides.is_object()) {
     throw InvalidParameter(table, overrides.dump(), "a table of parameters");

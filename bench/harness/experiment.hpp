@@ -75,13 +75,27 @@ struct CaseResult {
   json to_json() const;
 };
 
-// Declared parameters of an experiment, with defaults and the --quick values.
+// A suite selects one value of every declared parameter: the default suite (`whirlbench run`,
+// under 5 minutes on 2 cores), the quick suite (`--quick` or `--suite quick`: shrunken grids,
+// well under a minute) and the extended suite (`--suite extended`: the sweeps an engine user
+// tunes — solver iterations, shipped settings, the largest usable step, contact stiffness,
+// facet counts, a dense start grid — far longer than the default suite).
+enum class Suite { standard, quick, extended };
+// "default", "quick", "extended"; anything else throws InvalidParameter naming "suite".
+Suite parse_suite(const std::string& name);
+std::string to_string(Suite suite);  // "default", "quick", "extended"
+
+// Declared parameters of an experiment, with the value of each suite. An extended_value left
+// null means the extended suite takes the default value.
 struct ParamSpec {
   std::string name;
   json default_value;
   json quick_value;
   std::string unit;  // "1" for dimensionless
   std::string description;
+  json extended_value = nullptr;
+
+  const json& value_in(Suite suite) const;
 };
 
 struct ToleranceSpec {
@@ -130,8 +144,11 @@ const Experiment* find_experiment(const std::string& name);  // nullptr if unkno
 // scaled stiffness and radius ratio shared by every experiment.
 std::vector<ParamSpec> scene_parameters();
 
-// Parameter resolution: defaults (or quick values) overridden by a config object; unknown keys
-// and wrongly typed values throw InvalidParameter naming "<table>.<key>".
+// Parameter resolution: the suite's values overridden by a config object; unknown keys and
+// wrongly typed values throw InvalidParameter naming "<table>.<key>".
+json resolve_parameters(const std::string& table, const std::vector<ParamSpec>& specs,
+                        const json& overrides, Suite suite);
+// The same with quick = true for the quick suite, false for the default one.
 json resolve_parameters(const std::string& table, const std::vector<ParamSpec>& specs,
                         const json& overrides, bool quick);
 

@@ -407,6 +407,13 @@ void write_report(const fs::path& dir, const json& doc) {
         "whole suite runs in well under a minute. Run without --quick for the default grids."
         "</div>\n";
   }
+  if (run.value("suite", std::string()) == "extended") {
+    html +=
+        "<div class=\"banner\">This is the EXTENDED suite (--suite extended): the sweeps an "
+        "engine user tunes (solver iterations, shipped settings, the largest usable step, "
+        "contact stiffness, facet counts, a dense start grid) on top of the default grids."
+        "</div>\n";
+  }
   if (run.contains("shard") && run.value("shard", std::string("1/1")) != "1/1") {
     html += "<div class=\"banner\">This is shard " +
             html_escape(run.at("shard").get<std::string>()) +

@@ -330,12 +330,21 @@ std::vector<EngineChoice> resolve_engines(const engines::Registry& registry,
   return unique;
 }
 
+Suite run_suite(const RunOptions& o) {
+  const Suite suite = parse_suite(o.suite);
+  if (o.quick && suite != Suite::quick && o.suite != "default") {
+    throw InvalidParameter("suite", o.suite, "quick (or no --suite) together with --quick");
+  }
+  return o.quick ? Suite::quick : suite;
+}
+
 Plan make_plan(const engines::Registry& registry, const RunOptions& o) {
   Plan plan;
   plan.engines = resolve_engines(registry, o.engines);
+  const Suite suite = run_suite(o);
   const json cfg = load_config(o.config_file, o.sets);
   const json scene_params =
-      resolve_parameters("scene", scene_parameters(), cfg.value("scene", json()), o.quick);
+      resolve_parameters("scene", scene_parameters(), cfg.value("scene", json()), suite);
 
   std::vector<const Experiment*> selected;
   for (const auto& name : split_commas(o.experiments)) {
@@ -362,7 +371,7 @@ Plan make_plan(const engines::Registry& registry, const RunOptions& o) {
   std::vector<std::string> commands;
   for (const Experiment* e : ordered) {
     ExperimentPlan ep{
-        e, resolve_parameters(e->name(), e->parameters(), cfg.value(e->name(), json()), o.quick),
+        e, resolve_parameters(e->name(), e->parameters(), cfg.value(e->name(), json()), suite),
         scene_params};
     auto cs = e->cases(ep.params, scene_params, plan.engines);
     int order = 0;
@@ -373,7 +382,8 @@ Plan make_plan(const engines::Registry& registry, const RunOptions& o) {
       if (!seen.insert(id).second) continue;  // the same case twice (e.g. a repeated value)
       std::string cmd =
           "whirlbench run " + e->name() + " --engines " + shell_quote(c.engine.label());
-      if (o.quick) cmd += " --quick";
+      if (suite == Suite::quick) cmd += " --quick";
+      if (suite == Suite::extended) cmd += " --suite extended";
       if (!config_abs.empty()) cmd += " --config " + shell_quote(config_abs);
       for (const auto& s : o.sets) cmd += " --set " + shell_quote(s);
       cmd += " --case " + id + " --out whirlbench-case-" + id;
@@ -662,7 +672,8 @@ int run_command(const RunOptions& o) {
       {"command", o.command_line},
       {"jobs", jobs},
       {"shard", std::to_string(o.shard_k) + "/" + std::to_string(o.shard_n)},
-      {"quick", o.quick},
+      {"quick", run_suite(o) == Suite::quick},
+      {"suite", to_string(run_suite(o))},
       {"config_file", o.config_file},
       {"sets", o.sets},
       {"cases_planned", plan.cases.size()},

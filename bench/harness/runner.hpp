@@ -23,8 +23,9 @@ struct RunOptions {
   std::string config_file;               // TOML scenario file (SI)
   std::vector<std::string> sets;         // "table.key=value" overrides
   std::filesystem::path out = "results";
-  int jobs = 0;  // 0: number of cores
-  bool quick = false;
+  int jobs = 0;                   // 0: number of cores
+  bool quick = false;             // --quick: the same as suite = "quick"
+  std::string suite = "default";  // --suite: default, quick or extended (experiment.hpp Suite)
   bool resume = false;
   int shard_k = 1, shard_n = 1;
   std::vector<std::string> only_cases;  // --case ID: run only these cases
@@ -51,6 +52,9 @@ std::vector<EngineChoice> resolve_engines(const engines::Registry& registry,
                                           const std::vector<std::string>& specs);
 
 Plan make_plan(const engines::Registry& registry, const RunOptions& options);
+
+// The suite of a run: --quick or --suite (both only if they agree); throws InvalidParameter.
+Suite run_suite(const RunOptions& options);
 
 // `whirlbench run`: returns the exit status.
 int run_command(const RunOptions& options);

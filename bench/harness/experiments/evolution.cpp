@@ -56,6 +56,24 @@ std::string direction(const std::vector<double>& f) {
   return "mixed";
 }
 
+// -1.5 to 2.1 in steps of 0.15: 25 values.
+json dense_v0_values() {
+  json v = json::array();
+  for (int i = 0; i < 25; ++i) v.push_back(-1.5 + 0.15 * i);
+  return v;
+}
+
+bool contains(const std::vector<double>& axis, double x) {
+  return std::any_of(axis.begin(), axis.end(), [&](double a) { return same(a, x); });
+}
+
+double median(std::vector<double> v) {
+  if (v.empty()) return kNaN;
+  std::sort(v.begin(), v.end());
+  const std::size_t n = v.size();
+  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
 class Evolution final : public Experiment {
  public:
   std::string name() const override { return "evolution"; }
@@ -85,6 +103,18 @@ class Evolution final : public Experiment {
         {"trend_u0", json::array({0.3, 1.0}), json::array({0.5}), "1", "trend grid: u0"},
         {"trend_v0", json::array({-1.0, -0.5, 0.0, 0.5, 1.0, 1.5}), json::array({0.0}), "1",
          "trend grid: v0"},
+        // The dense start grid for the contact-damping trend (item "fraction of starts ending in
+        // rolling vs eta"): off in the default and quick suites (empty eta list), 12 x 25 = 300
+        // starts per (eta, xi) in the extended suite, at Fig 6's base mu and omegaB/omega.
+        {"dense_eta", json::array(), json::array(), "1",
+         "dense trend: eta values (empty: no dense grid)",
+         json::array({0.001, 0.003, 0.01, 0.03, 0.1, 0.3, 0.6})},
+        {"dense_xi", json::array({0.1}), json::array({0.1}), "1", "dense trend: xi values",
+         json::array({0.0, 0.1})},
+        {"dense_u0", json::array({0.5}), json::array({0.5}), "1", "dense trend: u0 values",
+         json::array({0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 0.8, 1.0, 1.25, 1.5, 1.75, 2.0})},
+        {"dense_v0", json::array({0.0}), json::array({0.0}), "1", "dense trend: v0 values",
+         dense_v0_values()},
         {"tau_max", 150.0, 80.0, "1/omegaB", "longest run (undecided beyond)"},
         {"hold", 20.0, 20.0, "1/omegaB", "rolling this long decides rolling precession"},
         {"orbit_sample_tau", 0.1, 0.1, "1/omegaB", "orbit sampling interval"},
@@ -129,6 +159,20 @@ class Evolution final : public Experiment {
     for (double u : pr.at("map_u0").get<std::vector<double>>()) {
       for (double v : pr.at("map_v0").get<std::vector<double>>())
         starts.emplace_back(base, u, v, false);
+    }
+    // The dense grid (a start that is also on another grid is the same case: run once).
+    for (double xi : pr.at("dense_xi").get<std::vector<double>>()) {
+      require_in_range("evolution.dense_xi", xi, 0.0, 1.0, true, false);
+      for (double eta : pr.at("dense_eta").get<std::vector<double>>()) {
+        require_in_range("evolution.dense_eta", eta, 0.0, 1.0, false, false);
+        Combo c = base;
+        c.eta = eta;
+        c.xi = xi;
+        for (double u : pr.at("dense_u0").get<std::vector<double>>()) {
+          for (double v : pr.at("dense_v0").get<std::vector<double>>())
+            starts.emplace_back(c, u, v, false);
+        }
+      }
     }
     std::vector<Case> out;
     for (const auto& [cb, u0, v0, orbit] : starts) {
@@ -218,9 +262,16 @@ class Evolution final : public Experiment {
                          {"reason_reference_integrator", ref.reason},
                          {"outcome_impact_map", mo},
                          {"impacts_impact_map", rigid.impacts},
+                         {"impact_map_handed_over", rigid.Omega_bar_0.has_value()},
                          {"omega_bar", p.omega_bar},
                          {"kappa", p.kappa}};
       const bool decided = out != Outcome::undecided && ref.outcome != Outcome::undecided;
+      if (p.xi == 0.0) {
+        // The closed form of the rigid map at xi = 0 (impact_map.hpp undamped_evolution).
+        const UndampedEvolution cf = undamped_evolution(p.mu, p.eta, p.omega_bar, u0, v0);
+        r.reference["outcome_closed_form_xi0"] = to_string(cf.outcome);
+        r.reference["friction_sum_closed_form_xi0"] = number(cf.friction_sum);
+      }
       r.errors = json{{"primary", eo == ro ? 0.0 : 1.0},
                       {"outcome_agrees_with_reference", eo == ro},
                       {"outcome_agrees_with_impact_map", eo == mo},
@@ -346,7 +397,85 @@ class Evolution final : public Experiment {
                           {"agree_with_reference", agree},
                           {"reference_agrees_with_impact_map", agree_map}});
     }
-    return json{{"trends", trends}, {"maps", maps}};
+    // The dense trend: fraction of the dense grid's starts ending in rolling, against eta, for
+    // each xi of dense_xi (mu and omegaB/omega at the base), and the median number of impacts
+    // before contact (rigid map: impacts until u+ < u_min; reference integrator: contacts of the
+    // starts that end in rolling).
+    const auto de = pr.at("dense_eta").get<std::vector<double>>();
+    const auto dx = pr.at("dense_xi").get<std::vector<double>>();
+    const auto du = pr.at("dense_u0").get<std::vector<double>>();
+    const auto dv = pr.at("dense_v0").get<std::vector<double>>();
+    std::vector<double> etas = de;
+    std::sort(etas.begin(), etas.end());
+    etas.erase(std::unique(etas.begin(), etas.end()), etas.end());
+    json dense = json::array();
+    for (double xi : dx) {
+      auto on_dense = [&](const json& p, double eta) {
+        if (p.at("orbit").get<bool>()) return false;
+        const Combo c = combo_of(p);
+        return same(c.mu, base.mu) && same(c.wr, base.wr) && same(c.xi, xi) && same(c.eta, eta) &&
+               contains(du, p.at("u0").get<double>()) && contains(dv, p.at("v0").get<double>());
+      };
+      auto source = [&](const std::string& engine, const char* where, const char* field,
+                        const std::string& label) {
+        json f = json::array(), n_json = json::array();
+        std::vector<double> fv;
+        for (double eta : etas) {
+          int n = 0, prec = 0;
+          for (const auto& r : records) {
+            if (engine_label(r) != engine || !on_dense(r.at("case").at("params"), eta)) continue;
+            if (!r.at(where).contains(field)) continue;
+            ++n;
+            prec += r.at(where).value(field, std::string()) == "rolling_precession";
+          }
+          const double x = n ? static_cast<double>(prec) / n : kNaN;
+          f.push_back(number(x));
+          n_json.push_back(n);
+          fv.push_back(x);
+        }
+        return json{{"source", label},
+                    {"precession_fraction", f},
+                    {"starts", n_json},
+                    {"direction", direction(fv)}};
+      };
+      json sources = json::array();
+      for (const auto& e : engines) sources.push_back(source(e, "measured", "outcome", e));
+      json impacts_map = json::array(), contacts_ref = json::array();
+      if (!yard_engine.empty()) {
+        sources.push_back(source(yard_engine, "reference", "outcome_reference_integrator",
+                                 "reference integrator"));
+        sources.push_back(
+            source(yard_engine, "reference", "outcome_impact_map", "impact map (rigid)"));
+        if (xi == 0.0) {
+          sources.push_back(source(yard_engine, "reference", "outcome_closed_form_xi0",
+                                   "closed form (xi = 0, rigid)"));
+        }
+        for (double eta : etas) {
+          std::vector<double> im, cr;
+          for (const auto& r : records) {
+            if (engine_label(r) != yard_engine || !on_dense(r.at("case").at("params"), eta))
+              continue;
+            const auto& ref = r.at("reference");
+            if (ref.value("impact_map_handed_over", false))
+              im.push_back(number_at(ref, "impacts_impact_map"));
+            if (ref.value("outcome_reference_integrator", std::string()) == "rolling_precession")
+              cr.push_back(number_at(ref, "contacts_reference_integrator"));
+          }
+          impacts_map.push_back(number(median(im)));
+          contacts_ref.push_back(number(median(cr)));
+        }
+      }
+      if (etas.empty()) continue;
+      dense.push_back(json{{"xi", xi},
+                           {"mu", base.mu},
+                           {"omegaB_over_omega", base.wr},
+                           {"eta", etas},
+                           {"grid_states", du.size() * dv.size()},
+                           {"sources", sources},
+                           {"median_impacts_to_contact_impact_map", impacts_map},
+                           {"median_contacts_to_rolling_reference_integrator", contacts_ref}});
+    }
+    return json{{"trends", trends}, {"maps", maps}, {"dense_trends", dense}};
   }
 
   void report(ReportBuilder& out, const json& doc,
@@ -568,6 +697,40 @@ class Evolution final : public Experiment {
     tp.script = script;
     out.plot(tp);
     out.table({"parameter", "source", "precession fraction over the values", "trend"}, t);
+
+    // The dense trend against eta (extended suite).
+    const auto& summary = doc.at("summary");
+    if (summary.contains("dense_trends") && !summary.at("dense_trends").empty()) {
+      std::vector<std::vector<std::string>> dt;
+      for (const auto& d : summary.at("dense_trends")) {
+        std::string etas;
+        for (const auto& e : d.at("eta"))
+          etas += (etas.empty() ? "" : ", ") + fmt_g(e.get<double>());
+        auto list = [](const json& a) {
+          std::string x;
+          for (const auto& f : a)
+            x += (x.empty() ? "" : ", ") + fmt_g(f.is_number() ? f.get<double>() : kNaN, 3);
+          return x;
+        };
+        for (const auto& src : d.at("sources")) {
+          dt.push_back({fmt_g(d.at("xi").get<double>()), etas, src.at("source").get<std::string>(),
+                        list(src.at("precession_fraction")),
+                        src.at("direction").get<std::string>()});
+        }
+        dt.push_back({fmt_g(d.at("xi").get<double>()), etas,
+                      "median impacts to contact (rigid map)",
+                      list(d.at("median_impacts_to_contact_impact_map")), ""});
+        dt.push_back({fmt_g(d.at("xi").get<double>()), etas,
+                      "median contacts to rolling (reference integrator)",
+                      list(d.at("median_contacts_to_rolling_reference_integrator")), ""});
+      }
+      out.text(
+          "Dense start grid (" +
+          std::to_string(summary.at("dense_trends").front().at("grid_states").get<int>()) +
+          " starts (u0, v0) per eta and xi, mu and omegaB/omega at Fig 6's base): the fraction "
+          "of starts that end in rolling precession against the contact damping eta.");
+      out.table({"xi", "eta", "source", "precession fraction over eta", "trend"}, dt);
+    }
   }
 };
 
