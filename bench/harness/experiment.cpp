@@ -201,4 +201,57 @@ json resolve_parameters(const std::string& table, const std::vector<ParamSpec>& 
   return out;
 }
 
+ParamSpec sweep_parameter(const std::string& name, const json& extended) {
+  const std::string what = name == "kappa"               ? "contact stiffness kappa"
+                           : name == "solver_iterations" ? "constraint-solver iterations"
+                                                         : "facets of the faceted bore";
+  ParamSpec p{name, json::array(), json::array(), "1",
+              "sweep of the scene's " + what + " (empty: the scene's value)"};
+  p.extended_value = extended;
+  return p;
+}
+
+std::vector<SceneSweep> scene_sweep(const std::string& experiment, const json& scene_params,
+                                    const json& params) {
+  // One parameter at a time, the others at the scene's value: the base, then each swept value
+  // (a value equal to the scene's is the base itself and is not repeated).
+  std::vector<SceneSweep> out{SceneSweep{scene_params, json::object(), ""}};
+  for (const char* key : {"kappa", "solver_iterations", "facets"}) {
+    if (!params.contains(key)) continue;
+    const json& values = params.at(key);
+    if (!values.is_array()) continue;
+    const std::string k = key, where = experiment + "." + k;
+    for (const auto& v : values) {
+      SceneSweep s{scene_params, json::object(), ""};
+      const double d = v.get<double>();
+      if (k == "kappa") {
+        require_positive(where.c_str(), d);
+        if (d == scene_params.at(k).get<double>()) continue;
+        s.scene_params[k] = d;
+        s.label = " kappa=" + fmt_g(d);
+      } else {
+        const double lo = k == "facets" ? 3.0 : 1.0;
+        if (d != std::floor(d) || d < lo || d > 1e6) {
+          throw InvalidParameter(where, d, "integers in [" + fmt_g(lo) + ", 1e6]");
+        }
+        if (static_cast<int>(d) == scene_params.at(k).get<int>()) continue;
+        s.scene_params[k] = static_cast<int>(d);
+        s.label = (k == "facets" ? " facets=" : " iter=") + std::to_string(static_cast<int>(d));
+      }
+      s.swept[k] = s.scene_params[k];
+      out.push_back(std::move(s));
+    }
+  }
+  return out;
+}
+
+std::string sweep_suffix(const json& params) {
+  std::string out;
+  if (params.contains("kappa")) out += " kappa=" + fmt_g(params.at("kappa").get<double>());
+  if (params.contains("solver_iterations"))
+    out += " iter=" + std::to_string(params.at("solver_iterations").get<int>());
+  if (params.contains("facets")) out += " facets=" + std::to_string(params.at("facets").get<int>());
+  return out;
+}
+
 }  // namespace whirlbench::harness

@@ -152,6 +152,25 @@ json resolve_parameters(const std::string& table, const std::vector<ParamSpec>& 
 json resolve_parameters(const std::string& table, const std::vector<ParamSpec>& specs,
                         const json& overrides, bool quick);
 
+// Sweeps of the common scene parameters inside an experiment (the extended suite's stiffness,
+// solver-iteration and facet sweeps). An experiment declares any of "kappa",
+// "solver_iterations" and "facets" as an array parameter (sweep_parameter below); an empty array
+// keeps the scene's value. scene_sweep returns the base (the scene's values) and one set per
+// swept value, one parameter at a time (the others at the scene's values), each with "swept":
+// the swept value ({} for the base), merged into the case's params (so that the default suite's
+// case ids do not change).
+struct SceneSweep {
+  json scene_params;            // the scene table with the swept values in place
+  json swept = json::object();  // {"kappa": ...}, {"solver_iterations": ...} or {"facets": ...}
+  std::string label;            // " kappa=1e+05", " iter=10", " facets=256"; "" for the base
+};
+std::vector<SceneSweep> scene_sweep(const std::string& experiment, const json& scene_params,
+                                    const json& params);
+// " kappa=1e+05", " iter=10", " facets=256" from a case's params ("" for the base).
+std::string sweep_suffix(const json& params);
+// The ParamSpec of a sweep: empty in the default and quick suites, `extended` in the extended one.
+ParamSpec sweep_parameter(const std::string& name, const json& extended);
+
 // One factory per experiments/<name>.cpp (explicit, so a static library keeps them all).
 std::unique_ptr<Experiment> make_restitution_experiment();
 std::unique_ptr<Experiment> make_sticking_experiment();

@@ -44,6 +44,7 @@
 #include <stdexcept>
 
 #include "whirlbench/core/errors.hpp"
+#include "whirlbench/core/impact_law.hpp"
 
 namespace whirlbench::engines::bullet {
 
@@ -117,7 +118,7 @@ EngineInfo BulletEngine::info() const {
   info.name = std::string(kEngineName);
   info.version = bullet_version();
   info.precision = std::string(kPrecision);
-  info.variants = {std::string(kVariant)};
+  info.variants = {std::string(kVariant), std::string(kShippedVariant)};
   info.limitations = {
       "the spin is imposed: the disk has infinite rotational inertia and its angular velocity is "
       "reset to the scene's spin before every step",
@@ -147,9 +148,11 @@ void BulletEngine::reset(const Scene& scene, const EngineSettings& settings) {
   if (settings.solver_iterations < 1) {
     throw InvalidParameter("solver_iterations", settings.solver_iterations, "[1, inf)");
   }
-  if (!settings.variant.empty() && settings.variant != kVariant) {
-    throw InvalidParameter("variant", settings.variant,
-                           "\"\" or \"" + std::string(kVariant) + "\"");
+  if (!settings.variant.empty() && settings.variant != kVariant &&
+      settings.variant != kShippedVariant) {
+    throw InvalidParameter(
+        "variant", settings.variant,
+        "\"\", \"" + std::string(kVariant) + "\" or \"" + std::string(kShippedVariant) + "\"");
   }
   if (settings.bore == BoreKind::faceted && settings.facets < 3) {
     throw InvalidParameter("facets", settings.facets, "[3, inf)");
@@ -241,6 +244,23 @@ void BulletEngine::reset(const Scene& scene, const EngineSettings& settings) {
   ns->bore->setContactStiffnessAndDamping(BT_LARGE_FLOAT, 0);  // without it: damping 0.1 added
   ns->bore->setContactProcessingThreshold(0);
 
+  // ---- Variant "shipped" (kShippedVariant): back to Bullet's defaults, the scene's friction and
+  // restitution X(eta) (eq 7) in Bullet's own parameters. ----
+  const bool shipped = settings.variant == kShippedVariant;
+  if (shipped) {
+    const btContactSolverInfo defaults;
+    si.m_splitImpulse = defaults.m_splitImpulse;
+    si.m_solverMode = defaults.m_solverMode;
+    for (btRigidBody* b : {ns->disk.get(), ns->bore.get()}) {
+      b->setCollisionFlags(b->getCollisionFlags() &
+                           ~btCollisionObject::CF_HAS_CONTACT_STIFFNESS_DAMPING);
+      b->setContactProcessingThreshold(BT_LARGE_FLOAT);  // btCollisionObject's default
+    }
+    disk.setRestitution(to_bt(restitution_coefficient(scene.contact_damping)));
+    ns->bore->setRestitution(1);  // combined by product: X * 1
+  }
+  // ---- end of variant "shipped" ----
+
   ns->world->addRigidBody(ns->bore.get());
   ns->world->addRigidBody(ns->disk.get());
 
@@ -250,6 +270,7 @@ void BulletEngine::reset(const Scene& scene, const EngineSettings& settings) {
   h_ = h;
   steps_ = 0;
   spring_damper_ = sd;
+  shipped_ = shipped;
 
   // The sample at reset. Bullet has applied no force yet, but after every step each point's force
   // obeys f = K' delta1 + c' d(delta1)/dt at the step's end state (see the top of this file). The
@@ -338,6 +359,29 @@ void BulletEngine::reset(const Scene& scene, const EngineSettings& settings) {
   } else {
     used_["bore_collider"] = "custom btActivatingCollisionAlgorithm, one point on the disk surface";
   }
+  if (shipped_) {  // variant "shipped": what differs from the tuned settings above
+    used_["variant"] = std::string(kShippedVariant);
+    used_["mapping"] = "not used: rigid contact (Bullet's defaults)";
+    for (const char* k : {"contact_stiffness_disk", "contact_damping_disk",
+                          "contact_stiffness_wall", "contact_damping_wall",
+                          "contact_stiffness_combined", "contact_damping_combined", "erp", "cfm"}) {
+      used_.erase(k);
+    }
+    used_["contact_model"] = "rigid: no contact stiffness or damping set";
+    used_["erp"] = format(static_cast<double>(si.m_erp)) + " (Bullet default)";
+    used_["erp2"] = format(static_cast<double>(si.m_erp2)) + " (Bullet default)";
+    used_["global_cfm"] = format(static_cast<double>(si.m_globalCfm)) + " (Bullet default)";
+    used_["split_impulse"] = "on (Bullet default), penetration threshold " +
+                             format(static_cast<double>(si.m_splitImpulsePenetrationThreshold)) +
+                             " m, turn erp " +
+                             format(static_cast<double>(si.m_splitImpulseTurnErp));
+    used_["solver_mode"] = format(si.m_solverMode) + " (Bullet default)";
+    used_["contact_processing_threshold"] =
+        format(static_cast<double>(BT_LARGE_FLOAT)) + " (Bullet default: speculative contacts on)";
+    used_["restitution"] = format(static_cast<double>(disk.getRestitution())) +
+                           " (X(eta), eq 7) x wall 1, velocity threshold " +
+                           format(static_cast<double>(si.m_restitutionVelocityThreshold)) + " m/s";
+  }
 }
 
 void BulletEngine::step() {
@@ -381,6 +425,8 @@ Sample BulletEngine::observe() const {
   double impulse_normal = 0.0, impulse_theta = 0.0;
   int points = 0;
   for_each_solved_point(*native_, [&](const btManifoldPoint& pt, double sign) {
+    // Variant "shipped": a speculative point ahead of the wall that took no impulse is no contact.
+    if (shipped_ && pt.getDistance() > 0 && pt.getAppliedImpulse() <= 0) return;
     ++points;
     impulse_normal += pt.getAppliedImpulse();
     // +theta at the point on the disk (the frame in which the solver set up the rows).

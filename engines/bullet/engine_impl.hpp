@@ -47,6 +47,12 @@ inline constexpr std::string_view kEngineName = "bullet-float32";
 inline constexpr std::string_view kPrecision = "float32";
 #endif
 inline constexpr std::string_view kVariant = "sequential_impulse";
+// Variant "shipped": Bullet as its users get it. The scene's friction and the restitution
+// coefficient X(eta) of eq 7 go into Bullet's own friction and restitution, and everything else
+// keeps Bullet's defaults: no contact stiffness or damping (a rigid contact with the solver's
+// ERP/ERP2 and global CFM), split impulse on, speculative contacts on (contact processing
+// threshold BT_LARGE_FLOAT). The contact mapping setting does not apply to it.
+inline constexpr std::string_view kShippedVariant = "shipped";
 
 // The disk's thickness in units of r (dimensionless). It matters only to the faceted wall, whose
 // facets are kWallHeightFactor times taller than the disk and centred on the disk's plane.
@@ -117,7 +123,8 @@ class BulletEngine final : public Engine {
   std::unique_ptr<NativeScene> native_;
   Scene scene_{};
   EngineSettings settings_{};
-  double h_ = 0.0;  // s
+  double h_ = 0.0;        // s
+  bool shipped_ = false;  // variant kShippedVariant
   long long steps_ = 0;
   SpringDamper spring_damper_{};       // (K', c') handed to Bullet
   int initial_points_ = 0;             // the sample at reset: contact points found there

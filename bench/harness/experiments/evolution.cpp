@@ -109,8 +109,7 @@ class Evolution final : public Experiment {
         {"dense_eta", json::array(), json::array(), "1",
          "dense trend: eta values (empty: no dense grid)",
          json::array({0.001, 0.003, 0.01, 0.03, 0.1, 0.3, 0.6})},
-        {"dense_xi", json::array({0.1}), json::array({0.1}), "1", "dense trend: xi values",
-         json::array({0.0, 0.1})},
+        {"dense_xi", json::array({0.1}), json::array({0.1}), "1", "dense trend: xi values"},
         {"dense_u0", json::array({0.5}), json::array({0.5}), "1", "dense trend: u0 values",
          json::array({0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 0.8, 1.0, 1.25, 1.5, 1.75, 2.0})},
         {"dense_v0", json::array({0.0}), json::array({0.0}), "1", "dense trend: v0 values",
@@ -475,7 +474,49 @@ class Evolution final : public Experiment {
                            {"median_impacts_to_contact_impact_map", impacts_map},
                            {"median_contacts_to_rolling_reference_integrator", contacts_ref}});
     }
-    return json{{"trends", trends}, {"maps", maps}, {"dense_trends", dense}};
+    // The same dense grid at xi = 0 in closed form (impact_map.hpp undamped_evolution: rolling
+    // iff omega_bar > 1 and v0 + mu (1 + X) u0 / (1 - X) > 1 / omega_bar), with the impacts
+    // before contact (undamped_impacts_to_contact at the impact map's u_min), without runs.
+    json closed = json::object();
+    double omega_bar = kNaN;
+    for (const auto& r : records) {
+      if (same(combo_of(r.at("case").at("params")).wr, base.wr)) {
+        omega_bar = number_at(r.at("reference"), "omega_bar");
+        break;
+      }
+    }
+    if (!etas.empty() && std::isfinite(omega_bar)) {
+      json f = json::array(), im = json::array();
+      std::vector<double> fv;
+      for (double eta : etas) {
+        int n = 0, prec = 0;
+        std::vector<double> impacts;
+        for (double u : du) {
+          for (double v : dv) {
+            ++n;
+            prec += undamped_evolution(base.mu, eta, omega_bar, u, v).outcome ==
+                    Outcome::rolling_precession;
+            impacts.push_back(
+                static_cast<double>(undamped_impacts_to_contact(eta, u, SequenceOptions{}.u_min)));
+          }
+        }
+        fv.push_back(static_cast<double>(prec) / n);
+        f.push_back(fv.back());
+        im.push_back(median(impacts));
+      }
+      closed = json{{"xi", 0.0},
+                    {"mu", base.mu},
+                    {"omega_bar", omega_bar},
+                    {"eta", etas},
+                    {"grid_states", du.size() * dv.size()},
+                    {"precession_fraction", f},
+                    {"direction", direction(fv)},
+                    {"median_impacts_to_contact", im}};
+    }
+    return json{{"trends", trends},
+                {"maps", maps},
+                {"dense_trends", dense},
+                {"dense_closed_form_xi0", closed}};
   }
 
   void report(ReportBuilder& out, const json& doc,
@@ -729,6 +770,19 @@ class Evolution final : public Experiment {
           std::to_string(summary.at("dense_trends").front().at("grid_states").get<int>()) +
           " starts (u0, v0) per eta and xi, mu and omegaB/omega at Fig 6's base): the fraction "
           "of starts that end in rolling precession against the contact damping eta.");
+      const auto& cf = summary.value("dense_closed_form_xi0", json::object());
+      if (cf.contains("precession_fraction")) {
+        std::string etas, fr, im;
+        for (const auto& e : cf.at("eta"))
+          etas += (etas.empty() ? "" : ", ") + fmt_g(e.get<double>());
+        for (const auto& x : cf.at("precession_fraction"))
+          fr += (fr.empty() ? "" : ", ") + fmt_g(x.get<double>(), 3);
+        for (const auto& x : cf.at("median_impacts_to_contact"))
+          im += (im.empty() ? "" : ", ") + fmt_g(x.get<double>(), 5);
+        dt.push_back(
+            {"0", etas, "closed form (rigid, no run)", fr, cf.at("direction").get<std::string>()});
+        dt.push_back({"0", etas, "median impacts to contact (closed form)", im, ""});
+      }
       out.table({"xi", "eta", "source", "precession fraction over eta", "trend"}, dt);
     }
   }

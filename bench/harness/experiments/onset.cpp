@@ -135,6 +135,13 @@ class Onset final : public Experiment {
         {"h_over_T", json::array({0.02}), json::array({0.02}), "1", "time steps / T"},
         {"mappings", json::array({"matched"}), json::array({"matched"}), "", "contact mappings"},
         {"bores", json::array({"exact"}), json::array({"exact"}), "", "bore representations"},
+        sweep_parameter("kappa", json::array({1e3, 1e4, 1e5, 1e6})),
+        sweep_parameter("solver_iterations", json::array({5, 10, 20, 50, 100})),
+        // The faceted-bore check: a rolling start kept at 1.05 and lost at 0.95 of eq 20's
+        // omega_bar_lim, for each facet count (on every mapping and h of the grid).
+        sweep_parameter("facets", json::array({64, 256, 1024})),
+        {"facet_check_mu", 0.2, 0.2, "1", "faceted-bore check: friction"},
+        {"facet_check_xi", 0.1, 0.1, "1", "faceted-bore check: bending damping"},
     };
   }
   std::vector<ToleranceSpec> tolerances() const override {
@@ -158,6 +165,9 @@ class Onset final : public Experiment {
     const double factor = pr.at("sliding_spin_factor").get<double>();
     require_in_range("onset.sliding_spin_factor", factor, 1.0 + bracket, 100.0, false, true);
     std::vector<Case> out;
+    json bisection_params = pr;
+    bisection_params.erase("facets");  // facet counts go to the faceted-bore check below
+    const auto sweeps = scene_sweep(name(), sp, bisection_params);
     for (const auto& start : pr.at("starts").get<std::vector<std::string>>()) {
       if (start != "rolling" && start != "sliding") {
         throw InvalidParameter("onset.starts", start, "rolling, sliding");
@@ -179,29 +189,75 @@ class Onset final : public Experiment {
                                 : pr.at("mappings").get<std::vector<std::string>>();
             const auto bs = ref ? std::vector<std::string>{"exact"}
                                 : pr.at("bores").get<std::vector<std::string>>();
-            for (const auto& m : ms) {
-              for (const auto& b : bs) {
-                for (double h : pr.at("h_over_T").get<std::vector<double>>()) {
-                  Case c;
-                  c.experiment = name();
-                  c.engine = e;
-                  c.scene = make_scene(sp, mu, pr.at("eta").get<double>(), xi, omega_bar);
-                  c.settings = make_settings(sp, c.scene, h, m, b, e.variant);
-                  c.params = json{{"start", start},
-                                  {"mu", mu},
-                                  {"xi", xi},
-                                  {"omega_bar_lim_eq20", lim},
-                                  {"bracket", bracket},
-                                  {"iterations", it},
-                                  {"reference_iterations", rit},
-                                  {"hold_tau", hold},
-                                  {"h_over_T", h}};
-                  c.label = start + " mu=" + fmt_g(mu) + " xi=" + fmt_g(xi) +
-                            " h=" + step_label(h) + (ref ? "" : " " + m + "/" + b);
-                  out.push_back(std::move(c));
+            for (const auto& sw : sweeps) {
+              // The reference engine has no solver iterations.
+              if (ref && sw.swept.contains("solver_iterations")) continue;
+              for (const auto& m : ms) {
+                for (const auto& b : bs) {
+                  for (double h : pr.at("h_over_T").get<std::vector<double>>()) {
+                    Case c;
+                    c.experiment = name();
+                    c.engine = e;
+                    c.scene =
+                        make_scene(sw.scene_params, mu, pr.at("eta").get<double>(), xi, omega_bar);
+                    c.settings = make_settings(sw.scene_params, c.scene, h, m, b, e.variant);
+                    c.params = json{{"start", start},
+                                    {"mu", mu},
+                                    {"xi", xi},
+                                    {"omega_bar_lim_eq20", lim},
+                                    {"bracket", bracket},
+                                    {"iterations", it},
+                                    {"reference_iterations", rit},
+                                    {"hold_tau", hold},
+                                    {"h_over_T", h}};
+                    c.params.update(sw.swept);
+                    c.label = start + " mu=" + fmt_g(mu) + " xi=" + fmt_g(xi) +
+                              " h=" + step_label(h) + (ref ? "" : " " + m + "/" + b) + sw.label;
+                    out.push_back(std::move(c));
+                  }
                 }
               }
             }
+          }
+        }
+      }
+    }
+    // The faceted-bore check (extended suite): two trials per facet count.
+    const double fmu = pr.at("facet_check_mu").get<double>();
+    const double fxi = pr.at("facet_check_xi").get<double>();
+    require_positive("onset.facet_check_mu", fmu);
+    require_in_range("onset.facet_check_xi", fxi, 0.0, 1.0, true, false);
+    const double flim = *precession_limit(fmu, fxi);
+    const double fbeta = std::sqrt(1.0 + (fxi / fmu) * (fxi / fmu));
+    // A trial 5 % from the threshold escapes in about (ln(1/0.05) + 3) / (2 mu beta).
+    const double fhold =
+        std::min(pr.at("tau_cap").get<double>(),
+                 std::max(2.0 * kKeepTau, (std::log(20.0) + 3.0) / (2.0 * fmu * fbeta)));
+    json facet_only = json::object();
+    facet_only["facets"] = pr.at("facets");
+    for (const auto& sw : scene_sweep(name(), sp, facet_only)) {
+      if (!sw.swept.contains("facets")) continue;
+      for (const auto& e : engines) {
+        if (e.name == "reference") continue;  // the reference engine has no faceted bore
+        for (const auto& m : pr.at("mappings").get<std::vector<std::string>>()) {
+          for (double h : pr.at("h_over_T").get<std::vector<double>>()) {
+            Case c;
+            c.experiment = name();
+            c.engine = e;
+            c.scene = make_scene(sw.scene_params, fmu, pr.at("eta").get<double>(), fxi, flim);
+            c.settings = make_settings(sw.scene_params, c.scene, h, m, "faceted", e.variant);
+            c.params = json{{"check", "faceted_onset"},
+                            {"start", "rolling"},
+                            {"mu", fmu},
+                            {"xi", fxi},
+                            {"omega_bar_lim_eq20", flim},
+                            {"factors", json::array({0.95, 1.05})},
+                            {"hold_tau", fhold},
+                            {"h_over_T", h}};
+            c.params.update(sw.swept);
+            c.label = "faceted check mu=" + fmt_g(fmu) + " xi=" + fmt_g(fxi) +
+                      " h=" + step_label(h) + " " + m + "/faceted" + sw.label;
+            out.push_back(std::move(c));
           }
         }
       }
@@ -290,7 +346,49 @@ class Onset final : public Experiment {
     return t;
   }
 
+  // The faceted-bore check: rolling starts at 0.95 and 1.05 of eq 20's limit, engine and
+  // reference integrator (exact wall); expected: lost at 0.95, kept at 1.05.
+  CaseResult run_facet_check(const Case& c, RunContext& ctx) const {
+    CaseResult r;
+    const auto& pr = c.params;
+    const double lim = pr.at("omega_bar_lim_eq20").get<double>();
+    const double hold = pr.at("hold_tau").get<double>();
+    Bisection b;  // carries health and settings_used
+    json measured = json::object(), reference = json::object();
+    int wrong = 0, wrong_ref = 0;
+    for (const auto& f : pr.at("factors")) {
+      const double factor = f.get<double>(), w = factor * lim;
+      const Trial t = engine_trial(c, ctx, w, w, hold, b);
+      const Trial rt = reference_trial(c, w, w, hold);
+      const bool expected = factor > 1.0;
+      const std::string k = "kept_at_" + fmt_g(factor);
+      measured[k] = t.kept;
+      measured[k + "_decided_by"] = t.decided_by;
+      reference[k] = rt.kept;
+      if (!b.unhealthy()) wrong += t.kept != expected;
+      wrong_ref += rt.kept != expected;
+      if (b.unhealthy()) break;
+    }
+    r.health = b.health;
+    r.settings_used = b.settings_used;
+    measured["facets"] = c.settings.facets;
+    r.measured = measured;
+    reference["threshold_eq20"] = lim;
+    reference["kappa"] = c.scene.kappa();
+    r.reference = reference;
+    r.errors = json{{"primary", wrong}, {"wrong_outcomes", wrong}, {"reference_wrong", wrong_ref}};
+    r.checks.push_back({"faceted_onset", static_cast<double>(wrong), 0.0, "trials",
+                        "a rolling start is kept at 1.05 and lost at 0.95 of eq 20's limit on the "
+                        "faceted bore (the reference integrator, exact wall, does both)",
+                        true});
+    r.finalise();
+    return r;
+  }
+
   CaseResult run(const Case& c, RunContext& ctx) const override {
+    if (c.params.value("check", std::string()) == "faceted_onset") {
+      return guarded([&] { return run_facet_check(c, ctx); });
+    }
     return guarded([&] {
       CaseResult r;
       const auto& pr = c.params;
@@ -360,12 +458,24 @@ class Onset final : public Experiment {
   }
 
   json summarise(const json&, const std::vector<json>& records) const override {
-    json rows = json::array();
+    json rows = json::array(), faceted = json::array();
     for (const auto& r : records) {
       const auto& pr = r.at("case").at("params");
+      if (pr.value("check", std::string()) == "faceted_onset") {
+        faceted.push_back(
+            json{{"engine", engine_label(r)},
+                 {"setting", setting_label(r)},
+                 {"facets", pr.at("facets")},
+                 {"h_over_T", pr.at("h_over_T")},
+                 {"status", r.at("status")},
+                 {"kept_at_1.05", r.at("measured").value("kept_at_1.05", json(nullptr))},
+                 {"kept_at_0.95", r.at("measured").value("kept_at_0.95", json(nullptr))},
+                 {"reason", r.value("reason", std::string())}});
+        continue;
+      }
       rows.push_back(
           json{{"engine", engine_label(r)},
-               {"setting", setting_label(r)},
+               {"setting", setting_label(r) + sweep_suffix(pr)},
                {"start", pr.at("start")},
                {"mu", pr.at("mu")},
                {"xi", pr.at("xi")},
@@ -381,7 +491,7 @@ class Onset final : public Experiment {
                {"finite_kappa",
                 r.at("reference").value("threshold_finite_kappa_rolling", json(nullptr))}});
     }
-    return json{{"thresholds", rows}};
+    return json{{"thresholds", rows}, {"faceted_onset", faceted}};
   }
 
   void report(ReportBuilder& out, const json& doc, const std::vector<json>&) const override {
@@ -479,6 +589,23 @@ class Onset final : public Experiment {
     out.table({"engine", "mapping/bore", "start", "mu", "xi", "eq 20", "finite kappa (rolling)",
                "reference bracket", "engine bracket", "status"},
               table);
+    const auto& summary = doc.at("summary");
+    if (summary.contains("faceted_onset") && !summary.at("faceted_onset").empty()) {
+      std::vector<std::vector<std::string>> ft;
+      auto yn = [](const json& v) {
+        return v.is_boolean() ? std::string(v.get<bool>() ? "kept" : "lost") : std::string("-");
+      };
+      for (const auto& r : summary.at("faceted_onset")) {
+        ft.push_back({r.at("engine").get<std::string>(), r.at("setting").get<std::string>(),
+                      std::to_string(r.at("facets").get<int>()),
+                      step_label(r.at("h_over_T").get<double>()), yn(r.at("kept_at_0.95")),
+                      yn(r.at("kept_at_1.05")), r.at("status").get<std::string>()});
+      }
+      out.text(
+          "Onset on the faceted bore: a rolling start at 0.95 and at 1.05 of eq 20's limit "
+          "(expected: lost, kept).");
+      out.table({"engine", "mapping/bore", "facets", "h", "at 0.95", "at 1.05", "status"}, ft);
+    }
   }
 };
 

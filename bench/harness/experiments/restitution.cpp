@@ -21,6 +21,11 @@ namespace {
 // 0.5 %: the acceptance level of the matched mapping at h <= T/50 (engine plugins' suite); it is
 // applied to every setting so the summary shows which settings reach it.
 constexpr double kRestitutionTolerance = 0.005;
+// The largest usable step (extended suite): the largest h of the grid up to which every case of
+// an engine and setting is healthy and within 10 % of the reference integrator's restitution,
+// the level at which a restitution error changes the impact sequence visibly (a 10 % error in X
+// moves the number of impacts before contact, ln(u_min/u0)/ln X, by about 10 %/|ln X|).
+constexpr double kUsableError = 0.10;
 
 class Restitution final : public Experiment {
  public:
@@ -35,7 +40,9 @@ class Restitution final : public Experiment {
         {"eta", json::array({0.01, 0.05, 0.1, 0.2, 0.4, 0.6}), json::array({0.1, 0.4}), "1",
          "contact damping ratios"},
         {"h_over_T", json::array({0.1, 0.05, 0.02, 0.01}), json::array({0.05, 0.02}), "1",
-         "time steps as fractions of T = pi sqrt(M/K)"},
+         "time steps as fractions of T = pi sqrt(M/K) (extended: above T/5 up to T, for the "
+         "largest usable step)",
+         json::array({0.01, 0.02, 0.05, 0.1, 0.2, 0.3, 0.5, 0.7, 1.0})},
         {"mappings", json::array({"textbook", "matched"}), json::array({"textbook", "matched"}), "",
          "contact mappings (ERP/CFM from K and c, or discretisation-matched)"},
         {"bores", json::array({"exact", "faceted"}), json::array({"exact"}), "",
@@ -44,6 +51,8 @@ class Restitution final : public Experiment {
         {"u0", 0.5, 0.5, "1", "normal speed before impact, units of r |omega|"},
         {"omega_bar", 2.0, 2.0, "1", "scaled spin (sets r |omega|, the speed unit)"},
         {"xi", 0.1, 0.1, "1", "bending damping ratio"},
+        sweep_parameter("kappa", json::array({1e3, 1e4, 1e5, 1e6})),
+        sweep_parameter("solver_iterations", json::array({5, 10, 20, 50, 100})),
     };
   }
   std::vector<ToleranceSpec> tolerances() const override {
@@ -64,25 +73,31 @@ class Restitution final : public Experiment {
     const double u0 = pr.at("u0").get<double>();
     require_positive("restitution.u0", u0);
     std::vector<Case> out;
+    const auto sweeps = scene_sweep(name(), sp, pr);
     for (const auto& e : engines) {
       const bool ref = e.name == "reference";
       // The reference engine integrates exactly: no contact mapping, an analytic bore only.
       const std::vector<std::string> ms = ref ? std::vector<std::string>{"matched"} : mappings;
       const std::vector<std::string> bs = ref ? std::vector<std::string>{"exact"} : bores;
-      for (const auto& m : ms) {
-        for (const auto& b : bs) {
-          for (double h : hs) {
-            for (double eta : etas) {
-              Case c;
-              c.experiment = name();
-              c.engine = e;
-              c.scene = make_scene(sp, 0.0, eta, pr.at("xi").get<double>(),
-                                   pr.at("omega_bar").get<double>());
-              c.settings = make_settings(sp, c.scene, h, m, b, e.variant);
-              c.params = json{{"eta", eta}, {"h_over_T", h}, {"phases", phases}, {"u0", u0}};
-              c.label =
-                  "eta=" + fmt_g(eta) + " h=" + step_label(h) + (ref ? "" : " " + m + "/" + b);
-              out.push_back(std::move(c));
+      for (const auto& sw : sweeps) {
+        // ... and no solver iterations.
+        if (ref && sw.swept.contains("solver_iterations")) continue;
+        for (const auto& m : ms) {
+          for (const auto& b : bs) {
+            for (double h : hs) {
+              for (double eta : etas) {
+                Case c;
+                c.experiment = name();
+                c.engine = e;
+                c.scene = make_scene(sw.scene_params, 0.0, eta, pr.at("xi").get<double>(),
+                                     pr.at("omega_bar").get<double>());
+                c.settings = make_settings(sw.scene_params, c.scene, h, m, b, e.variant);
+                c.params = json{{"eta", eta}, {"h_over_T", h}, {"phases", phases}, {"u0", u0}};
+                c.params.update(sw.swept);
+                c.label = "eta=" + fmt_g(eta) + " h=" + step_label(h) +
+                          (ref ? "" : " " + m + "/" + b) + sw.label;
+                out.push_back(std::move(c));
+              }
             }
           }
         }
@@ -160,7 +175,7 @@ class Restitution final : public Experiment {
     std::map<std::tuple<std::string, std::string, double>, std::vector<const json*>> by_eta;
     for (const auto& rec : records) {
       const auto& pr = rec.at("case").at("params");
-      const std::string e = engine_label(rec), s = setting_label(rec);
+      const std::string e = engine_label(rec), s = setting_label(rec) + sweep_suffix(pr);
       by_h[{e, s, pr.at("h_over_T").get<double>()}].push_back(&rec);
       by_eta[{e, s, pr.at("eta").get<double>()}].push_back(&rec);
     }
@@ -203,7 +218,64 @@ class Restitution final : public Experiment {
                                            : positive && !negative ? "positive"
                                                                    : "mixed"}});
     }
-    return json{{"by_step", rows}, {"orders", orders}};
+    // The largest usable step per engine and setting: the largest h of the grid up to which
+    // every case is healthy and within kUsableError of the reference (by_h is ordered by h).
+    json usable = json::array();
+    std::map<std::pair<std::string, std::string>, std::vector<std::pair<double, const json*>>>
+        by_setting;
+    for (const auto& [k, recs] : by_h) {
+      for (const auto* r : recs) by_setting[{k.engine, k.setting}].push_back({k.h, r});
+    }
+    for (auto& [k, list] : by_setting) {
+      std::sort(list.begin(), list.end(),
+                [](const auto& a, const auto& b) { return a.first < b.first; });
+      double best = kNaN, first_bad = kNaN, bad_error = kNaN;
+      std::string why;
+      bool skipped_only = true;
+      for (std::size_t i = 0; i < list.size();) {
+        const double h = list[i].first;
+        bool ok = true, any = false;
+        double worst = 0.0;
+        for (; i < list.size() && list[i].first == h; ++i) {
+          const json& r = *list[i].second;
+          if (r.at("status") == "skipped") continue;
+          any = true;
+          if (r.at("status") == "unhealthy") {
+            ok = false;
+            if (why.empty()) why = "unhealthy: " + r.value("reason", std::string());
+            continue;
+          }
+          const double err = std::abs(number_at(r.at("errors"), "relative_vs_reference"));
+          if (!std::isfinite(err)) {
+            ok = false;
+            if (why.empty()) why = "no restitution measured";
+            continue;
+          }
+          worst = std::max(worst, err);
+        }
+        if (!any) continue;
+        skipped_only = false;
+        if (ok && worst > kUsableError) {
+          ok = false;
+          why = "|error| " + fmt_g(100.0 * worst, 3) + " % > 10 %";
+          bad_error = worst;
+        }
+        if (!ok) {
+          first_bad = h;
+          break;
+        }
+        best = h;
+      }
+      if (skipped_only) continue;
+      usable.push_back(
+          json{{"engine", k.first},
+               {"setting", k.second},
+               {"largest_usable_h_over_T", number(best)},
+               {"first_unusable_h_over_T", number(first_bad)},
+               {"first_unusable_error", number(bad_error)},
+               {"reason", std::isnan(first_bad) ? "every h of the grid is usable" : why}});
+    }
+    return json{{"by_step", rows}, {"orders", orders}, {"largest_usable_step", usable}};
   }
 
   void report(ReportBuilder& out, const json& doc,
@@ -225,12 +297,14 @@ class Restitution final : public Experiment {
     std::map<double, double> ref_by_eta;
     for (const auto& rec : records) {
       const auto& p = rec.at("case").at("params");
+      const std::string sweep = sweep_suffix(p);
       const std::string series =
           engine_label(rec) +
-          (rec.at("case").at("engine") == "reference" ? std::string() : " " + setting_label(rec));
+          (rec.at("case").at("engine") == "reference" ? std::string() : " " + setting_label(rec)) +
+          sweep;
       const double eta = p.at("eta").get<double>(), h = p.at("h_over_T").get<double>();
       const double Xm = number_at(rec.at("measured"), "X_mean");
-      ref_by_eta[eta] = number_at(rec.at("reference"), "X_reference_integrator");
+      if (sweep.empty()) ref_by_eta[eta] = number_at(rec.at("reference"), "X_reference_integrator");
       if (std::abs(h - h_plot) < 1e-12) {
         by_series_eta[series] += data_row({eta, Xm, number_at(rec.at("measured"), "X_min"),
                                            number_at(rec.at("measured"), "X_max")});
@@ -307,6 +381,22 @@ class Restitution final : public Experiment {
                        r.at("error_sign").get<std::string>()});
     }
     out.table({"engine", "mapping/bore", "eta", "observed order in h", "sign of error"}, orows);
+    const auto& summary = doc.at("summary");
+    if (summary.contains("largest_usable_step")) {
+      std::vector<std::vector<std::string>> urows;
+      for (const auto& r : summary.at("largest_usable_step")) {
+        const double best = number_at(r, "largest_usable_h_over_T");
+        const double bad = number_at(r, "first_unusable_h_over_T");
+        urows.push_back({r.at("engine").get<std::string>(), r.at("setting").get<std::string>(),
+                         std::isfinite(best) ? step_label(best) : "none",
+                         std::isfinite(bad) ? step_label(bad) : "-",
+                         r.at("reason").get<std::string>()});
+      }
+      out.text(
+          "Largest usable step: the largest h of the grid up to which every case is healthy "
+          "and within 10 % of the reference integrator's restitution.");
+      out.table({"engine", "mapping/bore", "largest usable h", "first unusable h", "why"}, urows);
+    }
   }
 };
 
