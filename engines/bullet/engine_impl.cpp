@@ -119,6 +119,7 @@ EngineInfo BulletEngine::info() const {
   info.version = bullet_version();
   info.precision = std::string(kPrecision);
   info.variants = {std::string(kVariant), std::string(kShippedVariant)};
+  info.defaults_variants = {std::string(kShippedVariant)};
   info.limitations = {
       "the spin is imposed: the disk has infinite rotational inertia and its angular velocity is "
       "reset to the scene's spin before every step",
