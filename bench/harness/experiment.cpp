@@ -6,6 +6,14 @@
 
 namespace whirlbench::harness {
 
+EngineChoice resolve_variant(const engines::Registry& registry, EngineChoice choice) {
+  if (choice.variant.empty()) {
+    const auto variants = registry.info(choice.name).variants;
+    if (!variants.empty()) choice.variant = variants.front();
+  }
+  return choice;
+}
+
 json Case::canonical_json() const {
   return json{{"experiment", experiment},      {"engine", engine.name},
               {"variant", engine.variant},     {"scene", to_json(scene)},

@@ -28,6 +28,12 @@ struct EngineChoice {
   std::string label() const { return variant.empty() ? name : name + ":" + variant; }
 };
 
+// The choice with its variant made explicit: "" becomes the engine's default variant (the first
+// of EngineInfo::variants; "" stays for an engine without variants). Cases are made from
+// resolved choices, so the case identity hashes the variant actually run and results of two
+// variants never share an id.
+EngineChoice resolve_variant(const engines::Registry& registry, EngineChoice choice);
+
 struct Case {
   std::string experiment;
   EngineChoice engine;

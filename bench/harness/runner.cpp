@@ -293,7 +293,7 @@ std::vector<EngineChoice> resolve_engines(const engines::Registry& registry,
     return k;
   };
   if (specs.empty() || (specs.size() == 1 && specs[0] == "all")) {
-    for (const auto& n : names) out.push_back({n, ""});
+    for (const auto& n : names) out.push_back(resolve_variant(registry, {n, ""}));
     return out;
   }
   for (const auto& s : specs) {
@@ -301,7 +301,7 @@ std::vector<EngineChoice> resolve_engines(const engines::Registry& registry,
     const std::string name = s.substr(0, colon);
     if (!registry.has(name)) throw InvalidParameter("--engines", s, "an engine found: " + known());
     if (colon == std::string::npos) {
-      out.push_back({name, ""});
+      out.push_back(resolve_variant(registry, {name, ""}));
       continue;
     }
     const std::string variant = s.substr(colon + 1);

@@ -30,11 +30,12 @@ std::string text(double value) {
 }
 
 Variant parse_variant(const std::string& name) {
-  if (name.empty() || name == "compensated") return Variant::compensated;
-  if (name == "native") return Variant::native;
+  if (name.empty() || name == "native") return Variant::native;
+  if (name == "compensated") return Variant::compensated;
   throw InvalidParameter("variant", name,
-                         "\"compensated\" (the default: the external load acts freely along the "
-                         "contact normal) or \"native\" (MuJoCo's own step, nothing edited)");
+                         "\"native\" (the default: MuJoCo's own step, nothing edited) or "
+                         "\"compensated\" (the external load acts freely along the contact "
+                         "normal)");
 }
 
 const char* to_text(Variant v) {
@@ -243,7 +244,7 @@ EngineInfo MujocoEngine::info() const {
   i.name = "mujoco";
   i.version = mujoco_version();
   i.precision = sizeof(mjtNum) == sizeof(double) ? "float64" : "float32";
-  i.variants = {"compensated", "native"};
+  i.variants = {"native", "compensated"};  // the first is the default
   i.limitations = {
       "no faceted bore: MuJoCo collides meshes as their convex hulls, so a hollow mesh of the "
       "bore would be a solid cylinder; only the exact analytic bore (a collider installed in "
@@ -258,7 +259,7 @@ EngineInfo MujocoEngine::info() const {
       "wall before it is lost",
       "native variant: the external load (bending spring) acts along the contact normal with "
       "the weight 1 - d = 1e-4 only, so rolling penetration and the release of contact differ "
-      "from a Kelvin-Voigt wall; the compensated variant (default) adds J a0 to the normal "
+      "from a Kelvin-Voigt wall; the compensated variant adds J a0 to the normal "
       "reference acceleration to undo this",
       "explicit contact: forces from the start-of-step state (symplectic Euler), so the "
       "textbook mapping and the matched mapping differ from ODE's and Bullet's",

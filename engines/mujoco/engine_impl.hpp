@@ -42,12 +42,14 @@
 // rolling contact it is most of the balance: the static penetration comes out as
 // M rho Omega^2 / K instead of M rho (Omega^2 - omegaB^2) / K, and the contact lets go when
 // K x + c x' falls below d M g instead of 0. Two variants:
-//   - "compensated" (the default): between MuJoCo's velocity stage and its constraint solve the
+//   - "native" (the default, what a MuJoCo user gets): MuJoCo's own step (mj_step1, mj_step2),
+//     nothing edited.
+//   - "compensated": between MuJoCo's velocity stage and its constraint solve the
 //     adapter adds J a0 to each contact's normal reference acceleration (efc_aref), so that
 //     J a = J a0 - (b vel + k pos) exactly: the paper's wall with the load acting freely, the
 //     normal force M (k x + b x') >= 0 and the release at zero force (eq 3 and
-//     core/conventions.hpp). The friction rows are left as MuJoCo builds them.
-//   - "native": MuJoCo's own step (mj_step1, mj_step2), nothing edited: what a MuJoCo user gets.
+//     core/conventions.hpp). The friction rows are left as MuJoCo builds them. A named variant
+//     for separating MuJoCo's normal-load weighting from the rest of its contact model.
 // Friction (both variants, elliptic cone): MuJoCo's friction rows have no position term and take
 // the normal row's B as their velocity reference, aref_t = -B vel_t, with R_t = R_n / impratio.
 // Inside the cone the slip therefore decays as exp(-b t) (b = c/M = 2 eta sqrt(K/M) for the
@@ -173,7 +175,7 @@ class MujocoEngine final : public Engine {
   std::unique_ptr<NativeScene> native_;
   Scene scene_{};
   EngineSettings settings_{};
-  Variant variant_ = Variant::compensated;
+  Variant variant_ = Variant::native;
   double time_step_ = 0.0;  // h (s)
   UnitSpringDamper contact_{};
   double speed_scale_ = 0.0;  // max(r |omega|, R omegaB, initial speed) (m/s)

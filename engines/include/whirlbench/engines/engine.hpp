@@ -66,7 +66,8 @@ struct EngineInfo {
   std::string name;                      // "reference", "bullet", "ode", ...
   std::string version;                   // the engine library's version
   std::string precision;                 // "float64", "float32"
-  std::vector<std::string> variants;     // accepted EngineSettings::variant values
+  std::vector<std::string> variants;     // accepted EngineSettings::variant values; the first is
+                                         // the default (what "" selects)
   std::vector<std::string> limitations;  // what it cannot do (faceted bore, ...), in words
   // false: never step two instances of this engine at once in one process (ODE's Debian build
   // has no thread-local collision caches); callers serialise its runs.
