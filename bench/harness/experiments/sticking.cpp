@@ -2,6 +2,15 @@
 // and beyond the sticking plateau 1 -/+ q (q = mu (1 + X) u-, eqs 8-10). Measured v+ against the
 // reference integrator at the same kappa and against eqs 8-10; the regime of each impact; the
 // plateau edges each engine produces against 1 -/+ q.
+//
+// Friction is judged apart from restitution: the tangential impulse is bounded by mu times the
+// normal impulse, mu (1 + X) u-, so an engine whose restitution X is off (a textbook mapping at a
+// coarse step loses energy in the normal direction) moves its slip lines by mu (X_eng - X) u-
+// even when its friction is exact. The gating check therefore compares v+ with eqs 8-10
+// evaluated at the engine's own restitution of the same impact, X_eng = u+/u-, and its own u-
+// and v- (q_eng = mu (1 + X_eng) u-): what is left is the friction error. The comparison with the
+// reference integrator's v+ (friction and restitution together) is kept beside it,
+// informational.
 #include <algorithm>
 #include <cmath>
 #include <map>
@@ -61,10 +70,18 @@ class Sticking final : public Experiment {
   }
   std::vector<ToleranceSpec> tolerances() const override {
     return {
+        {"v_plus_vs_eqs8_10_at_own_restitution", kVplusTolerance, "q (plateau half-width)",
+         "the friction error: v+ against eqs 8-10 at the engine's own restitution X_eng = u+/u- "
+         "and its own u-, v- of the same impact, minus the reference integrator's own offset from "
+         "eqs 8-10 at its restitution (the O(kappa^-1/2) curvature and bending effects of a finite "
+         "stiffness, shared at the same kappa). 5 % of q places each regime boundary to a "
+         "twentieth of the plateau",
+         true},
         {"v_plus_vs_reference", kVplusTolerance, "q (plateau half-width)",
-         "5 % of q: places each regime boundary to a twentieth of the plateau; the O(kappa^-1/2) "
-         "effects of curvature and bending are shared with the reference at the same kappa",
-         true}};
+         "friction and restitution together: v+ against the reference integrator at the same "
+         "kappa (5 % of q as above); informational, since a restitution error alone moves the "
+         "slip lines by mu (X_eng - X) u- and is judged by the restitution experiment",
+         false}};
   }
 
   std::vector<Case> cases(const json& pr, const json& sp,
@@ -126,21 +143,38 @@ class Sticking final : public Experiment {
       }
       if (!st.per_phase.empty())
         r.settings_used = settings_used_json(st.per_phase.front().run.settings_used);
-      std::vector<double> vplus, vminus, uminus;
+      std::vector<double> vplus, vminus, uminus, uplus, x_own, vplus_own;
       int stuck = 0;
       for (const auto& obs : st.per_phase) {
         if (!obs.observed) continue;
         vplus.push_back(obs.contact.v_plus);
         vminus.push_back(obs.contact.v_minus);
         uminus.push_back(obs.contact.u_minus);
+        uplus.push_back(obs.contact.u_plus);
         stuck += obs.contact.time_sticking > 0.0;
+        // Eqs 8-10 at this impact's own restitution X_eng = u+/u- and its own u-, v-.
+        const double x =
+            obs.contact.u_minus > 0.0 ? obs.contact.u_plus / obs.contact.u_minus : kNaN;
+        x_own.push_back(x);
+        vplus_own.push_back(std::isfinite(x) && x >= 0.0 && x <= 1.0
+                                ? apply_impact_law_with_restitution(
+                                      c.scene.friction, x, obs.contact.u_minus, obs.contact.v_minus)
+                                      .v_plus
+                                : kNaN);
       }
       const std::string key =
           "sticking/" + canonical(json{{"s", to_json(c.scene)}, {"u0", u0}, {"v0", v0}});
       if (!ctx.cache.count(key)) {
         const ContactEvent ref = engines::reference_impact(c.scene, u0, v0);
+        // The reference integrator's own offset from eqs 8-10 at its own restitution: the
+        // finite-stiffness effects (curvature, bending) that the friction error must not carry.
+        const double x_ref = ref.u_plus / u0;
+        const double own =
+            apply_impact_law_with_restitution(c.scene.friction, x_ref, u0, v0).v_plus;
         ctx.cache[key] = json{{"v_plus", ref.v_plus},
                               {"u_plus", ref.u_plus},
+                              {"restitution", x_ref},
+                              {"v_plus_eqs8_10_at_own_restitution", own},
                               {"time_sticking_tau", ref.time_sticking}};
       }
       const json& ref = ctx.cache[key];
@@ -148,26 +182,45 @@ class Sticking final : public Experiment {
       const std::string regime = regime_from_v_plus(v0, mean(vplus), q);
       const std::string ref_regime = regime_from_v_plus(v0, ref.at("v_plus").get<double>(), q);
       const double vp = mean(vplus);
+      const double x_eng = mean(x_own);
       r.measured = json{{"v_plus_mean", number(vp)},
                         {"v_plus_spread", number(max_of(vplus) - min_of(vplus))},
                         {"v_minus_mean", number(mean(vminus))},
                         {"u_minus_mean", number(mean(uminus))},
+                        {"u_plus_mean", number(mean(uplus))},
+                        {"restitution", number(x_eng)},
+                        {"q_own_restitution", number(c.scene.friction * (1.0 + x_eng) * u0)},
                         {"regime", regime},
                         {"phases_with_sticking_samples", stuck},
                         {"phases_observed", vplus.size()}};
-      r.reference = json{{"v_plus_reference_integrator", ref.at("v_plus")},
-                         {"regime_reference_integrator", ref_regime},
-                         {"time_sticking_tau_reference_integrator", ref.at("time_sticking_tau")},
-                         {"v_plus_rigid_eqs8_10", rigid.v_plus},
-                         {"regime_rigid", to_string(rigid.regime)},
-                         {"q", q}};
+      const double vp_own = mean(vplus_own);
+      r.reference = json{
+          {"v_plus_reference_integrator", ref.at("v_plus")},
+          {"regime_reference_integrator", ref_regime},
+          {"time_sticking_tau_reference_integrator", ref.at("time_sticking_tau")},
+          {"restitution_reference_integrator", ref.at("restitution")},
+          {"v_plus_rigid_eqs8_10", rigid.v_plus},
+          {"regime_rigid", to_string(rigid.regime)},
+          {"v_plus_eqs8_10_at_engine_restitution", number(vp_own)},
+          {"v_plus_eqs8_10_at_reference_restitution", ref.at("v_plus_eqs8_10_at_own_restitution")},
+          {"q", q}};
       const double err = (vp - ref.at("v_plus").get<double>()) / q;
-      r.errors = json{{"primary", number(err)},
-                      {"v_plus_vs_reference_over_q", number(err)},
-                      {"v_plus_vs_rigid_over_q", number((vp - rigid.v_plus) / q)},
-                      {"regime_agrees_with_reference", regime == ref_regime}};
-      r.checks.push_back(
-          {"v_plus_vs_reference", err, kVplusTolerance, "q", tolerances().front().reason, true});
+      // Friction error: the engine's offset from eqs 8-10 at its own restitution, less the
+      // reference integrator's offset from eqs 8-10 at its own (the finite-kappa part).
+      const double ref_offset = ref.at("v_plus").get<double>() -
+                                ref.at("v_plus_eqs8_10_at_own_restitution").get<double>();
+      const double err_friction = (vp - vp_own - ref_offset) / q;
+      r.errors =
+          json{{"primary", number(err_friction)},
+               {"v_plus_friction_over_q", number(err_friction)},
+               {"v_plus_vs_reference_over_q", number(err)},
+               {"v_plus_vs_rigid_over_q", number((vp - rigid.v_plus) / q)},
+               {"restitution_vs_reference", number(x_eng - ref.at("restitution").get<double>())},
+               {"regime_agrees_with_reference", regime == ref_regime}};
+      const auto tol = tolerances();
+      r.checks.push_back({"v_plus_vs_eqs8_10_at_own_restitution", err_friction, kVplusTolerance,
+                          "q", tol[0].reason, true});
+      r.checks.push_back({"v_plus_vs_reference", err, kVplusTolerance, "q", tol[1].reason, false});
       r.finalise();
       return r;
     });
