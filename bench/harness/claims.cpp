@@ -1,6 +1,19 @@
 // The report's "paper claims" section, computed from a run's summaries (onset and evolution):
 // each claim of the paper's abstract and Section 5 with what the rigid closed forms, the
 // reference integrator at the same kappa and each engine show.
+//
+// Sources: "reference engine" is the exact integrator run as an engine plugin, through the same
+// observer, bisection and grids as every engine (a check of the bench's measurement chain);
+// "reference integrator" is the same integrator called directly as the yardstick each engine is
+// scored against (onset: a finer bisection, reference_iterations); "impact map (rigid)" and
+// "eq 20 (rigid limit)" are the closed forms.
+//
+// A finding counts as evidence only from a source that meets the claim's precondition: the
+// friction and contact-damping trends and every onset threshold (eq 20 is the limit of Coulomb
+// sliding at mu N) need Coulomb friction (EngineInfo::coulomb_friction, carried in the
+// provenance). An engine without it gets "not evidence" with the reason, never supports or
+// contradicts: MuJoCo's friction grows with its contact damping b = 2 eta omega, so a rising
+// precession fraction with eta says nothing about the paper's wall.
 #include <algorithm>
 #include <cmath>
 #include <map>
@@ -12,11 +25,65 @@
 namespace whirlbench::harness {
 namespace {
 
+// Eq 20's band: 2 %, twice the onset experiment's 1 % tolerance on each threshold, beyond the
+// O(1/kappa) finite-stiffness shift of the onset (1e-4 at kappa = 1e4).
+constexpr double kEq20Band = 0.02;
+
 const json* experiment(const json& doc, const std::string& name) {
   for (const auto& e : doc.at("experiments")) {
     if (e.at("name") == name) return &e;
   }
   return nullptr;
+}
+
+// The engine of an engine label ("mujoco:native" -> "mujoco"); "" for a yardstick source.
+std::string engine_of(const std::string& label) {
+  if (label == "reference integrator" || label == "impact map (rigid)" ||
+      label == "eq 20 (rigid limit)") {
+    return "";
+  }
+  return label.substr(0, label.find(':'));
+}
+
+// How a source is shown: the reference engine plugin apart from the yardstick integrator.
+std::string display(const std::string& label) {
+  return label == "reference" ? std::string("reference engine") : label;
+}
+
+// Why a source's finding is not evidence for a claim needing Coulomb friction ("" if it is).
+// Engines not in the provenance (documents older than the flag) are taken as Coulomb.
+std::string coulomb_precondition(const json& doc, const std::string& label) {
+  const std::string e = engine_of(label);
+  if (e.empty()) return "";
+  const json prov = doc.value("provenance", json::object());
+  for (const auto& info : prov.value("engines", json::array())) {
+    if (info.value("name", std::string()) == e && !info.value("coulomb_friction", true)) {
+      return "the claim needs Coulomb friction (sticking inside the cone, sliding at mu N) and " +
+             e +
+             "'s friction is not Coulomb (EngineInfo coulomb_friction = false): its trend "
+             "is a property of its own friction model";
+    }
+  }
+  return "";
+}
+
+json finding(const json& doc, const std::string& label, const std::string& suffix,
+             std::string verdict, std::string evidence, bool needs_coulomb) {
+  if (needs_coulomb) {
+    const std::string why = coulomb_precondition(doc, label);
+    if (!why.empty()) {
+      evidence = "would be '" + verdict + "': " + evidence;
+      verdict = "not evidence";
+      return json{{"source", display(label) + suffix},
+                  {"verdict", verdict},
+                  {"reason", why},
+                  {"evidence", evidence}};
+    }
+  }
+  return json{{"source", display(label) + suffix},
+              {"verdict", verdict},
+              {"reason", ""},
+              {"evidence", evidence}};
 }
 
 // Onset thresholds grouped by source: {source -> {(start, fixed value) -> [(varied, threshold)]}}.
@@ -68,7 +135,8 @@ std::pair<std::string, std::string> monotone(const Series& s, const std::string&
   return {all_dec ? "decreasing" : all_inc ? "increasing" : "mixed", evidence};
 }
 
-json trend_findings(const json* evo, const std::string& parameter, const std::string& favoured) {
+json trend_findings(const json& doc, const json* evo, const std::string& parameter,
+                    const std::string& favoured, bool needs_coulomb) {
   json out = json::array();
   if (!evo) return out;
   for (const auto& t : evo->at("summary").at("trends")) {
@@ -85,17 +153,18 @@ json trend_findings(const json* evo, const std::string& parameter, const std::st
                                   : dir == "flat"                      ? "no effect seen"
                                   : dir == "mixed" || dir == "no data" ? dir
                                                                        : "contradicts";
-      out.push_back(json{{"source", s.at("source").get<std::string>() + " (evolution)"},
-                         {"verdict", verdict},
-                         {"evidence", "precession fraction over " +
-                                          std::to_string(t.at("grid_states").get<std::size_t>()) +
-                                          " initial states: " + fr + " (" + dir + ")"}});
+      out.push_back(finding(doc, s.at("source").get<std::string>(), " (evolution)", verdict,
+                            "precession fraction over " +
+                                std::to_string(t.at("grid_states").get<std::size_t>()) +
+                                " initial states: " + fr + " (" + dir + ")",
+                            needs_coulomb));
     }
   }
   return out;
 }
 
-json onset_findings(const json* onset, const std::string& vary, const std::string& wanted) {
+json onset_findings(const json& doc, const json* onset, const std::string& vary,
+                    const std::string& wanted) {
   json out = json::array();
   if (!onset) return out;
   const std::string fixed = vary == "mu" ? "xi" : "mu";
@@ -104,9 +173,9 @@ json onset_findings(const json* onset, const std::string& vary, const std::strin
     const std::string verdict = dir == wanted                        ? "supports"
                                 : dir == "no data" || dir == "mixed" ? dir
                                                                      : "contradicts";
-    out.push_back(json{{"source", src + " (onset)"},
-                       {"verdict", verdict},
-                       {"evidence", "threshold on omega_bar " + evidence}});
+    // Every onset threshold is the limit of Coulomb sliding (eq 20): Coulomb friction needed.
+    out.push_back(
+        finding(doc, src, " (onset)", verdict, "threshold on omega_bar " + evidence, true));
   }
   return out;
 }
@@ -123,24 +192,27 @@ json paper_claims(const json& doc) {
   json claims = json::array();
 
   json f1 = json::array();
-  append(f1, onset_findings(onset, "mu", "decreasing"));
-  append(f1, trend_findings(evo, "mu", "increasing"));
+  append(f1, onset_findings(doc, onset, "mu", "decreasing"));
+  append(f1, trend_findings(doc, evo, "mu", "increasing", true));
   claims.push_back(json{{"claim", "Friction favours precession"},
                         {"how",
                          "Onset: the threshold on omega_bar falls as mu rises (xi fixed). "
                          "Evolution: the fraction of initial impact states that end in rolling "
-                         "precession rises with mu (other parameters at Fig 6's base)."},
+                         "precession rises with mu (other parameters at Fig 6's base). "
+                         "Precondition: Coulomb friction (mu is Coulomb's coefficient)."},
                         {"findings", f1}});
 
-  json f2 = trend_findings(evo, "eta", "increasing");
+  json f2 = trend_findings(doc, evo, "eta", "increasing", true);
   claims.push_back(json{{"claim", "Contact damping favours precession"},
                         {"how",
                          "Evolution: the precession fraction rises with eta. (eta does not "
                          "enter eq 20: it acts only through the way impacts accumulate into "
-                         "contact.)"},
+                         "contact.) Precondition: Coulomb friction (a friction law that depends "
+                         "on the contact damping, as MuJoCo's does through b = 2 eta omega, "
+                         "confounds the trend)."},
                         {"findings", f2}});
 
-  json f3 = trend_findings(evo, "omegaB_over_omega", "decreasing");
+  json f3 = trend_findings(doc, evo, "omegaB_over_omega", "decreasing", false);
   claims.push_back(json{{"claim", "Bending stiffness opposes precession"},
                         {"how",
                          "Evolution: the precession fraction falls as omegaB/omega rises. (By "
@@ -148,37 +220,41 @@ json paper_claims(const json& doc) {
                         {"findings", f3}});
 
   json f4 = json::array();
-  append(f4, onset_findings(onset, "xi", "increasing"));
-  append(f4, trend_findings(evo, "xi", "decreasing"));
+  append(f4, onset_findings(doc, onset, "xi", "increasing"));
+  append(f4, trend_findings(doc, evo, "xi", "decreasing", false));
   claims.push_back(json{{"claim", "Bending damping opposes precession"},
                         {"how",
                          "Onset: the threshold rises with xi (mu fixed). Evolution: the "
-                         "precession fraction falls as xi rises."},
+                         "precession fraction falls as xi rises. Precondition for the onset "
+                         "findings: Coulomb friction (the threshold is the limit of sliding at "
+                         "mu N)."},
                         {"findings", f4}});
 
   json f5 = json::array();
   if (onset) {
-    std::map<std::string, std::vector<double>> dev;
-    std::map<std::string, std::string> worst;
+    // source label (engine label + setting, start) -> (engine label, deviations from eq 20)
+    std::map<std::string, std::pair<std::string, std::vector<double>>> dev;
     std::set<std::string> ref_done;
     for (const auto& r : onset->at("summary").at("thresholds")) {
       const double lim = r.at("eq20").get<double>();
       const std::string start = r.at("start").get<std::string>();
+      const std::string eng = r.at("engine").get<std::string>();
       const std::string src =
-          r.at("engine").get<std::string>() +
-          (r.at("engine") == "reference" ? std::string()
-                                         : std::string(" ") + r.at("setting").get<std::string>()) +
-          " (" + start + " start)";
-      dev[src].push_back(number_at(r, "threshold") / lim - 1.0);
+          eng + (eng == "reference" ? std::string() : " " + r.at("setting").get<std::string>());
+      auto& d = dev[src + "|" + start];
+      d.first = eng;
+      d.second.push_back(number_at(r, "threshold") / lim - 1.0);
       const std::string rk =
           start + fmt_g(r.at("mu").get<double>()) + "/" + fmt_g(r.at("xi").get<double>());
       if (!ref_done.count(rk)) {
         ref_done.insert(rk);
-        dev["reference integrator (" + start + " start)"].push_back(
-            number_at(r, "reference") / lim - 1.0);
+        auto& y = dev["reference integrator|" + start];
+        y.first = "reference integrator";
+        y.second.push_back(number_at(r, "reference") / lim - 1.0);
       }
     }
-    for (const auto& [src, d] : dev) {
+    for (const auto& [key, ed] : dev) {
+      const auto& [eng, d] = ed;
       double m = 0.0;
       bool finite = !d.empty();
       for (double x : d) {
@@ -187,22 +263,25 @@ json paper_claims(const json& doc) {
         else
           m = std::max(m, std::abs(x));
       }
-      // 2 %: twice the onset experiment's 1 % tolerance, beyond the O(1/kappa) stiffness shift.
-      const std::string verdict = !finite     ? "not bracketed everywhere"
-                                  : m <= 0.02 ? "supports"
-                                              : "deviates";
-      f5.push_back(
-          json{{"source", src},
-               {"verdict", verdict},
-               {"evidence", "largest |threshold / eq 20 - 1| over " + std::to_string(d.size()) +
-                                " (mu, xi) points: " + fmt_g(100.0 * m, 3) + " %"}});
+      const std::string verdict = !finite          ? "not bracketed everywhere"
+                                  : m <= kEq20Band ? "supports"
+                                                   : "deviates";
+      const auto bar = key.find('|');
+      const std::string shown = key.substr(0, bar), start = key.substr(bar + 1);
+      json f = finding(doc, eng, "", verdict,
+                       "largest |threshold / eq 20 - 1| over " + std::to_string(d.size()) +
+                           " (mu, xi) points: " + fmt_g(100.0 * m, 3) + " %",
+                       true);
+      f["source"] = display(shown) + " (" + start + " start)";
+      f5.push_back(f);
     }
   }
   claims.push_back(json{{"claim", "Eq 20 is the onset of precession"},
                         {"how",
                          "Onset: each bisected threshold against eq 20, omega_bar_lim = xi/mu + "
                          "sqrt(1 + (xi/mu)^2); 'supports' when every point is within 2 % (the "
-                         "finite-stiffness shift is O(1/kappa))."},
+                         "finite-stiffness shift is O(1/kappa)). Precondition: Coulomb friction "
+                         "(eq 20 is the limit of sliding at mu N)."},
                         {"findings", f5}});
   return claims;
 }

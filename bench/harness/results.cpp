@@ -34,6 +34,9 @@ json units_table() {
       {"health.time_s", "s"},
       {"timing.wall_s", "s"},
       {"timing.wall_s_per_simulated_s", "s of wall time per s of simulated time"},
+      {"timing.engine_cpu_s", "s (thread CPU time in the engines' steps and observations)"},
+      {"timing.simulated_s", "s of simulated time stepped"},
+      {"timing.engine_cpu_s_per_simulated_s", "s of CPU time per s of simulated time"},
       {"u, v (u0, v0, u_minus, v_plus, ...)", "r |omega| (paper eq 6)"},
       {"tau, *_tau", "1 / omegaB (scaled time)"},
       {"Omega_bar, omega_bar", "omegaB; omega_bar = r |omega| / ((R - r) omegaB)"},
@@ -100,6 +103,8 @@ json provenance(const engines::Registry& registry, const std::vector<EngineChoic
                        {"variants", info.variants},
                        {"limitations", info.limitations},
                        {"thread_safe", info.thread_safe},
+                       {"coulomb_friction", info.coulomb_friction},
+                       {"exact_between_steps", info.exact_between_steps},
                        {"plugin", path}});
   }
   return json{

@@ -1,7 +1,10 @@
 #include "harness/scenarios.hpp"
 
+#include <time.h>
+
 #include <cmath>
 #include <exception>
+#include <utility>
 
 #include "whirlbench/core/errors.hpp"
 
@@ -51,8 +54,61 @@ void scaled_position(const Scene& s, const engines::Sample& sample, double& x, d
   y = sample.y / s.gap();
 }
 
+namespace {
+
+// The engine cost of the case running on this thread (a worker runs one case at a time per
+// thread), booked by CostedEngine below.
+struct EngineCost {
+  double cpu_s = 0.0;        // thread CPU time (s)
+  double simulated_s = 0.0;  // simulated time stepped (s)
+  long long steps = 0;
+};
+thread_local EngineCost t_cost;
+
+double thread_cpu_s() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+}
+
+// Forwards every call to the engine and books its cost: the thread CPU time from the end of
+// reset() (or of the previous step) to the end of each step, i.e. the engine's step and the
+// observation of its sample, and the simulated time stepped. The bench's yardstick computations
+// happen outside these intervals (before a reset or after the last step) and are not counted.
+// One clock read per step: its own cost (a system call, well under a microsecond) is included.
+class CostedEngine final : public engines::Engine {
+ public:
+  explicit CostedEngine(engines::EnginePtr inner) : inner_(std::move(inner)) {}
+  engines::EngineInfo info() const override { return inner_->info(); }
+  void reset(const Scene& scene, const engines::EngineSettings& settings) override {
+    inner_->reset(scene, settings);
+    h_ = settings.resolved_time_step(scene);
+    last_ = thread_cpu_s();
+  }
+  void step() override {
+    inner_->step();
+    const double now = thread_cpu_s();
+    t_cost.cpu_s += now - last_;
+    t_cost.simulated_s += h_;
+    ++t_cost.steps;
+    last_ = now;
+  }
+  engines::Sample observe() const override { return inner_->observe(); }
+  std::map<std::string, std::string> settings_used() const override {
+    return inner_->settings_used();
+  }
+
+ private:
+  engines::EnginePtr inner_;
+  double h_ = 0.0;     // s
+  double last_ = 0.0;  // thread CPU time (s)
+};
+
+}  // namespace
+
 engines::EnginePtr make_engine(const RunContext& ctx, const Case& c) {
-  return ctx.registry->create(c.engine.name);
+  return engines::EnginePtr(new CostedEngine(ctx.registry->create(c.engine.name)),
+                            [](engines::Engine* e) { delete e; });
 }
 
 json health_json(const engines::Health& h) {
@@ -73,7 +129,9 @@ ImpactRegime classify_regime(double v_minus, double v_plus, bool stuck) {
   return v_plus > v_minus ? ImpactRegime::reverse_slip : ImpactRegime::forward_slip;
 }
 
-CaseResult guarded(const std::function<CaseResult()>& body) {
+namespace {
+
+CaseResult run_guarded(const std::function<CaseResult()>& body) {
   try {
     return body();
   } catch (const engines::UnsupportedFeature& e) {
@@ -89,6 +147,20 @@ CaseResult guarded(const std::function<CaseResult()>& body) {
     r.health = json{{"issue", "engine_failure"}, {"reason", e.what()}, {"time_s", nullptr}};
     return r;
   }
+}
+
+}  // namespace
+
+CaseResult guarded(const std::function<CaseResult()>& body) {
+  t_cost = EngineCost{};
+  CaseResult r = run_guarded(body);
+  // Timings: outside every comparison (results.hpp comparable()).
+  r.timing["engine_cpu_s"] = t_cost.cpu_s;
+  r.timing["simulated_s"] = t_cost.simulated_s;
+  r.timing["engine_steps"] = t_cost.steps;
+  if (t_cost.simulated_s > 0.0)
+    r.timing["engine_cpu_s_per_simulated_s"] = t_cost.cpu_s / t_cost.simulated_s;
+  return r;
 }
 
 std::string engine_label(const json& rec) {

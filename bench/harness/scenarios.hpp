@@ -35,7 +35,8 @@ double orbital_rate(const ModelState& z);
 // A sample's position in units of R - r.
 void scaled_position(const Scene& s, const engines::Sample& sample, double& x, double& y);
 
-// A fresh engine instance for a case (the registry throws InvalidParameter for an unknown one).
+// A fresh engine instance for a case (the registry throws InvalidParameter for an unknown one),
+// wrapped so that its cost (thread CPU seconds, simulated seconds) is booked for guarded().
 engines::EnginePtr make_engine(const RunContext& ctx, const Case& c);
 
 json health_json(const engines::Health& h);
@@ -47,7 +48,8 @@ bool is_healthy(const json& health);
 ImpactRegime classify_regime(double v_minus, double v_plus, bool stuck);
 
 // Catches what an engine may throw while a case runs and records it: UnsupportedFeature ->
-// skipped, anything else -> unhealthy, with the message.
+// skipped, anything else -> unhealthy, with the message. Adds the engines' cost to the result's
+// timing: engine_cpu_s, simulated_s, engine_steps and engine_cpu_s_per_simulated_s.
 CaseResult guarded(const std::function<CaseResult()>& body);
 
 // Helpers for summaries.
