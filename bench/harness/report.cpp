@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <cstdlib>
 #include <map>
@@ -19,6 +20,8 @@
 #include "harness/png.hpp"
 #include "harness/report_builder.hpp"
 #include "harness/results.hpp"
+#include "harness/stats.hpp"
+#include "harness/summary.hpp"
 
 extern char** environ;
 
@@ -82,7 +85,83 @@ std::string series_colour(int i) {
   return std::string("rgb '") + palette[((i % n) + n) % n] + "'";
 }
 
+std::string engine_colour(const std::string& label) {
+  const std::string name = label.substr(0, label.find_first_of(": "));
+  static const std::map<std::string, std::string> fixed = {{"reference", "#7f7f7f"},
+                                                           {"bullet", "#1f77b4"},
+                                                           {"bullet-float32", "#17becf"},
+                                                           {"ode", "#ff7f0e"},
+                                                           {"mujoco", "#2ca02c"}};
+  const auto it = fixed.find(name);
+  if (it != fixed.end()) return "rgb '" + it->second + "'";
+  static const char* rest[] = {"#d62728", "#9467bd", "#8c564b", "#e377c2", "#bcbd22", "#000080"};
+  std::uint64_t h = 1469598103934665603ull;  // FNV-1a of the name: stable across runs
+  for (unsigned char c : name) h = (h ^ c) * 1099511628211ull;
+  return std::string("rgb '") + rest[h % (sizeof rest / sizeof rest[0])] + "'";
+}
+
+int setting_point_type(const std::string& mapping, const std::string& bore) {
+  const bool textbook = mapping == "textbook", faceted = bore == "faceted";
+  return faceted ? (textbook ? 13 : 5) : (textbook ? 9 : 7);
+}
+
 namespace {
+
+// Finite points of a series: rows of its block whose x and y columns are both numbers.
+int finite_points(const std::string& rows, int x, int y) {
+  int n = 0;
+  std::istringstream in(rows);
+  std::string line;
+  while (std::getline(in, line)) {
+    std::istringstream ls(line);
+    std::vector<std::string> cols;
+    std::string c;
+    while (ls >> c) cols.push_back(c);
+    auto finite = [&](int k) {
+      if (k < 1 || k > static_cast<int>(cols.size())) return false;
+      char* end = nullptr;
+      const double v = std::strtod(cols[k - 1].c_str(), &end);
+      return end && *end == '\0' && std::isfinite(v);
+    };
+    n += finite(x) && finite(y);
+  }
+  return n;
+}
+
+// The plot command of a structured figure, and its description for plots/<name>.json.
+std::pair<std::string, json> structured_script(const Plot& p) {
+  std::map<std::string, const std::string*> blocks;
+  for (const auto& [name, rows] : p.data) blocks[name] = &rows;
+  std::string cmd;
+  json desc = json{{"name", p.name}, {"xlabel", p.xlabel}, {"ylabel", p.ylabel}};
+  json drawn = json::array(), dropped = json::array();
+  for (const auto& s : p.series) {
+    const auto it = blocks.find(s.block);
+    const int n = it == blocks.end() ? 0 : finite_points(*it->second, s.x, s.y);
+    const std::string colour = s.engine.empty() ? s.colour : engine_colour(s.engine);
+    json d = json{{"title", s.title}, {"engine", s.engine}, {"colour", colour},
+                  {"points", n},      {"sweeps", s.sweeps}, {"style", s.style}};
+    if (n == 0) {
+      dropped.push_back(d);  // no legend entry without data
+      continue;
+    }
+    drawn.push_back(d);
+    cmd += std::string(cmd.empty() ? "plot " : ", ") + "$" + s.block + " u " + std::to_string(s.x) +
+           ":" + std::to_string(s.y) + " w " + s.style +
+           (colour.empty() ? std::string() : " lc " + colour) +
+           (s.title.empty() ? std::string(" notitle") : " t " + gp_quote(s.title));
+  }
+  desc["series"] = drawn;
+  desc["dropped"] = dropped;
+  std::string script = "set xlabel " + gp_quote(p.xlabel) + "\nset ylabel " + gp_quote(p.ylabel) +
+                       "\nset grid\nset key outside right top font ',9'\n"
+                       // Ranges fitted to the data, with a small margin inside the frame.
+                       "set autoscale fix\nset offsets graph 0.02, graph 0.02, graph 0.04, "
+                       "graph 0.04\n" +
+                       p.script + "\n" + (cmd.empty() ? std::string("plot NaN notitle") : cmd) +
+                       "\n";
+  return {script, desc};
+}
 
 std::string base64(const std::string& in) {
   static const char* t = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
@@ -254,7 +333,13 @@ class HtmlBuilder final : public ReportBuilder {
       script +=
           "$" + name + " << EOD\n" + (rows.empty() ? std::string("NaN NaN\n") : rows) + "EOD\n";
     }
-    script += p.script + "\nunset output\n";
+    if (p.series.empty()) {
+      script += p.script + "\nunset output\n";
+    } else {
+      const auto [body, desc] = structured_script(p);
+      script += body + "unset output\n";
+      write_file_atomic(plot_dir_ / (p.name + ".json"), desc.dump(1) + "\n");
+    }
     write_file_atomic(f.gp, script);
     std::error_code ec;
     fs::remove(f.png, ec);
@@ -349,7 +434,7 @@ std::string td(const std::string& s, const std::string& cls = "") {
 
 std::string status_counts(const json& c) {
   std::string s;
-  for (const char* k : {"passed", "failed", "unhealthy", "skipped"}) {
+  for (const char* k : {"passed", "failed", "measured", "unhealthy", "skipped"}) {
     const int n = c.value(k, 0);
     if (n) s += (s.empty() ? "" : ", ") + std::to_string(n) + " " + k;
   }
@@ -418,64 +503,168 @@ void write_report(const fs::path& dir, const json& doc) {
         "report (install Debian's gnuplot-nox and run <code>whirlbench report DIR</code>).</div>\n";
   }
 
-  // Summary per engine and experiment.
+  // Summary: the cheapest setting that meets each tolerance, then pass counts (recommended and
+  // stress settings apart), then every unhealthy case (harness/summary.hpp).
+  const json sum = settings_summary(doc);
   std::string md = "# whirlbench validation summary\n\n";
   md += std::string("whirlbench ") + prov.value("whirlbench_version", std::string("?")) + " (" +
         prov.value("whirlbench_commit", std::string("?")) + "), " +
         run.value("date", std::string()) + (quick ? ", QUICK suite" : "") + ".\n\n";
-  html +=
-      "<h2 id=\"summary\">Summary</h2>\n<p>Each case passes when every gating check is within "
-      "the tolerance its experiment states (listed with its reason in each section). "
-      "Unhealthy: the run failed a health check (NaN, energy gain, tunnelling, ...) or the "
-      "engine failed; skipped: the engine cannot do what the case asks.</p>\n";
-  html += "<table><tr><th>engine</th>";
-  md += "| engine |";
+  html += "<h2 id=\"summary\">Summary</h2>\n";
+  const std::string cheapest_intro =
+      "Per engine and experiment, the cheapest setting that meets the experiment's tolerance "
+      "(every case of that setting passed): the largest step h first, then the fewest solver "
+      "iterations (recommended before stress settings, then by name). Its cost is the measured "
+      "engine CPU time per simulated second over that setting's cases: a timing of this "
+      "machine, outside the bit-identity of results. Stress settings: " +
+      sum.at("stress_rule").get<std::string>() + ".";
+  html += "<h3>Cheapest setting that meets the tolerance</h3>\n<p>" + html_escape(cheapest_intro) +
+          "</p>\n<table><tr><th>engine</th><th>experiment</th><th>cheapest passing setting</th>"
+          "<th>h</th><th>iterations</th><th>kind</th><th>cases</th>"
+          "<th>CPU s per simulated s (timing)</th><th>settings passing / run</th></tr>\n";
+  md += "## Cheapest setting that meets the tolerance\n\n" + cheapest_intro + "\n\n";
+  md +=
+      "| engine | experiment | cheapest passing setting | h | iterations | kind | cases | CPU s "
+      "per simulated s (timing) | settings passing / run "
+      "|\n|---|---|---|---|---|---|---|---|---|\n";
+  for (const auto& c : sum.at("cheapest")) {
+    const json& best = c.at("best");
+    const std::string frac = std::to_string(c.at("settings_passing").get<int>()) + " / " +
+                             std::to_string(c.at("settings_tried").get<int>());
+    std::vector<std::string> cells;
+    if (best.is_null()) {
+      cells = {c.at("engine").get<std::string>(),
+               c.at("experiment").get<std::string>(),
+               c.at("settings_tried").get<int>() ? "none meets the tolerance" : "no case ran",
+               "",
+               "",
+               "",
+               "",
+               "",
+               frac};
+    } else {
+      const double cost = number_at(best, "engine_cpu_s_per_simulated_s");
+      const bool ref = c.at("engine") == "reference";
+      cells = {c.at("engine").get<std::string>(),
+               c.at("experiment").get<std::string>(),
+               best.at("label").get<std::string>(),
+               step_label(number_at(best, "h_over_T")),
+               ref ? std::string("-") : std::to_string(best.at("iterations").get<int>()),
+               best.at("stress").get<bool>()
+                   ? "stress (" + best.at("stress_reason").get<std::string>() + ")"
+                   : std::string("recommended"),
+               std::to_string(best.at("cases").get<int>()),
+               std::isfinite(cost) ? fmt_g(cost, 3) : std::string("n/a"),
+               frac};
+    }
+    const std::string cls = best.is_null() ? "failed" : "passed";
+    html += "<tr>";
+    for (std::size_t i = 0; i < cells.size(); ++i)
+      html += td(cells[i], i == 2 ? cls : std::string());
+    html += "</tr>\n";
+    md += "|";
+    for (const auto& x : cells) md += " " + x + " |";
+    md += "\n";
+  }
+  html += "</table>\n";
+
+  const std::string counts_intro =
+      "Cases per engine and experiment, recommended and stress settings counted apart. A case "
+      "passes when every gating check is within the tolerance its experiment states (listed with "
+      "its reason in each section). Unhealthy: the run's numbers cannot be used (not finite, "
+      "blow-up, tunnelling, energy gain, engine failure); skipped: the engine cannot do what the "
+      "case asks. Informational experiments measure without a verdict: their cases are counted "
+      "as measured, never as passed.";
+  html += "<h3>Cases</h3>\n<p>" + html_escape(counts_intro) + "</p>\n<table><tr><th>engine</th>";
+  md += "\n## Cases\n\n" + counts_intro + "\n\n| engine |";
   for (const auto& e : doc.at("experiments")) {
     html += "<th>" + html_escape(e.at("name").get<std::string>()) + "</th>";
     md += " " + e.at("name").get<std::string>() + " |";
   }
-  html += "<th>all</th></tr>\n";
-  md += " all |\n|---|";
-  for (std::size_t i = 0; i <= doc.at("experiments").size(); ++i) md += "---|";
+  html += "</tr>\n";
+  md += "\n|---|";
+  for (std::size_t i = 0; i < doc.at("experiments").size(); ++i) md += "---|";
   md += "\n";
   for (const auto& eng : engines) {
     html += "<tr><td>" + html_escape(eng) + "</td>";
     md += "| " + eng + " |";
-    json total = json::object();
     for (const auto& e : doc.at("experiments")) {
-      json c = json::object();
-      for (const auto& r : cases) {
-        if (r.at("engine") == eng && r.at("experiment") == e.at("name")) {
-          const auto s = r.at("status").get<std::string>();
-          c[s] = c.value(s, 0) + 1;
-          total[s] = total.value(s, 0) + 1;
-        }
+      const json* row = nullptr;
+      for (const auto& c : sum.at("counts")) {
+        if (c.at("engine") == eng && c.at("experiment") == e.at("name")) row = &c;
       }
-      const std::string cls = c.value("unhealthy", 0) ? "unhealthy"
-                              : c.value("failed", 0)  ? "failed"
-                              : c.value("passed", 0)  ? "passed"
-                                                      : "skipped";
-      html += td(status_counts(c), cls);
-      md += " " + status_counts(c) + " |";
+      std::string text, cls = "skipped";
+      if (!row) {
+        text = "no cases";
+      } else if (row->at("informational").get<bool>()) {
+        const auto& m = row->at("measured");
+        text = "informational: " + status_counts(m);
+        cls = m.value("unhealthy", 0) ? "unhealthy" : "";
+      } else {
+        const auto& r = row->at("recommended");
+        const auto& st = row->at("stress");
+        if (!r.empty()) text += "recommended: " + status_counts(r);
+        if (!st.empty())
+          text += std::string(text.empty() ? "" : "; ") + "stress: " + status_counts(st);
+        cls = r.value("unhealthy", 0) || st.value("unhealthy", 0) ? "unhealthy"
+              : r.value("failed", 0)                              ? "failed"
+              : r.value("passed", 0)                              ? "passed"
+                                                                  : "skipped";
+      }
+      html += td(text, cls);
+      md += " " + text + " |";
     }
-    html += td(status_counts(total)) + "</tr>\n";
-    md += " " + status_counts(total) + " |\n";
+    html += "</tr>\n";
+    md += "\n";
   }
   html += "</table>\n";
+
+  const auto& bad = sum.at("unhealthy");
+  html += "<h3>Unhealthy cases</h3>\n";
+  md += "\n## Unhealthy cases\n\n";
+  if (bad.empty()) {
+    html += "<p>None: every run's numbers are usable.</p>\n";
+    md += "None: every run's numbers are usable.\n";
+  } else {
+    html += "<p>" + std::to_string(bad.size()) +
+            " runs whose numbers cannot be used, each with its reason and the command that "
+            "reproduces it alone.</p>\n<table><tr><th>engine</th><th>experiment</th><th>case</th>"
+            "<th>reason</th><th>reproduce</th></tr>\n";
+    md += "| engine | experiment | case | reason | reproduce |\n|---|---|---|---|---|\n";
+    for (const auto& u : bad) {
+      auto cell = [](std::string x) {
+        for (auto& ch : x)
+          if (ch == '|' || ch == '\n') ch = ' ';
+        return x;
+      };
+      html += "<tr>" + td(u.at("engine").get<std::string>()) +
+              td(u.at("experiment").get<std::string>()) + td(u.at("label").get<std::string>()) +
+              td(u.at("reason").get<std::string>()) + "<td><code>" +
+              html_escape(u.at("command").get<std::string>()) + "</code></td></tr>\n";
+      md += "| " + u.at("engine").get<std::string>() + " | " +
+            u.at("experiment").get<std::string>() + " | " + cell(u.at("label").get<std::string>()) +
+            " | " + cell(u.at("reason").get<std::string>()) + " | `" +
+            u.at("command").get<std::string>() + "` |\n";
+    }
+    html += "</table>\n";
+  }
   // Engines and settings.
   html +=
-      "<table><tr><th>engine</th><th>version</th><th>precision</th><th>variants</th>"
-      "<th>limitations</th></tr>\n";
+      "<h3>Engines</h3>\n<table><tr><th>engine</th><th>version</th><th>precision</th>"
+      "<th>variants (first: the default)</th><th>Coulomb friction</th><th>limitations</th></tr>\n";
   for (const auto& e : prov.value("engines", json::array())) {
     std::string vars, lims;
     for (const auto& v : e.value("variants", json::array()))
       vars += (vars.empty() ? "" : ", ") + v.get<std::string>();
     for (const auto& v : e.value("limitations", json::array()))
       lims += (lims.empty() ? "" : "; ") + v.get<std::string>();
-    html += "<tr>" + td(e.value("name", std::string())) + td(e.value("version", std::string())) +
-            td(e.value("precision", std::string())) + td(vars) + "<td><details><summary>" +
-            std::to_string(e.value("limitations", json::array()).size()) + " stated</summary>" +
-            html_escape(lims) + "</details></td></tr>\n";
+    html +=
+        "<tr>" + td(e.value("name", std::string())) + td(e.value("version", std::string())) +
+        td(e.value("precision", std::string())) + td(vars) +
+        td(e.contains("coulomb_friction") ? (e.at("coulomb_friction").get<bool>() ? "yes" : "no")
+                                          : std::string("not recorded")) +
+        "<td><details><summary>" + std::to_string(e.value("limitations", json::array()).size()) +
+        " stated</summary>" + html_escape(lims) + "</details></td></tr>\n";
   }
   html += "</table>\n";
 
@@ -484,20 +673,27 @@ void write_report(const fs::path& dir, const json& doc) {
   html +=
       "<h2 id=\"claims\">Paper claims</h2>\n<p>Computed from this run's results: each claim of "
       "the paper with what the rigid closed forms, the reference integrator at the same "
-      "kappa, and each engine show.</p>\n";
+      "kappa, and each engine show. <em>reference engine</em> is the exact integrator run as an "
+      "engine plugin through the same observer, bisection and grid as every engine (a check of "
+      "the measurement chain); <em>reference integrator</em> is the same integrator called "
+      "directly as the yardstick the engines are scored against (onset: a finer bisection). A "
+      "finding from an engine that fails the claim's precondition (Coulomb friction) is shown as "
+      "<em>not evidence</em>, with the reason.</p>\n";
   md += "\n## Paper claims (computed from the results)\n\n";
   for (const auto& c : claims) {
     html += "<div class=\"claim\"><h3>" + html_escape(c.at("claim").get<std::string>()) +
             "</h3>\n<p>" + html_escape(c.at("how").get<std::string>()) +
-            "</p>\n<table><tr><th>source</th><th>verdict</th>"
+            "</p>\n<table><tr><th>source</th><th>verdict</th><th>why not evidence</th>"
             "<th>evidence</th></tr>\n";
     md += "### " + c.at("claim").get<std::string>() + "\n\n";
     for (const auto& f : c.at("findings")) {
+      const std::string why = f.value("reason", std::string());
       html += "<tr>" + td(f.at("source").get<std::string>()) +
-              td(f.at("verdict").get<std::string>()) + td(f.at("evidence").get<std::string>()) +
-              "</tr>\n";
+              td(f.at("verdict").get<std::string>()) + td(why) +
+              td(f.at("evidence").get<std::string>()) + "</tr>\n";
       md += "- **" + f.at("source").get<std::string>() +
-            "**: " + f.at("verdict").get<std::string>() + " (" +
+            "**: " + f.at("verdict").get<std::string>() +
+            (why.empty() ? std::string() : " because " + why) + " (" +
             f.at("evidence").get<std::string>() + ")\n";
     }
     html += "</table></div>\n";

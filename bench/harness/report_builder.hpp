@@ -11,14 +11,31 @@
 
 namespace whirlbench::harness {
 
+// One curve or point set of a structured figure (Plot::series).
+struct PlotSeries {
+  std::string block;   // the datablock (Plot::data) holding its rows
+  int x = 1, y = 2;    // its columns in the block (1-based)
+  std::string title;   // legend entry ("" = none); a series without finite points is not drawn
+  std::string engine;  // engine label ("ode:step"): drawn in the engine's colour (engine_colour)
+  std::string colour;  // gnuplot colour for a yardstick series (engine ""), e.g. "rgb 'black'"
+  std::string style;   // gnuplot "with" clause without colour or title: "lp pt 7 dt 1", "l lw 2"
+  // The sweeps its points come from (e.g. "reference exact h=T/50"): a line must join one only.
+  std::vector<std::string> sweeps;
+};
+
 struct Plot {
   std::string name;     // unique file stem within the report
   std::string caption;  // plain text under the figure
   // gnuplot commands after the terminal is set; data comes from the datablocks below, referenced
-  // as $name in the script.
+  // as $name in the script. With `series` set, the builder writes the plot command itself (after
+  // `script`, which then holds only settings such as logscale or arrows), sets the axis labels,
+  // puts the legend outside the data, fits the ranges to the data and writes plots/<name>.json
+  // describing every series (title, engine, colour, points, sweeps) for the report's tests.
   std::string script;
   std::vector<std::pair<std::string, std::string>> data;  // datablock name -> whitespace rows
   int width = 760, height = 460;                          // pixels
+  std::string xlabel, ylabel;                             // with units: "v^- (r |omega|)"
+  std::vector<PlotSeries> series;
 };
 
 class ReportBuilder {
@@ -40,5 +57,12 @@ std::string gp_quote(const std::string& s);
 std::string html_escape(const std::string& s);
 // A distinct colour for the i-th series (a fixed palette of 12, then repeating), as "rgb '#...'".
 std::string series_colour(int i);
+// The colour of an engine in every figure, from its name (the label's part before ':' or ' '):
+// a fixed table for the known engines, a stable hash into the rest of the palette for others;
+// black and greys are kept for the yardsticks. As "rgb '#...'".
+std::string engine_colour(const std::string& engine_label);
+// gnuplot point type of a mapping/bore setting (matched/exact filled circle, textbook/exact
+// filled triangle, matched/faceted filled square, textbook/faceted filled diamond).
+int setting_point_type(const std::string& mapping, const std::string& bore);
 
 }  // namespace whirlbench::harness

@@ -13,7 +13,9 @@
 // informational.
 #include <algorithm>
 #include <cmath>
+#include <iterator>
 #include <map>
+#include <set>
 #include <tuple>
 
 #include "harness/experiment.hpp"
@@ -258,9 +260,19 @@ class Sticking final : public Experiment {
         return json{{"lower", json::array({number(lo_last_rev), number(lo_first_stick)})},
                     {"upper", json::array({number(hi_last_stick), number(hi_first_fwd)})}};
       };
-      double q = kNaN;
+      double q = kNaN, worst_friction = 0.0, worst_reference = 0.0;
+      int friction_fail = 0, reference_fail = 0;
+      std::vector<double> restitution;
       for (const auto* r : recs) {
         q = r->at("case").at("params").at("q").get<double>();
+        const double ef = number_at(r->at("errors"), "v_plus_friction_over_q");
+        const double er = number_at(r->at("errors"), "v_plus_vs_reference_over_q");
+        if (std::isfinite(ef)) worst_friction = std::max(worst_friction, std::abs(ef));
+        if (std::isfinite(er)) worst_reference = std::max(worst_reference, std::abs(er));
+        friction_fail += !(std::abs(ef) <= kVplusTolerance);
+        reference_fail += !(std::abs(er) <= kVplusTolerance);
+        const double x = number_at(r->at("measured"), "restitution");
+        if (std::isfinite(x)) restitution.push_back(x);
         const std::string g = r->at("measured").value("regime", std::string());
         ++n;
         agree += r->at("errors").value("regime_agrees_with_reference", false);
@@ -279,7 +291,12 @@ class Sticking final : public Experiment {
                           {"edges_reference", edges("regime_reference_integrator", "reference")},
                           {"lower_edge_from_slip_line", number(1.0 - mean(rev_q))},
                           {"upper_edge_from_slip_line", number(1.0 + mean(fwd_q))},
-                          {"rigid_edges", json::array({number(1.0 - q), number(1.0 + q)})}});
+                          {"rigid_edges", json::array({number(1.0 - q), number(1.0 + q)})},
+                          {"restitution_mean", number(mean(restitution))},
+                          {"worst_friction_error_over_q", number(worst_friction)},
+                          {"worst_vs_reference_over_q", number(worst_reference)},
+                          {"outside_tolerance_friction", friction_fail},
+                          {"outside_tolerance_vs_reference", reference_fail}});
     }
     return json{{"groups", rows}};
   }
@@ -302,41 +319,71 @@ class Sticking final : public Experiment {
                 "the same kappa (circles), and each engine and setting.";
     std::string rigid, refd;
     for (int i = 0; i <= 400; ++i) {
-      const double v = 1.0 + 1.1 * span * q * (2.0 * i / 400.0 - 1.0);
+      const double v = 1.0 + span * q * (2.0 * i / 400.0 - 1.0);  // the sweep's range
       rigid += data_row({v, apply_impact_law(mu, eta, u0, v).v_plus});
     }
-    std::map<std::string, std::string> series;
+    // One series per sweep: engine, mapping/bore and h (the reference engine's two h sweeps are
+    // two series, never one line joining them).
+    struct Sweep {
+      std::string engine, mapping, bore;
+      double h = 0.0;
+      std::map<double, double> points;  // v- -> v+
+    };
+    std::map<std::string, Sweep> sweeps;
+    std::set<double> steps;
     std::map<double, double> ref;
     for (const auto& r : records) {
       const double v0 = r.at("case").at("params").at("v0").get<double>();
+      const double h = r.at("case").at("params").at("h_over_T").get<double>();
       ref[v0] = number_at(r.at("reference"), "v_plus_reference_integrator");
-      const std::string label =
-          engine_label(r) +
-          (r.at("case").at("engine") == "reference"
-               ? std::string()
-               : " " + setting_label(r) +
-                     " h=" + step_label(r.at("case").at("params").at("h_over_T").get<double>()));
-      series[label] += data_row({v0, number_at(r.at("measured"), "v_plus_mean")});
+      const std::string key = engine_label(r) + " " + setting_label(r) + " h=" + step_label(h);
+      auto& sw = sweeps[key];
+      sw.engine = engine_label(r);
+      sw.mapping = r.at("case").at("settings").at("mapping").get<std::string>();
+      sw.bore = r.at("case").at("settings").at("bore").get<std::string>();
+      sw.h = h;
+      sw.points[v0] = number_at(r.at("measured"), "v_plus_mean");
+      steps.insert(h);
     }
     for (const auto& [v, vp] : ref) refd += data_row({v, vp});
     p.data = {{"rigid", rigid}, {"ref", refd}};
-    std::string cmd =
-        "plot $rigid w l lw 2 lc rgb 'black' t 'eqs 8-10', $ref w p pt 6 ps 1.8 lc rgb 'black' t "
-        "'reference integrator'";
+    p.series.push_back(
+        {"rigid", 1, 2, "eqs 8-10 (rigid)", "", "rgb 'black'", "l lw 2", {"closed form"}});
+    p.series.push_back({"ref",
+                        1,
+                        2,
+                        "reference integrator",
+                        "",
+                        "rgb 'black'",
+                        "p pt 6 ps 1.8",
+                        {"reference integrator"}});
     int i = 0;
-    for (const auto& [label, rows] : series) {
+    for (const auto& [key, sw] : sweeps) {
       const std::string blk = std::string("e") + std::to_string(i++);
+      std::string rows;
+      for (const auto& [v, vp] : sw.points) rows += data_row({v, vp});
       p.data.push_back({blk, rows});
-      cmd += ", $" + blk + " w lp pt " + std::to_string(i + 1) + " t " + gp_quote(label);
+      // Dash per step (solid for the finest), marker per mapping/bore, colour per engine.
+      const int dash = 1 + static_cast<int>(std::distance(steps.begin(), steps.find(sw.h)));
+      p.series.push_back({blk,
+                          1,
+                          2,
+                          key,
+                          sw.engine,
+                          "",
+                          "lp pt " + std::to_string(setting_point_type(sw.mapping, sw.bore)) +
+                              " ps 0.8 dt " + std::to_string(dash),
+                          {key}});
     }
-    p.script =
-        "set xlabel 'v^-'\nset ylabel 'v^+'\nset grid\nset key top left\n"
-        "set arrow from " +
-        fmt_g(1 - q, 8) + ", graph 0 to " + fmt_g(1 - q, 8) +
-        ", graph 1 nohead dt 2 lc rgb 'gray40'\n"
-        "set arrow from " +
-        fmt_g(1 + q, 8) + ", graph 0 to " + fmt_g(1 + q, 8) +
-        ", graph 1 nohead dt 2 lc rgb 'gray40'\n" + cmd + "\n";
+    p.xlabel = "v^- (r |omega|)";
+    p.ylabel = "v^+ (r |omega|)";
+    p.width = 1000;
+    p.height = 520;
+    p.script = "set arrow from " + fmt_g(1 - q, 8) + ", graph 0 to " + fmt_g(1 - q, 8) +
+               ", graph 1 nohead dt 2 lc rgb 'gray40'\n"
+               "set arrow from " +
+               fmt_g(1 + q, 8) + ", graph 0 to " + fmt_g(1 + q, 8) +
+               ", graph 1 nohead dt 2 lc rgb 'gray40'\n";
     out.plot(p);
 
     std::vector<std::vector<std::string>> rows;
@@ -355,17 +402,36 @@ class Sticking final : public Experiment {
                br(g.at("edges_reference").at("upper")),
            fmt_g(number_at(g, "lower_edge_from_slip_line")) + " / " +
                fmt_g(number_at(g, "upper_edge_from_slip_line")),
-           fmt_g(1.0 - q) + " / " + fmt_g(1.0 + q)});
+           fmt_g(1.0 - q) + " / " + fmt_g(1.0 + q), fmt_g(number_at(g, "restitution_mean")),
+           fmt_g(number_at(g, "worst_friction_error_over_q"), 3) + " (" +
+               std::to_string(g.value("outside_tolerance_friction", 0)) + " outside)",
+           fmt_g(number_at(g, "worst_vs_reference_over_q"), 3) + " (" +
+               std::to_string(g.value("outside_tolerance_vs_reference", 0)) + " outside)"});
     }
     out.text(
         "Regimes, the same rule for every source: stick when |v+ - 1| <= 0.02 q, else reverse or "
         "forward slip by the sign of v+ - v-. Edges are bracketed by the last slipping and first "
         "sticking v- of the sweep, and estimated from the slip lines (v+ - v- averaged over the "
-        "slipping impacts).");
+        "slipping impacts). Two error columns, both in units of q: the friction error (gating), "
+        "v+ against eqs 8-10 at the engine's own restitution X = u+/u- and its own u-, v- of "
+        "each impact, less the reference integrator's own offset from eqs 8-10 at its "
+        "restitution; and v+ against the reference integrator (informational: friction and "
+        "restitution together). A restitution deficit alone moves the slip lines by "
+        "mu (X_engine - X) u-: the textbook mapping at a coarse step shows it in the second "
+        "column and not in the first.");
     out.table({"engine", "mapping/bore", "h", "regime agrees with reference",
                "plateau edges (engine, bracket)", "plateau edges (reference, bracket)",
-               "edges from the slip lines", "1 - q / 1 + q (rigid)"},
+               "edges from the slip lines", "1 - q / 1 + q (rigid)", "restitution X (engine)",
+               "worst |friction error| / q (gating)", "worst |v+ - reference| / q"},
               rows);
+    out.markdown(
+        "| engine | mapping/bore | h | restitution X | worst friction error / q "
+        "(gating) | worst v+ - reference / q |");
+    out.markdown("|---|---|---|---|---|---|");
+    for (const auto& r : rows) {
+      out.markdown("| " + r[0] + " | " + r[1] + " | " + r[2] + " | " + r[8] + " | " + r[9] + " | " +
+                   r[10] + " |");
+    }
   }
 };
 

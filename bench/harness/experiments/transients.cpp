@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <map>
+#include <set>
 
 #include "harness/experiment.hpp"
 #include "harness/report_builder.hpp"
@@ -272,10 +273,9 @@ class Transients final : public Experiment {
                 "), one curve per start Omega_bar_0: corrected eqs 22-24 (thick grey), the "
                 "reference integrator at the same kappa (black dashed) and each engine (one colour "
                 "each). Dotted: eq 20 and the spin.";
-    std::string cmd = "plot ";
     int i = 0;
     std::map<double, bool> refs_done;
-    std::map<std::string, int> colour;
+    std::set<std::string> titled, titled_error;
     Plot e;
     e.name = "transients_error";
     e.width = 900;
@@ -283,7 +283,6 @@ class Transients final : public Experiment {
         "|Omega_bar(engine) - Omega_bar(reference integrator)| along each transient "
         "(log scale; a curve ends when either loses contact). The dashed line is the "
         "0.01 tolerance.";
-    std::string ecmd = "plot ";
     for (const auto& r : records) {
       const auto& s = r.at("series");
       if (!s.contains("tau")) continue;
@@ -297,24 +296,50 @@ class Transients final : public Experiment {
         refrows += data_row({s.at("tau")[k].get<double>(), val("Omega_bar_closed_form"),
                              val("Omega_bar_reference")});
       }
+      const std::string start = "Omega_bar_0=" + fmt_g(W0);
       if (!refs_done[W0]) {
+        // The closed form and the reference integrator of this start, once per start.
         refs_done[W0] = true;
         const std::string blk = std::string("c") + std::to_string(i);
         p.data.push_back({blk, refrows});
-        cmd += std::string(cmd.size() > 5 ? ", " : "") + "$" + blk +
-               " u 1:2 w l lw 5 lc rgb '#bbbbbb' t " + gp_quote(i == 0 ? "eqs 22-24" : "") + ", $" +
-               blk + " u 1:3 w l dt 2 lw 1.5 lc rgb 'black' t " +
-               gp_quote(i == 0 ? "reference integrator" : "");
+        p.series.push_back({blk,
+                            1,
+                            2,
+                            refs_done.size() == 1 ? "eqs 22-24 (closed form)" : "",
+                            "",
+                            "rgb '#bbbbbb'",
+                            "l lw 5",
+                            {"eqs 22-24 " + start}});
+        p.series.push_back({blk,
+                            1,
+                            3,
+                            refs_done.size() == 1 ? "reference integrator" : "",
+                            "",
+                            "rgb 'black'",
+                            "l dt 2 lw 1.5",
+                            {"reference integrator " + start}});
       }
       const std::string blk = std::string("e") + std::to_string(i++);
       p.data.push_back({blk, rows});
-      // One colour and one legend entry per engine and setting, whatever the start.
-      const std::string label =
-          engine_label(r) +
-          (r.at("case").at("engine") == "reference" ? std::string() : " " + setting_label(r));
-      const auto [it, fresh] = colour.emplace(label, static_cast<int>(colour.size()) + 1);
-      cmd += ", $" + blk + " w l lw 1.2 lc " + series_colour(it->second - 1) + " t " +
-             (fresh ? gp_quote(label) : std::string("''"));
+      // One colour per engine, one dash per mapping/bore, one legend entry per engine and
+      // setting whatever the start.
+      const bool is_ref = r.at("case").at("engine") == "reference";
+      const std::string label = engine_label(r) + (is_ref ? std::string() : " " + setting_label(r));
+      const auto& st = r.at("case").at("settings");
+      const int dash = is_ref ? 1
+                       : setting_point_type(st.at("mapping").get<std::string>(),
+                                            st.at("bore").get<std::string>()) == 7
+                           ? 1
+                           : 3;
+      const bool fresh = titled.insert(label).second;
+      p.series.push_back({blk,
+                          1,
+                          2,
+                          fresh ? label : "",
+                          engine_label(r),
+                          "",
+                          "l lw 1.2 dt " + std::to_string(dash),
+                          {label + " " + start}});
       std::string diff;
       for (std::size_t k = 0; k < s.at("tau").size(); ++k) {
         const auto& a = s.at("Omega_bar")[k];
@@ -326,23 +351,40 @@ class Transients final : public Experiment {
       }
       const std::string dblk = std::string("d") + std::to_string(i);
       e.data.push_back({dblk, diff});
-      ecmd += std::string(ecmd.size() > 5 ? ", " : "") + "$" + dblk + " w l lw 1 lc " +
-              series_colour(it->second - 1) + " t " + (fresh ? gp_quote(label) : std::string("''"));
+      const bool fresh_e = titled_error.insert(label).second;
+      e.series.push_back({dblk,
+                          1,
+                          2,
+                          fresh_e ? label : "",
+                          engine_label(r),
+                          "",
+                          "l lw 1 dt " + std::to_string(dash),
+                          {label + " " + start}});
     }
     const double lim = *precession_limit(pr.at("mu").get<double>(), pr.at("xi").get<double>());
-    p.script =
-        "set xlabel 'tau = omegaB t'\nset ylabel 'Omega\\_bar'\nset grid\nset key outside right\n"
-        "set arrow from graph 0, first " +
-        fmt_g(lim, 8) + " to graph 1, first " + fmt_g(lim, 8) +
-        " nohead dt 3\nset arrow from graph 0, first " +
-        fmt_g(pr.at("omega_bar").get<double>(), 8) + " to graph 1, first " +
-        fmt_g(pr.at("omega_bar").get<double>(), 8) + " nohead dt 3\n" + cmd + "\n";
+    p.xlabel = "tau = omegaB t (1)";
+    p.ylabel = "Omega_bar = theta' / omegaB (1)";
+    p.script = "set arrow from graph 0, first " + fmt_g(lim, 8) + " to graph 1, first " +
+               fmt_g(lim, 8) + " nohead dt 3\nset arrow from graph 0, first " +
+               fmt_g(pr.at("omega_bar").get<double>(), 8) + " to graph 1, first " +
+               fmt_g(pr.at("omega_bar").get<double>(), 8) + " nohead dt 3\n";
     p.width = 900;
     if (i > 0) out.plot(p);
-    e.script =
-        "set logscale y\nset format y '10^{%T}'\nset xlabel 'tau = omegaB t'\n"
-        "set ylabel '|dOmega\\_bar| vs reference'\nset grid\nset key outside right\n" +
-        ecmd + ", " + fmt_g(kOmegaTolerance) + " w l dt 2 lc rgb 'red' t 'tolerance'\n";
+    {
+      // The tolerance as a series over the transients' tau range.
+      double tmax = 0.0;
+      for (const auto& r : records) {
+        const auto& s = r.at("series");
+        if (s.contains("tau") && !s.at("tau").empty())
+          tmax = std::max(tmax, s.at("tau").back().get<double>());
+      }
+      e.data.push_back(
+          {"tol", data_row({0.0, kOmegaTolerance}) + data_row({tmax, kOmegaTolerance})});
+      e.series.push_back({"tol", 1, 2, "tolerance", "", "rgb 'red'", "l dt 2", {"tolerance"}});
+    }
+    e.xlabel = "tau = omegaB t (1)";
+    e.ylabel = "|Omega_bar - reference integrator| (1)";
+    e.script = "set logscale y\nset format y '10^{%T}'\n";
     if (i > 0) out.plot(e);
     std::vector<std::vector<std::string>> t;
     for (const auto& r : doc.at("summary").at("rows")) {
