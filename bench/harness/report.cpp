@@ -128,8 +128,9 @@ int finite_points(const std::string& rows, int x, int y) {
   return n;
 }
 
-// The plot command of a structured figure, and its description for plots/<name>.json.
-std::pair<std::string, json> structured_script(const Plot& p) {
+}  // namespace
+
+std::pair<std::string, json> structured_plot_script(const Plot& p) {
   std::map<std::string, const std::string*> blocks;
   for (const auto& [name, rows] : p.data) blocks[name] = &rows;
   std::string cmd;
@@ -162,6 +163,8 @@ std::pair<std::string, json> structured_script(const Plot& p) {
                        "\n";
   return {script, desc};
 }
+
+namespace {
 
 std::string base64(const std::string& in) {
   static const char* t = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
@@ -336,7 +339,7 @@ class HtmlBuilder final : public ReportBuilder {
     if (p.series.empty()) {
       script += p.script + "\nunset output\n";
     } else {
-      const auto [body, desc] = structured_script(p);
+      const auto [body, desc] = structured_plot_script(p);
       script += body + "unset output\n";
       write_file_atomic(plot_dir_ / (p.name + ".json"), desc.dump(1) + "\n");
     }

@@ -64,5 +64,9 @@ std::string engine_colour(const std::string& engine_label);
 // gnuplot point type of a mapping/bore setting (matched/exact filled circle, textbook/exact
 // filled triangle, matched/faceted filled square, textbook/faceted filled diamond).
 int setting_point_type(const std::string& mapping, const std::string& bore);
+// The gnuplot commands of a structured figure (Plot::series set) after its terminal and output,
+// and its description for plots/<name>.json: {name, xlabel, ylabel, series: [{title, engine,
+// colour, points, sweeps, style}], dropped: [the series without finite points, not drawn]}.
+std::pair<std::string, json> structured_plot_script(const Plot& p);
 
 }  // namespace whirlbench::harness

@@ -328,6 +328,7 @@ class Sticking final : public Experiment {
       std::string engine, mapping, bore;
       double h = 0.0;
       std::map<double, double> points;  // v- -> v+
+      std::set<std::string> sources;    // the sweeps of the records it holds (one)
     };
     std::map<std::string, Sweep> sweeps;
     std::set<double> steps;
@@ -343,6 +344,11 @@ class Sticking final : public Experiment {
       sw.bore = r.at("case").at("settings").at("bore").get<std::string>();
       sw.h = h;
       sw.points[v0] = number_at(r.at("measured"), "v_plus_mean");
+      sw.sources.insert(canonical(json{{"engine", r.at("case").at("engine")},
+                                       {"variant", r.at("case").at("variant")},
+                                       {"mapping", sw.mapping},
+                                       {"bore", sw.bore},
+                                       {"h_over_T", h}}));
       steps.insert(h);
     }
     for (const auto& [v, vp] : ref) refd += data_row({v, vp});
@@ -373,7 +379,7 @@ class Sticking final : public Experiment {
                           "",
                           "lp pt " + std::to_string(setting_point_type(sw.mapping, sw.bore)) +
                               " ps 0.8 dt " + std::to_string(dash),
-                          {key}});
+                          {sw.sources.begin(), sw.sources.end()}});
     }
     p.xlabel = "v^- (r |omega|)";
     p.ylabel = "v^+ (r |omega|)";
