@@ -769,6 +769,35 @@ void write_report(const fs::path& dir, const json& doc) {
              m.value("nodename", std::string()) + ")") +
           "</tr>";
   html += "<tr>" + td("run") + td(run.dump()) + "</tr></table>\n";
+  // Every engine setting used: per engine, each setting the engine reported (settings_used) with
+  // the distinct values it took over this run's cases.
+  {
+    std::map<std::string, std::map<std::string, std::set<std::string>>> used;
+    for (const auto& r : cases) {
+      const json su = r.value("settings_used", json::object());
+      for (const auto& [k, v] : su.items()) {
+        used[r.at("engine").get<std::string>()][k].insert(v.is_string() ? v.get<std::string>()
+                                                                        : v.dump());
+      }
+    }
+    html +=
+        "<h3>Engine settings used</h3>\n<p class=\"small\">Every setting each engine reported "
+        "using (settings_used of each case in results.json), with the distinct values it took in "
+        "this run.</p>\n<table><tr><th>engine</th><th>setting</th><th>values</th></tr>\n";
+    for (const auto& [eng, settings] : used) {
+      for (const auto& [k, values] : settings) {
+        std::string v;
+        int n = 0;
+        for (const auto& x : values) {
+          if (++n > 8) break;
+          v += (v.empty() ? "" : ", ") + x;
+        }
+        if (values.size() > 8) v += ", ... (" + std::to_string(values.size()) + " distinct values)";
+        html += "<tr>" + td(eng) + td(k) + td(v) + "</tr>\n";
+      }
+    }
+    html += "</table>\n";
+  }
   b.finish(html);  // every figure drawn (or its failure stated) before they are counted
   html +=
       "<p class=\"small\">Every case's settings as the engine used them are in results.json "

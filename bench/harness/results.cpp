@@ -195,6 +195,27 @@ std::string csv_field(const std::string& s) {
   return q + "\"";
 }
 
+// The unit of a CSV column, from the units table's conventions (results.hpp units_table); "" when
+// the column is text or its unit is not stated by its name.
+std::string csv_unit(const std::string& column) {
+  const std::string leaf = column.substr(column.rfind('.') + 1);
+  auto ends = [&](const std::string& s) {
+    return leaf.size() >= s.size() && leaf.compare(leaf.size() - s.size(), s.size(), s) == 0;
+  };
+  auto starts = [&](const std::string& s) { return leaf.rfind(s, 0) == 0; };
+  if (column == "settings.time_step" || column == "health.time_s") return "s";
+  if (column == "settings.reference_rtol" || column == "settings.facets" ||
+      column == "settings.solver_iterations")
+    return "1";
+  if (ends("_over_q")) return "q";
+  if (leaf == "h_over_T") return "T";
+  if (ends("_tau")) return "1/omegaB";
+  if (leaf == "q" || leaf == "u0" || leaf == "v0" || starts("u_plus") || starts("u_minus") ||
+      starts("v_plus") || starts("v_minus") || starts("q_"))
+    return "r |omega|";
+  return "";
+}
+
 }  // namespace
 
 std::string csv_for_experiment(const json& doc, const std::string& experiment) {
@@ -224,7 +245,12 @@ std::string csv_for_experiment(const json& doc, const std::string& experiment) {
   }
   columns.insert(columns.end(), extra.begin(), extra.end());
   std::ostringstream os;
-  for (std::size_t i = 0; i < columns.size(); ++i) os << (i ? "," : "") << csv_field(columns[i]);
+  // Header: each column with its unit in brackets where its name states one ("settings.time_step
+  // [s]", "errors.v_plus_friction_over_q [q]").
+  for (std::size_t i = 0; i < columns.size(); ++i) {
+    const std::string u = csv_unit(columns[i]);
+    os << (i ? "," : "") << csv_field(u.empty() ? columns[i] : columns[i] + " [" + u + "]");
+  }
   os << "\n";
   for (const auto& row : rows) {
     for (std::size_t i = 0; i < columns.size(); ++i) {
