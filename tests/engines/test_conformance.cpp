@@ -117,6 +117,18 @@ class Conformance : public ::testing::TestWithParam<std::string> {
   EnginePtr make() const { return registry().create(GetParam()); }
   EngineInfo info() const { return registry().info(GetParam()); }
   bool exact() const { return info().exact_between_steps; }
+  // The variant for the contact-mapping checks: one named "compensated" when the engine has it
+  // (MuJoCo's native step weights the external load along the contact normal by 1 - d, a declared
+  // limitation that shifts restitution by up to 0.5 % at eta = 0.4 and, at eta = 0.01, outweighs
+  // the textbook mapping's numerical damping; its compensated variant removes that weighting so
+  // the mapping alone is measured), else the default. The default is measured against the
+  // reference in EveryVariantMatchesTheReferenceAndRepeats and by the bench.
+  std::string mapping_variant() const {
+    for (const auto& v : info().variants) {
+      if (v == "compensated") return v;
+    }
+    return "";
+  }
 
   // A check that holds only for Coulomb friction (true sticking inside the cone, sliding at
   // mu N). For an engine that declares other friction (EngineInfo::coulomb_friction = false) the
@@ -180,8 +192,9 @@ TEST_P(Conformance, NormalImpactMatchedRestitution) {
     ScaledParameters p = base_parameters();
     p.eta = eta;
     const Scene scene = default_si_scene(p);
-    const RestitutionCase c =
-        restitution(*e, scene, settings_at(scene, 1.0 / 50.0), /*u0=*/0.5, /*v0=*/0.0);
+    EngineSettings st = settings_at(scene, 1.0 / 50.0);
+    st.variant = mapping_variant();
+    const RestitutionCase c = restitution(*e, scene, st, /*u0=*/0.5, /*v0=*/0.0);
     const std::string tag = "eta=" + fmt(eta) + ".h=T/50.matched.exact_bore";
     report("restitution_error_vs_reference." + tag, c.error);
     report("restitution_error_vs_X." + tag, c.vs_X, "finite kappa moves the reference too");
@@ -206,8 +219,9 @@ TEST_P(Conformance, NormalImpactTextbookErrorSignAndOrder) {
     const std::vector<double> hs = {1.0 / 25.0, 1.0 / 50.0, 1.0 / 100.0, 1.0 / 200.0};
     std::vector<double> err;
     for (double hT : hs) {
-      const RestitutionCase c =
-          restitution(*e, scene, settings_at(scene, hT, ContactMapping::textbook), 0.5, 0.0);
+      EngineSettings st = settings_at(scene, hT, ContactMapping::textbook);
+      st.variant = mapping_variant();
+      const RestitutionCase c = restitution(*e, scene, st, 0.5, 0.0);
       EXPECT_TRUE(c.health.ok()) << c.health.reason;
       err.push_back(c.error);
       const std::string tag = "eta=" + fmt(eta) + ".h=T/" + fmt(1.0 / hT) + ".textbook.exact_bore";
