@@ -35,7 +35,8 @@ double orbital_rate(const ModelState& z);
 // A sample's position in units of R - r.
 void scaled_position(const Scene& s, const engines::Sample& sample, double& x, double& y);
 
-// A fresh engine instance for a case (the registry throws InvalidParameter for an unknown one).
+// A fresh engine instance for a case (the registry throws InvalidParameter for an unknown one),
+// wrapped so that its cost (thread CPU seconds, simulated seconds) is booked for guarded().
 engines::EnginePtr make_engine(const RunContext& ctx, const Case& c);
 
 json health_json(const engines::Health& h);
@@ -47,8 +48,9 @@ bool is_healthy(const json& health);
 ImpactRegime classify_regime(double v_minus, double v_plus, bool stuck);
 
 // Runs a case's body: catches what an engine may throw and records it (UnsupportedFeature ->
-// skipped, anything else -> unhealthy, with the message), and writes what every engine run of the
-// body measured (record_run_measures), whatever the experiment.
+// skipped, anything else -> unhealthy, with the message), writes what every engine run of the
+// body measured (record_run_measures), whatever the experiment, and adds the engines' cost to the
+// result's timing: engine_cpu_s, simulated_s, engine_steps and engine_cpu_s_per_simulated_s.
 CaseResult guarded(const std::function<CaseResult()>& body);
 
 // Into measured: contact_points_max and contact_points_mean (the engine's contact points per step

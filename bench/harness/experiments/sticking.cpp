@@ -2,9 +2,20 @@
 // and beyond the sticking plateau 1 -/+ q (q = mu (1 + X) u-, eqs 8-10). Measured v+ against the
 // reference integrator at the same kappa and against eqs 8-10; the regime of each impact; the
 // plateau edges each engine produces against 1 -/+ q.
+//
+// Friction is judged apart from restitution: the tangential impulse is bounded by mu times the
+// normal impulse, mu (1 + X) u-, so an engine whose restitution X is off (a textbook mapping at a
+// coarse step loses energy in the normal direction) moves its slip lines by mu (X_eng - X) u-
+// even when its friction is exact. The gating check therefore compares v+ with eqs 8-10
+// evaluated at the engine's own restitution of the same impact, X_eng = u+/u-, and its own u-
+// and v- (q_eng = mu (1 + X_eng) u-): what is left is the friction error. The comparison with the
+// reference integrator's v+ (friction and restitution together) is kept beside it,
+// informational.
 #include <algorithm>
 #include <cmath>
+#include <iterator>
 #include <map>
+#include <set>
 #include <tuple>
 
 #include "harness/experiment.hpp"
@@ -61,10 +72,18 @@ class Sticking final : public Experiment {
   }
   std::vector<ToleranceSpec> tolerances() const override {
     return {
+        {"v_plus_vs_eqs8_10_at_own_restitution", kVplusTolerance, "q (plateau half-width)",
+         "the friction error: v+ against eqs 8-10 at the engine's own restitution X_eng = u+/u- "
+         "and its own u-, v- of the same impact, minus the reference integrator's own offset from "
+         "eqs 8-10 at its restitution (the O(kappa^-1/2) curvature and bending effects of a finite "
+         "stiffness, shared at the same kappa). 5 % of q places each regime boundary to a "
+         "twentieth of the plateau",
+         true},
         {"v_plus_vs_reference", kVplusTolerance, "q (plateau half-width)",
-         "5 % of q: places each regime boundary to a twentieth of the plateau; the O(kappa^-1/2) "
-         "effects of curvature and bending are shared with the reference at the same kappa",
-         true}};
+         "friction and restitution together: v+ against the reference integrator at the same "
+         "kappa (5 % of q as above); informational, since a restitution error alone moves the "
+         "slip lines by mu (X_eng - X) u- and is judged by the restitution experiment",
+         false}};
   }
 
   std::vector<Case> cases(const json& pr, const json& sp,
@@ -126,21 +145,38 @@ class Sticking final : public Experiment {
       }
       if (!st.per_phase.empty())
         r.settings_used = settings_used_json(st.per_phase.front().run.settings_used);
-      std::vector<double> vplus, vminus, uminus;
+      std::vector<double> vplus, vminus, uminus, uplus, x_own, vplus_own;
       int stuck = 0;
       for (const auto& obs : st.per_phase) {
         if (!obs.observed) continue;
         vplus.push_back(obs.contact.v_plus);
         vminus.push_back(obs.contact.v_minus);
         uminus.push_back(obs.contact.u_minus);
+        uplus.push_back(obs.contact.u_plus);
         stuck += obs.contact.time_sticking > 0.0;
+        // Eqs 8-10 at this impact's own restitution X_eng = u+/u- and its own u-, v-.
+        const double x =
+            obs.contact.u_minus > 0.0 ? obs.contact.u_plus / obs.contact.u_minus : kNaN;
+        x_own.push_back(x);
+        vplus_own.push_back(std::isfinite(x) && x >= 0.0 && x <= 1.0
+                                ? apply_impact_law_with_restitution(
+                                      c.scene.friction, x, obs.contact.u_minus, obs.contact.v_minus)
+                                      .v_plus
+                                : kNaN);
       }
       const std::string key =
           "sticking/" + canonical(json{{"s", to_json(c.scene)}, {"u0", u0}, {"v0", v0}});
       if (!ctx.cache.count(key)) {
         const ContactEvent ref = engines::reference_impact(c.scene, u0, v0);
+        // The reference integrator's own offset from eqs 8-10 at its own restitution: the
+        // finite-stiffness effects (curvature, bending) that the friction error must not carry.
+        const double x_ref = ref.u_plus / u0;
+        const double own =
+            apply_impact_law_with_restitution(c.scene.friction, x_ref, u0, v0).v_plus;
         ctx.cache[key] = json{{"v_plus", ref.v_plus},
                               {"u_plus", ref.u_plus},
+                              {"restitution", x_ref},
+                              {"v_plus_eqs8_10_at_own_restitution", own},
                               {"time_sticking_tau", ref.time_sticking}};
       }
       const json& ref = ctx.cache[key];
@@ -148,26 +184,45 @@ class Sticking final : public Experiment {
       const std::string regime = regime_from_v_plus(v0, mean(vplus), q);
       const std::string ref_regime = regime_from_v_plus(v0, ref.at("v_plus").get<double>(), q);
       const double vp = mean(vplus);
+      const double x_eng = mean(x_own);
       r.measured = json{{"v_plus_mean", number(vp)},
                         {"v_plus_spread", number(max_of(vplus) - min_of(vplus))},
                         {"v_minus_mean", number(mean(vminus))},
                         {"u_minus_mean", number(mean(uminus))},
+                        {"u_plus_mean", number(mean(uplus))},
+                        {"restitution", number(x_eng)},
+                        {"q_own_restitution", number(c.scene.friction * (1.0 + x_eng) * u0)},
                         {"regime", regime},
                         {"phases_with_sticking_samples", stuck},
                         {"phases_observed", vplus.size()}};
-      r.reference = json{{"v_plus_reference_integrator", ref.at("v_plus")},
-                         {"regime_reference_integrator", ref_regime},
-                         {"time_sticking_tau_reference_integrator", ref.at("time_sticking_tau")},
-                         {"v_plus_rigid_eqs8_10", rigid.v_plus},
-                         {"regime_rigid", to_string(rigid.regime)},
-                         {"q", q}};
+      const double vp_own = mean(vplus_own);
+      r.reference = json{
+          {"v_plus_reference_integrator", ref.at("v_plus")},
+          {"regime_reference_integrator", ref_regime},
+          {"time_sticking_tau_reference_integrator", ref.at("time_sticking_tau")},
+          {"restitution_reference_integrator", ref.at("restitution")},
+          {"v_plus_rigid_eqs8_10", rigid.v_plus},
+          {"regime_rigid", to_string(rigid.regime)},
+          {"v_plus_eqs8_10_at_engine_restitution", number(vp_own)},
+          {"v_plus_eqs8_10_at_reference_restitution", ref.at("v_plus_eqs8_10_at_own_restitution")},
+          {"q", q}};
       const double err = (vp - ref.at("v_plus").get<double>()) / q;
-      r.errors = json{{"primary", number(err)},
-                      {"v_plus_vs_reference_over_q", number(err)},
-                      {"v_plus_vs_rigid_over_q", number((vp - rigid.v_plus) / q)},
-                      {"regime_agrees_with_reference", regime == ref_regime}};
-      r.checks.push_back(
-          {"v_plus_vs_reference", err, kVplusTolerance, "q", tolerances().front().reason, true});
+      // Friction error: the engine's offset from eqs 8-10 at its own restitution, less the
+      // reference integrator's offset from eqs 8-10 at its own (the finite-kappa part).
+      const double ref_offset = ref.at("v_plus").get<double>() -
+                                ref.at("v_plus_eqs8_10_at_own_restitution").get<double>();
+      const double err_friction = (vp - vp_own - ref_offset) / q;
+      r.errors =
+          json{{"primary", number(err_friction)},
+               {"v_plus_friction_over_q", number(err_friction)},
+               {"v_plus_vs_reference_over_q", number(err)},
+               {"v_plus_vs_rigid_over_q", number((vp - rigid.v_plus) / q)},
+               {"restitution_vs_reference", number(x_eng - ref.at("restitution").get<double>())},
+               {"regime_agrees_with_reference", regime == ref_regime}};
+      const auto tol = tolerances();
+      r.checks.push_back({"v_plus_vs_eqs8_10_at_own_restitution", err_friction, kVplusTolerance,
+                          "q", tol[0].reason, true});
+      r.checks.push_back({"v_plus_vs_reference", err, kVplusTolerance, "q", tol[1].reason, false});
       r.finalise();
       return r;
     });
@@ -205,9 +260,19 @@ class Sticking final : public Experiment {
         return json{{"lower", json::array({number(lo_last_rev), number(lo_first_stick)})},
                     {"upper", json::array({number(hi_last_stick), number(hi_first_fwd)})}};
       };
-      double q = kNaN;
+      double q = kNaN, worst_friction = 0.0, worst_reference = 0.0;
+      int friction_fail = 0, reference_fail = 0;
+      std::vector<double> restitution;
       for (const auto* r : recs) {
         q = r->at("case").at("params").at("q").get<double>();
+        const double ef = number_at(r->at("errors"), "v_plus_friction_over_q");
+        const double er = number_at(r->at("errors"), "v_plus_vs_reference_over_q");
+        if (std::isfinite(ef)) worst_friction = std::max(worst_friction, std::abs(ef));
+        if (std::isfinite(er)) worst_reference = std::max(worst_reference, std::abs(er));
+        friction_fail += !(std::abs(ef) <= kVplusTolerance);
+        reference_fail += !(std::abs(er) <= kVplusTolerance);
+        const double x = number_at(r->at("measured"), "restitution");
+        if (std::isfinite(x)) restitution.push_back(x);
         const std::string g = r->at("measured").value("regime", std::string());
         ++n;
         agree += r->at("errors").value("regime_agrees_with_reference", false);
@@ -226,7 +291,12 @@ class Sticking final : public Experiment {
                           {"edges_reference", edges("regime_reference_integrator", "reference")},
                           {"lower_edge_from_slip_line", number(1.0 - mean(rev_q))},
                           {"upper_edge_from_slip_line", number(1.0 + mean(fwd_q))},
-                          {"rigid_edges", json::array({number(1.0 - q), number(1.0 + q)})}});
+                          {"rigid_edges", json::array({number(1.0 - q), number(1.0 + q)})},
+                          {"restitution_mean", number(mean(restitution))},
+                          {"worst_friction_error_over_q", number(worst_friction)},
+                          {"worst_vs_reference_over_q", number(worst_reference)},
+                          {"outside_tolerance_friction", friction_fail},
+                          {"outside_tolerance_vs_reference", reference_fail}});
     }
     return json{{"groups", rows}};
   }
@@ -249,41 +319,77 @@ class Sticking final : public Experiment {
                 "the same kappa (circles), and each engine and setting.";
     std::string rigid, refd;
     for (int i = 0; i <= 400; ++i) {
-      const double v = 1.0 + 1.1 * span * q * (2.0 * i / 400.0 - 1.0);
+      const double v = 1.0 + span * q * (2.0 * i / 400.0 - 1.0);  // the sweep's range
       rigid += data_row({v, apply_impact_law(mu, eta, u0, v).v_plus});
     }
-    std::map<std::string, std::string> series;
+    // One series per sweep: engine, mapping/bore and h (the reference engine's two h sweeps are
+    // two series, never one line joining them).
+    struct Sweep {
+      std::string engine, mapping, bore;
+      double h = 0.0;
+      std::map<double, double> points;  // v- -> v+
+      std::set<std::string> sources;    // the sweeps of the records it holds (one)
+    };
+    std::map<std::string, Sweep> sweeps;
+    std::set<double> steps;
     std::map<double, double> ref;
     for (const auto& r : records) {
       const double v0 = r.at("case").at("params").at("v0").get<double>();
+      const double h = r.at("case").at("params").at("h_over_T").get<double>();
       ref[v0] = number_at(r.at("reference"), "v_plus_reference_integrator");
-      const std::string label =
-          engine_label(r) +
-          (r.at("case").at("engine") == "reference"
-               ? std::string()
-               : " " + setting_label(r) +
-                     " h=" + step_label(r.at("case").at("params").at("h_over_T").get<double>()));
-      series[label] += data_row({v0, number_at(r.at("measured"), "v_plus_mean")});
+      const std::string key = engine_label(r) + " " + setting_label(r) + " h=" + step_label(h);
+      auto& sw = sweeps[key];
+      sw.engine = engine_label(r);
+      sw.mapping = r.at("case").at("settings").at("mapping").get<std::string>();
+      sw.bore = r.at("case").at("settings").at("bore").get<std::string>();
+      sw.h = h;
+      sw.points[v0] = number_at(r.at("measured"), "v_plus_mean");
+      sw.sources.insert(canonical(json{{"engine", r.at("case").at("engine")},
+                                       {"variant", r.at("case").at("variant")},
+                                       {"mapping", sw.mapping},
+                                       {"bore", sw.bore},
+                                       {"h_over_T", h}}));
+      steps.insert(h);
     }
     for (const auto& [v, vp] : ref) refd += data_row({v, vp});
     p.data = {{"rigid", rigid}, {"ref", refd}};
-    std::string cmd =
-        "plot $rigid w l lw 2 lc rgb 'black' t 'eqs 8-10', $ref w p pt 6 ps 1.8 lc rgb 'black' t "
-        "'reference integrator'";
+    p.series.push_back(
+        {"rigid", 1, 2, "eqs 8-10 (rigid)", "", "rgb 'black'", "l lw 2", {"closed form"}});
+    p.series.push_back({"ref",
+                        1,
+                        2,
+                        "reference integrator",
+                        "",
+                        "rgb 'black'",
+                        "p pt 6 ps 1.8",
+                        {"reference integrator"}});
     int i = 0;
-    for (const auto& [label, rows] : series) {
+    for (const auto& [key, sw] : sweeps) {
       const std::string blk = std::string("e") + std::to_string(i++);
+      std::string rows;
+      for (const auto& [v, vp] : sw.points) rows += data_row({v, vp});
       p.data.push_back({blk, rows});
-      cmd += ", $" + blk + " w lp pt " + std::to_string(i + 1) + " t " + gp_quote(label);
+      // Dash per step (solid for the finest), marker per mapping/bore, colour per engine.
+      const int dash = 1 + static_cast<int>(std::distance(steps.begin(), steps.find(sw.h)));
+      p.series.push_back({blk,
+                          1,
+                          2,
+                          key,
+                          sw.engine,
+                          "",
+                          "lp pt " + std::to_string(setting_point_type(sw.mapping, sw.bore)) +
+                              " ps 0.8 dt " + std::to_string(dash),
+                          {sw.sources.begin(), sw.sources.end()}});
     }
-    p.script =
-        "set xlabel 'v^-'\nset ylabel 'v^+'\nset grid\nset key top left\n"
-        "set arrow from " +
-        fmt_g(1 - q, 8) + ", graph 0 to " + fmt_g(1 - q, 8) +
-        ", graph 1 nohead dt 2 lc rgb 'gray40'\n"
-        "set arrow from " +
-        fmt_g(1 + q, 8) + ", graph 0 to " + fmt_g(1 + q, 8) +
-        ", graph 1 nohead dt 2 lc rgb 'gray40'\n" + cmd + "\n";
+    p.xlabel = "v^- (r |omega|)";
+    p.ylabel = "v^+ (r |omega|)";
+    p.width = 1000;
+    p.height = 520;
+    p.script = "set arrow from " + fmt_g(1 - q, 8) + ", graph 0 to " + fmt_g(1 - q, 8) +
+               ", graph 1 nohead dt 2 lc rgb 'gray40'\n"
+               "set arrow from " +
+               fmt_g(1 + q, 8) + ", graph 0 to " + fmt_g(1 + q, 8) +
+               ", graph 1 nohead dt 2 lc rgb 'gray40'\n";
     out.plot(p);
 
     std::vector<std::vector<std::string>> rows;
@@ -302,17 +408,36 @@ class Sticking final : public Experiment {
                br(g.at("edges_reference").at("upper")),
            fmt_g(number_at(g, "lower_edge_from_slip_line")) + " / " +
                fmt_g(number_at(g, "upper_edge_from_slip_line")),
-           fmt_g(1.0 - q) + " / " + fmt_g(1.0 + q)});
+           fmt_g(1.0 - q) + " / " + fmt_g(1.0 + q), fmt_g(number_at(g, "restitution_mean")),
+           fmt_g(number_at(g, "worst_friction_error_over_q"), 3) + " (" +
+               std::to_string(g.value("outside_tolerance_friction", 0)) + " outside)",
+           fmt_g(number_at(g, "worst_vs_reference_over_q"), 3) + " (" +
+               std::to_string(g.value("outside_tolerance_vs_reference", 0)) + " outside)"});
     }
     out.text(
         "Regimes, the same rule for every source: stick when |v+ - 1| <= 0.02 q, else reverse or "
         "forward slip by the sign of v+ - v-. Edges are bracketed by the last slipping and first "
         "sticking v- of the sweep, and estimated from the slip lines (v+ - v- averaged over the "
-        "slipping impacts).");
+        "slipping impacts). Two error columns, both in units of q: the friction error (gating), "
+        "v+ against eqs 8-10 at the engine's own restitution X = u+/u- and its own u-, v- of "
+        "each impact, less the reference integrator's own offset from eqs 8-10 at its "
+        "restitution; and v+ against the reference integrator (informational: friction and "
+        "restitution together). A restitution deficit alone moves the slip lines by "
+        "mu (X_engine - X) u-: the textbook mapping at a coarse step shows it in the second "
+        "column and not in the first.");
     out.table({"engine", "mapping/bore", "h", "regime agrees with reference",
                "plateau edges (engine, bracket)", "plateau edges (reference, bracket)",
-               "edges from the slip lines", "1 - q / 1 + q (rigid)"},
+               "edges from the slip lines", "1 - q / 1 + q (rigid)", "restitution X (engine)",
+               "worst |friction error| / q (gating)", "worst |v+ - reference| / q"},
               rows);
+    out.markdown(
+        "| engine | mapping/bore | h | restitution X | worst friction error / q "
+        "(gating) | worst v+ - reference / q |");
+    out.markdown("|---|---|---|---|---|---|");
+    for (const auto& r : rows) {
+      out.markdown("| " + r[0] + " | " + r[1] + " | " + r[2] + " | " + r[8] + " | " + r[9] + " | " +
+                   r[10] + " |");
+    }
   }
 };
 

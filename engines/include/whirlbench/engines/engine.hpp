@@ -66,7 +66,8 @@ struct EngineInfo {
   std::string name;                      // "reference", "bullet", "ode", ...
   std::string version;                   // the engine library's version
   std::string precision;                 // "float64", "float32"
-  std::vector<std::string> variants;     // accepted EngineSettings::variant values
+  std::vector<std::string> variants;     // accepted EngineSettings::variant values; the first is
+                                         // the default (what "" selects)
   // Variants that keep the engine's own contact defaults instead of the scene's matched
   // Kelvin-Voigt contact (e.g. Bullet's "shipped"): measured beside the others, not expected to
   // match the reference. A subset of variants.
