@@ -53,14 +53,16 @@ Sample sample_from_state(const Scene& sc, const InitialState& st, double t) {
 
 // A synthetic impact: exact free flight reaching the wall (rho = L, theta = 0) at t_c with
 // (u0, v0), a prescribed contact until t_e (penetration a half sine of peak P, force a triangle
-// that returns linearly to zero at t_e), then the exact free flight from the wall at t_e with
-// (u+, v+) (u+ inward). Sampled every h from t = 0.
+// that returns linearly to zero at t_e, or a parabola 4 P f (1 - f) that returns to zero at t_e
+// with curvature), then the exact free flight from the wall at t_e with (u+, v+) (u+ inward).
+// Sampled every h from t = 0.
 struct SyntheticImpact {
   double t_c = 0.0, t_e = 0.0;
   double u0 = 0.5, v0 = 0.3, u_plus = 0.4, v_plus = 0.3;
   double peak_penetration = 2.0e-4, peak_force = 500.0;
   int lag_steps = 0;      // the engine applies its first force this many samples after the crossing
   double friction = 0.0;  // friction force during contact (N)
+  bool parabolic_force = false;  // the force 4 P f (1 - f) instead of the triangle
 };
 
 std::vector<Sample> synthesize(const Scene& sc, const SyntheticImpact& im, double h, double t_end) {
@@ -93,7 +95,8 @@ std::vector<Sample> synthesize(const Scene& sc, const SyntheticImpact& im, doubl
       s.in_contact = true;
       s.contact_points = 1;
       s.penetration = st.rho - L;
-      s.normal_force = im.peak_force * (f < 0.5 ? 2.0 * f : 2.0 * (1.0 - f));
+      s.normal_force = im.parabolic_force ? 4.0 * im.peak_force * f * (1.0 - f)
+                                          : im.peak_force * (f < 0.5 ? 2.0 * f : 2.0 * (1.0 - f));
       s.friction_force = im.friction;
       if (after_crossing++ < im.lag_steps) s.normal_force = 0.0;
     } else {
@@ -127,16 +130,20 @@ TEST_P(SyntheticImpactTest, RecoversOnsetAndExit) {
   const ObservedContact& c = o.contacts()[0];
   EXPECT_TRUE(c.ended);
   EXPECT_TRUE(c.onset_observed);
-  // The crossing is extrapolated linearly from the last free sample outside the wall: the free
-  // flight's curvature (|a| < 40 m/s^2 here, vr = 1 m/s) shifts it by |a| dt^2 / (2 vr), under
-  // 1e-7 s for dt <= 2 h; the velocity carried by the first-order free acceleration is off by
-  // the jerk term, |j| dt^2 / 2 < 1e-6 m/s, i.e. 1e-6 in units of r |omega| = 2 m/s.
+  // The crossing is extrapolated from the last free sample outside the wall to second order (its
+  // radial velocity and free radial acceleration); even a first-order (linear) crossing would be
+  // off only by the free flight's curvature, |a| dt^2 / (2 vr) < 1e-7 s for dt <= 2 h here
+  // (|a| < 40 m/s^2, vr = 1 m/s), so this stream does not tell the orders apart
+  // (ObserverCurvedStreams below does). The velocity carried by the free acceleration to first
+  // order is off by the jerk term, |j| dt^2 / 2 < 1e-6 m/s, i.e. 1e-6 in units of r |omega| =
+  // 2 m/s.
   EXPECT_NEAR(c.onset_time, im.t_c, 1.0e-7);
   EXPECT_NEAR(c.u_minus, im.u0, 1.0e-6);
   EXPECT_NEAR(c.v_minus, im.v0, 1.0e-6);
-  // The force falls linearly to zero at t_e and the last two contact samples lie on that ramp:
-  // the extrapolation is exact up to rounding. The exit velocity is the first free sample's
-  // carried back, as at onset.
+  // The force falls linearly to zero at t_e and the last three contact samples lie on that ramp:
+  // the parabola through them is that line, exact up to rounding (a line through two would be
+  // too: ObserverCurvedStreams below separates them). The exit velocity is the first free
+  // sample's carried back, as at onset.
   EXPECT_NEAR(c.exit_time, im.t_e, 1.0e-12);
   EXPECT_NEAR(c.u_plus, im.u_plus, 1.0e-6);
   EXPECT_NEAR(c.v_plus, im.v_plus, 1.0e-6);
@@ -145,6 +152,58 @@ TEST_P(SyntheticImpactTest, RecoversOnsetAndExit) {
   EXPECT_GT(c.peak_penetration, im.peak_penetration * std::cos(kPi * h / (im.t_e - im.t_c)));
   EXPECT_LE(c.peak_normal_force, im.peak_force);
   EXPECT_EQ(o.outcome(1.0), Outcome::undecided);  // back in flight towards the centre, will return
+}
+
+// Streams on which first- and second-order extrapolations differ by far more than the
+// tolerance, with the exact crossings known by construction: a slow approach (u0 = 0.05, i.e.
+// vr = 0.1 m/s) sampled coarsely (h = T / 16 = 1.96e-4 s), crossing the wall 0.9 h after the last
+// free sample, and a force 4 P f (1 - f) that returns to zero with curvature, t_e half a step
+// after the last contact sample.
+TEST(ObserverCurvedStreams, OnsetAndExitAreSecondOrder) {
+  const Scene sc = test_scene();
+  const double h = sc.contact_time_scale() / 16.0;
+  SyntheticImpact im;
+  im.u0 = 0.05;
+  im.v0 = 0.3;
+  im.u_plus = 0.04;
+  im.parabolic_force = true;
+  im.t_c = (5.0 + 0.9) * h;
+  im.t_e = (5.0 + 16.0 + 0.5) * h;  // a contact of 15.6 h = 3.06 ms, about the Kelvin-Voigt one
+  const Observer o = observe_all(sc, synthesize(sc, im, h, im.t_e + 10.0 * h));
+  ASSERT_TRUE(o.health().ok()) << o.health().reason;
+  ASSERT_EQ(o.contacts().size(), 1u);
+  const ObservedContact& c = o.contacts()[0];
+  ASSERT_TRUE(c.ended);
+  ASSERT_TRUE(c.onset_observed);
+
+  // Onset. From the last free sample dt = 0.9 h = 1.77e-4 s before the crossing, with
+  // vr = 0.1 m/s and the free radial acceleration a_r = v_t^2 / rho - omegaB^2 rho - 2 xi omegaB
+  // vr = 3.6 - 10 - 0.2 = -6.6 m/s^2 (v_t = 0.6 m/s, rho = 0.1 m): a linear crossing is off by
+  // |a_r| dt^2 / (2 vr) = 1.0e-6 s, the second-order one by the cubic term |d3 rho/dt3| dt^3 /
+  // (6 vr) with |d3 rho/dt3| <~ omegaB^2 |v| + d(v_t^2 / rho)/dt ~ 100 m/s^3: ~1e-9 s.
+  // Tolerance 1e-8 s, a hundredth of the linear error.
+  const double a_r = 0.6 * 0.6 / 0.1 - 100.0 * 0.1 - 2.0 * 0.1 * 10.0 * 0.1;
+  const double linear_onset_error = std::abs(a_r) * std::pow(0.9 * h, 2) / (2.0 * 0.1);
+  constexpr double kOnsetTolerance = 1.0e-8;
+  ASSERT_GT(linear_onset_error, 100.0 * kOnsetTolerance);  // the stream separates the orders
+  EXPECT_NEAR(c.onset_time, im.t_c, kOnsetTolerance);
+  // u-: the velocity carried over dt to first order in a, second in the jerk: off by the onset
+  // time's error times |a| (7e-8 m/s) plus |dj/dt| dt^3 / 6 (~1e-10 m/s): 1e-7 in units of
+  // r |omega| = 2 m/s bounds it; a linear crossing moves it by |a_r| 1.0e-6 s / 2 m/s = 3.3e-6.
+  EXPECT_NEAR(c.u_minus, im.u0, 1.0e-7);
+  EXPECT_NEAR(c.v_minus, im.v0, 1.0e-7);
+
+  // Exit. The parabola through the last three forces is the force itself: exact to rounding
+  // (1e-12 s against t_e = 4.2 ms). A line through the last two (0.5 h and 1.5 h before t_e,
+  // on a parabola of length D = 15.6 h) is off by about (0.5 h)(1.5 h) / D = 0.048 h = 9.4e-6 s.
+  const double D = im.t_e - im.t_c;
+  const double linear_exit_error = (0.5 * h) * (1.5 * h) / D;
+  constexpr double kExitTolerance = 1.0e-12;
+  ASSERT_GT(linear_exit_error, 1.0e6 * kExitTolerance);
+  EXPECT_NEAR(c.exit_time, im.t_e, kExitTolerance);
+  // u+, v+: the first free sample (0.5 h after the exit) carried back, as at onset.
+  EXPECT_NEAR(c.u_plus, im.u_plus, 1.0e-7);
+  EXPECT_NEAR(c.v_plus, im.v_plus, 1.0e-7);
 }
 
 // 0: the force appears in the sample at the end of the step that crossed the wall (the reference);
