@@ -52,8 +52,8 @@ constexpr double kTextbookOrderTolerance = 0.15;
 // The reference engine against the reference integrator: its samples are exact, so what is left
 // is the observer's interpolation within a step. The onset is exact to O(dt^3); the exit time
 // comes from a parabola through the last three forces, off by about w^2 h^3 = 2.5e-7 s, which
-// the free radial acceleration (10 m/s^2) turns into 2.5e-6 m/s: measured up to 3e-6 of u+.
-// 1e-5 is that with a factor 3.
+// the free radial acceleration (10 m/s^2) turns into 2.5e-6 m/s: measured up to 4.7e-6 (u+/u-
+// in forward slip; 1.2e-6 for the normal impacts). 1e-5 is that with a factor 2.
 constexpr double kExactEngineTolerance = 1.0e-5;
 // Oblique impact on the curved bore (mu = 0, v0 = 1): the centrifugal acceleration
 // v_t^2 / rho = 40 m/s^2 acts on the normal motion during the contact and the wall's normal
@@ -71,9 +71,217 @@ constexpr double kSteadyForceTolerance = 1.0e-3;
 // Measured for ODE and Bullet: 1.7e-4 (reverse slip), 6.3e-4 (stick), 4.9e-4 (forward slip).
 constexpr double kTangentialTolerance = 2.0e-3;
 // Time to loss of contact from rolling at 0.95 omega_bar_lim: the slow escape along eq 24 from
-// near its unstable fixed point amplifies small differences at the start; measured 0.1 % for
-// ODE and Bullet. 2 % still rejects an engine that lets go early or late by a whole phase.
+// near its unstable fixed point amplifies small differences at the start; measured -0.12 % for
+// ODE and Bullet, -1.6 % for MuJoCo, whose soft friction cone lets the disk slide off the wall
+// early and re-contact (a declared model difference, EngineInfo::coulomb_friction = false). 2 %
+// is set by MuJoCo's (1.25 x its value) and still rejects an engine that lets go early or late
+// by a whole phase; the regression gates hold each engine to about 3x its own value.
 constexpr double kLossTimeTolerance = 2.0e-2;
+// Tangential impact map, u+/u- against the reference at the same kappa: the normal law is the
+// matched one (kMatchedRestitutionTolerance's 0.5 %), plus the curved bore's share at
+// v0 = 0.5-1.5 (kObliqueRestitutionTolerance's reason: -0.34 % at v0 = 1) and, with friction, the
+// tangential impulse's coupling into the normal through the turning normal. Measured for ODE and
+// Bullet: -0.11 % (reverse slip), -0.25 % (stick), -0.42 % (forward slip). 0.5 % bounds the
+// largest with a factor 1.2 (the same level as the normal impact's, for its own reason).
+constexpr double kTangentialRestitutionTolerance = 5.0e-3;
+
+// ---- Regression gates --------------------------------------------------------------------
+
+// Beside each acceptance level (what the project requires of every engine), a regression gate at
+// kGateFactor times the value this suite measured for that engine, variant, mapping and step (its
+// "[measured]" line), so that a change that multiplies an engine's error fails even while it
+// stays under the acceptance level. Checks an engine declares outside its model (MuJoCo's
+// friction, measured but not asserted against the acceptance level) are gated on their measured
+// values too. Re-measure (run engines_test_conformance and read the "[measured]" lines) and update
+// the table when a change is meant to move an engine's numbers.
+// Two kinds: an error is gated at |value| <= kGateFactor |measured|; a quantity that is not an
+// error, or an error bounded by its definition (a time that cannot fall below zero, a ratio of
+// times) is held to a band, |value - measured| <= kBandFraction |measured|.
+enum class GateKind { error, band };
+struct RegressionGate {
+  const char* engine;  // "<engine>" or "<engine>:<variant>"
+  const char* key;     // the "[measured]" key
+  double measured;     // the value measured on kGatesMeasured
+  GateKind kind = GateKind::error;
+};
+constexpr double kGateFactor = 3.0;
+// Below this a measured value is rounding (averages over up to ~1e4 samples: 1e4 eps = 2e-12,
+// times 5), and the gate is this floor rather than 3x the rounding.
+constexpr double kGateFloor = 1.0e-11;
+constexpr double kBandFraction = 0.5;
+constexpr const char* kGatesMeasured = "2026-12-18";
+
+// The variant each engine's gates were measured with, named explicitly so that a change of an
+// engine's default variant does not move them (engines not listed run their default, "").
+std::string gated_variant(const std::string& engine) {
+  if (engine == "mujoco") return "compensated";
+  if (engine == "ode") return "step";
+  return "";
+}
+
+// Measured on 2026-12-18 (kGatesMeasured) in Release on x86-64 (engines_test_conformance, its
+// "[measured]" lines; MuJoCo's variant "compensated", ODE's "step", named explicitly:
+// gated_variant).
+// clang-format off
+const RegressionGate kGates[] = {
+    // bullet
+    {"bullet", "invariants.max_out_of_plane", 0},
+    {"bullet", "invariants.max_relative_spin_error", 0},
+    {"bullet", "precession.omega_bar=0.95_lim.first_contact_end_vs_reference_loss_minus_1", -0.00117},
+    {"bullet", "precession.omega_bar=0.95_lim.loss_time_error", -0.00117},
+    {"bullet", "restitution_error_order_minus_1.eta=0.01.textbook", -0.0248},
+    {"bullet", "restitution_error_order_minus_1.eta=0.1.textbook", -0.0243},
+    {"bullet", "restitution_error_order_minus_1.eta=0.4.textbook", -0.0248},
+    {"bullet", "restitution_error_vs_reference.eta=0.01.h=T/100.textbook.exact_bore", -0.0468},
+    {"bullet", "restitution_error_vs_reference.eta=0.01.h=T/200.textbook.exact_bore", -0.0238},
+    {"bullet", "restitution_error_vs_reference.eta=0.01.h=T/25.textbook.exact_bore", -0.169},
+    {"bullet", "restitution_error_vs_reference.eta=0.01.h=T/50.matched.exact_bore", -0.000116},
+    {"bullet", "restitution_error_vs_reference.eta=0.01.h=T/50.textbook.exact_bore", -0.0904},
+    {"bullet", "restitution_error_vs_reference.eta=0.1.h=T/100.textbook.exact_bore", -0.0415},
+    {"bullet", "restitution_error_vs_reference.eta=0.1.h=T/200.textbook.exact_bore", -0.0211},
+    {"bullet", "restitution_error_vs_reference.eta=0.1.h=T/25.textbook.exact_bore", -0.15},
+    {"bullet", "restitution_error_vs_reference.eta=0.1.h=T/50.matched.exact_bore", -3.15e-05},
+    {"bullet", "restitution_error_vs_reference.eta=0.1.h=T/50.matched.variant=sequential_impulse", -3.15e-05},
+    {"bullet", "restitution_error_vs_reference.eta=0.1.h=T/50.textbook.exact_bore", -0.0803},
+    {"bullet", "restitution_error_vs_reference.eta=0.4.h=T/100.textbook.exact_bore", -0.0258},
+    {"bullet", "restitution_error_vs_reference.eta=0.4.h=T/200.textbook.exact_bore", -0.0131},
+    {"bullet", "restitution_error_vs_reference.eta=0.4.h=T/25.textbook.exact_bore", -0.0934},
+    {"bullet", "restitution_error_vs_reference.eta=0.4.h=T/50.matched.exact_bore", 0.000379},
+    {"bullet", "restitution_error_vs_reference.eta=0.4.h=T/50.textbook.exact_bore", -0.05},
+    {"bullet", "restitution_error_vs_reference.oblique_v0=1.eta=0.1.h=T/50.matched", -0.00337},
+    {"bullet", "rolling_normal_force_vs_eq14.h=T/50.matched", -8.33e-05},
+    {"bullet", "rolling_normal_force_vs_exact.h=T/50.matched", -8.44e-05},
+    {"bullet", "tangential_restitution_error.forward_slip", -0.00421},
+    {"bullet", "tangential_restitution_error.reverse_slip", -0.00115},
+    {"bullet", "tangential_restitution_error.stick", -0.00255},
+    {"bullet", "tangential_v_plus_error.forward_slip", 0.000494},
+    {"bullet", "tangential_v_plus_error.reverse_slip", 0.000169},
+    {"bullet", "tangential_v_plus_error.stick", 0.000631},
+    {"bullet", "tangential_time_sticking_s.stick", 0.000377, GateKind::band},
+    // bullet-float32
+    {"bullet-float32", "invariants.max_out_of_plane", 0},
+    {"bullet-float32", "invariants.max_relative_spin_error", 0},
+    {"bullet-float32", "precession.omega_bar=0.95_lim.first_contact_end_vs_reference_loss_minus_1", -0.00298},
+    {"bullet-float32", "precession.omega_bar=0.95_lim.loss_time_error", 4.26e-05},
+    {"bullet-float32", "restitution_error_order_minus_1.eta=0.01.textbook", -0.0243},
+    {"bullet-float32", "restitution_error_order_minus_1.eta=0.1.textbook", -0.0233},
+    {"bullet-float32", "restitution_error_order_minus_1.eta=0.4.textbook", -0.0252},
+    {"bullet-float32", "restitution_error_vs_reference.eta=0.01.h=T/100.textbook.exact_bore", -0.0468},
+    {"bullet-float32", "restitution_error_vs_reference.eta=0.01.h=T/200.textbook.exact_bore", -0.0238},
+    {"bullet-float32", "restitution_error_vs_reference.eta=0.01.h=T/25.textbook.exact_bore", -0.169},
+    {"bullet-float32", "restitution_error_vs_reference.eta=0.01.h=T/50.matched.exact_bore", -0.000118},
+    {"bullet-float32", "restitution_error_vs_reference.eta=0.01.h=T/50.textbook.exact_bore", -0.0904},
+    {"bullet-float32", "restitution_error_vs_reference.eta=0.1.h=T/100.textbook.exact_bore", -0.0415},
+    {"bullet-float32", "restitution_error_vs_reference.eta=0.1.h=T/200.textbook.exact_bore", -0.0211},
+    {"bullet-float32", "restitution_error_vs_reference.eta=0.1.h=T/25.textbook.exact_bore", -0.15},
+    {"bullet-float32", "restitution_error_vs_reference.eta=0.1.h=T/50.matched.exact_bore", -4.88e-05},
+    {"bullet-float32", "restitution_error_vs_reference.eta=0.1.h=T/50.matched.variant=sequential_impulse", -4.88e-05},
+    {"bullet-float32", "restitution_error_vs_reference.eta=0.1.h=T/50.textbook.exact_bore", -0.0803},
+    {"bullet-float32", "restitution_error_vs_reference.eta=0.4.h=T/100.textbook.exact_bore", -0.0259},
+    {"bullet-float32", "restitution_error_vs_reference.eta=0.4.h=T/200.textbook.exact_bore", -0.0132},
+    {"bullet-float32", "restitution_error_vs_reference.eta=0.4.h=T/25.textbook.exact_bore", -0.0934},
+    {"bullet-float32", "restitution_error_vs_reference.eta=0.4.h=T/50.matched.exact_bore", 0.000352},
+    {"bullet-float32", "restitution_error_vs_reference.eta=0.4.h=T/50.textbook.exact_bore", -0.05},
+    {"bullet-float32", "restitution_error_vs_reference.oblique_v0=1.eta=0.1.h=T/50.matched", -0.00337},
+    {"bullet-float32", "rolling_normal_force_vs_eq14.h=T/50.matched", -9.52e-05},
+    {"bullet-float32", "rolling_normal_force_vs_exact.h=T/50.matched", -9.64e-05},
+    {"bullet-float32", "tangential_restitution_error.forward_slip", -0.00421},
+    {"bullet-float32", "tangential_restitution_error.reverse_slip", -0.00114},
+    {"bullet-float32", "tangential_restitution_error.stick", -0.00255},
+    {"bullet-float32", "tangential_v_plus_error.forward_slip", 0.000494},
+    {"bullet-float32", "tangential_v_plus_error.reverse_slip", 0.000169},
+    {"bullet-float32", "tangential_v_plus_error.stick", 0.000637},
+    {"bullet-float32", "tangential_time_sticking_s.stick", 0.000369, GateKind::band},
+    // mujoco:compensated
+    {"mujoco:compensated", "invariants.max_out_of_plane", 0},
+    {"mujoco:compensated", "invariants.max_relative_spin_error", 1.33e-15},
+    {"mujoco:compensated", "precession.omega_bar=0.95_lim.first_contact_end_vs_reference_loss_minus_1", -0.432, GateKind::band},
+    {"mujoco:compensated", "precession.omega_bar=0.95_lim.loss_time_error", -0.016},
+    {"mujoco:compensated", "restitution_error_order_minus_1.eta=0.01.textbook", 0.0133},
+    {"mujoco:compensated", "restitution_error_order_minus_1.eta=0.1.textbook", -0.0121},
+    {"mujoco:compensated", "restitution_error_order_minus_1.eta=0.4.textbook", -0.00265},
+    {"mujoco:compensated", "restitution_error_vs_reference.eta=0.01.h=T/100.textbook.exact_bore", -6.36e-05},
+    {"mujoco:compensated", "restitution_error_vs_reference.eta=0.01.h=T/200.textbook.exact_bore", -3.15e-05},
+    {"mujoco:compensated", "restitution_error_vs_reference.eta=0.01.h=T/25.textbook.exact_bore", -0.000245},
+    {"mujoco:compensated", "restitution_error_vs_reference.eta=0.01.h=T/50.matched.exact_bore", -0.00012},
+    {"mujoco:compensated", "restitution_error_vs_reference.eta=0.01.h=T/50.textbook.exact_bore", -0.000126},
+    {"mujoco:compensated", "restitution_error_vs_reference.eta=0.1.h=T/100.textbook.exact_bore", -0.000439},
+    {"mujoco:compensated", "restitution_error_vs_reference.eta=0.1.h=T/200.textbook.exact_bore", -0.000221},
+    {"mujoco:compensated", "restitution_error_vs_reference.eta=0.1.h=T/25.textbook.exact_bore", -0.00165},
+    {"mujoco:compensated", "restitution_error_vs_reference.eta=0.1.h=T/50.matched.exact_bore", -3.91e-05},
+    {"mujoco:compensated", "restitution_error_vs_reference.eta=0.1.h=T/50.matched.variant=compensated", -3.91e-05},
+    {"mujoco:compensated", "restitution_error_vs_reference.eta=0.1.h=T/50.matched.variant=native", 0.000679},
+    {"mujoco:compensated", "restitution_error_vs_reference.eta=0.1.h=T/50.textbook.exact_bore", -0.000858},
+    {"mujoco:compensated", "restitution_error_vs_reference.eta=0.4.h=T/100.textbook.exact_bore", -0.00486},
+    {"mujoco:compensated", "restitution_error_vs_reference.eta=0.4.h=T/200.textbook.exact_bore", -0.00244},
+    {"mujoco:compensated", "restitution_error_vs_reference.eta=0.4.h=T/25.textbook.exact_bore", -0.0192},
+    {"mujoco:compensated", "restitution_error_vs_reference.eta=0.4.h=T/50.matched.exact_bore", 0.000682},
+    {"mujoco:compensated", "restitution_error_vs_reference.eta=0.4.h=T/50.textbook.exact_bore", -0.00968},
+    {"mujoco:compensated", "restitution_error_vs_reference.oblique_v0=1.eta=0.1.h=T/50.matched", -0.00338},
+    {"mujoco:compensated", "rolling_normal_force_vs_eq14.h=T/50.matched", -8.33e-05},
+    {"mujoco:compensated", "rolling_normal_force_vs_exact.h=T/50.matched", -8.5e-05},
+    {"mujoco:compensated", "tangential_restitution_error.forward_slip", -0.00731},
+    {"mujoco:compensated", "tangential_restitution_error.reverse_slip", 0.000132},
+    {"mujoco:compensated", "tangential_restitution_error.stick", -0.00359},
+    {"mujoco:compensated", "tangential_v_plus_error.forward_slip", 0.0169},
+    {"mujoco:compensated", "tangential_v_plus_error.reverse_slip", -0.000396},
+    {"mujoco:compensated", "tangential_v_plus_error.stick", 0.0287},
+    {"mujoco:compensated", "tangential_time_sticking_s.stick", 0, GateKind::band},
+    // ode:step
+    {"ode:step", "invariants.max_out_of_plane", 0},
+    {"ode:step", "invariants.max_relative_spin_error", 3.77e-15},
+    {"ode:step", "precession.omega_bar=0.95_lim.first_contact_end_vs_reference_loss_minus_1", -0.00117},
+    {"ode:step", "precession.omega_bar=0.95_lim.loss_time_error", -0.00117},
+    {"ode:step", "restitution_error_order_minus_1.eta=0.01.textbook", -0.0248},
+    {"ode:step", "restitution_error_order_minus_1.eta=0.1.textbook", -0.0243},
+    {"ode:step", "restitution_error_order_minus_1.eta=0.4.textbook", -0.0248},
+    {"ode:step", "restitution_error_vs_reference.eta=0.01.h=T/100.textbook.exact_bore", -0.0468},
+    {"ode:step", "restitution_error_vs_reference.eta=0.01.h=T/200.textbook.exact_bore", -0.0238},
+    {"ode:step", "restitution_error_vs_reference.eta=0.01.h=T/25.textbook.exact_bore", -0.169},
+    {"ode:step", "restitution_error_vs_reference.eta=0.01.h=T/50.matched.exact_bore", -0.000116},
+    {"ode:step", "restitution_error_vs_reference.eta=0.01.h=T/50.textbook.exact_bore", -0.0904},
+    {"ode:step", "restitution_error_vs_reference.eta=0.1.h=T/100.textbook.exact_bore", -0.0415},
+    {"ode:step", "restitution_error_vs_reference.eta=0.1.h=T/200.textbook.exact_bore", -0.0211},
+    {"ode:step", "restitution_error_vs_reference.eta=0.1.h=T/25.textbook.exact_bore", -0.15},
+    {"ode:step", "restitution_error_vs_reference.eta=0.1.h=T/50.matched.exact_bore", -3.15e-05},
+    {"ode:step", "restitution_error_vs_reference.eta=0.1.h=T/50.matched.variant=quickstep", -3.15e-05},
+    {"ode:step", "restitution_error_vs_reference.eta=0.1.h=T/50.matched.variant=step", -3.15e-05},
+    {"ode:step", "restitution_error_vs_reference.eta=0.1.h=T/50.textbook.exact_bore", -0.0803},
+    {"ode:step", "restitution_error_vs_reference.eta=0.4.h=T/100.textbook.exact_bore", -0.0258},
+    {"ode:step", "restitution_error_vs_reference.eta=0.4.h=T/200.textbook.exact_bore", -0.0131},
+    {"ode:step", "restitution_error_vs_reference.eta=0.4.h=T/25.textbook.exact_bore", -0.0934},
+    {"ode:step", "restitution_error_vs_reference.eta=0.4.h=T/50.matched.exact_bore", 0.000379},
+    {"ode:step", "restitution_error_vs_reference.eta=0.4.h=T/50.textbook.exact_bore", -0.05},
+    {"ode:step", "restitution_error_vs_reference.oblique_v0=1.eta=0.1.h=T/50.matched", -0.00337},
+    {"ode:step", "rolling_normal_force_vs_eq14.h=T/50.matched", -8.33e-05},
+    {"ode:step", "rolling_normal_force_vs_exact.h=T/50.matched", -8.44e-05},
+    {"ode:step", "tangential_restitution_error.forward_slip", -0.00421},
+    {"ode:step", "tangential_restitution_error.reverse_slip", -0.00115},
+    {"ode:step", "tangential_restitution_error.stick", -0.00255},
+    {"ode:step", "tangential_v_plus_error.forward_slip", 0.000494},
+    {"ode:step", "tangential_v_plus_error.reverse_slip", 0.000169},
+    {"ode:step", "tangential_v_plus_error.stick", 0.000631},
+    {"ode:step", "tangential_time_sticking_s.stick", 0.000377, GateKind::band},
+    // reference
+    {"reference", "invariants.max_out_of_plane", 0},
+    {"reference", "invariants.max_relative_spin_error", 0},
+    {"reference", "precession.omega_bar=0.95_lim.first_contact_end_vs_reference_loss_minus_1", -5.29e-13},
+    {"reference", "precession.omega_bar=0.95_lim.loss_time_error", -5.29e-13},
+    {"reference", "restitution_error_vs_reference.eta=0.01.h=T/50.matched.exact_bore", -7.36e-07},
+    {"reference", "restitution_error_vs_reference.eta=0.1.h=T/50.matched.exact_bore", -1.2e-06},
+    {"reference", "restitution_error_vs_reference.eta=0.4.h=T/50.matched.exact_bore", -1.28e-06},
+    {"reference", "restitution_error_vs_reference.oblique_v0=1.eta=0.1.h=T/50.matched", 3.91e-06},
+    {"reference", "rolling_normal_force_vs_eq14.h=T/50.matched", -1.5e-13},
+    {"reference", "rolling_normal_force_vs_exact.h=T/50.matched", 1.51e-13},
+    {"reference", "tangential_restitution_error.forward_slip", 4.68e-06},
+    {"reference", "tangential_restitution_error.reverse_slip", 7.86e-07},
+    {"reference", "tangential_restitution_error.stick", 3.24e-06},
+    {"reference", "tangential_v_plus_error.forward_slip", -5.66e-07},
+    {"reference", "tangential_v_plus_error.reverse_slip", -2.99e-07},
+    {"reference", "tangential_v_plus_error.stick", -5.54e-07},
+    {"reference", "tangential_time_sticking_s.stick", 0.00222, GateKind::band},
+};
+// clang-format on
 
 // ---- The engines --------------------------------------------------------------------------
 
@@ -97,8 +305,8 @@ ScaledParameters base_parameters() {
   return p;
 }
 
-EngineSettings settings_at(const Scene& scene, double h_over_T,
-                           ContactMapping mapping = ContactMapping::matched) {
+EngineSettings base_settings_at(const Scene& scene, double h_over_T,
+                                ContactMapping mapping = ContactMapping::matched) {
   EngineSettings s;
   s.time_step = h_over_T * scene.contact_time_scale();
   s.mapping = mapping;
@@ -117,6 +325,44 @@ class Conformance : public ::testing::TestWithParam<std::string> {
   EnginePtr make() const { return registry().create(GetParam()); }
   EngineInfo info() const { return registry().info(GetParam()); }
   bool exact() const { return info().exact_between_steps; }
+
+  // The settings of every case: the step h = h_over_T T, the mapping, the exact bore and the
+  // variant the regression gates were measured with (kGatedVariant).
+  EngineSettings settings_at(const Scene& scene, double h_over_T,
+                             ContactMapping mapping = ContactMapping::matched) const {
+    EngineSettings s = base_settings_at(scene, h_over_T, mapping);
+    s.variant = gated_variant(GetParam());
+    return s;
+  }
+  // "<engine>" or "<engine>:<variant>": the key of this engine's regression gates.
+  std::string gate_engine() const {
+    const std::string v = gated_variant(GetParam());
+    return v.empty() ? GetParam() : GetParam() + ":" + v;
+  }
+  // The regression gate beside an acceptance level: |value| <= kGateFactor |measured| for this
+  // engine and variant (kGates). A quantity without a gate for this engine (an engine added since)
+  // is printed as such and checked by its acceptance level alone.
+  void gate(const std::string& key, double value) {
+    const std::string engine = gate_engine();
+    for (const RegressionGate& g : kGates) {
+      if (engine != g.engine || key != g.key) continue;
+      if (g.kind == GateKind::band) {
+        EXPECT_LE(std::abs(value - g.measured), kBandFraction * std::abs(g.measured) + kGateFloor)
+            << "regression band " << engine << " " << key << ": " << value << " against the "
+            << g.measured << " measured on " << kGatesMeasured << " +- " << kBandFraction * 100.0
+            << " %";
+        return;
+      }
+      const double bound = std::max(kGateFactor * std::abs(g.measured), kGateFloor);
+      EXPECT_LE(std::abs(value), bound)
+          << "regression gate " << engine << " " << key << ": " << value << " against "
+          << kGateFactor << " x the " << g.measured << " measured on " << kGatesMeasured;
+      return;
+    }
+    RecordProperty("no_regression_gate." + key, fmt(value, 8));
+    std::cout << "[no regression gate] engine=" << engine << " " << key << "=" << fmt(value, 8)
+              << "\n";
+  }
 
   // A check that holds only for Coulomb friction (true sticking inside the cone, sliding at
   // mu N). For an engine that declares other friction (EngineInfo::coulomb_friction = false) the
@@ -187,6 +433,7 @@ TEST_P(Conformance, NormalImpactMatchedRestitution) {
     report("restitution_error_vs_X." + tag, c.vs_X, "finite kappa moves the reference too");
     report("restitution_phase_spread." + tag, c.spread);
     EXPECT_TRUE(c.health.ok()) << c.health.reason;
+    gate("restitution_error_vs_reference." + tag, c.error);
     EXPECT_NEAR(c.error, 0.0, exact() ? kExactEngineTolerance : kMatchedRestitutionTolerance)
         << "eta = " << eta << ": engine " << c.engine_mean << ", reference " << c.reference;
   }
@@ -214,11 +461,13 @@ TEST_P(Conformance, NormalImpactTextbookErrorSignAndOrder) {
       report("restitution_error_vs_reference." + tag, c.error);
       report("restitution_error_vs_X." + tag, c.vs_X);
       report("restitution_phase_spread." + tag, c.spread);
+      gate("restitution_error_vs_reference." + tag, c.error);
       EXPECT_LT(c.error, 0.0) << "textbook mapping should fall short (numerical damping), h/T = "
                               << hT;
     }
     const double order = std::log(err[2] / err[3]) / std::log(hs[2] / hs[3]);
     report("restitution_error_order.eta=" + fmt(eta) + ".textbook", order);
+    gate("restitution_error_order_minus_1.eta=" + fmt(eta) + ".textbook", order - 1.0);
     EXPECT_NEAR(order, 1.0, kTextbookOrderTolerance) << "eta = " << eta;
   }
 }
@@ -233,6 +482,7 @@ TEST_P(Conformance, MatchedMappingOnObliqueImpactOnTheCurvedBore) {
   report("reference_restitution_vs_X.oblique_v0=1",
          c.reference / restitution_coefficient(p.eta) - 1.0, "the curvature's share");
   EXPECT_TRUE(c.health.ok()) << c.health.reason;
+  gate("restitution_error_vs_reference.oblique_v0=1.eta=0.1.h=T/50.matched", c.error);
   EXPECT_NEAR(c.error, 0.0, exact() ? kExactEngineTolerance : kObliqueRestitutionTolerance);
 }
 
@@ -264,6 +514,8 @@ TEST_P(Conformance, MatchedMappingInSustainedRolling) {
   report("rolling_normal_force_vs_exact.h=T/50.matched", vs_exact);
   report("rolling_penetration_vs_exact.h=T/50.matched", penetration_error,
          "the matched K' = 1.006 K and the row's view of the turning normal show here");
+  gate("rolling_normal_force_vs_eq14.h=T/50.matched", balance);
+  gate("rolling_normal_force_vs_exact.h=T/50.matched", vs_exact);
   EXPECT_NEAR(balance, 0.0, kSteadyForceTolerance);
   EXPECT_NEAR(vs_exact, 0.0, kSteadyForceTolerance);
 }
@@ -303,6 +555,7 @@ TEST_P(Conformance, TangentialMapOneCasePerRegime) {
     report(std::string("tangential_v_plus_phase_spread.") + k.regime,
            st.v_plus_max - st.v_plus_min);
     const double dv_tolerance = exact() ? kExactEngineTolerance : kTangentialTolerance;
+    gate(std::string("tangential_v_plus_error.") + k.regime, dv);
     if (regime == "reverse_slip" ||
         coulomb_check("tangential_v_plus_error." + regime, "v+ error", dv,
                       "tolerance " + fmt(dv_tolerance, 3) + " (units r|omega|)")) {
@@ -310,7 +563,8 @@ TEST_P(Conformance, TangentialMapOneCasePerRegime) {
     }
     const double du = st.restitution_mean - ref.u_plus / ref.u_minus;
     report(std::string("tangential_restitution_error.") + k.regime, du);
-    const double du_tolerance = exact() ? kExactEngineTolerance : kMatchedRestitutionTolerance;
+    gate(std::string("tangential_restitution_error.") + k.regime, du);
+    const double du_tolerance = exact() ? kExactEngineTolerance : kTangentialRestitutionTolerance;
     if (regime != "forward_slip" ||
         coulomb_check("tangential_restitution_error." + regime, "u+/u- error", du,
                       "tolerance " + fmt(du_tolerance, 3))) {
@@ -318,6 +572,10 @@ TEST_P(Conformance, TangentialMapOneCasePerRegime) {
     }
     if (regime == "stick") {
       report("tangential_time_sticking_s.stick", st.time_sticking_mean);
+      const double t_stick_ref = ref.time_sticking / scene.bending_frequency;  // s
+      report("tangential_time_sticking_error.stick", st.time_sticking_mean / t_stick_ref - 1.0,
+             "reference " + fmt(t_stick_ref) + " s");
+      gate("tangential_time_sticking_s.stick", st.time_sticking_mean);
       if (coulomb_check("tangential_time_sticking_s.stick", "time sticking (s)",
                         st.time_sticking_mean, "the bound > 0")) {
         EXPECT_GT(st.time_sticking_mean, 0.0) << "the disk should stick during the impact";
@@ -375,6 +633,9 @@ TEST_P(Conformance, PrecessionKeptAboveAndLostBelowTheLimit) {
                  fmt(lost.tau_end / scene.bending_frequency) + " s; " +
                  std::to_string(r.run.contacts.size() - 1) + " re-contacts at the release");
       report(tag + ".first_contact_end_vs_reference_loss", t_first / t_ref);
+      report(tag + ".loss_time_error", t_engine / t_ref - 1.0);
+      gate(tag + ".first_contact_end_vs_reference_loss_minus_1", t_first / t_ref - 1.0);
+      gate(tag + ".loss_time_error", t_engine / t_ref - 1.0);
       // An engine without Coulomb friction may be pushed off the wall while sliding (MuJoCo's
       // soft elliptic cone: engines/mujoco/engine_impl.hpp): reported, not asserted. The final
       // loss time and the outcome above are still asserted for it.
@@ -414,6 +675,8 @@ TEST_P(Conformance, InvariantsHoldAlongARun) {
   report("invariants.max_relative_spin_error", max_spin_error);
   EXPECT_TRUE(r.health.ok()) << r.health.reason;
   EXPECT_GE(r.contacts.size(), 2u);
+  gate("invariants.max_out_of_plane", max_z);
+  gate("invariants.max_relative_spin_error", max_spin_error);
   EXPECT_LE(max_z, ObserverOptions{}.planar_tolerance);
   EXPECT_LE(max_spin_error, ObserverOptions{}.spin_tolerance);
 }
@@ -549,6 +812,7 @@ TEST_P(Conformance, EveryVariantMatchesTheReferenceAndRepeats) {
     st.variant = v;
     const RestitutionCase c = restitution(*e, scene, st, 0.5, 0.0);
     report("restitution_error_vs_reference.eta=0.1.h=T/50.matched.variant=" + v, c.error);
+    gate("restitution_error_vs_reference.eta=0.1.h=T/50.matched.variant=" + v, c.error);
     EXPECT_TRUE(c.health.ok()) << c.health.reason;
     EXPECT_NEAR(c.error, 0.0, kMatchedRestitutionTolerance);
     Scene s2 = scene;

@@ -100,8 +100,16 @@ struct ObserverOptions {
   double impact_duration_factor = 3.0;
   // Penetration bound as a multiple of the largest physical penetration (see the file comment).
   double penetration_bound_factor = 5.0;
-  double spin_tolerance = 1.0e-6;    // relative drift of the spin from Scene::spin
-  double planar_tolerance = 1.0e-9;  // m and m/s out of plane
+  // Relative drift of the spin from Scene::spin. Every engine imposes the spin, so only rounding
+  // moves it: measured at most 3.8e-15 (Conformance.InvariantsHoldAlongARun, every engine); a spin
+  // left free would be changed by the friction torque mu N r over each contact, by far more.
+  // 1e-6 is well above rounding, even in float32 (6e-8), and far below such a change.
+  double spin_tolerance = 1.0e-6;
+  // m and m/s out of plane. Every engine holds the disk in the plane (z and vz exactly 0):
+  // measured 0 for every engine, float32 included (Conformance.InvariantsHoldAlongARun). 1e-9 m
+  // is 1e-8 of the gap R - r and 1e-4 of a contact's penetration (1e-5 m): any out-of-plane
+  // motion an engine let in would exceed it long before it mattered physically.
+  double planar_tolerance = 1.0e-9;
   // |slip| / (r |omega|) below which the disk sticks. Engines whose contact point is not on the
   // disk's surface see a slip of about penetration / r while sticking (1e-5 at the default scene).
   double stick_slip_threshold = 1.0e-4;
