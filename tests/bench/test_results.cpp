@@ -8,11 +8,13 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <regex>
 #include <sstream>
 
 #include "harness/json_schema.hpp"
@@ -24,6 +26,19 @@ namespace fs = std::filesystem;
 using whirlbench::harness::json;
 
 namespace {
+
+// Whether a reason states the level it justifies: some number in it, read as written or as a
+// percentage ("0.5 %" for 0.005), equals the level to rounding.
+bool states_level(const std::string& reason, double level) {
+  static const std::regex number(R"(([0-9]+(\.[0-9]+)?([eE][-+]?[0-9]+)?)\s*(%?))");
+  for (auto it = std::sregex_iterator(reason.begin(), reason.end(), number);
+       it != std::sregex_iterator(); ++it) {
+    double x = std::stod((*it)[1].str());
+    if ((*it)[4].matched && (*it)[4].length() > 0) x /= 100.0;
+    if (std::abs(x - level) <= 1e-9 * std::abs(level)) return true;
+  }
+  return false;
+}
 
 std::string slurp(const fs::path& p) {
   std::ifstream in(p);
@@ -151,15 +166,43 @@ TEST_F(Results, UnitsTolerancesAndReasonsAreStated) {
   EXPECT_EQ(u.at("case.scene.contact_stiffness"), "N/m");
   EXPECT_EQ(u.at("case.settings.time_step"), "s");
   EXPECT_EQ(u.at("timing.wall_s"), "s");
+  // Every tolerance says where its level comes from: a non-zero level is stated in its reason
+  // (as the number or a percentage) with what it is made of beyond the number; a level of 0
+  // (exact agreement) says what must agree; no two tolerances share a reason (a copied reason
+  // cannot justify two levels).
+  std::map<std::string, std::map<std::string, double>> levels;  // experiment -> name -> level
+  std::map<std::string, std::string> reason_owner;
   for (const auto& e : doc_.at("experiments")) {
-    ASSERT_FALSE(e.at("tolerances").empty()) << e.at("name");
-    for (const auto& t : e.at("tolerances"))
-      EXPECT_GE(t.at("reason").get<std::string>().size(), 20u);
+    const std::string exp = e.at("name").get<std::string>();
+    ASSERT_FALSE(e.at("tolerances").empty()) << exp;
+    for (const auto& t : e.at("tolerances")) {
+      const std::string name = t.at("name").get<std::string>();
+      const std::string reason = t.at("reason").get<std::string>();
+      const double level = t.at("value").get<double>();
+      levels[exp][name] = level;
+      SCOPED_TRACE(exp + "." + name + ": " + reason);
+      EXPECT_NE(reason.find(' '), std::string::npos) << "a reason is a sentence";
+      EXPECT_EQ(reason.find(name), std::string::npos) << "the reason restates the name";
+      if (level != 0.0) {
+        EXPECT_TRUE(states_level(reason, level)) << "the reason does not state the level " << level;
+        // Beyond the level: what it is derived from (the text after the stated number).
+        EXPECT_GE(std::count(reason.begin(), reason.end(), ' '), 4)
+            << "the reason is only a number";
+      }
+      const auto [it, fresh] = reason_owner.emplace(reason, exp + "." + name);
+      EXPECT_TRUE(fresh) << "the same reason as " << it->second;
+    }
   }
   for (const auto& c : doc_.at("cases")) {
     ASSERT_FALSE(c.at("checks").empty()) << c.at("label");
+    const auto& listed = levels[c.at("experiment").get<std::string>()];
     for (const auto& k : c.at("checks")) {
       EXPECT_FALSE(k.at("reason").get<std::string>().empty());
+      // Each check applies a tolerance its experiment lists, at the listed level.
+      const auto t = listed.find(k.at("name").get<std::string>());
+      ASSERT_NE(t, listed.end()) << c.at("label") << ": check " << k.at("name")
+                                 << " is not among its experiment's tolerances";
+      EXPECT_EQ(k.at("tolerance").get<double>(), t->second) << k.at("name");
       // passed is what the numbers say: |value| <= tolerance.
       if (k.at("value").is_number()) {
         EXPECT_EQ(k.at("passed").get<bool>(),

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstdio>
 #include <limits>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -96,8 +97,12 @@ TEST(ImpactMap, MatchesIterationWithNumericalFlightsAtFig6Baseline) {
 
 TEST(ImpactMap, Fig6BaselineAndVariations) {
   // The outcomes printed here are the project's version of Fig 6 (initial conditions are not
-  // given by the paper: a small set is used). Each is checked for internal consistency; the
-  // comparison with numerical flights is the test above and the full-model tests.
+  // given by the paper: a small set is used). Each outcome is checked against what decided it,
+  // independently where possible: a loss of contact in flight by a numerical flight
+  // (event_integration.hpp) from the last impact's (u+, v+) that never comes back to the wall; an
+  // outcome decided in continuous contact by Section 4's verdict and eq 20. Across the
+  // variations, the paper's conclusions on the number of starts that end rolling: friction
+  // favours precession (a), bending stiffness (c) and bending damping (d) oppose it.
   struct Variation {
     const char* name;
     double mu, eta, spin_ratio, xi;
@@ -115,21 +120,58 @@ TEST(ImpactMap, Fig6BaselineAndVariations) {
   };
   const std::vector<std::pair<double, double>> starts = {
       {0.5, 0.3}, {0.2, 1.0}, {1.0, -0.5}, {0.05, 0.5}, {2.0, 0.0}};
-  for (const auto& var : variations) {
+  std::vector<int> rolling(variations.size(), 0);
+  for (std::size_t i = 0; i < variations.size(); ++i) {
+    const auto& var = variations[i];
     const double w = kRadiusRatio / var.spin_ratio;
     std::printf("%-22s omega_bar = %.3f:", var.name, w);
     for (const auto& [u0, v0] : starts) {
+      SCOPED_TRACE(::testing::Message() << var.name << " u0=" << u0 << " v0=" << v0);
       const SequenceResult s = whirlbench::impact_sequence(var.mu, var.eta, var.xi, w, u0, v0);
       std::printf(" %s(%d)", std::string(to_string(s.outcome)).c_str(), s.impacts);
-      EXPECT_NE(s.outcome, Outcome::undecided) << var.name << " " << s.reason;
+      EXPECT_NE(s.outcome, Outcome::undecided) << s.reason;
+      const std::optional<double> limit = whirlbench::precession_limit(var.mu, var.xi);
       if (s.outcome == Outcome::rolling_precession) {
-        // Rolling needs omega_bar >= omega_bar_lim (eq 20).
-        EXPECT_GE(w, *whirlbench::precession_limit(var.mu, var.xi)) << var.name;
+        ++rolling[i];
+        // Rolling needs omega_bar >= omega_bar_lim (eq 20), reached through continuous contact
+        // whose Section 4 evolution ends rolling.
+        ASSERT_TRUE(limit.has_value());
+        EXPECT_GE(w, *limit);
         EXPECT_TRUE(s.contact_reached);
+        ASSERT_TRUE(s.precession.has_value());
+        EXPECT_EQ(s.precession->end, whirlbench::PrecessionEnd::rolling);
+      } else if (s.outcome == Outcome::loss_of_contact && s.contact_reached) {
+        // Lost from continuous contact: Section 4 says so.
+        ASSERT_TRUE(s.precession.has_value());
+        EXPECT_EQ(s.precession->end, whirlbench::PrecessionEnd::loss_of_contact);
+      } else if (s.outcome == Outcome::loss_of_contact && s.Omega_bar_0.has_value()) {
+        // Impacts accumulated with |Omega_bar_0| <= 1: no continuous contact can hold (eq 16).
+        EXPECT_LE(std::abs(*s.Omega_bar_0), 1.0);
+      } else if (s.outcome == Outcome::loss_of_contact) {
+        // Lost in flight: the numerical flight from the last impact never returns to the wall
+        // within three half periods (its largest excursion after the first minimum stays inside).
+        const whirlbench::testing::NumericalFlight f =
+            whirlbench::testing::integrate_flight(var.xi, w, s.u, s.v);
+        EXPECT_FALSE(f.impact) << "the flight from (u+, v+) = (" << s.u << ", " << s.v
+                               << ") returns at tau " << f.tau;
+        EXPECT_LT(f.max_excursion, 0.0);
       }
     }
     std::printf("\n");
   }
+  // The paper's conclusions on this grid (counts of the five starts that end rolling): friction
+  // favours precession, (a) mu 0.05 <= baseline 0.2 <= 0.5; bending stiffness opposes it,
+  // (c) omegaB/omega 5 <= 3 <= baseline 1.15; bending damping opposes it, (d) xi 0.4 <= baseline
+  // 0.1 <= 0.02. The grid must show each effect at least once (a strict inequality somewhere).
+  EXPECT_LE(rolling[1], rolling[0]);
+  EXPECT_LE(rolling[0], rolling[2]);
+  EXPECT_LT(rolling[1], rolling[2]) << "friction shows no effect on this grid";
+  EXPECT_LE(rolling[6], rolling[5]);
+  EXPECT_LE(rolling[5], rolling[0]);
+  EXPECT_LT(rolling[6], rolling[0]) << "bending stiffness shows no effect on this grid";
+  EXPECT_LE(rolling[8], rolling[0]);
+  EXPECT_LE(rolling[0], rolling[7]);
+  EXPECT_LT(rolling[8], rolling[7]) << "bending damping shows no effect on this grid";
 }
 
 TEST(ImpactMap, UndampedLimitMatchesLongIteration) {
@@ -156,7 +198,23 @@ TEST(ImpactMap, UndampedLimitMatchesLongIteration) {
     const SequenceResult s = whirlbench::impact_sequence(c.mu, c.eta, 0.0, c.w, c.u0, c.v0, opt);
     const double v_inf = whirlbench::undamped_limit_velocity(c.mu, c.eta, c.u0, c.v0);
     ASSERT_TRUE(s.v_inf.has_value());
-    EXPECT_EQ(*s.v_inf, v_inf);
+    EXPECT_EQ(*s.v_inf, v_inf);  // the sequence reports the closed form
+    // The closed form against the series it sums, written out here: each impact moves v towards
+    // 1 by q_p = mu (1 + X) X^p u0 and stops at 1 (eqs 8-10 with u_p = X^p u0, flights keeping
+    // u and v at xi = 0). Summed in long double until q_p < 1e-22: the difference is the closed
+    // form's rounding (a few ulps of 1).
+    {
+      const long double X = whirlbench::restitution_coefficient(c.eta);
+      long double v = c.v0, q = static_cast<long double>(c.mu) * (1.0L + X) * c.u0;
+      for (int p = 0; p < 100000 && q > 1.0e-22L; ++p, q *= X) {
+        if (std::abs(1.0L - v) <= q) {
+          v = 1.0L;
+          break;
+        }
+        v += v < 1.0L ? q : -q;
+      }
+      EXPECT_NEAR(v_inf, static_cast<double>(v), 1.0e-14);
+    }
     EXPECT_NEAR(s.v, v_inf, 1e-11);
     EXPECT_EQ(s.outcome, c.expected) << s.reason;
     // u after p impacts is X^p u0 (eq 11 keeps u in flight). Each exact flight returns u- to
