@@ -1,9 +1,10 @@
 // Purpose: the harness as a user drives it. Results must not depend on --jobs (1 against 2
-// worker processes, compared field by field with only the run's own record and wall times taken
-// out), shards 1/2 and 2/2 merged must equal the full run, --resume must skip finished cases,
-// bad input must exit 2 leaving no output, a case's reproduction command must reproduce it, and
-// compare must list exactly the cases that changed. Also the parameter resolution and the case
-// identity as library functions. Runs use the reference engine and tiny grids (seconds).
+// worker processes, compared field by field with only timings, the date and the run record's
+// jobs and command taken out), shards 1/2 and 2/2 merged must equal the full run, --resume must
+// skip finished cases, bad input must exit 2 leaving no output, a case's reproduction command must
+// reproduce it, and compare must list exactly the cases that changed. Also the parameter resolution
+// and the case identity as library functions. Runs use the reference engine and tiny grids
+// (seconds).
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 
@@ -13,6 +14,7 @@
 #include <set>
 #include <sstream>
 #include <string>
+#include <vector>
 
 #include "harness/experiment.hpp"
 #include "harness/results.hpp"
@@ -72,6 +74,56 @@ json load(const fs::path& dir) {
   return whirlbench::harness::load_document(dir);
 }
 
+// The fields of two run documents that differ, compared field by field (every key, every array
+// element, numbers bit for bit), written here rather than through the harness's own
+// comparable(), so that a field the harness would drop is still compared. Left out: timings (any
+// "timing" object, the run's wall time), the date, and the run record's jobs and command (which
+// name the option that differs).
+void differences(const json& a, const json& b, const std::string& path,
+                 std::vector<std::string>& out) {
+  static const std::set<std::string> skipped = {"/run/jobs", "/run/command", "/run/date",
+                                                "/run/wall_time_s", "/provenance/date"};
+  if (skipped.count(path) != 0) return;
+  if (a.type() != b.type()) {
+    out.push_back(path + ": " + a.dump() + " vs " + b.dump());
+    return;
+  }
+  if (a.is_object()) {
+    std::set<std::string> keys;
+    for (const auto& [k, v] : a.items()) keys.insert(k);
+    for (const auto& [k, v] : b.items()) keys.insert(k);
+    for (const auto& k : keys) {
+      if (k == "timing") continue;
+      const std::string p = path + "/" + k;
+      if (!a.contains(k) || !b.contains(k)) {
+        if (skipped.count(p) == 0) out.push_back(p + ": present in only one document");
+        continue;
+      }
+      differences(a.at(k), b.at(k), p, out);
+    }
+  } else if (a.is_array()) {
+    if (a.size() != b.size()) {
+      out.push_back(path + ": " + std::to_string(a.size()) + " vs " + std::to_string(b.size()) +
+                    " elements");
+      return;
+    }
+    for (std::size_t i = 0; i < a.size(); ++i)
+      differences(a[i], b[i], path + "/" + std::to_string(i), out);
+  } else if (a != b) {
+    out.push_back(path + ": " + a.dump() + " vs " + b.dump());
+  }
+}
+
+// Expects no difference; lists the first few.
+void expect_same_documents(const json& one, const json& two) {
+  std::vector<std::string> diff;
+  differences(one, two, "", diff);
+  std::string shown;
+  for (std::size_t i = 0; i < diff.size() && i < 10; ++i) shown += "\n  " + diff[i];
+  EXPECT_TRUE(diff.empty()) << diff.size()
+                            << " field(s) differ between --jobs 1 and --jobs 2:" << shown;
+}
+
 std::set<std::string> ids(const json& doc) {
   std::set<std::string> s;
   for (const auto& c : doc.at("cases")) s.insert(c.at("id").get<std::string>());
@@ -83,16 +135,21 @@ std::set<std::string> ids(const json& doc) {
 TEST(Harness, ResultsDoNotDependOnJobs) {
   const auto d = fresh_dir("jobs");
   const auto a = run_wb("run " + kTiny + " --jobs 1 --out '" + (d / "j1").string() + "'", d);
-  ASSERT_EQ(a.status, 0) << a.err;
   const auto b = run_wb("run " + kTiny + " --jobs 2 --out '" + (d / "j2").string() + "'", d);
-  ASSERT_EQ(b.status, 0) << b.err;
+  // The documents are compared whatever the runs found (a case failing its tolerance in one run
+  // only is exactly what this test is for); bad input (2) would mean no documents.
+  ASSERT_NE(a.status, 2) << a.err;
+  ASSERT_NE(b.status, 2) << b.err;
   const json one = load(d / "j1"), two = load(d / "j2");
   ASSERT_GE(one.at("cases").size(), 12u);
   EXPECT_EQ(one.at("run").at("jobs"), 1);
   EXPECT_EQ(two.at("run").at("jobs"), 2);
-  // Bit for bit: the documents without the run record, the date and the wall times.
+  // Field by field, bit for bit, timings aside; then the harness's own comparable form agrees.
+  expect_same_documents(one, two);
   EXPECT_EQ(whirlbench::harness::comparable(one).dump(),
             whirlbench::harness::comparable(two).dump());
+  EXPECT_EQ(a.status, b.status);
+  EXPECT_EQ(a.status, 0) << a.err;
   // Every experiment contributed, in registry order, each case once.
   std::vector<std::string> order;
   for (const auto& c : one.at("cases")) {
@@ -121,6 +178,7 @@ TEST(Harness, ResultsDoNotDependOnJobsWithAnEngineThatIsNotThreadSafe) {
   ASSERT_NE(run_wb(args + " --jobs 2 --out '" + (d / "j2").string() + "'", d).status, 2);
   const json one = load(d / "j1"), two = load(d / "j2");
   ASSERT_GE(one.at("cases").size(), 8u);
+  expect_same_documents(one, two);
   EXPECT_EQ(whirlbench::harness::comparable(one).dump(),
             whirlbench::harness::comparable(two).dump());
 }
