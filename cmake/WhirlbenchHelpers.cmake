@@ -4,12 +4,31 @@ function(whirlbench_set_warnings target)
                                            -Wno-sign-conversion)
 endfunction()
 
+# Time bounds of the test cases, so that a hang fails fast instead of stalling the run. Each
+# GoogleTest case is one CTest test; its TIMEOUT is the suite's bound (seconds, sized from the
+# suite's slowest case as measured in Release: see the suites' CMakeLists.txt) times this scale.
+# Sanitizer builds run slower (AddressSanitizer + UndefinedBehaviorSanitizer: the core suites'
+# slowest case 2.5 s -> see tests/core/CMakeLists.txt), so their bounds are scaled up.
+if(CMAKE_CXX_FLAGS MATCHES "-fsanitize")
+  set(_whirlbench_default_timeout_scale 5)
+else()
+  set(_whirlbench_default_timeout_scale 1)
+endif()
+set(WHIRLBENCH_TEST_TIMEOUT_SCALE ${_whirlbench_default_timeout_scale} CACHE STRING
+    "Factor on every test case's TIMEOUT (5 under sanitizers, else 1)")
+
 # One helper for adding a GoogleTest suite (MuJoCo's mujoco_test, manif's manif_add_gtest).
-# whirlbench_add_gtest(NAME SOURCES ... LIBS ... [LABELS ...])
+# whirlbench_add_gtest(NAME SOURCES ... LIBS ... [LABELS ...] [TIMEOUT seconds])
+# TIMEOUT (default 10 s) bounds each of the suite's cases, times WHIRLBENCH_TEST_TIMEOUT_SCALE.
 function(whirlbench_add_gtest name)
-  cmake_parse_arguments(ARG "" "" "SOURCES;LIBS;LABELS" ${ARGN})
+  cmake_parse_arguments(ARG "" "TIMEOUT" "SOURCES;LIBS;LABELS" ${ARGN})
+  if(NOT ARG_TIMEOUT)
+    set(ARG_TIMEOUT 10)
+  endif()
+  math(EXPR timeout "${ARG_TIMEOUT} * ${WHIRLBENCH_TEST_TIMEOUT_SCALE}")
   add_executable(${name} ${ARG_SOURCES})
   target_link_libraries(${name} PRIVATE ${ARG_LIBS} GTest::gtest GTest::gtest_main)
   whirlbench_set_warnings(${name})
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "${ARG_LABELS}")
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60
+                       PROPERTIES LABELS "${ARG_LABELS}" TIMEOUT ${timeout})
 endfunction()

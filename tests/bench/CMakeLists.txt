@@ -3,10 +3,21 @@
 if(NOT TARGET whirlbench)
   return()
 endif()
+# Time bound of each case (s): about 5 times the suite's slowest case, measured in Release with
+# `ctest --preset release -j2` on a busy 2-core machine on 2026-12-18, and at least 10 s:
+# report 39 s (the page rendered in Chromium), harness 18 s (shards merged into the full run),
+# results 2 s, reference_cli 1.2 s, reference_common 0.3 s.
+set(bench_timeout_test_report 200)
+set(bench_timeout_test_harness 100)
 file(GLOB bench_tests CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp")
 foreach(src ${bench_tests})
   get_filename_component(name ${src} NAME_WE)
-  whirlbench_add_gtest(bench_${name} SOURCES ${src} LIBS whirlbench_cli LABELS bench)
+  set(timeout 10)
+  if(DEFINED bench_timeout_${name})
+    set(timeout ${bench_timeout_${name}})
+  endif()
+  whirlbench_add_gtest(bench_${name} SOURCES ${src} LIBS whirlbench_cli LABELS bench
+                       TIMEOUT ${timeout})
   target_compile_definitions(bench_${name} PRIVATE
     WHIRLBENCH_EXE="$<TARGET_FILE:whirlbench>"
     WHIRLBENCH_PLUGIN_DIR="${WHIRLBENCH_PLUGIN_BUILD_DIR}"

@@ -7,8 +7,13 @@ endif()
 
 add_subdirectory(fake_plugin)
 
+# Time bounds of each case (s, whirlbench_add_gtest's TIMEOUT): about 5 times the suite's slowest
+# case measured in Release with `ctest --preset release -j2` on a busy 2-core machine on
+# 2026-12-18, at least 10 s: registry 5.5 s (PluginsExportOnlyTheEntryPoint runs nm), conformance
+# 12 s (Bullet on the faceted bore), observer and contact mapping under 0.3 s.
+
 whirlbench_add_gtest(engines_test_registry SOURCES test_registry.cpp LIBS whirlbench::engines
-                     LABELS engines)
+                     LABELS engines TIMEOUT 30)
 target_compile_definitions(engines_test_registry PRIVATE
   WHIRLBENCH_FAKE_PLUGIN_DIR="${FAKE_PLUGIN_DIR}"
   WHIRLBENCH_TEST_PLUGIN_DIR="${WHIRLBENCH_PLUGIN_BUILD_DIR}")
@@ -25,7 +30,7 @@ whirlbench_add_gtest(engines_test_observer SOURCES test_observer.cpp LIBS whirlb
 get_property(plugin_targets GLOBAL PROPERTY WHIRLBENCH_ENGINE_PLUGIN_TARGETS)
 list(JOIN plugin_targets "," plugin_targets)
 whirlbench_add_gtest(engines_test_conformance SOURCES test_conformance.cpp LIBS whirlbench::engines
-                     LABELS "engines;conformance")
+                     LABELS "engines;conformance" TIMEOUT 60)
 target_compile_definitions(engines_test_conformance PRIVATE
   WHIRLBENCH_TEST_PLUGIN_DIR="${WHIRLBENCH_PLUGIN_BUILD_DIR}"
   WHIRLBENCH_TEST_PLUGIN_TARGETS="${plugin_targets}")
