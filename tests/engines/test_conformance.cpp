@@ -9,7 +9,9 @@
 // declares friction other than Coulomb's (EngineInfo::coulomb_friction = false: MuJoCo) has the
 // checks that only Coulomb sticking and sliding can pass measured, printed as "[not asserted]"
 // lines and recorded, not asserted; such a case ends skipped, naming each number, after every
-// other check in it has been asserted.
+// other check in it has been asserted. Beside each acceptance level, a regression gate holds
+// each engine (and its explicitly named variant) to about 3x the value measured for it (kGates),
+// MuJoCo's declared friction differences included.
 //
 // Cost: impacts are a few hundred steps each; the precession holds dominate (two runs of about
 // 1 s of simulated time, 16 000 steps each at h = T/50), so kappa stays at 1e4 and the hold is

@@ -1,8 +1,10 @@
 // Purpose: the engine-neutral observer against synthetic sample streams whose answers are known by
 // construction (an exact free flight to a chosen wall crossing, a prescribed contact, an exact
-// free flight from a chosen exit; a steady rolling orbit; an inward spiral), and its health checks
-// on crafted bad runs (each trips exactly its check) and on good ones (none trips). Also the run
-// loop: it stops early on an unhealthy run and turns an engine's exception into a result.
+// free flight from a chosen exit; a slow, coarsely sampled approach and a parabolic force return
+// on which first- and second-order extrapolations differ; a steady rolling orbit; an inward
+// spiral), and its health checks on crafted bad runs (each trips exactly its check) and on good
+// ones (none trips). Also the run loop: it stops early on an unhealthy run and turns an engine's
+// exception into a result.
 #include <gtest/gtest.h>
 
 #include <cmath>
