@@ -171,8 +171,11 @@ RefRun reference_run(const Params& p, S4 s, double tau_end) {
     };
     const bool hit = integrate_phase(rhs, t, s, tau_end, g, run.steps);
     if (hit && sigma * (polar(s).v_t - p.omega_bar) <= 0.0 && normal_force(p, s) > 0.0) {
-      run.slip_reached_zero = true;  // outside this check's model: stop the window here
-      run.tau_end = c.tau_onset;
+      // Outside this check's model: the window ends in the flight before this contact, halfway
+      // from the last exit (so that neither integrator's onset of it lies near the window's end).
+      run.slip_reached_zero = true;
+      const double last_exit = run.contacts.empty() ? 0.0 : run.contacts.back().tau_exit;
+      run.tau_end = 0.5 * (last_exit + c.tau_onset);
       return run;
     }
     if (hit) {
@@ -294,7 +297,7 @@ Compared compare(const Params& pr, const ModelState& s0, double tau_end, int min
      << ", worst state error/bound " << out.worst_state_ratio << ", worst time error/bound "
      << out.worst_time_ratio << ", integrator steps " << m.steps() << ", reference steps "
      << ref.steps << ", window [0, " << ref.tau_end << "]"
-     << (ref.slip_reached_zero ? " (ends where the slip reached zero)" : "");
+     << (ref.slip_reached_zero ? " (ends before the contact whose slip reaches zero)" : "");
   ::testing::Test::RecordProperty("comparison", os.str());
   std::cout << "[measured] " << os.str() << "\n";
   return out;

@@ -174,10 +174,13 @@ def main():
                     targets, tree, log)
         if rc != 0:
             die(f"the unmutated build failed (see {log})")
-        regex = "|".join(f"(?:{r})" for r in sorted({m["tests"] for m in todo}))
-        failed, err = run_tests(build_dir, regex, args.jobs, log)
-        if err or failed:
-            die(f"unmutated tests: {err or 'failed: ' + ', '.join(failed)} (see {log})")
+        # One ctest call per selection (CTest's regular expressions take few groups).
+        for regex in sorted({m["tests"] for m in todo}):
+            failed, err = run_tests(build_dir, regex, args.jobs, log)
+            if err or failed:
+                die(f"unmutated tests {regex!r}: {err or 'failed: ' + ', '.join(failed)} "
+                    f"(see {log})")
+        print("mutation: the unmutated tests pass", flush=True)
 
     for m in todo:
         src = tree / m["file"]
