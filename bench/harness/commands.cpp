@@ -101,7 +101,7 @@ int report_command(const std::string& dir) {
   return kExitOk;
 }
 
-int merge_command(const std::string& out, const std::vector<std::string>& dirs) {
+int merge_command(const std::string& out, const std::vector<std::string>& dirs, FailOn fail_on) {
   if (dirs.empty()) throw InvalidParameter("merge", "no input", "at least one results directory");
   std::vector<json> docs;
   for (const auto& d : dirs) docs.push_back(harness::load_document(d));
@@ -159,7 +159,7 @@ int merge_command(const std::string& out, const std::vector<std::string>& dirs) 
   }
   std::fprintf(stderr, "whirlbench: merged %zu cases from %zu result sets into %s\n",
                records.size(), docs.size(), out.c_str());
-  return harness::exit_status(doc.at("cases"));
+  return harness::exit_status(doc.at("cases"), fail_on);
 }
 
 // The scale a change in a case's headline error is measured against: the tolerance of its first
@@ -173,13 +173,15 @@ double change_scale(const json& rec) {
   return std::isfinite(e) && e != 0.0 ? std::abs(e) : 1.0;
 }
 
-int compare_command(const std::string& old_dir, const std::string& new_dir, double threshold) {
+int compare_command(const std::string& old_dir, const std::string& new_dir, double threshold,
+                    FailOn fail_on) {
   if (!(threshold >= 0.0)) throw InvalidParameter("--threshold", threshold, "[0, inf)");
   const json a = harness::load_document(old_dir), b = harness::load_document(new_dir);
   std::map<std::string, json> old_by_id, new_by_id;
   for (const auto& r : a.at("cases")) old_by_id[r.at("id").get<std::string>()] = r;
   for (const auto& r : b.at("cases")) new_by_id[r.at("id").get<std::string>()] = r;
   int changed = 0, same = 0;
+  json moved_cases = json::array();  // the new side of every changed or added case
   auto describe = [](const json& r) {
     return r.at("experiment").get<std::string>() + " " + r.at("engine").get<std::string>() + " " +
            r.at("label").get<std::string>();
@@ -212,18 +214,37 @@ int compare_command(const std::string& old_dir, const std::string& new_dir, doub
       continue;
     }
     std::printf("changed  %s  %s: %s\n", id.c_str(), describe(n).c_str(), what.c_str());
+    moved_cases.push_back(n);
     ++changed;
   }
   for (const auto& [id, n] : new_by_id) {
     if (!old_by_id.count(id)) {
       std::printf("added    %s  %s (%s)\n", id.c_str(), describe(n).c_str(),
                   n.at("status").get<std::string>().c_str());
+      moved_cases.push_back(n);
       ++changed;
     }
   }
   std::printf("%d case%s changed, %d unchanged (threshold %s of each case's tolerance)\n", changed,
               changed == 1 ? "" : "s", same, harness::fmt_g(threshold).c_str());
-  return changed ? kExitFailed : kExitOk;
+  // Changes are what compare reports (exit 0); --fail-on judges the changed and added cases.
+  return harness::exit_status(moved_cases, fail_on);
+}
+
+const char* const kExitStatusHelp =
+    "Exit status: 0 the work completed (failed tolerances and unhealthy runs are findings, "
+    "written to the results); 1 some case failed its tolerance and 3 some run was unhealthy, "
+    "only under --fail-on (3 wins when both apply); 2 bad input (nothing written); 4 an "
+    "internal error (I/O, an output folder held by another run, a worker that died twice).";
+
+void add_fail_on(CLI::App* app, const std::shared_ptr<std::vector<std::string>>& values) {
+  app->add_option("--fail-on", *values,
+                  "Exit non-zero for these findings: failed (1; 3 if a run was also unhealthy) "
+                  "or unhealthy (3); default none")
+      ->type_name("failed|unhealthy")
+      ->expected(1)
+      ->take_all();
+  app->footer(kExitStatusHelp);
 }
 
 }  // namespace
@@ -235,6 +256,7 @@ void register_harness_commands(CLI::App& app, Action& action) {
       ->callback([&action] { action = engines_command; });
 
   auto opts = std::make_shared<harness::RunOptions>();
+  auto fail_on = std::make_shared<std::vector<std::string>>();
   auto shard = std::make_shared<std::string>("1/1");
   auto no_report = std::make_shared<bool>(false);
   auto* run =
@@ -253,11 +275,13 @@ void register_harness_commands(CLI::App& app, Action& action) {
   run->add_option("--case-timeout", opts->case_timeout_s, "Seconds before a case is stopped")
       ->capture_default_str();
   run->add_flag("--no-report", *no_report, "Do not write report.html and summary.md");
+  add_fail_on(run, fail_on);
   run->add_flag("--list-cases", opts->list_cases,
                 "Print the planned cases (id, experiment, engine, case) and stop");
-  run->callback([&action, opts, shard, no_report] {
-    action = [opts, shard, no_report] {
+  run->callback([&action, opts, shard, no_report, fail_on] {
+    action = [opts, shard, no_report, fail_on] {
       harness::RunOptions o = *opts;
+      o.fail_on = parse_fail_on(*fail_on);
       harness::parse_shard(*shard, o.shard_k, o.shard_n);
       o.report = !*no_report;
       o.command_line = invocation();
@@ -277,8 +301,12 @@ void register_harness_commands(CLI::App& app, Action& action) {
   auto* mer = app.add_subcommand("merge", "Join result sets (shards) into OUT, with its report");
   mer->add_option("out", *merge_out, "Output directory")->required();
   mer->add_option("dirs", *merge_in, "Result directories")->required();
-  mer->callback([&action, merge_out, merge_in] {
-    action = [merge_out, merge_in] { return merge_command(*merge_out, *merge_in); };
+  auto merge_fail_on = std::make_shared<std::vector<std::string>>();
+  add_fail_on(mer, merge_fail_on);
+  mer->callback([&action, merge_out, merge_in, merge_fail_on] {
+    action = [merge_out, merge_in, merge_fail_on] {
+      return merge_command(*merge_out, *merge_in, parse_fail_on(*merge_fail_on));
+    };
   });
 
   auto cmp_old = std::make_shared<std::string>(), cmp_new = std::make_shared<std::string>();
@@ -291,9 +319,11 @@ void register_harness_commands(CLI::App& app, Action& action) {
          "--threshold", *threshold,
          "A change counts when the error moves by more than this fraction of the case's tolerance")
       ->capture_default_str();
-  cmp->callback([&action, cmp_old, cmp_new, threshold] {
-    action = [cmp_old, cmp_new, threshold] {
-      return compare_command(*cmp_old, *cmp_new, *threshold);
+  auto cmp_fail_on = std::make_shared<std::vector<std::string>>();
+  add_fail_on(cmp, cmp_fail_on);
+  cmp->callback([&action, cmp_old, cmp_new, threshold, cmp_fail_on] {
+    action = [cmp_old, cmp_new, threshold, cmp_fail_on] {
+      return compare_command(*cmp_old, *cmp_new, *threshold, parse_fail_on(*cmp_fail_on));
     };
   });
 

@@ -256,16 +256,6 @@ json load_document(const std::filesystem::path& p) {
   return doc;
 }
 
-int exit_status(const json& records) {
-  bool failed = false, unhealthy = false;
-  for (const auto& r : records) {
-    const auto s = r.at("status").get<std::string>();
-    failed |= s == "failed";
-    unhealthy |= s == "unhealthy";
-  }
-  return unhealthy ? 3 : failed ? 1 : 0;
-}
-
 namespace {
 void strip_timing(json& j) {
   if (j.is_object()) {

@@ -49,9 +49,6 @@ std::string csv_for_experiment(const json& doc, const std::string& experiment);
 // missing file or a document of another schema or version.
 json load_document(const std::filesystem::path& dir_or_file);
 
-// Exit status of a set of records: 3 if any is unhealthy, else 1 if any failed, else 0.
-int exit_status(const json& records);
-
 // The document with everything that legitimately differs between equivalent runs removed:
 // "run", provenance.date and every "timing" object (used by compare-style checks and tests).
 json comparable(const json& doc);

@@ -19,6 +19,7 @@
 #include <set>
 #include <thread>
 
+#include "common/bad_input.hpp"
 #include "harness/report.hpp"
 #include "whirlbench/core/errors.hpp"
 
@@ -410,6 +411,22 @@ Plan make_plan(const engines::Registry& registry, const RunOptions& o) {
   return plan;
 }
 
+namespace {
+int execute_plan(const RunOptions& o, const engines::Registry& registry, const Plan& plan,
+                 Clock::time_point t_start);
+}  // namespace
+
+int exit_status(const json& records, cli::FailOn fail_on) {
+  bool failed = false, unhealthy = false, error = false;
+  for (const auto& r : records) {
+    const auto s = r.at("status").get<std::string>();
+    failed |= s == "failed";
+    unhealthy |= s == "unhealthy";
+    error |= s == "error";
+  }
+  return cli::findings_exit_status(failed, unhealthy, error, fail_on);
+}
+
 int worker_main() {
   // The protocol owns the original stdout; anything an engine prints goes to stderr.
   const int proto = ::dup(1);
@@ -473,6 +490,20 @@ int run_command(const RunOptions& o) {
                  plan.total_before_filter);
     return 0;
   }
+  // Every input has been checked: what fails from here on (an unwritable or full output folder,
+  // a worker that cannot be started) is an internal error (exit 4), never bad input.
+  try {
+    return execute_plan(o, registry, plan, t_start);
+  } catch (const cli::BadInput& e) {
+    throw std::runtime_error(e.what());
+  } catch (const InvalidParameter& e) {
+    throw std::runtime_error(e.what());
+  }
+}
+
+namespace {
+int execute_plan(const RunOptions& o, const engines::Registry& registry, const Plan& plan,
+                 Clock::time_point t_start) {
   for (const auto& p : registry.plugins()) {
     if (!p.loaded)
       std::fprintf(stderr, "whirlbench: plugin %s not loaded: %s\n", p.path.c_str(),
@@ -673,7 +704,7 @@ int run_command(const RunOptions& o) {
   const json doc =
       build_document(provenance(registry, plan.engines), run_info, plan.experiments, records);
   write_document(o.out, doc);
-  const int status = exit_status(doc.at("cases"));
+  const int status = exit_status(doc.at("cases"), o.fail_on);
   if (o.report) {
     try {
       write_report(o.out, doc);
@@ -694,5 +725,7 @@ int run_command(const RunOptions& o) {
                std::chrono::duration<double>(Clock::now() - t_start).count());
   return status;
 }
+
+}  // namespace
 
 }  // namespace whirlbench::harness

@@ -13,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include "common/commands.hpp"
 #include "harness/results.hpp"
 
 namespace whirlbench::harness {
@@ -31,6 +32,7 @@ struct RunOptions {
   double case_timeout_s = 900.0;        // a case running longer is killed and unhealthy
   bool report = true;
   bool list_cases = false;   // print the plan (one case per line) and stop
+  cli::FailOn fail_on;       // which findings make the exit status non-zero
   std::string command_line;  // as invoked, for the run document
 };
 
@@ -51,6 +53,10 @@ std::vector<EngineChoice> resolve_engines(const engines::Registry& registry,
                                           const std::vector<std::string>& specs);
 
 Plan make_plan(const engines::Registry& registry, const RunOptions& options);
+
+// The exit status of a set of records (common/commands.hpp's table): 4 if a case is in status
+// "error" (its worker died twice), else 3 / 1 for unhealthy / failed cases as --fail-on asks.
+int exit_status(const json& records, cli::FailOn fail_on);
 
 // `whirlbench run`: returns the exit status.
 int run_command(const RunOptions& options);

@@ -628,7 +628,8 @@ void add_command(CLI::App& reference, Action& action, CommandSpec spec) {
                 "read JSON lines of option values on stdin, write one JSON line per input line");
   sub->footer(
       "Precedence: --grid / --batch values, then options, then --scene, then defaults. "
-      "Bad input: exit 2, one line on stderr, nothing on stdout.");
+      "Exit status: 0 done; 2 bad input (one line on stderr, nothing on stdout; --batch and "
+      "--grid: after every good line); 4 an internal error (I/O).");
   sub->callback([state, &action] { action = [state] { return run(*state); }; });
 }
 

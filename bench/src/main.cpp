@@ -1,5 +1,6 @@
 // whirlbench: the exact reference for the disk-in-bore whirl model and a validation bench for
-// physics engines. Exit status: 0 ok, 1 a case failed its tolerance, 2 bad input, 3 unhealthy run.
+// physics engines. Exit status: the table in common/commands.hpp (0 the work completed, 1 / 3 a
+// failed / unhealthy case under --fail-on, 2 bad input, 4 an internal error).
 #include <exception>
 #include <iostream>
 
@@ -46,7 +47,8 @@ int main(int argc, char** argv) {
     std::cerr << "whirlbench: " << one_line(e.what()) << "\n";
     return kExitBadInput;
   } catch (const std::exception& e) {
-    std::cerr << "whirlbench: error: " << one_line(e.what()) << "\n";
-    return kExitFailed;
+    // Not the user's input: I/O (unwritable output, full disk), a held lock, a failed worker.
+    std::cerr << "whirlbench: internal error: " << one_line(e.what()) << "\n";
+    return kExitInternal;
   }
 }

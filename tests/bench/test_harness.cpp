@@ -224,7 +224,7 @@ TEST(Harness, ExitStatusNamesFailureAndUnhealthyRuns) {
   // A case that cannot finish within its time limit is stopped and recorded as unhealthy.
   const auto slow = run_wb(
       "run onset --engines reference --quick --set onset.starts=rolling "
-      "--case-timeout 0.001 --no-report --out '" +
+      "--case-timeout 0.001 --no-report --fail-on unhealthy --out '" +
           (d / "slow").string() + "'",
       d);
   EXPECT_EQ(slow.status, 3) << slow.err;
@@ -238,7 +238,7 @@ TEST(Harness, ExitStatusNamesFailureAndUnhealthyRuns) {
   const auto coarse = run_wb(
       "run restitution --engines reference --set restitution.eta=0.4 "
       "--set restitution.h_over_T=1 --set restitution.phases=2 "
-      "--no-report --out '" +
+      "--no-report --fail-on failed --out '" +
           (d / "coarse").string() + "'",
       d);
   const json c = load(d / "coarse");
@@ -293,7 +293,8 @@ TEST(Harness, CompareListsTheChangedCases) {
   cases[2]["errors"]["primary"] = cases[2]["errors"]["primary"].get<double>() + 1e-6;
   fs::create_directories(d / "new");
   std::ofstream(d / "new" / "results.json") << doc.dump(1);
-  const auto r = run_wb("compare '" + (d / "old").string() + "' '" + (d / "new").string() + "'", d);
+  const auto r = run_wb(
+      "compare '" + (d / "old").string() + "' '" + (d / "new").string() + "' --fail-on failed", d);
   EXPECT_EQ(r.status, 1) << r.out;
   EXPECT_NE(r.out.find("changed  " + moved), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("changed  " + flipped), std::string::npos) << r.out;
@@ -306,7 +307,7 @@ TEST(Harness, CompareListsTheChangedCases) {
             0);
   const auto g =
       run_wb("compare '" + (d / "old").string() + "' '" + (d / "grid").string() + "'", d);
-  EXPECT_EQ(g.status, 1);
+  EXPECT_EQ(g.status, 0);  // changes alone are compare's product (exit 0)
   EXPECT_NE(g.out.find("removed"), std::string::npos) << g.out;
   EXPECT_NE(g.out.find("added"), std::string::npos) << g.out;
 }
