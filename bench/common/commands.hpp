@@ -41,6 +41,10 @@ FailOn parse_fail_on(const std::vector<std::string>& values);
 // results) -> 4, unhealthy -> 3 and failed -> 1 as --fail-on asks, else 0.
 int findings_exit_status(bool any_failed, bool any_unhealthy, bool any_error, FailOn fail_on);
 
+// Refuses an empty value given to any option or argument of `app` (`--out ''`, `--engines ''`):
+// throws whirlbench::InvalidParameter naming it. Call from the subcommand's callback.
+void refuse_empty_values(const CLI::App& app);
+
 // `whirlbench reference <what>` (bench/reference/).
 void register_reference_commands(CLI::App& app, Action& action);
 // `whirlbench list|run|report|merge|compare|engines` (bench/harness/). Defined as a weak no-op

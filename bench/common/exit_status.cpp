@@ -37,4 +37,15 @@ int findings_exit_status(bool any_failed, bool any_unhealthy, bool any_error, Fa
   return kExitOk;
 }
 
+void refuse_empty_values(const CLI::App& app) {
+  for (const CLI::Option* opt : app.get_options()) {
+    if (opt->count() == 0 || opt->get_expected_min() == 0) continue;  // absent, or a flag
+    for (const auto& v : opt->results()) {
+      if (v.find_first_not_of(" \t") == std::string::npos) {
+        throw InvalidParameter(opt->get_name(), "'" + v + "'", "a non-empty value");
+      }
+    }
+  }
+}
+
 }  // namespace whirlbench::cli

@@ -243,6 +243,7 @@ void add_fail_on(CLI::App* app, const std::shared_ptr<std::vector<std::string>>&
                   "or unhealthy (3); default none")
       ->type_name("failed|unhealthy")
       ->expected(1)
+      ->allow_extra_args(false)
       ->take_all();
   app->footer(kExitStatusHelp);
 }
@@ -262,23 +263,38 @@ void register_harness_commands(CLI::App& app, Action& action) {
   auto* run =
       app.add_subcommand("run", "Run experiments (default: all) on engines (default: all found)");
   run->add_option("experiments", opts->experiments, "Experiments to run (see `whirlbench list`)");
-  run->add_option("--engines", opts->engines, "Engines: name, name:variant, name:* (comma list)")
-      ->delimiter(',');
+  // Each option takes one value per occurrence (repeat it, or give a comma list), so a following
+  // experiment name or flag is never taken as its value; comma lists are split by the runner.
+  run->add_option("--engines", opts->engines,
+                  "Engines: name, name:variant, name:* (a comma list; repeatable)")
+      ->expected(1)
+      ->allow_extra_args(false)
+      ->take_all();
   run->add_option("--config", opts->config_file, "Scenario file (TOML, SI units)");
-  run->add_option("--set", opts->sets, "Override TABLE.KEY=VALUE (repeatable)");
+  run->add_option("--set", opts->sets,
+                  "Override TABLE.KEY=VALUE (repeatable; VALUE a number, a comma list "
+                  "0.1,0.4 or a TOML array [0.1,0.3])")
+      ->expected(1)
+      ->allow_extra_args(false)
+      ->take_all();
   run->add_option("--out", opts->out, "Output directory")->capture_default_str();
   run->add_option("--jobs,-j", opts->jobs, "Worker processes (default: number of cores)");
   run->add_flag("--quick", opts->quick, "The quick suite: shrunken grids (well under a minute)");
   run->add_flag("--resume", opts->resume, "Skip cases already finished in --out");
   run->add_option("--shard", *shard, "Run slice K of N (K/N), deterministic; join with merge");
-  run->add_option("--case", opts->only_cases, "Run only the case with this id (repeatable)");
+  run->add_option("--case", opts->only_cases, "Run only the case with this id (repeatable)")
+      ->expected(1)
+      ->allow_extra_args(false)
+      ->take_all();
   run->add_option("--case-timeout", opts->case_timeout_s, "Seconds before a case is stopped")
       ->capture_default_str();
   run->add_flag("--no-report", *no_report, "Do not write report.html and summary.md");
   add_fail_on(run, fail_on);
   run->add_flag("--list-cases", opts->list_cases,
                 "Print the planned cases (id, experiment, engine, case) and stop");
-  run->callback([&action, opts, shard, no_report, fail_on] {
+  const CLI::App* run_app = run;
+  run->callback([&action, run_app, opts, shard, no_report, fail_on] {
+    refuse_empty_values(*run_app);
     action = [opts, shard, no_report, fail_on] {
       harness::RunOptions o = *opts;
       o.fail_on = parse_fail_on(*fail_on);
@@ -293,8 +309,10 @@ void register_harness_commands(CLI::App& app, Action& action) {
   auto* rep = app.add_subcommand("report",
                                  "Write DIR/report.html and DIR/summary.md from DIR/results.json");
   rep->add_option("dir", *report_dir, "Results directory")->required();
-  rep->callback(
-      [&action, report_dir] { action = [report_dir] { return report_command(*report_dir); }; });
+  rep->callback([&action, rep, report_dir] {
+    refuse_empty_values(*rep);
+    action = [report_dir] { return report_command(*report_dir); };
+  });
 
   auto merge_out = std::make_shared<std::string>();
   auto merge_in = std::make_shared<std::vector<std::string>>();
@@ -303,7 +321,8 @@ void register_harness_commands(CLI::App& app, Action& action) {
   mer->add_option("dirs", *merge_in, "Result directories")->required();
   auto merge_fail_on = std::make_shared<std::vector<std::string>>();
   add_fail_on(mer, merge_fail_on);
-  mer->callback([&action, merge_out, merge_in, merge_fail_on] {
+  mer->callback([&action, mer, merge_out, merge_in, merge_fail_on] {
+    refuse_empty_values(*mer);
     action = [merge_out, merge_in, merge_fail_on] {
       return merge_command(*merge_out, *merge_in, parse_fail_on(*merge_fail_on));
     };
@@ -321,7 +340,8 @@ void register_harness_commands(CLI::App& app, Action& action) {
       ->capture_default_str();
   auto cmp_fail_on = std::make_shared<std::vector<std::string>>();
   add_fail_on(cmp, cmp_fail_on);
-  cmp->callback([&action, cmp_old, cmp_new, threshold, cmp_fail_on] {
+  cmp->callback([&action, cmp, cmp_old, cmp_new, threshold, cmp_fail_on] {
+    refuse_empty_values(*cmp);
     action = [cmp_old, cmp_new, threshold, cmp_fail_on] {
       return compare_command(*cmp_old, *cmp_new, *threshold, parse_fail_on(*cmp_fail_on));
     };

@@ -93,7 +93,9 @@ std::string shell_quote(const std::string& s) {
   return q + "'";
 }
 
-std::vector<std::string> split_commas(const std::vector<std::string>& in) {
+// Comma lists ("a,b") of the values given; an empty item ("", "a,,b", ",") is refused.
+std::vector<std::string> split_commas(const std::vector<std::string>& in,
+                                      const std::string& parameter) {
   std::vector<std::string> out;
   for (const auto& s : in) {
     std::size_t start = 0;
@@ -101,7 +103,11 @@ std::vector<std::string> split_commas(const std::vector<std::string>& in) {
       const auto c = s.find(',', start);
       const std::string item =
           s.substr(start, c == std::string::npos ? std::string::npos : c - start);
-      if (!item.empty()) out.push_back(item);
+      if (item.empty()) {
+        throw InvalidParameter(parameter, "'" + s + "'",
+                               "a name or a comma list of names, without empty items");
+      }
+      out.push_back(item);
       if (c == std::string::npos) break;
       start = c + 1;
     }
@@ -270,6 +276,9 @@ json load_config(const std::string& file, const std::vector<std::string>& sets) 
         dot + 1 == eq) {
       throw InvalidParameter("--set", s, "TABLE.KEY=VALUE (e.g. restitution.eta=0.1,0.2)");
     }
+    if (s.find_first_not_of(" \t", eq + 1) == std::string::npos) {
+      throw InvalidParameter("--set", s, "TABLE.KEY=VALUE with a non-empty VALUE");
+    }
     cfg[s.substr(0, dot)][s.substr(dot + 1, eq - dot - 1)] = parse_set_value(s.substr(eq + 1));
   }
   for (const auto& [table, v] : cfg.items()) {
@@ -285,7 +294,7 @@ json load_config(const std::string& file, const std::vector<std::string>& sets) 
 
 std::vector<EngineChoice> resolve_engines(const engines::Registry& registry,
                                           const std::vector<std::string>& specs_in) {
-  auto specs = split_commas(specs_in);
+  auto specs = split_commas(specs_in, "--engines");
   std::vector<EngineChoice> out;
   const auto names = registry.engine_names();
   auto known = [&] {
@@ -339,7 +348,7 @@ Plan make_plan(const engines::Registry& registry, const RunOptions& o) {
       resolve_parameters("scene", scene_parameters(), cfg.value("scene", json()), o.quick);
 
   std::vector<const Experiment*> selected;
-  for (const auto& name : split_commas(o.experiments)) {
+  for (const auto& name : split_commas(o.experiments, "experiment")) {
     const Experiment* e = find_experiment(name);
     if (!e) {
       std::string known;
@@ -472,6 +481,7 @@ int run_command(const RunOptions& o) {
   if (o.jobs < 0) throw InvalidParameter("--jobs", o.jobs, "[0, inf) (0: the number of cores)");
   if (!(o.case_timeout_s > 0.0))
     throw InvalidParameter("--case-timeout", o.case_timeout_s, "(0, inf) s");
+  if (o.out.empty()) throw InvalidParameter("--out", "''", "a directory path");
   if (fs::exists(o.out) && !fs::is_directory(o.out)) {
     throw InvalidParameter("--out", o.out.string(), "a directory (it exists as a file)");
   }

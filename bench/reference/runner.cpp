@@ -630,7 +630,10 @@ void add_command(CLI::App& reference, Action& action, CommandSpec spec) {
       "Precedence: --grid / --batch values, then options, then --scene, then defaults. "
       "Exit status: 0 done; 2 bad input (one line on stderr, nothing on stdout; --batch and "
       "--grid: after every good line); 4 an internal error (I/O).");
-  sub->callback([state, &action] { action = [state] { return run(*state); }; });
+  sub->callback([state, sub, &action] {
+    refuse_empty_values(*sub);
+    action = [state] { return run(*state); };
+  });
 }
 
 }  // namespace whirlbench::cli::reference

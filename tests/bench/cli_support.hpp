@@ -40,7 +40,9 @@ inline std::string slurp(const fs::path& p) {
 }
 
 inline std::string quote(const fs::path& p) {
-  return "'" + p.string() + "'";
+  std::string q = "'";  // appended, not "'" + s: GCC 12 warns (-Wrestrict) on that form
+  q.append(p.string()).append("'");
+  return q;
 }
 
 // Runs `whirlbench ARGS` through the shell (so ARGS may hold redirections and pipes before it).
