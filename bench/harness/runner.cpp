@@ -421,6 +421,99 @@ Plan make_plan(const engines::Registry& registry, const RunOptions& o) {
 }
 
 namespace {
+
+std::string one_line_text(const std::string& s) {
+  return cli::one_line(s);
+}
+
+const char* type_name(const json& j) {
+  return j.type_name();
+}
+
+std::string field_problem(const json& obj, const std::string& key, json::value_t type,
+                          bool nullable = false) {
+  const auto it = obj.find(key);
+  if (it == obj.end()) return "key '" + key + "' missing";
+  if (nullable && it->is_null()) return "";
+  const bool ok = type == json::value_t::number_float ? it->is_number()
+                  : type == json::value_t::number_integer
+                      ? (it->is_number_integer() || it->is_number_unsigned())
+                      : it->type() == type;
+  if (!ok) {
+    const char* want = type == json::value_t::object           ? "an object"
+                       : type == json::value_t::array          ? "an array"
+                       : type == json::value_t::string         ? "a string"
+                       : type == json::value_t::boolean        ? "a boolean"
+                       : type == json::value_t::number_integer ? "an integer"
+                                                               : "a number";
+    return "'" + key + "' is " + type_name(*it) + ", not " + want + (nullable ? " or null" : "");
+  }
+  return "";
+}
+
+}  // namespace
+
+std::string record_problem(const json& rec) {
+  using vt = json::value_t;
+  if (!rec.is_object()) return std::string("the record is ") + type_name(rec) + ", not an object";
+  for (const char* k : {"id", "experiment", "engine", "label", "command", "status", "reason"}) {
+    if (auto p = field_problem(rec, k, vt::string); !p.empty()) return p;
+  }
+  if (auto p = field_problem(rec, "order", vt::number_integer); !p.empty()) return p;
+  for (const char* k :
+       {"case", "measured", "reference", "errors", "health", "settings_used", "series", "timing"}) {
+    if (auto p = field_problem(rec, k, vt::object); !p.empty()) return p;
+  }
+  if (auto p = field_problem(rec, "checks", vt::array); !p.empty()) return p;
+  const std::string status = rec.at("status").get<std::string>();
+  static const std::set<std::string> statuses = {"passed", "failed", "unhealthy", "skipped",
+                                                 "error"};
+  if (!statuses.count(status)) {
+    return "'status' is '" + status + "', not one of passed, failed, unhealthy, skipped, error";
+  }
+  if (rec.at("errors").contains("primary")) {
+    if (auto p = field_problem(rec.at("errors"), "primary", vt::number_float, true); !p.empty())
+      return "errors: " + p;
+  }
+  for (const auto& c : rec.at("checks")) {
+    if (!c.is_object()) return "a check is not an object";
+    for (const char* k : {"name", "unit", "reason"}) {
+      if (auto p = field_problem(c, k, vt::string); !p.empty()) return "checks: " + p;
+    }
+    for (const char* k : {"gating", "passed"}) {
+      if (auto p = field_problem(c, k, vt::boolean); !p.empty()) return "checks: " + p;
+    }
+    if (auto p = field_problem(c, "value", vt::number_float, true); !p.empty())
+      return "checks: " + p;
+    if (auto p = field_problem(c, "tolerance", vt::number_float); !p.empty()) return "checks: " + p;
+  }
+  const json& h = rec.at("health");
+  for (const char* k : {"issue", "reason"}) {
+    if (auto p = field_problem(h, k, vt::string); !p.empty()) return "health: " + p;
+  }
+  if (auto p = field_problem(h, "time_s", vt::number_float, true); !p.empty())
+    return "health: " + p;
+  if (rec.at("timing").contains("wall_s")) {
+    if (auto p = field_problem(rec.at("timing"), "wall_s", vt::number_float); !p.empty())
+      return "timing: " + p;
+  }
+  std::string id;
+  try {
+    const Case c = Case::from_json(rec.at("case"));
+    if (!find_experiment(c.experiment)) return "case: unknown experiment '" + c.experiment + "'";
+    if (c.experiment != rec.at("experiment").get<std::string>())
+      return "case: experiment '" + c.experiment + "' differs from the record's";
+    id = c.id();
+  } catch (const std::exception& e) {
+    return std::string("case: ") + e.what();
+  }
+  if (id != rec.at("id").get<std::string>()) {
+    return "'id' " + rec.at("id").get<std::string>() + " is not the hash of its case (" + id + ")";
+  }
+  return "";
+}
+
+namespace {
 int execute_plan(const RunOptions& o, const engines::Registry& registry, const Plan& plan,
                  Clock::time_point t_start);
 }  // namespace
@@ -521,28 +614,41 @@ int execute_plan(const RunOptions& o, const engines::Registry& registry, const P
   }
 
   fs::create_directories(o.out / "cases");
-  // The run document is written only when every planned case has finished: an old one would
-  // otherwise describe this directory after an interruption.
+  // The run document and its report are written only when every planned case has finished: old
+  // ones would otherwise describe this directory after an interruption.
   std::error_code ec;
-  fs::remove(o.out / "results.json", ec);
+  for (const char* f : {"results.json", "report.html", "summary.md"}) fs::remove(o.out / f, ec);
   std::vector<json> records(plan.cases.size());
   std::vector<std::size_t> pending;
-  std::size_t resumed = 0;
+  std::size_t resumed = 0, rerun_invalid = 0;
   for (std::size_t i = 0; i < plan.cases.size(); ++i) {
     const auto file = o.out / "cases" / (plan.cases[i].id() + ".json");
     if (o.resume && fs::exists(file)) {
+      // Each record is checked before it is trusted; a bad one is run again, naming the file.
+      std::string problem;
+      json rec;
       try {
-        json rec = read_json_file(file);
-        if (rec.at("case") == plan.cases[i].canonical_json()) {
-          rec["order"] = plan.cases[i].order;
-          rec["command"] = plan.commands[i];
-          rec["label"] = plan.cases[i].label;
-          records[i] = std::move(rec);
-          ++resumed;
-          continue;
-        }
-      } catch (const std::exception&) {
-        // An unreadable record is run again.
+        rec = json::parse(read_text_file(file));
+        problem = record_problem(rec);
+        if (problem.empty() && rec.at("case") != plan.cases[i].canonical_json())
+          problem = "its case is not the planned one";
+      } catch (const std::exception& e) {
+        problem = std::string("not readable JSON (") + e.what() + ")";
+      }
+      if (problem.empty() && rec.at("status") == "error") {
+        std::fprintf(stderr, "whirlbench: %s: the case's worker died twice; running it again\n",
+                     file.string().c_str());
+      } else if (problem.empty()) {
+        rec["order"] = plan.cases[i].order;
+        rec["command"] = plan.commands[i];
+        rec["label"] = plan.cases[i].label;
+        records[i] = std::move(rec);
+        ++resumed;
+        continue;
+      } else {
+        std::fprintf(stderr, "whirlbench: %s is not a valid case record (%s); running it again\n",
+                     file.string().c_str(), one_line_text(problem).c_str());
+        ++rerun_invalid;
       }
     }
     pending.push_back(i);
@@ -709,6 +815,7 @@ int execute_plan(const RunOptions& o, const engines::Registry& registry, const P
       {"cases_planned", plan.cases.size()},
       {"cases_in_full_plan", plan.total_before_filter},
       {"cases_resumed", resumed},
+      {"invalid_records_rerun", rerun_invalid},
       {"wall_time_s", std::chrono::duration<double>(Clock::now() - t_start).count()},
   };
   const json doc =

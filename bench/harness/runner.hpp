@@ -54,6 +54,12 @@ std::vector<EngineChoice> resolve_engines(const engines::Registry& registry,
 
 Plan make_plan(const engines::Registry& registry, const RunOptions& options);
 
+// What is wrong with a case record (DIR/cases/<id>.json, or one of results.json's "cases"), as
+// one line naming the first fault ("key 'status' missing", "'errors' is null, not an object");
+// empty when the record has every field of the results schema with the right type and its "case"
+// hashes to its "id". Used by --resume (an invalid record is run again) and merge (refused).
+std::string record_problem(const json& record);
+
 // The exit status of a set of records (common/commands.hpp's table): 4 if a case is in status
 // "error" (its worker died twice), else 3 / 1 for unhealthy / failed cases as --fail-on asks.
 int exit_status(const json& records, cli::FailOn fail_on);
