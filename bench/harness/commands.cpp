@@ -1,6 +1,7 @@
 // `whirlbench list | engines | run | report | merge | compare` and the hidden `worker`.
 #include "common/commands.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -9,6 +10,7 @@
 #include <map>
 #include <set>
 
+#include "common/bad_input.hpp"
 #include "harness/experiment.hpp"
 #include "harness/report.hpp"
 #include "harness/results.hpp"
@@ -93,31 +95,94 @@ int engines_command() {
   return kExitOk;
 }
 
+json load_checked(const std::string& dir);
+
 int report_command(const std::string& dir) {
-  const json doc = harness::load_document(dir);
+  const json doc = load_checked(dir);
   harness::write_report(dir, doc);
   std::fprintf(stderr, "whirlbench: wrote %s and %s\n", (fs::path(dir) / "report.html").c_str(),
                (fs::path(dir) / "summary.md").c_str());
   return kExitOk;
 }
 
-int merge_command(const std::string& out, const std::vector<std::string>& dirs, FailOn fail_on) {
-  if (dirs.empty()) throw InvalidParameter("merge", "no input", "at least one results directory");
+// A results set given to merge, compare or report: every record checked (bad input names the
+// directory and the case).
+json load_checked(const std::string& dir) {
+  json doc = harness::load_document(dir);
+  if (!doc.contains("cases") || !doc.at("cases").is_array() || !doc.contains("experiments") ||
+      !doc.at("experiments").is_array()) {
+    throw InvalidParameter("results", dir, "a results document with experiments and cases");
+  }
+  for (const auto& r : doc.at("cases")) {
+    const std::string problem = harness::record_problem(r);
+    if (!problem.empty()) {
+      const std::string id = r.is_object() && r.contains("id") && r.at("id").is_string()
+                                 ? r.at("id").get<std::string>()
+                                 : std::string("?");
+      throw InvalidParameter("results", dir,
+                             "valid case records (case " + id + ": " + problem + ")");
+    }
+  }
+  for (const auto& e : doc.at("experiments")) {
+    if (!e.is_object() || !e.contains("name") || !e.at("name").is_string() ||
+        !harness::find_experiment(e.at("name").get<std::string>()) || !e.contains("params") ||
+        !e.contains("scene_params")) {
+      throw InvalidParameter("results", dir, "experiments with a known name, params, scene_params");
+    }
+  }
+  return doc;
+}
+
+std::string describe_case(const json& r) {
+  return r.at("id").get<std::string>() + " (" + r.at("experiment").get<std::string>() + " " +
+         r.at("engine").get<std::string>() + " " + r.at("label").get<std::string>() + ")";
+}
+
+// The engines a result set was planned with: run.engines (labels), else the cases' engines.
+std::vector<std::string> planned_engines(const json& doc) {
+  std::set<std::string> labels;
+  const json run = doc.value("run", json::object());
+  if (run.contains("engines") && run.at("engines").is_array()) {
+    for (const auto& e : run.at("engines")) labels.insert(e.get<std::string>());
+  } else {
+    for (const auto& r : doc.at("cases")) labels.insert(r.at("engine").get<std::string>());
+  }
+  return {labels.begin(), labels.end()};
+}
+
+int merge_command(const std::string& out, const std::vector<std::string>& dirs_in, FailOn fail_on,
+                  bool partial) {
+  if (dirs_in.empty())
+    throw InvalidParameter("merge", "no input", "at least one results directory");
+  // The result does not depend on the order of the arguments.
+  std::vector<std::string> dirs = dirs_in;
+  std::sort(dirs.begin(), dirs.end());
   std::vector<json> docs;
-  for (const auto& d : dirs) docs.push_back(harness::load_document(d));
+  for (const auto& d : dirs) docs.push_back(load_checked(d));
   if (fs::exists(out) && !fs::is_directory(out)) {
     throw InvalidParameter("merge OUT", out, "a directory (it exists as a file)");
   }
-  // Every slice must come from the same plan: same experiments and parameters.
+  // Every slice must come from the same plan: same experiments, parameters, engines, suite.
   std::map<std::string, json> exps;
-  std::vector<std::string> exp_order;
+  const bool quick = docs.front().value("run", json::object()).value("quick", false);
+  const auto engines = planned_engines(docs.front());
   for (std::size_t k = 0; k < docs.size(); ++k) {
+    const json run = docs[k].value("run", json::object());
+    if (run.value("quick", false) != quick) {
+      throw InvalidParameter("merge", dirs[k],
+                             std::string("results of the same suite (") + dirs[k] +
+                                 (quick ? " is not --quick, " : " is --quick, ") + dirs[0] +
+                                 (quick ? " is)" : " is not)"));
+    }
+    if (planned_engines(docs[k]) != engines) {
+      throw InvalidParameter("merge", dirs[k],
+                             "results of the same plan (other engines than " + dirs[0] + ")");
+    }
     for (const auto& e : docs[k].at("experiments")) {
       const std::string name = e.at("name").get<std::string>();
       const json key = {{"params", e.at("params")}, {"scene_params", e.at("scene_params")}};
       if (!exps.count(name)) {
         exps[name] = key;
-        exp_order.push_back(name);
       } else if (exps[name] != key) {
         throw InvalidParameter("merge", dirs[k],
                                "results of the same plan (experiment " + name +
@@ -125,41 +190,108 @@ int merge_command(const std::string& out, const std::vector<std::string>& dirs, 
       }
     }
   }
-  std::map<std::string, json> by_id;
-  for (std::size_t k = 0; k < docs.size(); ++k) {
-    for (const auto& r : docs[k].at("cases")) {
-      const std::string id = r.at("id").get<std::string>();
-      if (!by_id.count(id)) by_id[id] = r;
-    }
+  // The suite's case list, planned again from the recorded parameters and engines.
+  std::vector<harness::EngineChoice> choices;
+  for (const auto& label : engines) {
+    const auto colon = label.find(':');
+    choices.push_back({label.substr(0, colon),
+                       colon == std::string::npos ? std::string() : label.substr(colon + 1)});
   }
   std::vector<harness::ExperimentPlan> plans;
+  std::map<std::string, json> planned;  // id -> {experiment, engine, label}
   for (const auto& e : harness::experiments()) {
     if (!exps.count(e->name())) continue;
     plans.push_back({e.get(), exps[e->name()].at("params"), exps[e->name()].at("scene_params")});
+    for (const auto& c : e->cases(plans.back().params, plans.back().scene_params, choices)) {
+      planned.emplace(c.id(), json{{"id", c.id()},
+                                   {"experiment", c.experiment},
+                                   {"engine", c.engine.label()},
+                                   {"label", c.label}});
+    }
   }
-  std::vector<json> records;
-  for (auto& [id, r] : by_id) {
-    harness::write_file_atomic(fs::path(out) / "cases" / (id + ".json"), r.dump(1) + "\n");
-    records.push_back(r);
-  }
-  json sources = json::array();
+  // Records by id: identical duplicates (wall times aside) are one; different ones are refused.
+  std::map<std::string, json> by_id;
+  std::map<std::string, std::string> from;
+  auto without_timing = [](json r) {
+    r.erase("timing");
+    r.erase("order");
+    return r;
+  };
   for (std::size_t k = 0; k < docs.size(); ++k) {
-    sources.push_back({{"dir", dirs[k]}, {"run", docs[k].value("run", json::object())}});
+    for (const auto& r : docs[k].at("cases")) {
+      const std::string id = r.at("id").get<std::string>();
+      if (!planned.count(id)) {
+        throw InvalidParameter("merge", dirs[k],
+                               "results of one plan (case " + describe_case(r) +
+                                   " is not in the plan of the recorded parameters and engines)");
+      }
+      const auto it = by_id.find(id);
+      if (it == by_id.end()) {
+        by_id[id] = r;
+        from[id] = dirs[k];
+      } else if (without_timing(it->second) != without_timing(r)) {
+        throw InvalidParameter("merge", "case " + describe_case(r),
+                               "the same result in every set holding it (" + from[id] + " and " +
+                                   dirs[k] + " differ)");
+      } else if (r.dump() < it->second.dump()) {
+        it->second = r;  // of equal results, the same one whatever the argument order
+      }
+    }
   }
-  json run_info = {{"date", harness::iso_date_utc()},
-                   {"command", invocation()},
-                   {"merged_from", sources},
-                   {"cases_planned", records.size()}};
-  const json doc = harness::build_document(docs.front().at("provenance"), run_info, plans, records);
-  harness::write_document(out, doc);
+  json missing = json::array();
+  for (const auto& [id, c] : planned) {
+    if (!by_id.count(id)) missing.push_back(c);
+  }
+  if (!missing.empty() && !partial) {
+    std::string shards;
+    for (const auto& d : dirs) shards += (shards.empty() ? "" : ", ") + d;
+    throw InvalidParameter("merge",
+                           std::to_string(missing.size()) + " of " +
+                               std::to_string(planned.size()) + " planned cases missing from " +
+                               shards + " (first: " + describe_case(missing.front()) + ")",
+                           "every case of the plan (run the missing shards, or merge --partial)");
+  }
+  // Everything is checked: a failure from here on is an internal (I/O) error.
   try {
-    harness::write_report(out, doc);
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "whirlbench: the report could not be written: %s\n", e.what());
+    std::vector<json> records;
+    for (auto& [id, r] : by_id) {
+      harness::write_file_atomic(fs::path(out) / "cases" / (id + ".json"), r.dump(1) + "\n");
+      records.push_back(r);
+    }
+    json sources = json::array();
+    for (std::size_t k = 0; k < docs.size(); ++k) {
+      sources.push_back({{"dir", dirs[k]}, {"run", docs[k].value("run", json::object())}});
+    }
+    json run_info = {{"date", harness::iso_date_utc()},
+                     {"command", invocation()},
+                     {"merged_from", sources},
+                     {"quick", quick},
+                     {"engines", engines},
+                     {"cases_planned", planned.size()},
+                     {"cases_missing", missing}};
+    const json doc =
+        harness::build_document(docs.front().at("provenance"), run_info, plans, records);
+    harness::write_document(out, doc);
+    try {
+      harness::write_report(out, doc);
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "whirlbench: the report could not be written: %s\n", e.what());
+    }
+    std::fprintf(stderr,
+                 "whirlbench: merged %zu of %zu planned cases from %zu result sets into %s\n",
+                 records.size(), planned.size(), docs.size(), out.c_str());
+    if (!missing.empty()) {
+      std::fprintf(stderr,
+                   "whirlbench: --partial: %zu cases missing (listed in results.json "
+                   "run.cases_missing)\n",
+                   missing.size());
+    }
+    return harness::exit_status(doc.at("cases"), fail_on);
+  } catch (const InvalidParameter& e) {
+    throw std::runtime_error(e.what());
+  } catch (const BadInput& e) {
+    throw std::runtime_error(e.what());
   }
-  std::fprintf(stderr, "whirlbench: merged %zu cases from %zu result sets into %s\n",
-               records.size(), docs.size(), out.c_str());
-  return harness::exit_status(doc.at("cases"), fail_on);
 }
 
 // The scale a change in a case's headline error is measured against: the tolerance of its first
@@ -176,7 +308,7 @@ double change_scale(const json& rec) {
 int compare_command(const std::string& old_dir, const std::string& new_dir, double threshold,
                     FailOn fail_on) {
   if (!(threshold >= 0.0)) throw InvalidParameter("--threshold", threshold, "[0, inf)");
-  const json a = harness::load_document(old_dir), b = harness::load_document(new_dir);
+  const json a = load_checked(old_dir), b = load_checked(new_dir);
   std::map<std::string, json> old_by_id, new_by_id;
   for (const auto& r : a.at("cases")) old_by_id[r.at("id").get<std::string>()] = r;
   for (const auto& r : b.at("cases")) new_by_id[r.at("id").get<std::string>()] = r;
@@ -320,11 +452,15 @@ void register_harness_commands(CLI::App& app, Action& action) {
   mer->add_option("out", *merge_out, "Output directory")->required();
   mer->add_option("dirs", *merge_in, "Result directories")->required();
   auto merge_fail_on = std::make_shared<std::vector<std::string>>();
+  auto merge_partial = std::make_shared<bool>(false);
+  mer->add_flag("--partial", *merge_partial,
+                "Merge even if planned cases are missing (listed in results.json "
+                "run.cases_missing); without it, missing cases are an error");
   add_fail_on(mer, merge_fail_on);
-  mer->callback([&action, mer, merge_out, merge_in, merge_fail_on] {
+  mer->callback([&action, mer, merge_out, merge_in, merge_fail_on, merge_partial] {
     refuse_empty_values(*mer);
-    action = [merge_out, merge_in, merge_fail_on] {
-      return merge_command(*merge_out, *merge_in, parse_fail_on(*merge_fail_on));
+    action = [merge_out, merge_in, merge_fail_on, merge_partial] {
+      return merge_command(*merge_out, *merge_in, parse_fail_on(*merge_fail_on), *merge_partial);
     };
   });
 

@@ -422,6 +422,12 @@ Plan make_plan(const engines::Registry& registry, const RunOptions& o) {
 
 namespace {
 
+json engine_labels(const std::vector<EngineChoice>& engines) {
+  json a = json::array();
+  for (const auto& e : engines) a.push_back(e.label());
+  return a;
+}
+
 std::string one_line_text(const std::string& s) {
   return cli::one_line(s);
 }
@@ -810,6 +816,7 @@ int execute_plan(const RunOptions& o, const engines::Registry& registry, const P
       {"jobs", jobs},
       {"shard", std::to_string(o.shard_k) + "/" + std::to_string(o.shard_n)},
       {"quick", o.quick},
+      {"engines", engine_labels(plan.engines)},
       {"config_file", o.config_file},
       {"sets", o.sets},
       {"cases_planned", plan.cases.size()},
