@@ -349,7 +349,7 @@ std::string td(const std::string& s, const std::string& cls = "") {
 
 std::string status_counts(const json& c) {
   std::string s;
-  for (const char* k : {"passed", "failed", "unhealthy", "skipped"}) {
+  for (const char* k : {"passed", "failed", "unhealthy", "skipped", "error"}) {
     const int n = c.value(k, 0);
     if (n) s += (s.empty() ? "" : ", ") + std::to_string(n) + " " + k;
   }

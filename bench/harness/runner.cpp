@@ -14,6 +14,8 @@
 #include <csignal>
 #include <cstdio>
 #include <cstring>
+#include <deque>
+#include <fstream>
 #include <iostream>
 #include <map>
 #include <set>
@@ -524,6 +526,25 @@ int execute_plan(const RunOptions& o, const engines::Registry& registry, const P
                  Clock::time_point t_start);
 }  // namespace
 
+namespace {
+// Fault injection for the tests of worker deaths: WHIRLBENCH_FAULT_KILL_WORKER=ID kills the
+// worker (SIGKILL) whenever it receives case ID; ID@FILE only while FILE does not exist (it is
+// created first, so the retry succeeds).
+void inject_worker_fault(const std::string& id) {
+  const char* spec = std::getenv("WHIRLBENCH_FAULT_KILL_WORKER");
+  if (!spec) return;
+  const std::string text = spec;
+  const auto at = text.find('@');
+  if (text.substr(0, at) != id) return;
+  if (at != std::string::npos) {
+    const std::string marker = text.substr(at + 1);
+    if (fs::exists(marker)) return;
+    std::ofstream(marker) << "killed once\n";
+  }
+  ::kill(::getpid(), SIGKILL);
+}
+}  // namespace
+
 int exit_status(const json& records, cli::FailOn fail_on) {
   bool failed = false, unhealthy = false, error = false;
   for (const auto& r : records) {
@@ -557,6 +578,7 @@ int worker_main() {
       const Experiment* e = find_experiment(c.experiment);
       if (!e) throw std::runtime_error("unknown experiment " + c.experiment);
       if (c.id() != id) throw std::runtime_error("case id mismatch in the worker");
+      inject_worker_fault(id);
       CaseResult r = e->run(c, ctx);
       r.timing["wall_s"] = std::chrono::duration<double>(Clock::now() - t0).count();
       reply = json{{"id", id}, {"result", r.to_json()}};
@@ -694,6 +716,19 @@ int execute_plan(const RunOptions& o, const engines::Registry& registry, const P
     records[i] = std::move(rec);
     ++finished;
   };
+  // A worker process that dies (a signal, an exit) is an infrastructure failure, not the engine's
+  // verdict: the case is run once more in a fresh worker; a second death records it in status
+  // "error" (exit 4), which --resume runs again.
+  std::deque<std::size_t> retry;
+  std::vector<int> deaths(pending.size(), 0);
+  auto died_twice_result = [](const std::string& why) {
+    CaseResult r;
+    r.status = "error";
+    r.reason = "the worker process died twice while running the case (" + why +
+               "): a harness fault, not an engine verdict; --resume runs it again";
+    r.health = json{{"issue", "worker_died"}, {"reason", r.reason}, {"time_s", nullptr}};
+    return r.to_json();
+  };
   auto crashed_result = [](const std::string& why) {
     CaseResult r;
     r.status = "unhealthy";
@@ -702,6 +737,16 @@ int execute_plan(const RunOptions& o, const engines::Registry& registry, const P
     return r.to_json();
   };
   auto assign = [&](Worker& w) {
+    if (!retry.empty()) {
+      const std::size_t pi = retry.front();
+      retry.pop_front();
+      const std::size_t i = pending[pi];
+      const json msg = {{"id", plan.cases[i].id()}, {"case", plan.cases[i].canonical_json()}};
+      w.current = static_cast<int>(pi);
+      w.started = Clock::now();
+      send_line(w.to, msg.dump() + "\n");
+      return;
+    }
     if (next >= pending.size()) {
       if (w.to >= 0) ::close(w.to);
       w.to = -1;
@@ -779,9 +824,18 @@ int execute_plan(const RunOptions& o, const engines::Registry& registry, const P
           const std::string why =
               timed_out ? "was stopped after --case-timeout " + fmt_g(o.case_timeout_s) + " s"
                         : describe_exit(status);
-          finish_case(static_cast<std::size_t>(current), crashed_result(why));
+          const auto pi = static_cast<std::size_t>(current);
+          if (timed_out) {
+            finish_case(pi, crashed_result(why));
+          } else if (++deaths[pi] < 2) {
+            std::fprintf(stderr, "whirlbench: the worker running case %s %s; running it again\n",
+                         plan.cases[pending[pi]].id().c_str(), why.c_str());
+            retry.push_back(pi);
+          } else {
+            finish_case(pi, died_twice_result(why));
+          }
         }
-        if (next < pending.size()) {
+        if (next < pending.size() || !retry.empty()) {
           w = spawn_worker(exe);
           assign(w);
         }
@@ -837,16 +891,17 @@ int execute_plan(const RunOptions& o, const engines::Registry& registry, const P
     }
   }
   const auto& cases = doc.at("cases");
-  int counts[4] = {0, 0, 0, 0};
+  int counts[5] = {0, 0, 0, 0, 0};
   for (const auto& r : cases) {
     const auto s = r.at("status").get<std::string>();
-    counts[s == "passed" ? 0 : s == "failed" ? 1 : s == "unhealthy" ? 2 : 3]++;
+    counts[s == "passed" ? 0 : s == "failed" ? 1 : s == "unhealthy" ? 2 : s == "error" ? 4 : 3]++;
   }
-  std::fprintf(stderr,
-               "whirlbench: %d passed, %d failed, %d unhealthy, %d skipped; results in %s "
-               "(%.1f s)\n",
-               counts[0], counts[1], counts[2], counts[3], o.out.string().c_str(),
-               std::chrono::duration<double>(Clock::now() - t_start).count());
+  std::fprintf(
+      stderr,
+      "whirlbench: %d passed, %d failed, %d unhealthy, %d skipped, %d error; results in %s "
+      "(%.1f s)\n",
+      counts[0], counts[1], counts[2], counts[3], counts[4], o.out.string().c_str(),
+      std::chrono::duration<double>(Clock::now() - t_start).count());
   return status;
 }
 
