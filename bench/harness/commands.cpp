@@ -1,6 +1,7 @@
 // `whirlbench list | engines | run | report | merge | compare` and the hidden `worker`.
 #include "common/commands.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -9,6 +10,7 @@
 #include <map>
 #include <set>
 
+#include "common/bad_input.hpp"
 #include "harness/experiment.hpp"
 #include "harness/report.hpp"
 #include "harness/results.hpp"
@@ -95,31 +97,99 @@ int engines_command() {
   return kExitOk;
 }
 
+json load_checked(const std::string& dir);
+
 int report_command(const std::string& dir) {
-  const json doc = harness::load_document(dir);
+  const json doc = load_checked(dir);
   harness::write_report(dir, doc);
   std::fprintf(stderr, "whirlbench: wrote %s and %s\n", (fs::path(dir) / "report.html").c_str(),
                (fs::path(dir) / "summary.md").c_str());
   return kExitOk;
 }
 
-int merge_command(const std::string& out, const std::vector<std::string>& dirs) {
-  if (dirs.empty()) throw InvalidParameter("merge", "no input", "at least one results directory");
+// A results set given to merge, compare or report: every record checked (bad input names the
+// directory and the case).
+json load_checked(const std::string& dir) {
+  json doc = harness::load_document(dir);
+  if (!doc.contains("cases") || !doc.at("cases").is_array() || !doc.contains("experiments") ||
+      !doc.at("experiments").is_array()) {
+    throw InvalidParameter("results", dir, "a results document with experiments and cases");
+  }
+  for (const auto& r : doc.at("cases")) {
+    const std::string problem = harness::record_problem(r);
+    if (!problem.empty()) {
+      const std::string id = r.is_object() && r.contains("id") && r.at("id").is_string()
+                                 ? r.at("id").get<std::string>()
+                                 : std::string("?");
+      throw InvalidParameter("results", dir,
+                             "valid case records (case " + id + ": " + problem + ")");
+    }
+  }
+  for (const auto& e : doc.at("experiments")) {
+    if (!e.is_object() || !e.contains("name") || !e.at("name").is_string() ||
+        !harness::find_experiment(e.at("name").get<std::string>()) || !e.contains("params") ||
+        !e.contains("scene_params")) {
+      throw InvalidParameter("results", dir, "experiments with a known name, params, scene_params");
+    }
+  }
+  return doc;
+}
+
+std::string describe_case(const json& r) {
+  return r.at("id").get<std::string>() + " (" + r.at("experiment").get<std::string>() + " " +
+         r.at("engine").get<std::string>() + " " + r.at("label").get<std::string>() + ")";
+}
+
+// The engines a result set was planned with: run.engines (labels), else the cases' engines.
+std::vector<std::string> planned_engines(const json& doc) {
+  std::set<std::string> labels;
+  const json run = doc.value("run", json::object());
+  if (run.contains("engines") && run.at("engines").is_array()) {
+    for (const auto& e : run.at("engines")) labels.insert(e.get<std::string>());
+  } else {
+    for (const auto& r : doc.at("cases")) labels.insert(r.at("engine").get<std::string>());
+  }
+  return {labels.begin(), labels.end()};
+}
+
+int merge_command(const std::string& out, const std::vector<std::string>& dirs_in, FailOn fail_on,
+                  bool partial) {
+  if (dirs_in.empty())
+    throw InvalidParameter("merge", "no input", "at least one results directory");
+  // The result does not depend on the order of the arguments.
+  std::vector<std::string> dirs = dirs_in;
+  std::sort(dirs.begin(), dirs.end());
   std::vector<json> docs;
-  for (const auto& d : dirs) docs.push_back(harness::load_document(d));
+  for (const auto& d : dirs) docs.push_back(load_checked(d));
   if (fs::exists(out) && !fs::is_directory(out)) {
     throw InvalidParameter("merge OUT", out, "a directory (it exists as a file)");
   }
-  // Every slice must come from the same plan: same experiments and parameters.
+  // Every slice must come from the same plan: same experiments, parameters, engines, suite.
   std::map<std::string, json> exps;
-  std::vector<std::string> exp_order;
+  // The suite of a result set (documents from before --suite record only "quick").
+  auto suite_of = [](const json& doc) {
+    const json run = doc.value("run", json::object());
+    return run.value("suite", std::string(run.value("quick", false) ? "quick" : "default"));
+  };
+  const std::string suite = suite_of(docs.front());
+  const bool quick = suite == "quick";
+  const auto engines = planned_engines(docs.front());
   for (std::size_t k = 0; k < docs.size(); ++k) {
+    if (suite_of(docs[k]) != suite) {
+      throw InvalidParameter("merge", dirs[k],
+                             "results of the same suite (" + dirs[k] + " is the " +
+                                 suite_of(docs[k]) + " suite, " + dirs[0] + " the " + suite +
+                                 " suite)");
+    }
+    if (planned_engines(docs[k]) != engines) {
+      throw InvalidParameter("merge", dirs[k],
+                             "results of the same plan (other engines than " + dirs[0] + ")");
+    }
     for (const auto& e : docs[k].at("experiments")) {
       const std::string name = e.at("name").get<std::string>();
       const json key = {{"params", e.at("params")}, {"scene_params", e.at("scene_params")}};
       if (!exps.count(name)) {
         exps[name] = key;
-        exp_order.push_back(name);
       } else if (exps[name] != key) {
         throw InvalidParameter("merge", dirs[k],
                                "results of the same plan (experiment " + name +
@@ -127,41 +197,109 @@ int merge_command(const std::string& out, const std::vector<std::string>& dirs) 
       }
     }
   }
-  std::map<std::string, json> by_id;
-  for (std::size_t k = 0; k < docs.size(); ++k) {
-    for (const auto& r : docs[k].at("cases")) {
-      const std::string id = r.at("id").get<std::string>();
-      if (!by_id.count(id)) by_id[id] = r;
-    }
+  // The suite's case list, planned again from the recorded parameters and engines.
+  std::vector<harness::EngineChoice> choices;
+  for (const auto& label : engines) {
+    const auto colon = label.find(':');
+    choices.push_back({label.substr(0, colon),
+                       colon == std::string::npos ? std::string() : label.substr(colon + 1)});
   }
   std::vector<harness::ExperimentPlan> plans;
+  std::map<std::string, json> planned;  // id -> {experiment, engine, label}
   for (const auto& e : harness::experiments()) {
     if (!exps.count(e->name())) continue;
     plans.push_back({e.get(), exps[e->name()].at("params"), exps[e->name()].at("scene_params")});
+    for (const auto& c : e->cases(plans.back().params, plans.back().scene_params, choices)) {
+      planned.emplace(c.id(), json{{"id", c.id()},
+                                   {"experiment", c.experiment},
+                                   {"engine", c.engine.label()},
+                                   {"label", c.label}});
+    }
   }
-  std::vector<json> records;
-  for (auto& [id, r] : by_id) {
-    harness::write_file_atomic(fs::path(out) / "cases" / (id + ".json"), r.dump(1) + "\n");
-    records.push_back(r);
-  }
-  json sources = json::array();
+  // Records by id: identical duplicates (wall times aside) are one; different ones are refused.
+  std::map<std::string, json> by_id;
+  std::map<std::string, std::string> from;
+  auto without_timing = [](json r) {
+    r.erase("timing");
+    r.erase("order");
+    return r;
+  };
   for (std::size_t k = 0; k < docs.size(); ++k) {
-    sources.push_back({{"dir", dirs[k]}, {"run", docs[k].value("run", json::object())}});
+    for (const auto& r : docs[k].at("cases")) {
+      const std::string id = r.at("id").get<std::string>();
+      if (!planned.count(id)) {
+        throw InvalidParameter("merge", dirs[k],
+                               "results of one plan (case " + describe_case(r) +
+                                   " is not in the plan of the recorded parameters and engines)");
+      }
+      const auto it = by_id.find(id);
+      if (it == by_id.end()) {
+        by_id[id] = r;
+        from[id] = dirs[k];
+      } else if (without_timing(it->second) != without_timing(r)) {
+        throw InvalidParameter("merge", "case " + describe_case(r),
+                               "the same result in every set holding it (" + from[id] + " and " +
+                                   dirs[k] + " differ)");
+      } else if (r.dump() < it->second.dump()) {
+        it->second = r;  // of equal results, the same one whatever the argument order
+      }
+    }
   }
-  json run_info = {{"date", harness::iso_date_utc()},
-                   {"command", invocation()},
-                   {"merged_from", sources},
-                   {"cases_planned", records.size()}};
-  const json doc = harness::build_document(docs.front().at("provenance"), run_info, plans, records);
-  harness::write_document(out, doc);
+  json missing = json::array();
+  for (const auto& [id, c] : planned) {
+    if (!by_id.count(id)) missing.push_back(c);
+  }
+  if (!missing.empty() && !partial) {
+    std::string shards;
+    for (const auto& d : dirs) shards += (shards.empty() ? "" : ", ") + d;
+    throw InvalidParameter("merge",
+                           std::to_string(missing.size()) + " of " +
+                               std::to_string(planned.size()) + " planned cases missing from " +
+                               shards + " (first: " + describe_case(missing.front()) + ")",
+                           "every case of the plan (run the missing shards, or merge --partial)");
+  }
+  // Everything is checked: a failure from here on is an internal (I/O) error.
   try {
-    harness::write_report(out, doc);
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "whirlbench: the report could not be written: %s\n", e.what());
+    std::vector<json> records;
+    for (auto& [id, r] : by_id) {
+      harness::write_file_atomic(fs::path(out) / "cases" / (id + ".json"), r.dump(1) + "\n");
+      records.push_back(r);
+    }
+    json sources = json::array();
+    for (std::size_t k = 0; k < docs.size(); ++k) {
+      sources.push_back({{"dir", dirs[k]}, {"run", docs[k].value("run", json::object())}});
+    }
+    json run_info = {{"date", harness::iso_date_utc()},
+                     {"command", invocation()},
+                     {"merged_from", sources},
+                     {"quick", quick},
+                     {"suite", suite},
+                     {"engines", engines},
+                     {"cases_planned", planned.size()},
+                     {"cases_missing", missing}};
+    const json doc =
+        harness::build_document(docs.front().at("provenance"), run_info, plans, records);
+    harness::write_document(out, doc);
+    try {
+      harness::write_report(out, doc);
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "whirlbench: the report could not be written: %s\n", e.what());
+    }
+    std::fprintf(stderr,
+                 "whirlbench: merged %zu of %zu planned cases from %zu result sets into %s\n",
+                 records.size(), planned.size(), docs.size(), out.c_str());
+    if (!missing.empty()) {
+      std::fprintf(stderr,
+                   "whirlbench: --partial: %zu cases missing (listed in results.json "
+                   "run.cases_missing)\n",
+                   missing.size());
+    }
+    return harness::exit_status(doc.at("cases"), fail_on);
+  } catch (const InvalidParameter& e) {
+    throw std::runtime_error(e.what());
+  } catch (const BadInput& e) {
+    throw std::runtime_error(e.what());
   }
-  std::fprintf(stderr, "whirlbench: merged %zu cases from %zu result sets into %s\n",
-               records.size(), docs.size(), out.c_str());
-  return harness::exit_status(doc.at("cases"));
 }
 
 // The scale a change in a case's headline error is measured against: the tolerance of its first
@@ -175,13 +313,15 @@ double change_scale(const json& rec) {
   return std::isfinite(e) && e != 0.0 ? std::abs(e) : 1.0;
 }
 
-int compare_command(const std::string& old_dir, const std::string& new_dir, double threshold) {
+int compare_command(const std::string& old_dir, const std::string& new_dir, double threshold,
+                    FailOn fail_on) {
   if (!(threshold >= 0.0)) throw InvalidParameter("--threshold", threshold, "[0, inf)");
-  const json a = harness::load_document(old_dir), b = harness::load_document(new_dir);
+  const json a = load_checked(old_dir), b = load_checked(new_dir);
   std::map<std::string, json> old_by_id, new_by_id;
   for (const auto& r : a.at("cases")) old_by_id[r.at("id").get<std::string>()] = r;
   for (const auto& r : b.at("cases")) new_by_id[r.at("id").get<std::string>()] = r;
   int changed = 0, same = 0;
+  json moved_cases = json::array();  // the new side of every changed or added case
   auto describe = [](const json& r) {
     return r.at("experiment").get<std::string>() + " " + r.at("engine").get<std::string>() + " " +
            r.at("label").get<std::string>();
@@ -214,18 +354,38 @@ int compare_command(const std::string& old_dir, const std::string& new_dir, doub
       continue;
     }
     std::printf("changed  %s  %s: %s\n", id.c_str(), describe(n).c_str(), what.c_str());
+    moved_cases.push_back(n);
     ++changed;
   }
   for (const auto& [id, n] : new_by_id) {
     if (!old_by_id.count(id)) {
       std::printf("added    %s  %s (%s)\n", id.c_str(), describe(n).c_str(),
                   n.at("status").get<std::string>().c_str());
+      moved_cases.push_back(n);
       ++changed;
     }
   }
   std::printf("%d case%s changed, %d unchanged (threshold %s of each case's tolerance)\n", changed,
               changed == 1 ? "" : "s", same, harness::fmt_g(threshold).c_str());
-  return changed ? kExitFailed : kExitOk;
+  // Changes are what compare reports (exit 0); --fail-on judges the changed and added cases.
+  return harness::exit_status(moved_cases, fail_on);
+}
+
+const char* const kExitStatusHelp =
+    "Exit status: 0 the work completed (failed tolerances and unhealthy runs are findings, "
+    "written to the results); 1 some case failed its tolerance and 3 some run was unhealthy, "
+    "only under --fail-on (3 wins when both apply); 2 bad input (nothing written); 4 an "
+    "internal error (I/O, an output folder held by another run, a worker that died twice).";
+
+void add_fail_on(CLI::App* app, const std::shared_ptr<std::vector<std::string>>& values) {
+  app->add_option("--fail-on", *values,
+                  "Exit non-zero for these findings: failed (1; 3 if a run was also unhealthy) "
+                  "or unhealthy (3); default none")
+      ->type_name("failed|unhealthy")
+      ->expected(1)
+      ->allow_extra_args(false)
+      ->take_all();
+  app->footer(kExitStatusHelp);
 }
 
 }  // namespace
@@ -237,15 +397,26 @@ void register_harness_commands(CLI::App& app, Action& action) {
       ->callback([&action] { action = engines_command; });
 
   auto opts = std::make_shared<harness::RunOptions>();
+  auto fail_on = std::make_shared<std::vector<std::string>>();
   auto shard = std::make_shared<std::string>("1/1");
   auto no_report = std::make_shared<bool>(false);
   auto* run =
       app.add_subcommand("run", "Run experiments (default: all) on engines (default: all found)");
   run->add_option("experiments", opts->experiments, "Experiments to run (see `whirlbench list`)");
-  run->add_option("--engines", opts->engines, "Engines: name, name:variant, name:* (comma list)")
-      ->delimiter(',');
+  // Each option takes one value per occurrence (repeat it, or give a comma list), so a following
+  // experiment name or flag is never taken as its value; comma lists are split by the runner.
+  run->add_option("--engines", opts->engines,
+                  "Engines: name, name:variant, name:* (a comma list; repeatable)")
+      ->expected(1)
+      ->allow_extra_args(false)
+      ->take_all();
   run->add_option("--config", opts->config_file, "Scenario file (TOML, SI units)");
-  run->add_option("--set", opts->sets, "Override TABLE.KEY=VALUE (repeatable)");
+  run->add_option("--set", opts->sets,
+                  "Override TABLE.KEY=VALUE (repeatable; VALUE a number, a comma list "
+                  "0.1,0.4 or a TOML array [0.1,0.3])")
+      ->expected(1)
+      ->allow_extra_args(false)
+      ->take_all();
   run->add_option("--out", opts->out, "Output directory")->capture_default_str();
   run->add_option("--jobs,-j", opts->jobs, "Worker processes (default: number of cores)");
   run->add_flag("--quick", opts->quick, "The quick suite: shrunken grids (well under a minute)");
@@ -254,15 +425,22 @@ void register_harness_commands(CLI::App& app, Action& action) {
       ->capture_default_str();
   run->add_flag("--resume", opts->resume, "Skip cases already finished in --out");
   run->add_option("--shard", *shard, "Run slice K of N (K/N), deterministic; join with merge");
-  run->add_option("--case", opts->only_cases, "Run only the case with this id (repeatable)");
+  run->add_option("--case", opts->only_cases, "Run only the case with this id (repeatable)")
+      ->expected(1)
+      ->allow_extra_args(false)
+      ->take_all();
   run->add_option("--case-timeout", opts->case_timeout_s, "Seconds before a case is stopped")
       ->capture_default_str();
   run->add_flag("--no-report", *no_report, "Do not write report.html and summary.md");
+  add_fail_on(run, fail_on);
   run->add_flag("--list-cases", opts->list_cases,
                 "Print the planned cases (id, experiment, engine, case) and stop");
-  run->callback([&action, opts, shard, no_report] {
-    action = [opts, shard, no_report] {
+  const CLI::App* run_app = run;
+  run->callback([&action, run_app, opts, shard, no_report, fail_on] {
+    refuse_empty_values(*run_app);
+    action = [opts, shard, no_report, fail_on] {
       harness::RunOptions o = *opts;
+      o.fail_on = parse_fail_on(*fail_on);
       harness::parse_shard(*shard, o.shard_k, o.shard_n);
       o.report = !*no_report;
       o.command_line = invocation();
@@ -274,16 +452,27 @@ void register_harness_commands(CLI::App& app, Action& action) {
   auto* rep = app.add_subcommand("report",
                                  "Write DIR/report.html and DIR/summary.md from DIR/results.json");
   rep->add_option("dir", *report_dir, "Results directory")->required();
-  rep->callback(
-      [&action, report_dir] { action = [report_dir] { return report_command(*report_dir); }; });
+  rep->callback([&action, rep, report_dir] {
+    refuse_empty_values(*rep);
+    action = [report_dir] { return report_command(*report_dir); };
+  });
 
   auto merge_out = std::make_shared<std::string>();
   auto merge_in = std::make_shared<std::vector<std::string>>();
   auto* mer = app.add_subcommand("merge", "Join result sets (shards) into OUT, with its report");
   mer->add_option("out", *merge_out, "Output directory")->required();
   mer->add_option("dirs", *merge_in, "Result directories")->required();
-  mer->callback([&action, merge_out, merge_in] {
-    action = [merge_out, merge_in] { return merge_command(*merge_out, *merge_in); };
+  auto merge_fail_on = std::make_shared<std::vector<std::string>>();
+  auto merge_partial = std::make_shared<bool>(false);
+  mer->add_flag("--partial", *merge_partial,
+                "Merge even if planned cases are missing (listed in results.json "
+                "run.cases_missing); without it, missing cases are an error");
+  add_fail_on(mer, merge_fail_on);
+  mer->callback([&action, mer, merge_out, merge_in, merge_fail_on, merge_partial] {
+    refuse_empty_values(*mer);
+    action = [merge_out, merge_in, merge_fail_on, merge_partial] {
+      return merge_command(*merge_out, *merge_in, parse_fail_on(*merge_fail_on), *merge_partial);
+    };
   });
 
   auto cmp_old = std::make_shared<std::string>(), cmp_new = std::make_shared<std::string>();
@@ -296,9 +485,12 @@ void register_harness_commands(CLI::App& app, Action& action) {
          "--threshold", *threshold,
          "A change counts when the error moves by more than this fraction of the case's tolerance")
       ->capture_default_str();
-  cmp->callback([&action, cmp_old, cmp_new, threshold] {
-    action = [cmp_old, cmp_new, threshold] {
-      return compare_command(*cmp_old, *cmp_new, *threshold);
+  auto cmp_fail_on = std::make_shared<std::vector<std::string>>();
+  add_fail_on(cmp, cmp_fail_on);
+  cmp->callback([&action, cmp, cmp_old, cmp_new, threshold, cmp_fail_on] {
+    refuse_empty_values(*cmp);
+    action = [cmp_old, cmp_new, threshold, cmp_fail_on] {
+      return compare_command(*cmp_old, *cmp_new, *threshold, parse_fail_on(*cmp_fail_on));
     };
   });
 

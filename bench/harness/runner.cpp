@@ -14,11 +14,14 @@
 #include <csignal>
 #include <cstdio>
 #include <cstring>
+#include <deque>
+#include <fstream>
 #include <iostream>
 #include <map>
 #include <set>
 #include <thread>
 
+#include "common/bad_input.hpp"
 #include "harness/report.hpp"
 #include "whirlbench/core/errors.hpp"
 
@@ -92,7 +95,9 @@ std::string shell_quote(const std::string& s) {
   return q + "'";
 }
 
-std::vector<std::string> split_commas(const std::vector<std::string>& in) {
+// Comma lists ("a,b") of the values given; an empty item ("", "a,,b", ",") is refused.
+std::vector<std::string> split_commas(const std::vector<std::string>& in,
+                                      const std::string& parameter) {
   std::vector<std::string> out;
   for (const auto& s : in) {
     std::size_t start = 0;
@@ -100,7 +105,11 @@ std::vector<std::string> split_commas(const std::vector<std::string>& in) {
       const auto c = s.find(',', start);
       const std::string item =
           s.substr(start, c == std::string::npos ? std::string::npos : c - start);
-      if (!item.empty()) out.push_back(item);
+      if (item.empty()) {
+        throw InvalidParameter(parameter, "'" + s + "'",
+                               "a name or a comma list of names, without empty items");
+      }
+      out.push_back(item);
       if (c == std::string::npos) break;
       start = c + 1;
     }
@@ -269,6 +278,9 @@ json load_config(const std::string& file, const std::vector<std::string>& sets) 
         dot + 1 == eq) {
       throw InvalidParameter("--set", s, "TABLE.KEY=VALUE (e.g. restitution.eta=0.1,0.2)");
     }
+    if (s.find_first_not_of(" \t", eq + 1) == std::string::npos) {
+      throw InvalidParameter("--set", s, "TABLE.KEY=VALUE with a non-empty VALUE");
+    }
     cfg[s.substr(0, dot)][s.substr(dot + 1, eq - dot - 1)] = parse_set_value(s.substr(eq + 1));
   }
   for (const auto& [table, v] : cfg.items()) {
@@ -284,7 +296,7 @@ json load_config(const std::string& file, const std::vector<std::string>& sets) 
 
 std::vector<EngineChoice> resolve_engines(const engines::Registry& registry,
                                           const std::vector<std::string>& specs_in) {
-  auto specs = split_commas(specs_in);
+  auto specs = split_commas(specs_in, "--engines");
   std::vector<EngineChoice> out;
   const auto names = registry.engine_names();
   auto known = [&] {
@@ -347,7 +359,7 @@ Plan make_plan(const engines::Registry& registry, const RunOptions& o) {
       resolve_parameters("scene", scene_parameters(), cfg.value("scene", json()), suite);
 
   std::vector<const Experiment*> selected;
-  for (const auto& name : split_commas(o.experiments)) {
+  for (const auto& name : split_commas(o.experiments, "experiment")) {
     const Experiment* e = find_experiment(name);
     if (!e) {
       std::string known;
@@ -420,6 +432,140 @@ Plan make_plan(const engines::Registry& registry, const RunOptions& o) {
   return plan;
 }
 
+namespace {
+
+json engine_labels(const std::vector<EngineChoice>& engines) {
+  json a = json::array();
+  for (const auto& e : engines) a.push_back(e.label());
+  return a;
+}
+
+std::string one_line_text(const std::string& s) {
+  return cli::one_line(s);
+}
+
+const char* type_name(const json& j) {
+  return j.type_name();
+}
+
+std::string field_problem(const json& obj, const std::string& key, json::value_t type,
+                          bool nullable = false) {
+  const auto it = obj.find(key);
+  if (it == obj.end()) return "key '" + key + "' missing";
+  if (nullable && it->is_null()) return "";
+  const bool ok = type == json::value_t::number_float ? it->is_number()
+                  : type == json::value_t::number_integer
+                      ? (it->is_number_integer() || it->is_number_unsigned())
+                      : it->type() == type;
+  if (!ok) {
+    const char* want = type == json::value_t::object           ? "an object"
+                       : type == json::value_t::array          ? "an array"
+                       : type == json::value_t::string         ? "a string"
+                       : type == json::value_t::boolean        ? "a boolean"
+                       : type == json::value_t::number_integer ? "an integer"
+                                                               : "a number";
+    return "'" + key + "' is " + type_name(*it) + ", not " + want + (nullable ? " or null" : "");
+  }
+  return "";
+}
+
+}  // namespace
+
+std::string record_problem(const json& rec) {
+  using vt = json::value_t;
+  if (!rec.is_object()) return std::string("the record is ") + type_name(rec) + ", not an object";
+  for (const char* k : {"id", "experiment", "engine", "label", "command", "status", "reason"}) {
+    if (auto p = field_problem(rec, k, vt::string); !p.empty()) return p;
+  }
+  if (auto p = field_problem(rec, "order", vt::number_integer); !p.empty()) return p;
+  for (const char* k :
+       {"case", "measured", "reference", "errors", "health", "settings_used", "series", "timing"}) {
+    if (auto p = field_problem(rec, k, vt::object); !p.empty()) return p;
+  }
+  if (auto p = field_problem(rec, "checks", vt::array); !p.empty()) return p;
+  const std::string status = rec.at("status").get<std::string>();
+  static const std::set<std::string> statuses = {"passed", "failed", "unhealthy", "skipped",
+                                                 "error"};
+  if (!statuses.count(status)) {
+    return "'status' is '" + status + "', not one of passed, failed, unhealthy, skipped, error";
+  }
+  if (rec.at("errors").contains("primary")) {
+    if (auto p = field_problem(rec.at("errors"), "primary", vt::number_float, true); !p.empty())
+      return "errors: " + p;
+  }
+  for (const auto& c : rec.at("checks")) {
+    if (!c.is_object()) return "a check is not an object";
+    for (const char* k : {"name", "unit", "reason"}) {
+      if (auto p = field_problem(c, k, vt::string); !p.empty()) return "checks: " + p;
+    }
+    for (const char* k : {"gating", "passed"}) {
+      if (auto p = field_problem(c, k, vt::boolean); !p.empty()) return "checks: " + p;
+    }
+    if (auto p = field_problem(c, "value", vt::number_float, true); !p.empty())
+      return "checks: " + p;
+    if (auto p = field_problem(c, "tolerance", vt::number_float); !p.empty()) return "checks: " + p;
+  }
+  const json& h = rec.at("health");
+  for (const char* k : {"issue", "reason"}) {
+    if (auto p = field_problem(h, k, vt::string); !p.empty()) return "health: " + p;
+  }
+  if (auto p = field_problem(h, "time_s", vt::number_float, true); !p.empty())
+    return "health: " + p;
+  if (rec.at("timing").contains("wall_s")) {
+    if (auto p = field_problem(rec.at("timing"), "wall_s", vt::number_float); !p.empty())
+      return "timing: " + p;
+  }
+  std::string id;
+  try {
+    const Case c = Case::from_json(rec.at("case"));
+    if (!find_experiment(c.experiment)) return "case: unknown experiment '" + c.experiment + "'";
+    if (c.experiment != rec.at("experiment").get<std::string>())
+      return "case: experiment '" + c.experiment + "' differs from the record's";
+    id = c.id();
+  } catch (const std::exception& e) {
+    return std::string("case: ") + e.what();
+  }
+  if (id != rec.at("id").get<std::string>()) {
+    return "'id' " + rec.at("id").get<std::string>() + " is not the hash of its case (" + id + ")";
+  }
+  return "";
+}
+
+namespace {
+int execute_plan(const RunOptions& o, const engines::Registry& registry, const Plan& plan,
+                 Clock::time_point t_start);
+}  // namespace
+
+namespace {
+// Fault injection for the tests of worker deaths: WHIRLBENCH_FAULT_KILL_WORKER=ID kills the
+// worker (SIGKILL) whenever it receives case ID; ID@FILE only while FILE does not exist (it is
+// created first, so the retry succeeds).
+void inject_worker_fault(const std::string& id) {
+  const char* spec = std::getenv("WHIRLBENCH_FAULT_KILL_WORKER");
+  if (!spec) return;
+  const std::string text = spec;
+  const auto at = text.find('@');
+  if (text.substr(0, at) != id) return;
+  if (at != std::string::npos) {
+    const std::string marker = text.substr(at + 1);
+    if (fs::exists(marker)) return;
+    std::ofstream(marker) << "killed once\n";
+  }
+  ::kill(::getpid(), SIGKILL);
+}
+}  // namespace
+
+int exit_status(const json& records, cli::FailOn fail_on) {
+  bool failed = false, unhealthy = false, error = false;
+  for (const auto& r : records) {
+    const auto s = r.at("status").get<std::string>();
+    failed |= s == "failed";
+    unhealthy |= s == "unhealthy";
+    error |= s == "error";
+  }
+  return cli::findings_exit_status(failed, unhealthy, error, fail_on);
+}
+
 int worker_main() {
   // The protocol owns the original stdout; anything an engine prints goes to stderr.
   const int proto = ::dup(1);
@@ -442,6 +588,7 @@ int worker_main() {
       const Experiment* e = find_experiment(c.experiment);
       if (!e) throw std::runtime_error("unknown experiment " + c.experiment);
       if (c.id() != id) throw std::runtime_error("case id mismatch in the worker");
+      inject_worker_fault(id);
       CaseResult r = e->run(c, ctx);
       r.timing["wall_s"] = std::chrono::duration<double>(Clock::now() - t0).count();
       reply = json{{"id", id}, {"result", r.to_json()}};
@@ -465,6 +612,7 @@ int run_command(const RunOptions& o) {
   if (o.jobs < 0) throw InvalidParameter("--jobs", o.jobs, "[0, inf) (0: the number of cores)");
   if (!(o.case_timeout_s > 0.0))
     throw InvalidParameter("--case-timeout", o.case_timeout_s, "(0, inf) s");
+  if (o.out.empty()) throw InvalidParameter("--out", "''", "a directory path");
   if (fs::exists(o.out) && !fs::is_directory(o.out)) {
     throw InvalidParameter("--out", o.out.string(), "a directory (it exists as a file)");
   }
@@ -483,6 +631,20 @@ int run_command(const RunOptions& o) {
                  plan.total_before_filter);
     return 0;
   }
+  // Every input has been checked: what fails from here on (an unwritable or full output folder,
+  // a worker that cannot be started) is an internal error (exit 4), never bad input.
+  try {
+    return execute_plan(o, registry, plan, t_start);
+  } catch (const cli::BadInput& e) {
+    throw std::runtime_error(e.what());
+  } catch (const InvalidParameter& e) {
+    throw std::runtime_error(e.what());
+  }
+}
+
+namespace {
+int execute_plan(const RunOptions& o, const engines::Registry& registry, const Plan& plan,
+                 Clock::time_point t_start) {
   for (const auto& p : registry.plugins()) {
     if (!p.loaded)
       std::fprintf(stderr, "whirlbench: plugin %s not loaded: %s\n", p.path.c_str(),
@@ -490,28 +652,41 @@ int run_command(const RunOptions& o) {
   }
 
   fs::create_directories(o.out / "cases");
-  // The run document is written only when every planned case has finished: an old one would
-  // otherwise describe this directory after an interruption.
+  // The run document and its report are written only when every planned case has finished: old
+  // ones would otherwise describe this directory after an interruption.
   std::error_code ec;
-  fs::remove(o.out / "results.json", ec);
+  for (const char* f : {"results.json", "report.html", "summary.md"}) fs::remove(o.out / f, ec);
   std::vector<json> records(plan.cases.size());
   std::vector<std::size_t> pending;
-  std::size_t resumed = 0;
+  std::size_t resumed = 0, rerun_invalid = 0;
   for (std::size_t i = 0; i < plan.cases.size(); ++i) {
     const auto file = o.out / "cases" / (plan.cases[i].id() + ".json");
     if (o.resume && fs::exists(file)) {
+      // Each record is checked before it is trusted; a bad one is run again, naming the file.
+      std::string problem;
+      json rec;
       try {
-        json rec = read_json_file(file);
-        if (rec.at("case") == plan.cases[i].canonical_json()) {
-          rec["order"] = plan.cases[i].order;
-          rec["command"] = plan.commands[i];
-          rec["label"] = plan.cases[i].label;
-          records[i] = std::move(rec);
-          ++resumed;
-          continue;
-        }
-      } catch (const std::exception&) {
-        // An unreadable record is run again.
+        rec = json::parse(read_text_file(file));
+        problem = record_problem(rec);
+        if (problem.empty() && rec.at("case") != plan.cases[i].canonical_json())
+          problem = "its case is not the planned one";
+      } catch (const std::exception& e) {
+        problem = std::string("not readable JSON (") + e.what() + ")";
+      }
+      if (problem.empty() && rec.at("status") == "error") {
+        std::fprintf(stderr, "whirlbench: %s: the case's worker died twice; running it again\n",
+                     file.string().c_str());
+      } else if (problem.empty()) {
+        rec["order"] = plan.cases[i].order;
+        rec["command"] = plan.commands[i];
+        rec["label"] = plan.cases[i].label;
+        records[i] = std::move(rec);
+        ++resumed;
+        continue;
+      } else {
+        std::fprintf(stderr, "whirlbench: %s is not a valid case record (%s); running it again\n",
+                     file.string().c_str(), one_line_text(problem).c_str());
+        ++rerun_invalid;
       }
     }
     pending.push_back(i);
@@ -551,6 +726,19 @@ int run_command(const RunOptions& o) {
     records[i] = std::move(rec);
     ++finished;
   };
+  // A worker process that dies (a signal, an exit) is an infrastructure failure, not the engine's
+  // verdict: the case is run once more in a fresh worker; a second death records it in status
+  // "error" (exit 4), which --resume runs again.
+  std::deque<std::size_t> retry;
+  std::vector<int> deaths(pending.size(), 0);
+  auto died_twice_result = [](const std::string& why) {
+    CaseResult r;
+    r.status = "error";
+    r.reason = "the worker process died twice while running the case (" + why +
+               "): a harness fault, not an engine verdict; --resume runs it again";
+    r.health = json{{"issue", "worker_died"}, {"reason", r.reason}, {"time_s", nullptr}};
+    return r.to_json();
+  };
   auto crashed_result = [](const std::string& why) {
     CaseResult r;
     r.status = "unhealthy";
@@ -559,6 +747,16 @@ int run_command(const RunOptions& o) {
     return r.to_json();
   };
   auto assign = [&](Worker& w) {
+    if (!retry.empty()) {
+      const std::size_t pi = retry.front();
+      retry.pop_front();
+      const std::size_t i = pending[pi];
+      const json msg = {{"id", plan.cases[i].id()}, {"case", plan.cases[i].canonical_json()}};
+      w.current = static_cast<int>(pi);
+      w.started = Clock::now();
+      send_line(w.to, msg.dump() + "\n");
+      return;
+    }
     if (next >= pending.size()) {
       if (w.to >= 0) ::close(w.to);
       w.to = -1;
@@ -636,9 +834,18 @@ int run_command(const RunOptions& o) {
           const std::string why =
               timed_out ? "was stopped after --case-timeout " + fmt_g(o.case_timeout_s) + " s"
                         : describe_exit(status);
-          finish_case(static_cast<std::size_t>(current), crashed_result(why));
+          const auto pi = static_cast<std::size_t>(current);
+          if (timed_out) {
+            finish_case(pi, crashed_result(why));
+          } else if (++deaths[pi] < 2) {
+            std::fprintf(stderr, "whirlbench: the worker running case %s %s; running it again\n",
+                         plan.cases[pending[pi]].id().c_str(), why.c_str());
+            retry.push_back(pi);
+          } else {
+            finish_case(pi, died_twice_result(why));
+          }
         }
-        if (next < pending.size()) {
+        if (next < pending.size() || !retry.empty()) {
           w = spawn_worker(exe);
           assign(w);
         }
@@ -674,17 +881,19 @@ int run_command(const RunOptions& o) {
       {"shard", std::to_string(o.shard_k) + "/" + std::to_string(o.shard_n)},
       {"quick", run_suite(o) == Suite::quick},
       {"suite", to_string(run_suite(o))},
+      {"engines", engine_labels(plan.engines)},
       {"config_file", o.config_file},
       {"sets", o.sets},
       {"cases_planned", plan.cases.size()},
       {"cases_in_full_plan", plan.total_before_filter},
       {"cases_resumed", resumed},
+      {"invalid_records_rerun", rerun_invalid},
       {"wall_time_s", std::chrono::duration<double>(Clock::now() - t_start).count()},
   };
   const json doc =
       build_document(provenance(registry, plan.engines), run_info, plan.experiments, records);
   write_document(o.out, doc);
-  const int status = exit_status(doc.at("cases"));
+  const int status = exit_status(doc.at("cases"), o.fail_on);
   if (o.report) {
     try {
       write_report(o.out, doc);
@@ -693,17 +902,20 @@ int run_command(const RunOptions& o) {
     }
   }
   const auto& cases = doc.at("cases");
-  int counts[4] = {0, 0, 0, 0};
+  int counts[5] = {0, 0, 0, 0, 0};
   for (const auto& r : cases) {
     const auto s = r.at("status").get<std::string>();
-    counts[s == "passed" ? 0 : s == "failed" ? 1 : s == "unhealthy" ? 2 : 3]++;
+    counts[s == "passed" ? 0 : s == "failed" ? 1 : s == "unhealthy" ? 2 : s == "error" ? 4 : 3]++;
   }
-  std::fprintf(stderr,
-               "whirlbench: %d passed, %d failed, %d unhealthy, %d skipped; results in %s "
-               "(%.1f s)\n",
-               counts[0], counts[1], counts[2], counts[3], o.out.string().c_str(),
-               std::chrono::duration<double>(Clock::now() - t_start).count());
+  std::fprintf(
+      stderr,
+      "whirlbench: %d passed, %d failed, %d unhealthy, %d skipped, %d error; results in %s "
+      "(%.1f s)\n",
+      counts[0], counts[1], counts[2], counts[3], counts[4], o.out.string().c_str(),
+      std::chrono::duration<double>(Clock::now() - t_start).count());
   return status;
 }
+
+}  // namespace
 
 }  // namespace whirlbench::harness

@@ -13,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include "common/commands.hpp"
 #include "harness/results.hpp"
 
 namespace whirlbench::harness {
@@ -32,6 +33,7 @@ struct RunOptions {
   double case_timeout_s = 900.0;        // a case running longer is killed and unhealthy
   bool report = true;
   bool list_cases = false;   // print the plan (one case per line) and stop
+  cli::FailOn fail_on;       // which findings make the exit status non-zero
   std::string command_line;  // as invoked, for the run document
 };
 
@@ -55,6 +57,16 @@ Plan make_plan(const engines::Registry& registry, const RunOptions& options);
 
 // The suite of a run: --quick or --suite (both only if they agree); throws InvalidParameter.
 Suite run_suite(const RunOptions& options);
+
+// What is wrong with a case record (DIR/cases/<id>.json, or one of results.json's "cases"), as
+// one line naming the first fault ("key 'status' missing", "'errors' is null, not an object");
+// empty when the record has every field of the results schema with the right type and its "case"
+// hashes to its "id". Used by --resume (an invalid record is run again) and merge (refused).
+std::string record_problem(const json& record);
+
+// The exit status of a set of records (common/commands.hpp's table): 4 if a case is in status
+// "error" (its worker died twice), else 3 / 1 for unhealthy / failed cases as --fail-on asks.
+int exit_status(const json& records, cli::FailOn fail_on);
 
 // `whirlbench run`: returns the exit status.
 int run_command(const RunOptions& options);
