@@ -397,7 +397,9 @@ TEST(ObserverHealth, UnstableBendingSpringTrips) {
 class FaultyEngine final : public Engine {
  public:
   explicit FaultyEngine(bool throws) : throws_(throws) {}
-  EngineInfo info() const override { return {"faulty", "0", "float64", {}, {}, true, false}; }
+  EngineInfo info() const override {
+    return {"faulty", "0", "float64", {}, {}, true, false, true, {}};
+  }
   void reset(const Scene& s, const EngineSettings& st) override {
     scene_ = s;
     h_ = st.resolved_time_step(s);

@@ -103,13 +103,14 @@ class Evolution final : public Experiment {
         {"trend_u0", json::array({0.3, 1.0}), json::array({0.5}), "1", "trend grid: u0"},
         {"trend_v0", json::array({-1.0, -0.5, 0.0, 0.5, 1.0, 1.5}), json::array({0.0}), "1",
          "trend grid: v0"},
-        // The dense start grid for the contact-damping trend (item "fraction of starts ending in
-        // rolling vs eta"): off in the default and quick suites (empty eta list), 12 x 25 = 300
-        // starts per (eta, xi) in the extended suite, at Fig 6's base mu and omegaB/omega.
+        // The dense start grid for the contact-damping trend (the fraction of starts ending in
+        // rolling against eta): off in the default and quick suites (empty eta list), 12 x 25 =
+        // 300 starts per (eta, xi) in the extended suite, at Fig 6's base mu and omegaB/omega.
         {"dense_eta", json::array(), json::array(), "1",
          "dense trend: eta values (empty: no dense grid)",
          json::array({0.001, 0.003, 0.01, 0.03, 0.1, 0.3, 0.6})},
-        {"dense_xi", json::array({0.1}), json::array({0.1}), "1", "dense trend: xi values"},
+        {"dense_xi", json::array({0.1}), json::array({0.1}), "1", "dense trend: xi values",
+         json::array({0.1, 0.3})},
         {"dense_u0", json::array({0.5}), json::array({0.5}), "1", "dense trend: u0 values",
          json::array({0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 0.8, 1.0, 1.25, 1.5, 1.75, 2.0})},
         {"dense_v0", json::array({0.0}), json::array({0.0}), "1", "dense trend: v0 values",

@@ -67,10 +67,6 @@ struct EngineInfo {
   std::string version;                   // the engine library's version
   std::string precision;                 // "float64", "float32"
   std::vector<std::string> variants;     // accepted EngineSettings::variant values
-  // Variants that keep the engine's own contact defaults instead of the scene's matched
-  // Kelvin-Voigt contact (e.g. Bullet's "shipped"): measured beside the others, not expected to
-  // match the reference. A subset of variants.
-  std::vector<std::string> defaults_variants;
   std::vector<std::string> limitations;  // what it cannot do (faceted bore, ...), in words
   // false: never step two instances of this engine at once in one process (ODE's Debian build
   // has no thread-local collision caches); callers serialise its runs.
@@ -80,6 +76,10 @@ struct EngineInfo {
   bool exact_between_steps = false;
   bool coulomb_friction = true;  // friction obeys Coulomb's law exactly: true sticking inside the
                                  // cone, sliding at mu N
+  // Variants that keep the engine's own contact defaults instead of the scene's matched
+  // Kelvin-Voigt contact (e.g. Bullet's "shipped"): measured beside the others, not expected to
+  // match the reference. A subset of variants.
+  std::vector<std::string> defaults_variants;
 };
 
 class Engine {
