@@ -276,4 +276,36 @@ TEST(Suites, TheDenseStartGridIsSummarisedOverItsStarts) {
   }
 }
 
+TEST(Suites, BulletAsShippedKeepsBulletsDefaults) {
+  const auto d = fresh_dir("shipped");
+  if (run_wb("engines", d) != 0 || slurp(d / "stdout.txt").find("\nbullet ") == std::string::npos)
+    GTEST_SKIP() << "no bullet plugin in this build";
+  const std::string grid =
+      " --quick --no-report --set restitution.eta=0.1 --set restitution.h_over_T=0.02"
+      " --set restitution.mappings=matched --out '";
+  ASSERT_LE(
+      run_wb("run restitution --engines bullet:shipped,bullet" + grid + (d / "o").string() + "'",
+             d),
+      3);
+  const json doc = whirlbench::harness::load_document(d / "o");
+  json shipped, tuned;
+  for (const auto& r : doc.at("cases")) {
+    (r.at("case").at("variant") == "shipped" ? shipped : tuned) = r;
+  }
+  ASSERT_FALSE(shipped.is_null());
+  ASSERT_FALSE(tuned.is_null());
+  const json& u = shipped.at("settings_used");
+  EXPECT_EQ(u.at("variant"), "shipped");
+  EXPECT_EQ(u.at("split_impulse").get<std::string>().rfind("on", 0), 0u);
+  EXPECT_FALSE(u.contains("contact_stiffness_disk"));  // no Kelvin-Voigt spring
+  EXPECT_NE(u.at("contact_processing_threshold").get<std::string>().find("speculative"),
+            std::string::npos);
+  EXPECT_EQ(tuned.at("settings_used").at("split_impulse"), "off");
+  // Different physics: the restitution differs from the tuned contact's (measured 0.843 against
+  // 0.744 at eta = 0.1, far beyond the tuned contact's 0.08 % error).
+  EXPECT_GT(std::abs(shipped.at("measured").at("X_mean").get<double>() -
+                     tuned.at("measured").at("X_mean").get<double>()),
+            0.01);
+}
+
 }  // namespace
