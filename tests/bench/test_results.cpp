@@ -13,10 +13,12 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <map>
 #include <regex>
 #include <sstream>
 
+#include "harness/experiment.hpp"
 #include "harness/json_schema.hpp"
 #include "harness/results.hpp"
 #include "whirlbench/core/conventions.hpp"
@@ -229,4 +231,39 @@ TEST_F(Results, OneCsvPerExperimentWithOneRowPerCase) {
     while (std::getline(in, line)) rows += !line.empty();
     EXPECT_EQ(rows, per[name]) << name;
   }
+}
+
+// A check passes exactly up to its tolerance, whatever the grids of a run happen to measure
+// (a real run's values are mostly far inside or far outside): |value| <= tolerance, finite.
+TEST(ResultsChecks, ACheckPassesExactlyUpToItsTolerance) {
+  using whirlbench::harness::Check;
+  auto check = [](double value, double tolerance, bool gating = true) {
+    Check c;
+    c.name = "error";
+    c.value = value;
+    c.tolerance = tolerance;
+    c.gating = gating;
+    return c;
+  };
+  const double tol = 0.005;
+  EXPECT_TRUE(check(tol, tol).passed());
+  EXPECT_TRUE(check(-tol, tol).passed());
+  EXPECT_TRUE(check(0.0, 0.0).passed());
+  EXPECT_FALSE(check(std::nextafter(tol, 1.0), tol).passed());
+  EXPECT_FALSE(check(-1.5 * tol, tol).passed());
+  EXPECT_FALSE(check(std::nextafter(0.0, 1.0), 0.0).passed());
+  EXPECT_FALSE(check(std::nan(""), tol).passed());
+  EXPECT_FALSE(check(std::numeric_limits<double>::infinity(), tol).passed());
+  // The case fails on a gating check outside its tolerance, and names it; an informational
+  // (non-gating) one does not fail it.
+  whirlbench::harness::CaseResult r;
+  r.checks = {check(0.5 * tol, tol), check(1.5 * tol, tol, /*gating=*/false)};
+  r.finalise();
+  EXPECT_EQ(r.status, "passed") << r.reason;
+  r.checks.push_back(check(1.5 * tol, tol));
+  r.checks.back().name = "restitution_vs_reference";
+  r.finalise();
+  EXPECT_EQ(r.status, "failed");
+  EXPECT_NE(r.reason.find("restitution_vs_reference"), std::string::npos) << r.reason;
+  EXPECT_EQ(r.reason.find("error"), std::string::npos) << r.reason;
 }

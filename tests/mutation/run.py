@@ -121,7 +121,8 @@ def run_tests(build_dir, regex, jobs, log):
     failed = [n.split("  #")[0].strip() for n, s in results if s in ("Failed", "Timeout",
                                                                        "Exception")]
     timed_out = {n.split("  #")[0].strip() for n, s in results if s == "Timeout"}
-    return [f + (" (timeout)" if f in timed_out else "") for f in failed], None
+    # Sorted, so that the table does not depend on the order in which parallel tests finish.
+    return sorted(f + (" (timeout)" if f in timed_out else "") for f in failed), None
 
 
 def main():
