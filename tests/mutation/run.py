@@ -89,9 +89,14 @@ def run(cmd, cwd, log, timeout=None):
 def copy_tree(root, dest):
     """Copies the tracked and untracked (not ignored) files of root into dest, keeping dest's
     build directory so that later runs build incrementally."""
-    files = subprocess.run(["git", "ls-files", "-co", "--exclude-standard", "-z"], cwd=root,
-                           stdout=subprocess.PIPE, check=True).stdout.decode().split("\0")
-    files = [f for f in files if f and (root / f).is_file()]
+    listing = subprocess.run(["git", "ls-files", "-co", "--exclude-standard", "-z"], cwd=root,
+                             stdout=subprocess.PIPE, stderr=subprocess.DEVNULL)
+    if listing.returncode == 0:
+        files = [f for f in listing.stdout.decode().split("\0") if f and (root / f).is_file()]
+    else:  # not a git checkout: every file but the ignored top-level output folders
+        skip = re.compile(r"^(\.git|build[^/]*|results[^/]*|out[^/]*)(/|$)")
+        files = [str(p.relative_to(root)) for p in root.rglob("*")
+                 if p.is_file() and not skip.match(str(p.relative_to(root)))]
     if dest.exists():
         for child in dest.iterdir():
             if child.name == "build":
@@ -134,8 +139,7 @@ def main():
     ap.add_argument("-j", "--jobs", type=int, default=os.cpu_count() or 2)
     args = ap.parse_args()
 
-    root = Path(subprocess.run(["git", "rev-parse", "--show-toplevel"], cwd=HERE,
-                               stdout=subprocess.PIPE, text=True, check=True).stdout.strip())
+    root = HERE.parent.parent  # tests/mutation/ -> the repository root
     muts = parse_list(args.list)
     if args.only:
         wanted = [w for w in args.only.split(",") if w]
