@@ -7,8 +7,9 @@ endfunction()
 # Time bounds of the test cases, so that a hang fails fast instead of stalling the run. Each
 # GoogleTest case is one CTest test; its TIMEOUT is the suite's bound (seconds, sized from the
 # suite's slowest case as measured in Release: see the suites' CMakeLists.txt) times this scale.
-# Sanitizer builds run slower (AddressSanitizer + UndefinedBehaviorSanitizer: the core suites'
-# slowest case 2.5 s -> see tests/core/CMakeLists.txt), so their bounds are scaled up.
+# Sanitizer builds run slower: under AddressSanitizer + UndefinedBehaviorSanitizer
+# (`ctest --preset sanitize -j2`, 2026-12-18) the slowest core case took 5.1 s against 2.5 s in
+# Release, the next 2.7 s against 1.2 s (about 2x); their bounds are scaled by 5.
 if(CMAKE_CXX_FLAGS MATCHES "-fsanitize")
   set(_whirlbench_default_timeout_scale 5)
 else()
