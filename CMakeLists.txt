@@ -42,3 +42,7 @@ if(WHIRLBENCH_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
 endif()
+# The Python package (pybind11): on where pybind11 and Debian's Python are found.
+if(EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/python/CMakeLists.txt")
+  add_subdirectory(python)
+endif()

@@ -1,0 +1,298 @@
+// The exact event-driven integrator (core/full_model.hpp) from Python: one run with its contact
+// events as a structured array and, when asked, the trajectory; a batch of starts on all cores
+// with the GIL released.
+#include <pybind11/stl.h>
+
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <cstdint>
+#include <exception>
+#include <limits>
+#include <mutex>
+#include <optional>
+#include <thread>
+
+#include "common.hpp"
+#include "whirlbench/core/full_model.hpp"
+#include "whirlbench/core/outcome.hpp"
+#include "whirlbench/core/scene.hpp"
+
+namespace whirlbench::python {
+namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+// One row of the trajectory array (TrajectorySample flattened; phase as FLIGHT/SLIP/STICK code).
+struct TrajectoryRow {
+  double tau, x, y, vx, vy;
+  std::int8_t phase;
+  double normal_force, friction_force, slip;
+};
+
+// The scene's initial state in the scaled Cartesian bore frame (the command line's
+// scaled_initial_state, bench/common/scene_io.cpp, which the tests compare with):
+// x + i y = rho e^{i theta} / (R - r), velocities divided by (R - r) omegaB.
+ModelState scaled_initial_state(const Scene& scene) {
+  const double L = scene.gap();
+  const double wB = scene.bending_frequency;
+  const InitialState& s = scene.initial;
+  const double c = std::cos(s.theta), sn = std::sin(s.theta);
+  ModelState m;
+  m.x = s.rho * c / L;
+  m.y = s.rho * sn / L;
+  m.vx = (s.rho_dot * c - s.rho * s.theta_dot * sn) / (L * wB);
+  m.vy = (s.rho_dot * sn + s.rho * s.theta_dot * c) / (L * wB);
+  return m;
+}
+
+ModelParameters model_parameters(const Scene& scene) {
+  ModelParameters p;
+  p.mu = scene.friction;
+  p.eta = scene.contact_damping;
+  p.xi = scene.bending_damping;
+  p.omega_bar = scene.omega_bar();
+  p.kappa = scene.kappa();
+  return p;
+}
+
+struct Params {
+  ModelParameters model;
+  std::optional<Scene> scene;
+};
+
+Params resolve_params(const py::object& obj) {
+  Params p;
+  if (py::isinstance<Scene>(obj)) {
+    p.scene = obj.cast<Scene>();
+    validate(*p.scene);
+    p.model = model_parameters(*p.scene);
+  } else if (py::isinstance<ModelParameters>(obj)) {
+    p.model = obj.cast<ModelParameters>();
+  } else if (py::isinstance<py::dict>(obj)) {
+    py::module_ core = py::module_::import("whirlbench._core");
+    p.model = core.attr("Parameters")(**obj.cast<py::dict>()).cast<ModelParameters>();
+  } else {
+    throw py::type_error("simulate: params must be a Scene, a Parameters or a dict of mu, eta, "
+                         "xi, omega_bar, kappa");
+  }
+  validate(p.model);
+  return p;
+}
+
+IntegratorOptions make_options(double rtol, double atol, double tau_max, int max_contacts,
+                               double rolling_hold, double trajectory_interval) {
+  IntegratorOptions o;
+  o.rtol = rtol;
+  o.atol = atol;
+  o.tau_max = tau_max;
+  o.max_contacts = max_contacts;
+  o.rolling_hold = rolling_hold;
+  o.trajectory_interval = trajectory_interval;
+  validate(o);
+  return o;
+}
+
+// The start, as the command line's `reference simulate` chooses it.
+std::pair<ModelState, std::string> initial_state(const Params& p, std::optional<double> u0,
+                                                 std::optional<double> v0,
+                                                 std::optional<double> Omega0, bool rolling) {
+  const int starts = int(u0 || v0) + int(Omega0.has_value()) + int(rolling);
+  if (starts > 1) {
+    throw std::invalid_argument("simulate: give one start: u0 and v0, Omega0, or rolling=True");
+  }
+  if ((u0 || v0) && !(u0 && v0)) {
+    throw std::invalid_argument("simulate: u0 and v0 go together (the state just before a first "
+                                "impact)");
+  }
+  if (u0) return {state_before_impact(p.model, *u0, *v0), "before_impact"};
+  if (Omega0) return {state_in_contact(p.model, *Omega0), "sliding_contact"};
+  if (rolling) return {state_in_contact(p.model, p.model.omega_bar), "rolling"};
+  if (p.scene) return {scaled_initial_state(*p.scene), "scene_initial"};
+  throw std::invalid_argument("simulate: give a start (u0 and v0, Omega0, rolling=True) or a Scene "
+                              "whose initial state is used");
+}
+
+py::dict state_dict(const ModelState& s) {
+  py::dict d;
+  d["x"] = s.x;
+  d["y"] = s.y;
+  d["vx"] = s.vx;
+  d["vy"] = s.vy;
+  return d;
+}
+
+py::array contacts_array(const std::vector<ContactEvent>& contacts) {
+  py::array_t<ContactEvent> a(static_cast<py::ssize_t>(contacts.size()));
+  ContactEvent* d = a.mutable_data();
+  for (std::size_t i = 0; i < contacts.size(); ++i) {
+    d[i] = contacts[i];
+    if (!d[i].ended) d[i].tau_exit = d[i].u_plus = d[i].v_plus = kNaN;  // still going on
+  }
+  return a;
+}
+
+py::array trajectory_array(const std::vector<TrajectorySample>& samples) {
+  py::array_t<TrajectoryRow> a(static_cast<py::ssize_t>(samples.size()));
+  TrajectoryRow* d = a.mutable_data();
+  for (std::size_t i = 0; i < samples.size(); ++i) {
+    const TrajectorySample& s = samples[i];
+    d[i] = {s.tau,          s.state.x,          s.state.y, s.state.vx, s.state.vy,
+            static_cast<std::int8_t>(s.phase), s.normal_force, s.friction_force, s.slip};
+  }
+  return a;
+}
+
+py::dict simulate_py(const py::object& params, std::optional<double> u0, std::optional<double> v0,
+                     std::optional<double> Omega0, bool rolling, double rtol, double atol,
+                     double tau_max, int max_contacts, double rolling_hold,
+                     double trajectory_interval) {
+  const Params p = resolve_params(params);
+  const IntegratorOptions o =
+      make_options(rtol, atol, tau_max, max_contacts, rolling_hold, trajectory_interval);
+  const auto [initial, start] = initial_state(p, u0, v0, Omega0, rolling);
+  ModelResult r;
+  {
+    py::gil_scoped_release release;
+    r = simulate(p.model, initial, o);
+  }
+  py::dict d;
+  d["outcome"] = std::string(to_string(r.outcome));
+  d["reason"] = r.reason;
+  d["tau_end"] = r.tau_end;
+  d["start"] = start;
+  d["initial_state"] = state_dict(initial);
+  d["final_state"] = state_dict(r.final_state);
+  d["final_phase"] = to_string(r.final_phase);
+  d["contacts"] = contacts_array(r.contacts);
+  d["trajectory"] = trajectory_interval > 0.0 ? py::object(trajectory_array(r.trajectory))
+                                              : py::object(py::none());
+  d["rhs_evaluations"] = r.rhs_evaluations;
+  d["steps"] = r.steps;
+  d["touches"] = r.touches;
+  return d;
+}
+
+py::dict simulate_batch_py(const py::object& params, const py::object& u0, const py::object& v0,
+                           const py::object& Omega0, double rtol, double atol, double tau_max,
+                           int max_contacts, double rolling_hold, int threads) {
+  const Params p = resolve_params(params);
+  const IntegratorOptions o = make_options(rtol, atol, tau_max, max_contacts, rolling_hold, 0.0);
+  if (threads < 0) throw InvalidParameter("threads", double(threads), "0 (all cores) or >= 1");
+  const bool impacts = !u0.is_none() || !v0.is_none();
+  if (impacts == !Omega0.is_none()) {
+    throw std::invalid_argument("simulate_batch: give u0 and v0 (starts before a first impact) "
+                                "or Omega0 (sliding contact starts), not both");
+  }
+  std::vector<ModelState> starts;
+  std::vector<py::ssize_t> shape;
+  if (impacts) {
+    if (u0.is_none() || v0.is_none()) throw std::invalid_argument("simulate_batch: u0 needs v0");
+    Broadcast<2> b({as_array(u0), as_array(v0)});
+    shape = b.shape();
+    starts.resize(static_cast<std::size_t>(b.size()));
+    b.for_each([&](py::ssize_t i, const std::array<double, 2>& x) {
+      starts[static_cast<std::size_t>(i)] = state_before_impact(p.model, x[0], x[1]);
+    });
+  } else {
+    Broadcast<1> b({as_array(Omega0)});
+    shape = b.shape();
+    starts.resize(static_cast<std::size_t>(b.size()));
+    b.for_each([&](py::ssize_t i, const std::array<double, 1>& x) {
+      starts[static_cast<std::size_t>(i)] = state_in_contact(p.model, x[0]);
+    });
+  }
+  py::array_t<std::int8_t> outcome(shape);
+  py::array_t<double> tau_end(shape);
+  py::array_t<std::int64_t> n_contacts(shape), rhs(shape);
+  std::int8_t* po = outcome.mutable_data();
+  double* pt = tau_end.mutable_data();
+  std::int64_t* pc = n_contacts.mutable_data();
+  std::int64_t* pr = rhs.mutable_data();
+  const std::size_t n = starts.size();
+  unsigned workers = threads > 0 ? unsigned(threads) : std::max(1u, std::thread::hardware_concurrency());
+  workers = static_cast<unsigned>(std::min<std::size_t>(workers, std::max<std::size_t>(n, 1)));
+  {
+    py::gil_scoped_release release;
+    std::atomic<std::size_t> next{0};
+    std::exception_ptr failure;
+    std::mutex failure_mutex;
+    auto work = [&] {
+      for (std::size_t i; (i = next.fetch_add(1)) < n;) {
+        try {
+          const ModelResult r = simulate(p.model, starts[i], o);
+          po[i] = static_cast<std::int8_t>(r.outcome);
+          pt[i] = r.tau_end;
+          pc[i] = static_cast<std::int64_t>(r.contacts.size());
+          pr[i] = r.rhs_evaluations;
+        } catch (...) {
+          std::lock_guard<std::mutex> lock(failure_mutex);
+          if (!failure) failure = std::current_exception();
+          next = n;
+        }
+      }
+    };
+    std::vector<std::thread> pool;
+    for (unsigned k = 1; k < workers; ++k) pool.emplace_back(work);
+    work();
+    for (auto& t : pool) t.join();
+    if (failure) std::rethrow_exception(failure);
+  }
+  py::dict d;
+  d["outcome_code"] = finish(outcome);
+  d["tau_end"] = finish(tau_end);
+  d["contacts"] = finish(n_contacts);
+  d["rhs_evaluations"] = finish(rhs);
+  d["threads"] = workers;
+  return d;
+}
+
+}  // namespace
+
+void bind_simulate(py::module_& m) {
+  PYBIND11_NUMPY_DTYPE(ContactEvent, tau_onset, tau_exit, u_minus, v_minus, u_plus, v_plus,
+                       peak_penetration, peak_normal_force, time_sticking, tau_first_stick,
+                       stick_slip_transitions, ended);
+  PYBIND11_NUMPY_DTYPE(TrajectoryRow, tau, x, y, vx, vy, phase, normal_force, friction_force, slip);
+
+  py::class_<ModelParameters>(m, "Parameters",
+                              "The scaled model of the exact integrator (core/full_model.hpp): mu "
+                              "(>= 0), eta and xi (in [0, 1)), omega_bar (> 0), kappa = "
+                              "K/(M omegaB^2) (> 0). Validated on construction.")
+      .def(py::init([](double mu, double eta, double xi, double omega_bar, double kappa) {
+             ModelParameters p{mu, eta, xi, omega_bar, kappa};
+             validate(p);
+             return p;
+           }),
+           py::kw_only(), py::arg("mu") = 0.2, py::arg("eta") = 0.1, py::arg("xi") = 0.1,
+           py::arg("omega_bar") = 2.0, py::arg("kappa") = 1.0e4)
+      .def_readwrite("mu", &ModelParameters::mu)
+      .def_readwrite("eta", &ModelParameters::eta)
+      .def_readwrite("xi", &ModelParameters::xi)
+      .def_readwrite("omega_bar", &ModelParameters::omega_bar)
+      .def_readwrite("kappa", &ModelParameters::kappa)
+      .def("__repr__", [](const ModelParameters& p) {
+        return py::str("Parameters(mu={!r}, eta={!r}, xi={!r}, omega_bar={!r}, kappa={!r})")
+            .format(p.mu, p.eta, p.xi, p.omega_bar, p.kappa);
+      });
+
+  const IntegratorOptions d;
+  m.def("_simulate", &simulate_py, py::arg("params"), py::kw_only(), py::arg("u0") = py::none(),
+        py::arg("v0") = py::none(), py::arg("Omega0") = py::none(), py::arg("rolling") = false,
+        py::arg("rtol") = d.rtol, py::arg("atol") = d.atol, py::arg("tau_max") = d.tau_max,
+        py::arg("max_contacts") = d.max_contacts, py::arg("rolling_hold") = d.rolling_hold,
+        py::arg("trajectory_interval") = 0.0);
+  m.def("_simulate_batch", &simulate_batch_py, py::arg("params"), py::kw_only(),
+        py::arg("u0") = py::none(), py::arg("v0") = py::none(), py::arg("Omega0") = py::none(),
+        py::arg("rtol") = d.rtol, py::arg("atol") = d.atol, py::arg("tau_max") = d.tau_max,
+        py::arg("max_contacts") = d.max_contacts, py::arg("rolling_hold") = d.rolling_hold,
+        py::arg("threads") = 0);
+  m.attr("OUTCOMES") = py::make_tuple(
+      to_string(Outcome::rolling_precession), to_string(Outcome::loss_of_contact),
+      to_string(Outcome::grazing_orbit), to_string(Outcome::persistent_impacts),
+      to_string(Outcome::undecided), to_string(Outcome::unhealthy));
+  m.attr("PHASES") = py::make_tuple(to_string(ContactPhase::flight), to_string(ContactPhase::slip),
+                                    to_string(ContactPhase::stick));
+}
+
+}  // namespace whirlbench::python
