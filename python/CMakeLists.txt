@@ -78,9 +78,6 @@ endforeach()
 # build-tree package, the install tree's for the installed one. WHIRLBENCH_EXECUTABLE overrides.
 set(WHIRLBENCH_PYTHON_EXECUTABLE_PATH "${CMAKE_BINARY_DIR}/bench/whirlbench")
 configure_file(paths.py.in "${WHIRLBENCH_PYTHON_PACKAGE_DIR}/_paths.py" @ONLY)
-set(WHIRLBENCH_PYTHON_EXECUTABLE_PATH "${CMAKE_INSTALL_FULL_BINDIR}/whirlbench")
-configure_file(paths.py.in "${CMAKE_CURRENT_BINARY_DIR}/install/_paths.py" @ONLY)
-
 # The interpreter's dist-packages relative to its prefix (Debian: lib/python3.X/dist-packages).
 if(NOT DEFINED WHIRLBENCH_PYTHON_INSTALL_DIR)
   execute_process(
@@ -93,6 +90,9 @@ if(NOT DEFINED WHIRLBENCH_PYTHON_INSTALL_DIR)
   set(WHIRLBENCH_PYTHON_INSTALL_DIR "${_whirlbench_pyrel}" CACHE STRING
       "Where the whirlbench Python package is installed, relative to CMAKE_INSTALL_PREFIX")
 endif()
+file(RELATIVE_PATH WHIRLBENCH_PYTHON_EXECUTABLE_PATH
+     "/prefix/${WHIRLBENCH_PYTHON_INSTALL_DIR}/whirlbench" "/prefix/${CMAKE_INSTALL_BINDIR}/whirlbench")
+configure_file(paths.py.in "${CMAKE_CURRENT_BINARY_DIR}/install/_paths.py" @ONLY)
 install(TARGETS whirlbench_python LIBRARY DESTINATION "${WHIRLBENCH_PYTHON_INSTALL_DIR}/whirlbench")
 install(FILES ${WHIRLBENCH_PYTHON_SOURCES} "${CMAKE_CURRENT_BINARY_DIR}/install/_paths.py"
         DESTINATION "${WHIRLBENCH_PYTHON_INSTALL_DIR}/whirlbench")

@@ -14,8 +14,8 @@ SOURCE_DIR = Path(os.environ.get("WHIRLBENCH_SOURCE_DIR", Path(__file__).resolve
 def _executable():
     exe = os.environ.get("WHIRLBENCH_EXECUTABLE")
     if not exe:
-        import whirlbench.engines
-        exe = whirlbench.engines.executable()
+        import whirlbench
+        exe = whirlbench.executable()
     return exe
 
 

@@ -32,7 +32,7 @@ from ._core import (
     PHASES,
 )
 from .simulation import SimulationResult, simulate, simulate_batch
-from .engines import engines, run_engine, run_impact, run_experiment, state_arriving_at_wall
+from .bench import engines, executable, run_engine, run_impact, run_experiment, state_arriving_at_wall
 from . import results
 
 REVERSE_SLIP, STICK, FORWARD_SLIP = 0, 1, 2
@@ -43,5 +43,5 @@ __all__ = [
     "flight_map", "impact_law", "precession_evolution", "precession_limit", "restitution",
     "rolling_threshold", "OUTCOMES", "PHASES", "REGIMES", "REVERSE_SLIP", "STICK", "FORWARD_SLIP",
     "SimulationResult", "simulate", "simulate_batch", "engines", "run_engine", "run_impact",
-    "run_experiment", "state_arriving_at_wall", "results",
+    "run_experiment", "state_arriving_at_wall", "executable", "results",
 ]
