@@ -24,7 +24,8 @@ py::object unary(const py::object& x, Fn f) {
   double* o = out.mutable_data();
   {
     py::gil_scoped_release release;
-    b.for_each([&](py::ssize_t i, const std::array<double, 1>& v) { o[i] = f(v[0]); });
+    b.parallel_for_each(
+        [&] { return [&](py::ssize_t i, const std::array<double, 1>& v) { o[i] = f(v[0]); }; });
   }
   return finish(out);
 }
@@ -56,11 +57,28 @@ py::tuple impact_law(const py::object& mu, const py::object& eta, const py::obje
   std::int8_t* pr = regime.mutable_data();
   {
     py::gil_scoped_release release;
-    b.for_each([&](py::ssize_t i, const std::array<double, 4>& x) {
-      const ImpactOutcome o = apply_impact_law(x[0], x[1], x[2], x[3]);
-      pu[i] = o.u_plus;
-      pv[i] = o.v_plus;
-      pr[i] = static_cast<std::int8_t>(o.regime);
+    b.parallel_for_each([&] {
+      // apply_impact_law is its checks plus apply_impact_law_with_restitution(mu, X(eta), ...):
+      // X is computed again only when eta changes (one exp and atan2 saved per point), the
+      // checks are core's, so the results are those of apply_impact_law bit for bit.
+      return [&, eta = kNaN, X = 0.0](py::ssize_t i, const std::array<double, 4>& x) mutable {
+        if (!(x[1] == eta)) {
+          const ImpactOutcome o = apply_impact_law(x[0], x[1], x[2], x[3]);
+          X = restitution_coefficient(x[1]);
+          eta = x[1];
+          pu[i] = o.u_plus;
+          pv[i] = o.v_plus;
+          pr[i] = static_cast<std::int8_t>(o.regime);
+          return;
+        }
+        require_in_range("mu", x[0], 0.0, kInf, true, false);
+        require_in_range("u_minus", x[2], 0.0, kInf, true, false);
+        require_finite("v_minus", x[3]);
+        const ImpactOutcome o = apply_impact_law_with_restitution(x[0], X, x[2], x[3]);
+        pu[i] = o.u_plus;
+        pv[i] = o.v_plus;
+        pr[i] = static_cast<std::int8_t>(o.regime);
+      };
     });
   }
   return py::make_tuple(finish(up), finish(vp), finish(regime));
@@ -82,19 +100,23 @@ py::tuple flight(const py::object& xi, const py::object& omega_bar, const py::ob
   double* pd = dth.mutable_data();
   {
     py::gil_scoped_release release;
-    b.for_each([&](py::ssize_t i, const std::array<double, 4>& x) {
-      const FlightOutcome o = flight_map(x[0], x[1], x[2], x[3], method);
-      pe[i] = o.evaluable;
-      pi[i] = o.evaluable && o.impact;
-      if (pi[i]) {
-        pt[i] = o.tau;
-        pu[i] = o.u_minus;
-        pv[i] = o.v_minus;
-        pd[i] = o.dtheta;
-      } else {  // no next impact (or not evaluable): the flags say so, the values are NaN
-        pt[i] = pu[i] = pv[i] = pd[i] = kNaN;
-      }
-    });
+    b.parallel_for_each(
+        [&] {
+          return [&](py::ssize_t i, const std::array<double, 4>& x) {
+            const FlightOutcome o = flight_map(x[0], x[1], x[2], x[3], method);
+            pe[i] = o.evaluable;
+            pi[i] = o.evaluable && o.impact;
+            if (pi[i]) {
+              pt[i] = o.tau;
+              pu[i] = o.u_minus;
+              pv[i] = o.v_minus;
+              pd[i] = o.dtheta;
+            } else {  // no next impact (or not evaluable): the flags say so, the values are NaN
+              pt[i] = pu[i] = pv[i] = pd[i] = kNaN;
+            }
+          };
+        },
+        0, 1 << 12);
   }
   if (method == FlightMethod::appendix_b_printed) {
     return py::make_tuple(finish(impact), finish(tau), finish(um), finish(vm), finish(dth),
@@ -109,9 +131,11 @@ py::object limit(const py::object& mu, const py::object& xi) {
   double* o = out.mutable_data();
   {
     py::gil_scoped_release release;
-    b.for_each([&](py::ssize_t i, const std::array<double, 2>& x) {
-      const auto lim = precession_limit(x[0], x[1]);
-      o[i] = lim ? *lim : kInf;  // mu = 0: no spin holds rolling (the limit is unbounded)
+    b.parallel_for_each([&] {
+      return [&](py::ssize_t i, const std::array<double, 2>& x) {
+        const auto lim = precession_limit(x[0], x[1]);
+        o[i] = lim ? *lim : kInf;  // mu = 0: no spin holds rolling (the limit is unbounded)
+      };
     });
   }
   return finish(out);
@@ -133,22 +157,24 @@ py::object threshold(const py::object& mu, const py::object& xi, const py::objec
 
 py::object omega_bar_of_tau(const py::object& mu, const py::object& xi, const py::object& omega_bar,
                             const py::object& Omega0, const py::object& tau) {
-  Broadcast<5> b({as_array(mu), as_array(xi), as_array(omega_bar), as_array(Omega0), as_array(tau)});
+  Broadcast<5> b(
+      {as_array(mu), as_array(xi), as_array(omega_bar), as_array(Omega0), as_array(tau)});
   auto out = b.output<double>();
   double* o = out.mutable_data();
   {
     py::gil_scoped_release release;
     // The evolution depends on (mu, xi, omega_bar, Omega0) only: computed again when they change.
-    std::array<double, 4> key{kNaN, kNaN, kNaN, kNaN};
-    PrecessionEvolution e;
-    b.for_each([&](py::ssize_t i, const std::array<double, 5>& x) {
-      if (!(x[0] == key[0] && x[1] == key[1] && x[2] == key[2] && x[3] == key[3])) {
-        e = precession_evolution(x[0], x[1], x[2], x[3]);
-        key = {x[0], x[1], x[2], x[3]};
-      }
-      require_in_range("tau", x[4], 0.0, kInf, true, false);
-      const auto w = e.Omega_bar_at(x[4]);
-      o[i] = w ? *w : kNaN;  // NaN: contact was lost before tau (documented, not bad input)
+    b.parallel_for_each([&] {
+      return [&, key = std::array<double, 4>{kNaN, kNaN, kNaN, kNaN}, e = PrecessionEvolution{}](
+                 py::ssize_t i, const std::array<double, 5>& x) mutable {
+        if (!(x[0] == key[0] && x[1] == key[1] && x[2] == key[2] && x[3] == key[3])) {
+          e = precession_evolution(x[0], x[1], x[2], x[3]);
+          key = {x[0], x[1], x[2], x[3]};
+        }
+        require_in_range("tau", x[4], 0.0, kInf, true, false);
+        const auto w = e.Omega_bar_at(x[4]);
+        o[i] = w ? *w : kNaN;  // NaN: contact was lost before tau (documented, not bad input)
+      };
     });
   }
   return finish(out);

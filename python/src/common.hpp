@@ -5,10 +5,13 @@
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
 
+#include <algorithm>
 #include <array>
 #include <cstddef>
+#include <exception>
 #include <stdexcept>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "whirlbench/core/errors.hpp"
@@ -83,11 +86,57 @@ class Broadcast {
   // element's index in the broadcast shape.
   template <typename Fn>
   void for_each(Fn&& fn) const {
+    for_range(0, size_, fn);
+  }
+
+  // As for_each, split into contiguous ranges over up to `threads` threads (0: every core) when
+  // there are at least min_per_thread elements per thread; make() gives each thread its own
+  // functor (its own caches). The error reported is that of the lowest index, as for_each's.
+  template <typename MakeFn>
+  void parallel_for_each(MakeFn&& make, unsigned threads = 0,
+                         py::ssize_t min_per_thread = 1 << 15) const {
+    if (threads == 0) threads = std::max(1u, std::thread::hardware_concurrency());
+    const auto by_size = static_cast<unsigned>(std::max<py::ssize_t>(1, size_ / min_per_thread));
+    threads = std::min(threads, by_size);
+    if (threads <= 1) {
+      auto fn = make();
+      for_range(0, size_, fn);
+      return;
+    }
+    std::vector<std::exception_ptr> errors(threads);
+    std::vector<std::thread> pool;
+    auto chunk = [&](unsigned k) {
+      const py::ssize_t b = size_ * k / threads, e = size_ * (k + 1) / threads;
+      try {
+        auto fn = make();
+        for_range(b, e, fn);
+      } catch (...) {
+        errors[k] = std::current_exception();
+      }
+    };
+    for (unsigned k = 1; k < threads; ++k) pool.emplace_back(chunk, k);
+    chunk(0);
+    for (auto& t : pool) t.join();
+    for (auto& e : errors) {  // ranges are in index order: the first error has the lowest index
+      if (e) std::rethrow_exception(e);
+    }
+  }
+
+  template <typename Fn>
+  void for_range(py::ssize_t begin, py::ssize_t end, Fn& fn) const {
+    if (begin >= end) return;  // also an empty shape (a zero extent)
     const std::size_t nd = shape_.size();
     std::vector<py::ssize_t> idx(nd, 0);
     std::array<const char*, N> p = data_;
+    for (py::ssize_t rest = begin, k = static_cast<py::ssize_t>(nd); k-- > 0;) {
+      idx[static_cast<std::size_t>(k)] = rest % shape_[static_cast<std::size_t>(k)];
+      rest /= shape_[static_cast<std::size_t>(k)];
+      for (std::size_t i = 0; i < N; ++i) {
+        p[i] += strides_[i][static_cast<std::size_t>(k)] * idx[static_cast<std::size_t>(k)];
+      }
+    }
     std::array<double, N> v{};
-    for (py::ssize_t flat = 0; flat < size_; ++flat) {
+    for (py::ssize_t flat = begin; flat < end; ++flat) {
       for (std::size_t i = 0; i < N; ++i) v[i] = *reinterpret_cast<const double*>(p[i]);
       try {
         fn(flat, v);
@@ -115,7 +164,8 @@ class Broadcast {
     std::string s;
     for (const auto& a : in_) {
       s += "(";
-      for (py::ssize_t k = 0; k < a.ndim(); ++k) s += std::to_string(a.shape(k)) + (a.ndim() == 1 ? "," : (k + 1 < a.ndim() ? ", " : ""));
+      for (py::ssize_t k = 0; k < a.ndim(); ++k)
+        s += std::to_string(a.shape(k)) + (a.ndim() == 1 ? "," : (k + 1 < a.ndim() ? ", " : ""));
       s += ") ";
     }
     if (!s.empty()) s.pop_back();

@@ -131,9 +131,9 @@ py::dict run_engine_py(const std::string& name, const Scene& scene, double durat
 }
 
 py::dict run_impact_py(const std::string& name, const Scene& scene, double u0, double v0,
-                       double phase, int steps_before, double time_step,
-                       const std::string& mapping, const std::string& bore, int facets,
-                       int solver_iterations, const std::string& variant, double reference_rtol) {
+                       double phase, int steps_before, double time_step, const std::string& mapping,
+                       const std::string& bore, int facets, int solver_iterations,
+                       const std::string& variant, double reference_rtol) {
   validate(scene);
   const EngineSettings s =
       make_settings(time_step, mapping, bore, facets, solver_iterations, variant, reference_rtol);

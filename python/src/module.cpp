@@ -33,8 +33,10 @@ void bind_scene(py::module_& m) {
            }),
            py::arg("rho") = 0.0, py::arg("theta") = 0.0, py::arg("rho_dot") = 0.0,
            py::arg("theta_dot") = 0.0)
-      .def_readwrite("rho", &InitialState::rho, "distance of the disk centre from the bore centre (m)")
-      .def_readwrite("theta", &InitialState::theta, "azimuth (rad), positive in the rolling direction")
+      .def_readwrite("rho", &InitialState::rho,
+                     "distance of the disk centre from the bore centre (m)")
+      .def_readwrite("theta", &InitialState::theta,
+                     "azimuth (rad), positive in the rolling direction")
       .def_readwrite("rho_dot", &InitialState::rho_dot, "radial velocity (m/s), positive outward")
       .def_readwrite("theta_dot", &InitialState::theta_dot,
                      "angular velocity of the centre (rad/s), positive in the rolling direction")
@@ -107,10 +109,12 @@ at the bore centre. Raises InvalidParameter (ValueError) for a bad group.)doc",
       .def_readwrite("friction", &Scene::friction, "mu, Coulomb friction, >= 0 (eqs 4-5)")
       .def_readwrite("spin", &Scene::spin, "omega (rad/s), negative by convention")
       .def_readwrite("bending_frequency", &Scene::bending_frequency, "omegaB (rad/s), > 0")
-      .def_readwrite("bending_damping", &Scene::bending_damping, "xi, bending damping ratio in [0, 1)")
+      .def_readwrite("bending_damping", &Scene::bending_damping,
+                     "xi, bending damping ratio in [0, 1)")
       .def_readwrite("initial", &Scene::initial, "InitialState (SI) of the disk centre")
-      .def("validate", [](const Scene& s) { validate(s); },
-           "Raises InvalidParameter (ValueError) naming the field, its value and the valid range.")
+      .def(
+          "validate", [](const Scene& s) { validate(s); },
+          "Raises InvalidParameter (ValueError) naming the field, its value and the valid range.")
       .def_property_readonly("gap", &Scene::gap, "L = R - r (m)")
       .def_property_readonly("omega_bar", &Scene::omega_bar, "r |omega| / (L omegaB), scaled spin")
       .def_property_readonly("kappa", &Scene::kappa, "K / (M omegaB^2), scaled stiffness")
@@ -156,10 +160,10 @@ PYBIND11_MODULE(_core, m) {
   // whirlbench.InvalidParameter is a ValueError carrying parameter, value, valid_range (and, for
   // an element of an array call, index).
   static py::exception<whirlbench::InvalidParameter> invalid(m, "InvalidParameter",
-                                                              PyExc_ValueError);
+                                                             PyExc_ValueError);
 #ifdef WHIRLBENCH_PYTHON_HAVE_ENGINES
-  static py::exception<whirlbench::engines::UnsupportedFeature> unsupported(
-      m, "UnsupportedFeature", PyExc_RuntimeError);
+  static py::exception<whirlbench::engines::UnsupportedFeature> unsupported(m, "UnsupportedFeature",
+                                                                            PyExc_RuntimeError);
 #endif
   py::register_exception_translator([](std::exception_ptr p) {
     auto raise = [](const char* what, const std::string& parameter, const std::string& value,

@@ -73,8 +73,9 @@ Params resolve_params(const py::object& obj) {
     py::module_ core = py::module_::import("whirlbench._core");
     p.model = core.attr("Parameters")(**obj.cast<py::dict>()).cast<ModelParameters>();
   } else {
-    throw py::type_error("simulate: params must be a Scene, a Parameters or a dict of mu, eta, "
-                         "xi, omega_bar, kappa");
+    throw py::type_error(
+        "simulate: params must be a Scene, a Parameters or a dict of mu, eta, "
+        "xi, omega_bar, kappa");
   }
   validate(p.model);
   return p;
@@ -102,15 +103,17 @@ std::pair<ModelState, std::string> initial_state(const Params& p, std::optional<
     throw std::invalid_argument("simulate: give one start: u0 and v0, Omega0, or rolling=True");
   }
   if ((u0 || v0) && !(u0 && v0)) {
-    throw std::invalid_argument("simulate: u0 and v0 go together (the state just before a first "
-                                "impact)");
+    throw std::invalid_argument(
+        "simulate: u0 and v0 go together (the state just before a first "
+        "impact)");
   }
   if (u0) return {state_before_impact(p.model, *u0, *v0), "before_impact"};
   if (Omega0) return {state_in_contact(p.model, *Omega0), "sliding_contact"};
   if (rolling) return {state_in_contact(p.model, p.model.omega_bar), "rolling"};
   if (p.scene) return {scaled_initial_state(*p.scene), "scene_initial"};
-  throw std::invalid_argument("simulate: give a start (u0 and v0, Omega0, rolling=True) or a Scene "
-                              "whose initial state is used");
+  throw std::invalid_argument(
+      "simulate: give a start (u0 and v0, Omega0, rolling=True) or a Scene "
+      "whose initial state is used");
 }
 
 py::dict state_dict(const ModelState& s) {
@@ -137,8 +140,9 @@ py::array trajectory_array(const std::vector<TrajectorySample>& samples) {
   TrajectoryRow* d = a.mutable_data();
   for (std::size_t i = 0; i < samples.size(); ++i) {
     const TrajectorySample& s = samples[i];
-    d[i] = {s.tau,          s.state.x,          s.state.y, s.state.vx, s.state.vy,
-            static_cast<std::int8_t>(s.phase), s.normal_force, s.friction_force, s.slip};
+    d[i] = {s.tau,          s.state.x,        s.state.y,
+            s.state.vx,     s.state.vy,       static_cast<std::int8_t>(s.phase),
+            s.normal_force, s.friction_force, s.slip};
   }
   return a;
 }
@@ -181,8 +185,9 @@ py::dict simulate_batch_py(const py::object& params, const py::object& u0, const
   if (threads < 0) throw InvalidParameter("threads", double(threads), "0 (all cores) or >= 1");
   const bool impacts = !u0.is_none() || !v0.is_none();
   if (impacts == !Omega0.is_none()) {
-    throw std::invalid_argument("simulate_batch: give u0 and v0 (starts before a first impact) "
-                                "or Omega0 (sliding contact starts), not both");
+    throw std::invalid_argument(
+        "simulate_batch: give u0 and v0 (starts before a first impact) "
+        "or Omega0 (sliding contact starts), not both");
   }
   std::vector<ModelState> starts;
   std::vector<py::ssize_t> shape;
@@ -210,7 +215,8 @@ py::dict simulate_batch_py(const py::object& params, const py::object& u0, const
   std::int64_t* pc = n_contacts.mutable_data();
   std::int64_t* pr = rhs.mutable_data();
   const std::size_t n = starts.size();
-  unsigned workers = threads > 0 ? unsigned(threads) : std::max(1u, std::thread::hardware_concurrency());
+  unsigned workers =
+      threads > 0 ? unsigned(threads) : std::max(1u, std::thread::hardware_concurrency());
   workers = static_cast<unsigned>(std::min<std::size_t>(workers, std::max<std::size_t>(n, 1)));
   {
     py::gil_scoped_release release;
@@ -287,10 +293,10 @@ void bind_simulate(py::module_& m) {
         py::arg("rtol") = d.rtol, py::arg("atol") = d.atol, py::arg("tau_max") = d.tau_max,
         py::arg("max_contacts") = d.max_contacts, py::arg("rolling_hold") = d.rolling_hold,
         py::arg("threads") = 0);
-  m.attr("OUTCOMES") = py::make_tuple(
-      to_string(Outcome::rolling_precession), to_string(Outcome::loss_of_contact),
-      to_string(Outcome::grazing_orbit), to_string(Outcome::persistent_impacts),
-      to_string(Outcome::undecided), to_string(Outcome::unhealthy));
+  m.attr("OUTCOMES") =
+      py::make_tuple(to_string(Outcome::rolling_precession), to_string(Outcome::loss_of_contact),
+                     to_string(Outcome::grazing_orbit), to_string(Outcome::persistent_impacts),
+                     to_string(Outcome::undecided), to_string(Outcome::unhealthy));
   m.attr("PHASES") = py::make_tuple(to_string(ContactPhase::flight), to_string(ContactPhase::slip),
                                     to_string(ContactPhase::stick));
 }

@@ -130,3 +130,20 @@ def test_bad_element_names_index_value_range():
         wb.flight_map(0.1, [1.0, 0.0], 0.5, 0.5)
     with pytest.raises(wb.InvalidParameter, match="method"):
         wb.flight_map(0.1, 1.0, 0.5, 0.5, method="rk4")
+
+
+def test_large_calls_split_over_threads_give_the_same_values():
+    # 2^15 points per thread or more are split over the cores: the result must not depend on it
+    rng = np.random.default_rng(3)
+    n = 200_000
+    mu, u, v = rng.uniform(0, 1, n), rng.uniform(0, 2, n), rng.uniform(-2, 4, n)
+    eta = np.where(rng.uniform(size=n) < 0.5, 0.1, 0.3)  # eta changes often and repeats often
+    up, vp, reg = wb.impact_law(mu, eta, u, v)
+    for i in rng.integers(0, n, 300):
+        assert (up[i], vp[i], reg[i]) == wb.impact_law(mu[i], eta[i], u[i], v[i]), i
+    X = wb.restitution(eta)
+    assert np.array_equal(X, np.where(eta == 0.1, wb.restitution(0.1), wb.restitution(0.3)))
+    bad = u.copy()
+    bad[[150_000, 70_000, 190_000]] = -1.0
+    with pytest.raises(wb.InvalidParameter, match=r"at index \(70000,\)"):
+        wb.impact_law(mu, eta, bad, v)  # the lowest bad index, whichever thread meets it
