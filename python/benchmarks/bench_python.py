@@ -10,6 +10,7 @@ import argparse
 import math
 import os
 import statistics
+import threading
 import time
 
 import numpy as np
@@ -25,6 +26,31 @@ def median_time(fn, repeat, cpu=False):
         ts.append(time.perf_counter() - t0)
         cs.append(time.process_time() - c0)
     return (statistics.median(ts), statistics.median(cs)) if cpu else statistics.median(ts)
+
+
+def thread_cpu_split(fn):
+    """Runs fn in a thread and samples every thread's user CPU time (s) from /proc while it runs:
+    how the work was shared between the worker threads, whatever the machine's load."""
+    tick = os.sysconf("SC_CLK_TCK")
+
+    def sample(into):
+        for tid in os.listdir("/proc/self/task"):
+            try:
+                with open(f"/proc/self/task/{tid}/stat") as f:
+                    into[tid] = int(f.read().rsplit(")", 1)[1].split()[11]) / tick
+            except OSError:
+                pass
+
+    before, seen = {}, {}
+    sample(before)
+    t = threading.Thread(target=fn)
+    t.start()
+    while t.is_alive():
+        sample(seen)
+        time.sleep(0.02)
+    t.join()
+    used = [v - before.get(k, 0.0) for k, v in seen.items()]
+    return sorted((u for u in used if u > 0.05), reverse=True)
 
 
 def impact_law_numpy(mu, eta, u, v):
@@ -93,6 +119,8 @@ def main():
     print(f"simulate_batch, {starts} starts, kappa 1e4: 1 thread {w1:.2f} s wall ({c1:.2f} s CPU); "
           f"{b2['threads']} threads {w2:.2f} s wall ({c2:.2f} s CPU); wall ratio {w2 / w1:.2f}; "
           f"outcomes {outcomes}")
+    split = thread_cpu_split(lambda: wb.simulate_batch(P, u0=u0, v0=v0, threads=0))
+    print(f"simulate_batch on every core: CPU seconds per busy thread {[round(x, 2) for x in split]}")
     print(f"load average after: {os.getloadavg()}")
 
 
