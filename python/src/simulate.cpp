@@ -15,6 +15,7 @@
 
 #include "common.hpp"
 #include "whirlbench/core/full_model.hpp"
+#include "whirlbench/core/impact_map.hpp"
 #include "whirlbench/core/outcome.hpp"
 #include "whirlbench/core/scene.hpp"
 
@@ -253,9 +254,81 @@ py::dict simulate_batch_py(const py::object& params, const py::object& u0, const
   return d;
 }
 
+// One row of impact_sequence's "first" array (ImpactRecord, regime as its int8 code).
+struct ImpactRow {
+  double u_minus, v_minus, u_plus, v_plus, tau, theta;
+  std::int8_t regime;
+};
+
+py::dict impact_sequence_py(double mu, double eta, double xi, double omega_bar, double u0,
+                            double v0, int max_impacts, double u_min, int keep_first,
+                            const std::string& method) {
+  SequenceOptions o;
+  o.max_impacts = max_impacts;
+  o.u_min = u_min;
+  o.keep_first = keep_first;
+  if (method == "exact") {
+    o.flight = FlightMethod::exact;
+  } else if (method == "appendix-b" || method == "appendix_b") {
+    o.flight = FlightMethod::appendix_b;
+  } else if (method == "appendix-b-printed" || method == "appendix_b_printed") {
+    o.flight = FlightMethod::appendix_b_printed;
+  } else {
+    throw InvalidParameter("method", "'" + method + "'", "exact | appendix-b | appendix-b-printed");
+  }
+  SequenceResult r;
+  {
+    py::gil_scoped_release release;
+    r = impact_sequence(mu, eta, xi, omega_bar, u0, v0, o);
+  }
+  py::array_t<ImpactRow> first(static_cast<py::ssize_t>(r.first.size()));
+  ImpactRow* f = first.mutable_data();
+  for (std::size_t i = 0; i < r.first.size(); ++i) {
+    const ImpactRecord& x = r.first[i];
+    f[i] = {x.u_minus,
+            x.v_minus,
+            x.u_plus,
+            x.v_plus,
+            x.tau,
+            x.theta,
+            static_cast<std::int8_t>(x.regime)};
+  }
+  py::dict d;
+  d["outcome"] = std::string(to_string(r.outcome));
+  d["reason"] = r.reason;
+  d["contact_reached"] = r.contact_reached;
+  d["impacts"] = r.impacts;
+  d["tau"] = r.tau;
+  d["theta"] = r.theta;
+  d["u"] = r.u;
+  d["v"] = r.v;
+  d["first"] = first;
+  d["Omega_bar_0"] = r.Omega_bar_0 ? py::object(py::float_(*r.Omega_bar_0)) : py::none();
+  d["v_inf"] = r.v_inf ? py::object(py::float_(*r.v_inf)) : py::none();
+  d["precession_case"] =
+      r.precession ? py::object(py::str(to_string(r.precession->precession_case))) : py::none();
+  return d;
+}
+
 }  // namespace
 
 void bind_simulate(py::module_& m) {
+  PYBIND11_NUMPY_DTYPE(ImpactRow, u_minus, v_minus, u_plus, v_plus, tau, theta, regime);
+  {
+    const SequenceOptions so;
+    m.def("impact_sequence", &impact_sequence_py, py::arg("mu"), py::arg("eta"), py::arg("xi"),
+          py::arg("omega_bar"), py::arg("u0"), py::arg("v0"), py::kw_only(),
+          py::arg("max_impacts") = so.max_impacts, py::arg("u_min") = so.u_min,
+          py::arg("keep_first") = so.keep_first, py::arg("method") = "exact",
+          R"doc(The impact map of Section 3 (Figs 5-6): the rigid impact law (eqs 7-10) alternating
+with the flight map (eq 11 at xi = 0, the exact damped flight or Appendix B) from (u0, v0) before
+the first impact (u0 > 0, v0 finite, / (r |omega|)); handed over to continuous contact (Section 4)
+when u+ falls below u_min. mu >= 0, eta and xi in [0, 1), omega_bar > 0.
+Returns a dict: outcome, reason, contact_reached, impacts, tau (scaled time of the last impact),
+theta (rad), u, v (after the last impact), first (structured array of the first keep_first
+impacts: u_minus, v_minus, u_plus, v_plus, tau, theta, regime code as in impact_law),
+Omega_bar_0 (at the hand-over, or None), v_inf (xi = 0 limit, or None), precession_case.)doc");
+  }
   PYBIND11_NUMPY_DTYPE(ContactEvent, tau_onset, tau_exit, u_minus, v_minus, u_plus, v_plus,
                        peak_penetration, peak_normal_force, time_sticking, tau_first_stick,
                        stick_slip_transitions, ended);

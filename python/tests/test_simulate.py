@@ -127,3 +127,20 @@ def test_help_is_useful():
         assert needle in doc, needle
     for f in (wb.restitution, wb.impact_law, wb.flight_map, wb.precession_limit, wb.Omega_bar):
         assert "eq" in f.__doc__ and "InvalidParameter" in f.__doc__, f.__name__
+
+
+@pytest.mark.parametrize("args", [dict(mu=0.2, eta=0.005, xi=0.1, omega_bar=4.348, u0=0.5, v0=0.5),
+                                  dict(mu=0.3, eta=0.1, xi=0.0, omega_bar=2.0, u0=0.8, v0=-0.3),
+                                  dict(mu=0.05, eta=0.2, xi=0.3, omega_bar=0.8, u0=0.4, v0=0.2)])
+def test_impact_sequence_matches_cli(cli, args):
+    r = wb.impact_sequence(**args, keep_first=30)
+    opts = [x for k, v in args.items() for x in (f"--{k.replace('_', '-')}", repr(v))]
+    out = cli.json("reference", "sequence", *opts, "--keep-first", "30")
+    assert r["outcome"] == out["outcome"] and r["impacts"] == out["impacts"]
+    assert r["contact_reached"] == out["contact_reached"] and same_bits(r["tau"], out["tau"])
+    assert len(r["first"]) == len(out["first"]) > 0
+    for row, ev in zip(r["first"], out["first"]):
+        for k in ("u_minus", "v_minus", "u_plus", "v_plus", "tau", "theta"):
+            assert same_bits(row[k], ev[k]), (k, row[k], ev[k])
+        assert wb.REGIMES[row["regime"]] == ev["regime"]
+    assert same_bits(nan_if_none(r["Omega_bar_0"]), nan_if_none(out.get("Omega_bar_0")))

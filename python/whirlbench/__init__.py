@@ -8,7 +8,7 @@ Precession in Rotary Drilling", J. Energy Resour. Technol. 2001), with its corre
 Closed forms (numpy broadcasting, a bad element raises InvalidParameter, a ValueError):
     restitution, contact_duration, impact_law, flight_map, precession_limit, rolling_threshold,
     Omega_bar, precession_evolution
-The exact integrator: simulate, simulate_batch
+The impact map: impact_sequence; the exact integrator: simulate, simulate_batch
 Engines: engines, run_engine, run_impact, state_arriving_at_wall; experiments: run_experiment
 Results of a bench run: whirlbench.results.load
 """
@@ -24,6 +24,7 @@ from ._core import (
     contact_duration,
     flight_map,
     impact_law,
+    impact_sequence,
     precession_evolution,
     precession_limit,
     restitution,
@@ -40,7 +41,7 @@ REGIMES = ("reverse_slip", "stick", "forward_slip")
 
 __all__ = [
     "InitialState", "InvalidParameter", "Parameters", "Scene", "Omega_bar", "contact_duration",
-    "flight_map", "impact_law", "precession_evolution", "precession_limit", "restitution",
+    "flight_map", "impact_law", "impact_sequence", "precession_evolution", "precession_limit", "restitution",
     "rolling_threshold", "OUTCOMES", "PHASES", "REGIMES", "REVERSE_SLIP", "STICK", "FORWARD_SLIP",
     "SimulationResult", "simulate", "simulate_batch", "engines", "run_engine", "run_impact",
     "run_experiment", "state_arriving_at_wall", "executable", "results",
