@@ -253,6 +253,11 @@ int merge_command(const std::string& out, const std::vector<std::string>& dirs_i
   }
   // Everything is checked: a failure from here on is an internal (I/O) error.
   try {
+    const harness::OutputLock lock(out);
+    // OUT holds exactly the merged results (the inputs are read already, so OUT may be one).
+    for (const char* f : {"results.json", "report.html", "summary.md"})
+      fs::remove(fs::path(out) / f);
+    for (const char* f : {"cases", "csv", "plots"}) fs::remove_all(fs::path(out) / f);
     std::vector<json> records;
     for (auto& [id, r] : by_id) {
       harness::write_file_atomic(fs::path(out) / "cases" / (id + ".json"), r.dump(1) + "\n");

@@ -3,6 +3,7 @@
 #include <fcntl.h>
 #include <poll.h>
 #include <signal.h>
+#include <sys/file.h>
 #include <sys/wait.h>
 #include <toml++/toml.h>
 #include <unistd.h>
@@ -545,6 +546,35 @@ void inject_worker_fault(const std::string& id) {
 }
 }  // namespace
 
+OutputLock::OutputLock(const fs::path& dir) {
+  fs::create_directories(dir);
+  const fs::path file = dir / ".whirlbench.lock";
+  fd_ = ::open(file.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+  if (fd_ < 0) {
+    throw std::runtime_error("cannot create the lock file " + file.string() + ": " +
+                             std::strerror(errno));
+  }
+  if (::flock(fd_, LOCK_EX | LOCK_NB) != 0) {
+    char buf[64] = {0};
+    const ssize_t n = ::pread(fd_, buf, sizeof buf - 1, 0);
+    std::string holder = n > 0 ? std::string(buf, static_cast<std::size_t>(n)) : "unknown";
+    while (!holder.empty() && (holder.back() == '\n' || holder.back() == ' ')) holder.pop_back();
+    ::close(fd_);
+    fd_ = -1;
+    throw std::runtime_error("the output folder " + dir.string() +
+                             " is in use by another whirlbench run or merge (pid " + holder +
+                             "); wait for it to finish or choose another --out");
+  }
+  const std::string pid = std::to_string(::getpid()) + "\n";
+  if (::ftruncate(fd_, 0) != 0 || ::pwrite(fd_, pid.data(), pid.size(), 0) < 0) {
+    // The pid is only for the message above; the lock itself is held.
+  }
+}
+
+OutputLock::~OutputLock() {
+  if (fd_ >= 0) ::close(fd_);  // releases the flock
+}
+
 int exit_status(const json& records, cli::FailOn fail_on) {
   bool failed = false, unhealthy = false, error = false;
   for (const auto& r : records) {
@@ -641,11 +671,13 @@ int execute_plan(const RunOptions& o, const engines::Registry& registry, const P
                    p.error.c_str());
   }
 
+  const OutputLock lock(o.out);  // one run per folder (exit 4 if another holds it)
   fs::create_directories(o.out / "cases");
   // The run document and its report are written only when every planned case has finished: old
-  // ones would otherwise describe this directory after an interruption.
-  std::error_code ec;
-  for (const char* f : {"results.json", "report.html", "summary.md"}) fs::remove(o.out / f, ec);
+  // ones would otherwise describe this directory after an interruption. The CSV files and plots
+  // are derived from the run document: an older run's (other experiments) must not stay.
+  for (const char* f : {"results.json", "report.html", "summary.md"}) fs::remove(o.out / f);
+  for (const char* f : {"csv", "plots"}) fs::remove_all(o.out / f);
   std::vector<json> records(plan.cases.size());
   std::vector<std::size_t> pending;
   std::size_t resumed = 0, rerun_invalid = 0;
@@ -882,6 +914,16 @@ int execute_plan(const RunOptions& o, const engines::Registry& registry, const P
   const json doc =
       build_document(provenance(registry, plan.engines), run_info, plan.experiments, records);
   write_document(o.out, doc);
+  // Case records of other plans (an earlier run into this folder) are not this run's results.
+  std::set<std::string> planned_ids;
+  for (const auto& c : plan.cases) planned_ids.insert(c.id() + ".json");
+  for (const auto& entry : fs::directory_iterator(o.out / "cases")) {
+    const std::string name = entry.path().filename().string();
+    if (entry.is_regular_file() && entry.path().extension() == ".json" &&
+        !planned_ids.count(name)) {
+      fs::remove(entry.path());
+    }
+  }
   const int status = exit_status(doc.at("cases"), o.fail_on);
   if (o.report) {
     try {

@@ -64,6 +64,21 @@ std::string record_problem(const json& record);
 // "error" (its worker died twice), else 3 / 1 for unhealthy / failed cases as --fail-on asks.
 int exit_status(const json& records, cli::FailOn fail_on);
 
+// Holds an output folder for one run or merge: an exclusive flock on DIR/.whirlbench.lock, which
+// the kernel releases when the holder exits however it ends (a lock file left by a killed run is
+// therefore never mistaken for a held lock). Throws std::runtime_error (exit 4) naming the folder
+// and the holder's pid when another process holds it.
+class OutputLock {
+ public:
+  explicit OutputLock(const std::filesystem::path& dir);
+  ~OutputLock();
+  OutputLock(const OutputLock&) = delete;
+  OutputLock& operator=(const OutputLock&) = delete;
+
+ private:
+  int fd_ = -1;
+};
+
 // `whirlbench run`: returns the exit status.
 int run_command(const RunOptions& options);
 // `whirlbench worker` (hidden): the worker loop.
