@@ -61,7 +61,8 @@ std::string where(const std::string& source, const toml::node& node) {
 }
 
 double toml_number(const std::string& source, const std::string& key, const toml::node& node) {
-  if (const auto* f = node.as_floating_point()) return f->get();
+  // -0 is 0: a signed zero would flip signs downstream (e.g. a negative contact duration).
+  if (const auto* f = node.as_floating_point()) return f->get() == 0.0 ? 0.0 : f->get();
   if (const auto* i = node.as_integer()) return static_cast<double>(i->get());
   std::ostringstream type;
   type << node.type();

@@ -44,7 +44,7 @@ json toml_to_json(const toml::node& n) {
     return arr;
   }
   if (const auto* i = n.as_integer()) return json(static_cast<long long>(i->get()));
-  if (const auto* f = n.as_floating_point()) return json(f->get());
+  if (const auto* f = n.as_floating_point()) return json(f->get() == 0.0 ? 0.0 : f->get());
   if (const auto* s = n.as_string()) return json(s->get());
   if (const auto* b = n.as_boolean()) return json(b->get());
   throw InvalidParameter("config", "a date or time value", "numbers, strings, booleans, arrays");
@@ -67,7 +67,7 @@ json parse_set_value(const std::string& text) {
       std::size_t used = 0;
       const double d = std::stod(item, &used);
       if (used == item.size()) {
-        arr.push_back(d);
+        arr.push_back(d == 0.0 ? 0.0 : d);  // -0 is 0
       } else {
         arr.push_back(item);
       }

@@ -162,6 +162,7 @@ std::string expected_text(const Param& p) {
 }
 
 Json checked_number(const Param& p, double x, const std::string& shown) {
+  if (x == 0.0) x = 0.0;  // -0 is 0 (a signed zero would flip signs, e.g. a contact duration)
   if (p.kind == Kind::integer) {
     if (!(std::abs(x) < 9.0e15) || std::floor(x) != x) {
       throw InvalidParameter(option_name(p), shown, expected_text(p));
@@ -555,7 +556,8 @@ int run_batch(const CommandState& state) {
       for (auto it = result.begin(); it != result.end(); ++it) row[it.key()] = *it;
       row["input"] = point.values();
     } catch (const std::exception& e) {
-      if (!dynamic_cast<const InvalidParameter*>(&e) && !dynamic_cast<const BadInput*>(&e)) throw;
+      // Whatever goes wrong with one line (a number JSON cannot hold, a computation the library
+      // refuses, a math domain error) is that line's error record; the batch goes on.
       Json err = error_object(e);
       for (auto it = err.begin(); it != err.end(); ++it) row[it.key()] = *it;
       if (failures++ == 0)
