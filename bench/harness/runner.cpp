@@ -343,12 +343,47 @@ std::vector<EngineChoice> resolve_engines(const engines::Registry& registry,
   return unique;
 }
 
+namespace {
+
+// Engine settings of the [scene] table, checked before any case runs (an engine would otherwise
+// fail, or run for days, case after case). Bounds: at least one solver iteration, at most 1e5
+// (work); a faceted bore of 16 to 65536 facets (16 facets already put the polygon's radial error
+// R (1 - cos(pi/n)) = 11.5 mm at 11.5 % of the documented 0.1 m gap; 65536 bounds the mesh);
+// kappa in [1, 1e8] (at 1e8 a contact lasts T = 31 us, so a step of T/50 costs about 1.6e6 steps
+// per simulated second).
+void check_scene_settings(const json& sp) {
+  auto integer_in = [&](const char* key, double lo, double hi, const std::string& why) {
+    if (!sp.contains(key)) return;
+    const json& v = sp.at(key);
+    const double x = v.is_number() ? v.get<double>() : kNaN;
+    if (!(x >= lo && x <= hi) || std::floor(x) != x) {
+      throw InvalidParameter(
+          std::string("scene.") + key, v.dump(),
+          "an integer in [" + fmt_g(lo, 8) + ", " + fmt_g(hi, 8) + "] (" + why + ")");
+    }
+  };
+  integer_in("solver_iterations", 1, 1.0e5, "constraint-solver iterations");
+  integer_in("facets", 16, 65536,
+             "a faceted bore: 16 facets give 11.5 % of the gap as radial error");
+  if (sp.contains("kappa")) {
+    const json& v = sp.at("kappa");
+    const double k = v.is_number() ? v.get<double>() : kNaN;
+    if (!(k >= 1.0 && k <= 1.0e8)) {
+      throw InvalidParameter("scene.kappa", v.dump(),
+                             "[1, 1e8] (K / (M omegaB^2); at 1e8 a contact lasts 31 us)");
+    }
+  }
+}
+
+}  // namespace
+
 Plan make_plan(const engines::Registry& registry, const RunOptions& o) {
   Plan plan;
   plan.engines = resolve_engines(registry, o.engines);
   const json cfg = load_config(o.config_file, o.sets);
   const json scene_params =
       resolve_parameters("scene", scene_parameters(), cfg.value("scene", json()), o.quick);
+  check_scene_settings(scene_params);
 
   std::vector<const Experiment*> selected;
   for (const auto& name : split_commas(o.experiments, "experiment")) {
