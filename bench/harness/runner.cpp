@@ -3,6 +3,7 @@
 #include <fcntl.h>
 #include <poll.h>
 #include <signal.h>
+#include <sys/file.h>
 #include <sys/wait.h>
 #include <toml++/toml.h>
 #include <unistd.h>
@@ -43,7 +44,7 @@ json toml_to_json(const toml::node& n) {
     return arr;
   }
   if (const auto* i = n.as_integer()) return json(static_cast<long long>(i->get()));
-  if (const auto* f = n.as_floating_point()) return json(f->get());
+  if (const auto* f = n.as_floating_point()) return json(f->get() == 0.0 ? 0.0 : f->get());
   if (const auto* s = n.as_string()) return json(s->get());
   if (const auto* b = n.as_boolean()) return json(b->get());
   throw InvalidParameter("config", "a date or time value", "numbers, strings, booleans, arrays");
@@ -66,7 +67,7 @@ json parse_set_value(const std::string& text) {
       std::size_t used = 0;
       const double d = std::stod(item, &used);
       if (used == item.size()) {
-        arr.push_back(d);
+        arr.push_back(d == 0.0 ? 0.0 : d);  // -0 is 0
       } else {
         arr.push_back(item);
       }
@@ -350,6 +351,40 @@ Suite run_suite(const RunOptions& o) {
   return o.quick ? Suite::quick : suite;
 }
 
+namespace {
+
+// Engine settings of the [scene] table, checked before any case runs (an engine would otherwise
+// fail, or run for days, case after case). Bounds: at least one solver iteration, at most 1e5
+// (work); a faceted bore of 16 to 65536 facets (16 facets already put the polygon's radial error
+// R (1 - cos(pi/n)) = 11.5 mm at 11.5 % of the documented 0.1 m gap; 65536 bounds the mesh);
+// kappa in [1, 1e8] (at 1e8 a contact lasts T = 31 us, so a step of T/50 costs about 1.6e6 steps
+// per simulated second).
+void check_scene_settings(const json& sp) {
+  auto integer_in = [&](const char* key, double lo, double hi, const std::string& why) {
+    if (!sp.contains(key)) return;
+    const json& v = sp.at(key);
+    const double x = v.is_number() ? v.get<double>() : kNaN;
+    if (!(x >= lo && x <= hi) || std::floor(x) != x) {
+      throw InvalidParameter(
+          std::string("scene.") + key, v.dump(),
+          "an integer in [" + fmt_g(lo, 8) + ", " + fmt_g(hi, 8) + "] (" + why + ")");
+    }
+  };
+  integer_in("solver_iterations", 1, 1.0e5, "constraint-solver iterations");
+  integer_in("facets", 16, 65536,
+             "a faceted bore: 16 facets give 11.5 % of the gap as radial error");
+  if (sp.contains("kappa")) {
+    const json& v = sp.at("kappa");
+    const double k = v.is_number() ? v.get<double>() : kNaN;
+    if (!(k >= 1.0 && k <= 1.0e8)) {
+      throw InvalidParameter("scene.kappa", v.dump(),
+                             "[1, 1e8] (K / (M omegaB^2); at 1e8 a contact lasts 31 us)");
+    }
+  }
+}
+
+}  // namespace
+
 Plan make_plan(const engines::Registry& registry, const RunOptions& o) {
   Plan plan;
   plan.engines = resolve_engines(registry, o.engines);
@@ -357,6 +392,7 @@ Plan make_plan(const engines::Registry& registry, const RunOptions& o) {
   const json cfg = load_config(o.config_file, o.sets);
   const json scene_params =
       resolve_parameters("scene", scene_parameters(), cfg.value("scene", json()), suite);
+  check_scene_settings(scene_params);
 
   std::vector<const Experiment*> selected;
   for (const auto& name : split_commas(o.experiments, "experiment")) {
@@ -555,6 +591,35 @@ void inject_worker_fault(const std::string& id) {
 }
 }  // namespace
 
+OutputLock::OutputLock(const fs::path& dir) {
+  fs::create_directories(dir);
+  const fs::path file = dir / ".whirlbench.lock";
+  fd_ = ::open(file.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+  if (fd_ < 0) {
+    throw std::runtime_error("cannot create the lock file " + file.string() + ": " +
+                             std::strerror(errno));
+  }
+  if (::flock(fd_, LOCK_EX | LOCK_NB) != 0) {
+    char buf[64] = {0};
+    const ssize_t n = ::pread(fd_, buf, sizeof buf - 1, 0);
+    std::string holder = n > 0 ? std::string(buf, static_cast<std::size_t>(n)) : "unknown";
+    while (!holder.empty() && (holder.back() == '\n' || holder.back() == ' ')) holder.pop_back();
+    ::close(fd_);
+    fd_ = -1;
+    throw std::runtime_error("the output folder " + dir.string() +
+                             " is in use by another whirlbench run or merge (pid " + holder +
+                             "); wait for it to finish or choose another --out");
+  }
+  const std::string pid = std::to_string(::getpid()) + "\n";
+  if (::ftruncate(fd_, 0) != 0 || ::pwrite(fd_, pid.data(), pid.size(), 0) < 0) {
+    // The pid is only for the message above; the lock itself is held.
+  }
+}
+
+OutputLock::~OutputLock() {
+  if (fd_ >= 0) ::close(fd_);  // releases the flock
+}
+
 int exit_status(const json& records, cli::FailOn fail_on) {
   bool failed = false, unhealthy = false, error = false;
   for (const auto& r : records) {
@@ -651,11 +716,13 @@ int execute_plan(const RunOptions& o, const engines::Registry& registry, const P
                    p.error.c_str());
   }
 
+  const OutputLock lock(o.out);  // one run per folder (exit 4 if another holds it)
   fs::create_directories(o.out / "cases");
   // The run document and its report are written only when every planned case has finished: old
-  // ones would otherwise describe this directory after an interruption.
-  std::error_code ec;
-  for (const char* f : {"results.json", "report.html", "summary.md"}) fs::remove(o.out / f, ec);
+  // ones would otherwise describe this directory after an interruption. The CSV files and plots
+  // are derived from the run document: an older run's (other experiments) must not stay.
+  for (const char* f : {"results.json", "report.html", "summary.md"}) fs::remove(o.out / f);
+  for (const char* f : {"csv", "plots"}) fs::remove_all(o.out / f);
   std::vector<json> records(plan.cases.size());
   std::vector<std::size_t> pending;
   std::size_t resumed = 0, rerun_invalid = 0;
@@ -893,6 +960,16 @@ int execute_plan(const RunOptions& o, const engines::Registry& registry, const P
   const json doc =
       build_document(provenance(registry, plan.engines), run_info, plan.experiments, records);
   write_document(o.out, doc);
+  // Case records of other plans (an earlier run into this folder) are not this run's results.
+  std::set<std::string> planned_ids;
+  for (const auto& c : plan.cases) planned_ids.insert(c.id() + ".json");
+  for (const auto& entry : fs::directory_iterator(o.out / "cases")) {
+    const std::string name = entry.path().filename().string();
+    if (entry.is_regular_file() && entry.path().extension() == ".json" &&
+        !planned_ids.count(name)) {
+      fs::remove(entry.path());
+    }
+  }
   const int status = exit_status(doc.at("cases"), o.fail_on);
   if (o.report) {
     try {
