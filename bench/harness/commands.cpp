@@ -176,10 +176,13 @@ int merge_command(const std::string& out, const std::vector<std::string>& dirs_i
   const auto engines = planned_engines(docs.front());
   for (std::size_t k = 0; k < docs.size(); ++k) {
     if (suite_of(docs[k]) != suite) {
+      auto flag = [](const std::string& name) {
+        return name == "quick" ? std::string("--quick") : "--suite " + name;
+      };
       throw InvalidParameter("merge", dirs[k],
-                             "results of the same suite (" + dirs[k] + " is the " +
-                                 suite_of(docs[k]) + " suite, " + dirs[0] + " the " + suite +
-                                 " suite)");
+                             "results of the same suite (" + dirs[k] + " is " +
+                                 flag(suite_of(docs[k])) + ", " + dirs[0] + " " + flag(suite) +
+                                 ")");
     }
     if (planned_engines(docs[k]) != engines) {
       throw InvalidParameter("merge", dirs[k],

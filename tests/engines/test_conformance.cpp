@@ -160,7 +160,7 @@ const RegressionGate kGates[] = {
     {"bullet", "tangential_v_plus_error.forward_slip", 0.000494},
     {"bullet", "tangential_v_plus_error.reverse_slip", 0.000169},
     {"bullet", "tangential_v_plus_error.stick", 0.000631},
-    {"bullet", "tangential_time_sticking_s.stick", 0.000377, GateKind::band},
+    {"bullet", "tangential_time_sticking_s.stick", 0.00222, GateKind::band},  // re-measured after the observer took the slip over the step's frames (was 3.77e-4 s)
     // bullet-float32
     {"bullet-float32", "invariants.max_out_of_plane", 0},
     {"bullet-float32", "invariants.max_relative_spin_error", 0},
@@ -194,7 +194,7 @@ const RegressionGate kGates[] = {
     {"bullet-float32", "tangential_v_plus_error.forward_slip", 0.000494},
     {"bullet-float32", "tangential_v_plus_error.reverse_slip", 0.000169},
     {"bullet-float32", "tangential_v_plus_error.stick", 0.000637},
-    {"bullet-float32", "tangential_time_sticking_s.stick", 0.000369, GateKind::band},
+    {"bullet-float32", "tangential_time_sticking_s.stick", 0.00222, GateKind::band},  // likewise (was 3.69e-4 s)
     // mujoco:compensated
     {"mujoco:compensated", "invariants.max_out_of_plane", 0},
     {"mujoco:compensated", "invariants.max_relative_spin_error", 1.33e-15},
@@ -264,7 +264,7 @@ const RegressionGate kGates[] = {
     {"ode:step", "tangential_v_plus_error.forward_slip", 0.000494},
     {"ode:step", "tangential_v_plus_error.reverse_slip", 0.000169},
     {"ode:step", "tangential_v_plus_error.stick", 0.000631},
-    {"ode:step", "tangential_time_sticking_s.stick", 0.000377, GateKind::band},
+    {"ode:step", "tangential_time_sticking_s.stick", 0.00222, GateKind::band},  // likewise (was 3.77e-4 s)
     // reference
     {"reference", "invariants.max_out_of_plane", 0},
     {"reference", "invariants.max_relative_spin_error", 0},
