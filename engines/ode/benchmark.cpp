@@ -115,7 +115,7 @@ class BareScene {
       c.surface.mode = dContactSoftERP | dContactSoftCFM | dContactApprox1 | dContactMu2;
       c.surface.mu = scene_.friction;
       c.surface.soft_erp = ec_.erp;
-      c.surface.soft_cfm = ec_.cfm;
+      c.surface.soft_cfm = ec_.cfm * static_cast<double>(n);  // K and c shared among n points
       const double tx = -c.geom.normal[1], ty = c.geom.normal[0], t = std::hypot(tx, ty);
       if (t > 1.0e-9) {
         c.surface.mode |= dContactFDir1;
