@@ -18,6 +18,7 @@
 #include "whirlbench/core/impact_map.hpp"
 #include "whirlbench/core/outcome.hpp"
 #include "whirlbench/core/scene.hpp"
+#include "whirlbench/engines/scaling.hpp"
 
 namespace whirlbench::python {
 namespace {
@@ -31,31 +32,12 @@ struct TrajectoryRow {
   double normal_force, friction_force, slip;
 };
 
-// The scene's initial state in the scaled Cartesian bore frame (the command line's
-// scaled_initial_state, bench/common/scene_io.cpp, which the tests compare with):
-// x + i y = rho e^{i theta} / (R - r), velocities divided by (R - r) omegaB.
+// SI -> scaled: the engines' conversions (engines/scaling.hpp), the same the command line and the
+// reference engine use.
 ModelState scaled_initial_state(const Scene& scene) {
-  const double L = scene.gap();
-  const double wB = scene.bending_frequency;
-  const InitialState& s = scene.initial;
-  const double c = std::cos(s.theta), sn = std::sin(s.theta);
-  ModelState m;
-  m.x = s.rho * c / L;
-  m.y = s.rho * sn / L;
-  m.vx = (s.rho_dot * c - s.rho * s.theta_dot * sn) / (L * wB);
-  m.vy = (s.rho_dot * sn + s.rho * s.theta_dot * c) / (L * wB);
-  return m;
+  return engines::model_state(scene, scene.initial);
 }
-
-ModelParameters model_parameters(const Scene& scene) {
-  ModelParameters p;
-  p.mu = scene.friction;
-  p.eta = scene.contact_damping;
-  p.xi = scene.bending_damping;
-  p.omega_bar = scene.omega_bar();
-  p.kappa = scene.kappa();
-  return p;
-}
+using engines::model_parameters;
 
 struct Params {
   ModelParameters model;
