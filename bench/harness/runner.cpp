@@ -306,7 +306,15 @@ std::vector<EngineChoice> resolve_engines(const engines::Registry& registry,
     return k;
   };
   if (specs.empty() || (specs.size() == 1 && specs[0] == "all")) {
-    for (const auto& n : names) out.push_back(resolve_variant(registry, {n, ""}));
+    // Every engine found with its default variant, then the variants it declares for the default
+    // suite (EngineInfo::suite_variants).
+    for (const auto& n : names) {
+      const EngineChoice def = resolve_variant(registry, {n, ""});
+      out.push_back(def);
+      for (const auto& v : registry.info(n).suite_variants) {
+        if (v != def.variant) out.push_back({n, v});
+      }
+    }
     return out;
   }
   for (const auto& s : specs) {

@@ -21,6 +21,7 @@ namespace whirlbench::harness {
 struct RunOptions {
   std::vector<std::string> experiments;  // empty: all
   std::vector<std::string> engines;      // empty: every engine found, default variants
+                                         // and EngineInfo::suite_variants
   std::string config_file;               // TOML scenario file (SI)
   std::vector<std::string> sets;         // "table.key=value" overrides
   std::filesystem::path out = "results";
@@ -49,7 +50,8 @@ struct Plan {
 // The configuration: TOML file (tables "scene" and one per experiment) merged with --set.
 json load_config(const std::string& file, const std::vector<std::string>& sets);
 
-// Resolves engines ("name", "name:variant", "name:*", "all") against the registry.
+// Resolves engines ("name", "name:variant", "name:*", "all") against the registry. Empty or
+// "all": every engine found with its default variant and its EngineInfo::suite_variants.
 std::vector<EngineChoice> resolve_engines(const engines::Registry& registry,
                                           const std::vector<std::string>& specs);
 

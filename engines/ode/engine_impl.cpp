@@ -113,6 +113,7 @@ EngineInfo OdeEngine::info() const {
   i.version = ode_version();
   i.precision = ode_is_double_precision() ? "float64" : "float32";
   i.variants = {"step", "quickstep"};
+  i.suite_variants = {"quickstep"};  // the iterative solver most ODE users step with
   i.limitations = {
       "not thread-safe: ODE keeps process-wide state (no thread-local collision caches in "
       "Debian's build, one global random generator); never step two instances at once",

@@ -3,22 +3,27 @@
 // parameter named and nothing written; scene sweeps vary one scene parameter at a time and reach
 // the cases' scenes and settings; the restitution summary's largest usable step follows its
 // rule; the evolution experiment's dense start grid is summarised over exactly its starts, with
-// the xi = 0 closed form.
+// the xi = 0 closed form. With no --engines the default suite runs each engine's default variant
+// and the variants it declares in EngineInfo::suite_variants (ODE's quickstep); an explicit
+// --engines list is not extended.
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <vector>
 
 #include "harness/experiment.hpp"
 #include "harness/results.hpp"
 #include "harness/runner.hpp"
 #include "whirlbench/core/errors.hpp"
 #include "whirlbench/core/impact_map.hpp"
+#include "whirlbench/engines/registry.hpp"
 
 namespace fs = std::filesystem;
 using whirlbench::harness::json;
@@ -306,6 +311,45 @@ TEST(Suites, BulletAsShippedKeepsBulletsDefaults) {
   EXPECT_GT(std::abs(shipped.at("measured").at("X_mean").get<double>() -
                      tuned.at("measured").at("X_mean").get<double>()),
             0.01);
+}
+
+TEST(Suites, TheDefaultEnginesAddEachEnginesSuiteVariants) {
+  using whirlbench::harness::EngineChoice;
+  using whirlbench::harness::resolve_engines;
+  const auto reg = whirlbench::engines::Registry::discover({WHIRLBENCH_PLUGIN_DIR});
+  auto labels = [](const std::vector<EngineChoice>& v) {
+    std::vector<std::string> out;
+    for (const auto& e : v) out.push_back(e.label());
+    return out;
+  };
+  // Expected from the capability alone: the default variant, then each declared suite variant.
+  std::vector<std::string> expected;
+  for (const auto& n : reg.engine_names()) {
+    const auto info = reg.info(n);
+    expected.push_back(info.variants.empty() ? n : n + ":" + info.variants.front());
+    for (const auto& v : info.suite_variants) {
+      SCOPED_TRACE(n + ":" + v);
+      // A suite variant is one of the engine's variants and not its default.
+      EXPECT_NE(std::find(info.variants.begin(), info.variants.end(), v), info.variants.end());
+      EXPECT_NE(v, info.variants.front());
+      expected.push_back(n + ":" + v);
+    }
+  }
+  EXPECT_EQ(labels(resolve_engines(reg, {})), expected);
+  EXPECT_EQ(labels(resolve_engines(reg, {"all"})), expected);
+  const auto names = reg.engine_names();
+  if (std::find(names.begin(), names.end(), "ode") == names.end()) {
+    GTEST_SKIP() << "no ode plugin in this build";
+  }
+  const auto ode = reg.info("ode");
+  EXPECT_EQ(ode.suite_variants, std::vector<std::string>{"quickstep"});
+  const auto def = labels(resolve_engines(reg, {}));
+  EXPECT_EQ(std::count(def.begin(), def.end(), "ode:step"), 1);
+  EXPECT_EQ(std::count(def.begin(), def.end(), "ode:quickstep"), 1);
+  // An explicit list is taken as given.
+  EXPECT_EQ(labels(resolve_engines(reg, {"ode"})), std::vector<std::string>{"ode:step"});
+  EXPECT_EQ(labels(resolve_engines(reg, {"ode:quickstep"})),
+            std::vector<std::string>{"ode:quickstep"});
 }
 
 }  // namespace

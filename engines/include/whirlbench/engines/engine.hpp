@@ -81,6 +81,10 @@ struct EngineInfo {
   // Kelvin-Voigt contact (e.g. Bullet's "shipped"): measured beside the others, not expected to
   // match the reference. A subset of variants.
   std::vector<std::string> defaults_variants;
+  // Variants the default suite runs besides the default (the first of variants), for variants
+  // engine users run as often as the default (ODE's "quickstep"). A subset of variants; an explicit
+  // --engines list is not extended by them.
+  std::vector<std::string> suite_variants;
 };
 
 class Engine {

@@ -16,7 +16,7 @@
 namespace whirlbench::engines {
 
 // Bump whenever Engine, EngineSettings, Sample, EngineInfo or Scene change layout.
-inline constexpr int kPluginAbiVersion = 4;
+inline constexpr int kPluginAbiVersion = 5;
 
 struct PluginDescriptor {
   int abi_version;
