@@ -6,6 +6,7 @@
 
 #include "whirlbench/core/errors.hpp"
 #include "whirlbench/core/impact_law.hpp"
+#include "whirlbench/engines/bore_polygon.hpp"
 #include "whirlbench/engines/scaling.hpp"
 
 namespace whirlbench::engines {
@@ -129,12 +130,23 @@ InitialState state_in_contact_si(const Scene& scene, double Omega_bar_0) {
   return initial_state(scene, state_in_contact(model_parameters(scene), Omega_bar_0));
 }
 
+InitialState state_in_contact_si(const Scene& scene, double Omega_bar_0,
+                                 const EngineSettings& settings) {
+  InitialState st = state_in_contact_si(scene, Omega_bar_0);
+  if (settings.bore != BoreKind::faceted) return st;
+  const BorePolygon polygon(scene.bore_radius, settings.facets);
+  const double rho = st.rho - (scene.bore_radius - polygon.wall_radius(st.theta));
+  st.theta_dot *= st.rho / rho;  // the same tangential speed rho theta_dot
+  st.rho = rho;
+  return st;
+}
+
 ContactRunResult run_from_contact(Engine& engine, const Scene& scene,
                                   const EngineSettings& settings, double Omega_bar_0,
                                   double duration, double hold, double average_after,
                                   const ObserverOptions& observer) {
   Scene s = scene;
-  s.initial = state_in_contact_si(scene, Omega_bar_0);
+  s.initial = state_in_contact_si(scene, Omega_bar_0, settings);
   ContactRunResult out;
   SteadyContact& st = out.steady;
   const double M = scene.mass, wB = scene.bending_frequency;

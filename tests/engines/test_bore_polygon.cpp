@@ -2,11 +2,14 @@
 // radial error against the sagitta formula R (1 - cos(pi/N)) and its mean radius against the
 // closed form, corners on R, the penetration of a disk beyond its facets, bad input named; and,
 // per engine plugin with a faceted bore, that the engine's mesh is that polygon (a disk at rest
-// inside the exact circle but beyond a facet's plane is in contact, at the polygon's depth).
+// inside the exact circle but beyond a facet's plane is in contact, at the polygon's depth); the
+// continuous-contact start on the faceted bore sits at the exact bore's static penetration
+// beyond the facet, as the engines see it at reset.
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <string>
+#include <vector>
 
 #include "whirlbench/core/conventions.hpp"
 #include "whirlbench/core/errors.hpp"
@@ -104,6 +107,48 @@ TEST(BorePolygon, BadInputIsNamed) {
   }
 }
 
+// The rolling start of the onset experiment (omega_bar 1.05 x eq 20's 1.618 at mu 0.2, xi 0.1;
+// kappa 1e4, R = 0.6 m): on the exact bore the disk sits at the static penetration d0 = 1.9e-5 m.
+// On the faceted bore it must sit d0 beyond the facet, not d0 + R (1 - cos(pi/N)) (7.4e-4 m at
+// N = 64, a wall force 39 times the load). 1e-15 R: the shift is one subtraction on R-sized
+// numbers.
+Scene rolling_scene() {
+  ScaledParameters p;
+  p.mu = 0.2;
+  p.eta = 0.1;
+  p.xi = 0.1;
+  p.omega_bar = 1.05 * 1.618;
+  p.kappa = 1.0e4;
+  p.radius_ratio = 5.0;
+  return default_si_scene(p);
+}
+
+TEST(BorePolygon, ContactStartSitsAtTheStaticPenetrationBeyondTheFacet) {
+  const Scene scene = rolling_scene();
+  const double Om = scene.omega_bar();
+  const InitialState exact = state_in_contact_si(scene, Om);
+  const double d0 = exact.rho - scene.gap();
+  ASSERT_GT(d0, 0.0);
+  EngineSettings ex;
+  const InitialState same = state_in_contact_si(scene, Om, ex);  // exact bore: unchanged
+  EXPECT_EQ(same.rho, exact.rho);
+  EXPECT_EQ(same.theta_dot, exact.theta_dot);
+  for (int N : {64, 256, 1024}) {
+    SCOPED_TRACE("N = " + std::to_string(N));
+    EngineSettings st;
+    st.bore = BoreKind::faceted;
+    st.facets = N;
+    const InitialState f = state_in_contact_si(scene, Om, st);
+    const BorePolygon poly(scene.bore_radius, N);
+    const double x = f.rho * std::cos(f.theta), y = f.rho * std::sin(f.theta);
+    EXPECT_NEAR(poly.penetration(x, y, scene.disk_radius), d0, 1e-15 * scene.bore_radius);
+    EXPECT_NEAR(f.rho * f.theta_dot, exact.rho * exact.theta_dot,
+                1e-15 * exact.rho * std::abs(exact.theta_dot));  // the same slip
+    EXPECT_EQ(f.rho_dot, exact.rho_dot);
+    EXPECT_EQ(f.theta, exact.theta);
+  }
+}
+
 // ---- Per engine: the faceted mesh is the shared polygon ------------------------------------
 
 const Registry& registry() {
@@ -148,6 +193,28 @@ TEST_P(EngineBorePolygon, FacetedMeshIsTheSharedPolygon) {
   EXPECT_TRUE(s1.in_contact);
   EXPECT_GT(s1.normal_force, 0.0);
   EXPECT_NEAR(s1.penetration, 0.5 * poly.sagitta(), 0.02 * 0.5 * poly.sagitta());
+}
+
+// The engine at reset from that start reports the static penetration beyond its facet
+// (1e-8 m: float32 rounds positions near 0.1 m to 7.5e-9 m, as above).
+TEST_P(EngineBorePolygon, ContactStartOnTheFacetsIsAtTheStaticPenetration) {
+  auto e = registry().create(GetParam());
+  Scene scene = rolling_scene();
+  const double d0 = state_in_contact_si(scene, scene.omega_bar()).rho - scene.gap();
+  for (int N : {64, 1024}) {
+    SCOPED_TRACE("N = " + std::to_string(N));
+    EngineSettings st;
+    st.time_step = scene.contact_time_scale() / 50.0;
+    st.bore = BoreKind::faceted;
+    st.facets = N;
+    scene.initial = state_in_contact_si(scene, scene.omega_bar(), st);
+    try {
+      e->reset(scene, st);
+    } catch (const UnsupportedFeature& u) {
+      GTEST_SKIP() << GetParam() << " has no faceted bore: " << u.what();
+    }
+    EXPECT_NEAR(e->observe().penetration, d0, 1e-8);
+  }
 }
 
 INSTANTIATE_TEST_SUITE_P(Engines, EngineBorePolygon, ::testing::ValuesIn(registry().engine_names()),

@@ -286,7 +286,7 @@ class Onset final : public Experiment {
       return !cs.empty() && cs.front().ended;  // the disk left the wall
     };
     Scene start = s;
-    start.initial = engines::state_in_contact_si(s, Omega0);
+    start.initial = engines::state_in_contact_si(s, Omega0, c.settings);
     const auto run = engines::run_engine(*engine, start, c.settings, o);
     if (b.settings_used.empty()) b.settings_used = settings_used_json(run.settings_used);
     t.tau = run.time_end * wB;

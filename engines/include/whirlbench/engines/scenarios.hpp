@@ -66,6 +66,16 @@ ContactEvent reference_impact(const Scene& scene, double u0, double v0, double r
 // Continuous contact from core's state_in_contact (sliding at the static penetration with
 // rho theta' = Omega_bar_0 scaled; rolling when Omega_bar_0 = omega_bar), in SI.
 InitialState state_in_contact_si(const Scene& scene, double Omega_bar_0);
+// The same start on the engine's wall: for a faceted bore (settings.bore) the disk centre moves
+// radially inward by the polygon's radial error at the start azimuth, R - a / cos(phi)
+// (bore_polygon.hpp; the sagitta R (1 - cos(pi/N)) at the facet centre on theta = 0), so that its
+// penetration beyond the facet is the exact bore's static penetration; rho theta_dot (and so the
+// slip) is kept. Without the shift the disk would start R (1 - cos(pi/N)) deeper in the facet
+// than in equilibrium: 7.2e-4 m against a static 1.9e-5 m at 64 facets (R = 0.6 m, kappa 1e4),
+// a wall force 39 times the centripetal load that throws the disk off the wall at once. The exact
+// bore's start is state_in_contact_si(scene, Omega_bar_0).
+InitialState state_in_contact_si(const Scene& scene, double Omega_bar_0,
+                                 const EngineSettings& settings);
 
 struct SteadyContact {
   int samples = 0;                 // in-contact samples averaged
