@@ -10,6 +10,7 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev
   libcli11-dev nlohmann-json3-dev libtomlplusplus-dev libfmt-dev libtbb-dev
   libbullet-dev libode-dev libmujoco-dev
+  libdart-dev libsimbody-dev libsiconos-kernel-dev libsiconos-numerics-dev libbox2d-dev
   gnuplot-nox libpng-dev
   pybind11-dev python3-pybind11 python3-numpy python3-matplotlib python3-pytest python3-dev
   chromium
