@@ -50,14 +50,31 @@ std::string display(const std::string& label) {
   return label == "reference" ? std::string("reference engine") : label;
 }
 
+// Whether the variant a label names ("ode:quickstep"; no variant: the engine's first) declares
+// Coulomb friction, from the provenance's per-variant capabilities (an engine-level flag in
+// documents written before capabilities were per variant). Engines not in the provenance are taken
+// as Coulomb.
+bool declares_coulomb(const json& info, const std::string& label) {
+  const auto colon = label.find(':');
+  const std::string variant = colon == std::string::npos ? "" : label.substr(colon + 1);
+  const json variants = info.value("variants", json::array());
+  for (std::size_t k = 0; k < variants.size(); ++k) {
+    const json& v = variants[k];
+    if (!v.is_object()) break;
+    if (v.value("name", std::string()) == variant || (variant.empty() && k == 0)) {
+      return v.value("coulomb_friction", true);
+    }
+  }
+  return info.value("coulomb_friction", true);
+}
+
 // Why a source's finding is not evidence for a claim needing Coulomb friction ("" if it is).
-// Engines not in the provenance (documents older than the flag) are taken as Coulomb.
 std::string coulomb_precondition(const json& doc, const std::string& label) {
   const std::string e = engine_of(label);
   if (e.empty()) return "";
   const json prov = doc.value("provenance", json::object());
   for (const auto& info : prov.value("engines", json::array())) {
-    if (info.value("name", std::string()) == e && !info.value("coulomb_friction", true)) {
+    if (info.value("name", std::string()) == e && !declares_coulomb(info, label)) {
       return "the claim needs Coulomb friction (sticking inside the cone, sliding at mu N) and " +
              e +
              "'s friction is not Coulomb (EngineInfo coulomb_friction = false): its trend "

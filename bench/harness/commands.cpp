@@ -86,12 +86,23 @@ int engines_command() {
       continue;
     }
     std::string variants;
-    for (const auto& v : p.info.variants) variants += (variants.empty() ? "" : ", ") + v;
+    for (const auto& v : p.info.variant_names()) variants += (variants.empty() ? "" : ", ") + v;
     std::printf("%-12s version %s, precision %s, variants: %s%s\n             %s\n",
                 p.info.name.c_str(), p.info.version.c_str(), p.info.precision.c_str(),
                 variants.empty() ? "(none)" : variants.c_str(),
                 p.info.thread_safe ? "" : " (not thread safe: run in worker processes)",
                 p.path.c_str());
+    for (const auto& v : p.info.variants) {
+      const auto& c = v.capabilities;
+      std::printf("             %s%s: %s contact, %s friction%s%s%s; %s\n",
+                  v.name.empty() ? "(the engine)" : v.name.c_str(),
+                  &v == &p.info.variants.front() && !v.name.empty() ? " (default)" : "",
+                  engines::to_string(c.contact_law).c_str(),
+                  c.coulomb_friction ? "Coulomb" : "non-Coulomb",
+                  c.exact_between_steps ? ", exact between steps" : "",
+                  c.engine_defaults ? ", the engine's own contact defaults" : "",
+                  c.in_default_suite ? ", in the default suite" : "", v.description.c_str());
+    }
     for (const auto& l : p.info.limitations) std::printf("             cannot: %s\n", l.c_str());
   }
   return kExitOk;

@@ -8,8 +8,7 @@ namespace whirlbench::harness {
 
 EngineChoice resolve_variant(const engines::Registry& registry, EngineChoice choice) {
   if (choice.variant.empty()) {
-    const auto variants = registry.info(choice.name).variants;
-    if (!variants.empty()) choice.variant = variants.front();
+    choice.variant = registry.info(choice.name).variant().name;
   }
   return choice;
 }

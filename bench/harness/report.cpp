@@ -664,17 +664,29 @@ void write_report(const fs::path& dir, const json& doc) {
       "<th>variants (first: the default)</th><th>Coulomb friction</th><th>limitations</th></tr>\n";
   for (const auto& e : prov.value("engines", json::array())) {
     std::string vars, lims;
-    for (const auto& v : e.value("variants", json::array()))
-      vars += (vars.empty() ? "" : ", ") + v.get<std::string>();
+    std::string coulomb;
+    for (const auto& v : e.value("variants", json::array())) {
+      if (!v.is_object()) {  // documents written before capabilities were per variant
+        vars += (vars.empty() ? "" : ", ") + v.get<std::string>();
+        continue;
+      }
+      const std::string n = v.value("name", std::string());
+      const std::string shown = n.empty() ? std::string("(one)") : n;
+      vars += (vars.empty() ? "" : ", ") + shown + " (" + v.value("contact_law", std::string()) +
+              (v.value("engine_defaults", false) ? ", engine defaults" : "") + ")";
+      coulomb += (coulomb.empty() ? "" : ", ") + (n.empty() ? std::string() : shown + ": ") +
+                 (v.value("coulomb_friction", true) ? "yes" : "no");
+    }
+    if (coulomb.empty() && e.contains("coulomb_friction")) {
+      coulomb = e.at("coulomb_friction").get<bool>() ? "yes" : "no";
+    }
     for (const auto& v : e.value("limitations", json::array()))
       lims += (lims.empty() ? "" : "; ") + v.get<std::string>();
-    html +=
-        "<tr>" + td(e.value("name", std::string())) + td(e.value("version", std::string())) +
-        td(e.value("precision", std::string())) + td(vars) +
-        td(e.contains("coulomb_friction") ? (e.at("coulomb_friction").get<bool>() ? "yes" : "no")
-                                          : std::string("not recorded")) +
-        "<td><details><summary>" + std::to_string(e.value("limitations", json::array()).size()) +
-        " stated</summary>" + html_escape(lims) + "</details></td></tr>\n";
+    html += "<tr>" + td(e.value("name", std::string())) + td(e.value("version", std::string())) +
+            td(e.value("precision", std::string())) + td(vars) +
+            td(coulomb.empty() ? std::string("not recorded") : coulomb) + "<td><details><summary>" +
+            std::to_string(e.value("limitations", json::array()).size()) + " stated</summary>" +
+            html_escape(lims) + "</details></td></tr>\n";
   }
   html += "</table>\n";
 

@@ -75,6 +75,22 @@ std::string cpu_model() {
 
 }  // namespace
 
+// Every variant with its capabilities (engine.hpp, VariantInfo): the first is the default.
+json variants_json(const engines::EngineInfo& info) {
+  json out = json::array();
+  for (const auto& v : info.variants) {
+    const auto& c = v.capabilities;
+    out.push_back(json{{"name", v.name},
+                       {"description", v.description},
+                       {"contact_law", engines::to_string(c.contact_law)},
+                       {"coulomb_friction", c.coulomb_friction},
+                       {"exact_between_steps", c.exact_between_steps},
+                       {"engine_defaults", c.engine_defaults},
+                       {"in_default_suite", c.in_default_suite}});
+  }
+  return out;
+}
+
 std::string iso_date_utc() {
   const std::time_t t = std::chrono::system_clock::to_time_t(std::chrono::system_clock::now());
   std::tm tm{};
@@ -100,11 +116,9 @@ json provenance(const engines::Registry& registry, const std::vector<EngineChoic
     eng.push_back(json{{"name", info.name},
                        {"version", info.version},
                        {"precision", info.precision},
-                       {"variants", info.variants},
+                       {"variants", variants_json(info)},
                        {"limitations", info.limitations},
                        {"thread_safe", info.thread_safe},
-                       {"coulomb_friction", info.coulomb_friction},
-                       {"exact_between_steps", info.exact_between_steps},
                        {"plugin", path}});
   }
   return json{

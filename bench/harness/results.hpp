@@ -18,7 +18,7 @@
 namespace whirlbench::harness {
 
 inline constexpr const char* kSchemaName = "whirlbench-results";
-inline constexpr int kSchemaVersion = 1;
+inline constexpr int kSchemaVersion = 2;  // 2: engine capabilities per variant
 
 // The units of every quantity that is not dimensionless, by field name.
 json units_table();

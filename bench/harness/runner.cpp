@@ -307,12 +307,12 @@ std::vector<EngineChoice> resolve_engines(const engines::Registry& registry,
   };
   if (specs.empty() || (specs.size() == 1 && specs[0] == "all")) {
     // Every engine found with its default variant, then the variants it declares for the default
-    // suite (EngineInfo::suite_variants).
+    // suite (Capabilities::in_default_suite).
     for (const auto& n : names) {
       const EngineChoice def = resolve_variant(registry, {n, ""});
       out.push_back(def);
-      for (const auto& v : registry.info(n).suite_variants) {
-        if (v != def.variant) out.push_back({n, v});
+      for (const auto& v : registry.info(n).variants) {
+        if (v.capabilities.in_default_suite && v.name != def.variant) out.push_back({n, v.name});
       }
     }
     return out;
@@ -326,7 +326,7 @@ std::vector<EngineChoice> resolve_engines(const engines::Registry& registry,
       continue;
     }
     const std::string variant = s.substr(colon + 1);
-    const auto variants = registry.info(name).variants;
+    const auto variants = registry.info(name).variant_names();
     if (variant == "*") {
       if (variants.empty()) out.push_back({name, ""});
       for (const auto& v : variants) out.push_back({name, v});

@@ -118,8 +118,13 @@ EngineInfo BulletEngine::info() const {
   info.name = std::string(kEngineName);
   info.version = bullet_version();
   info.precision = std::string(kPrecision);
-  info.variants = {std::string(kVariant), std::string(kShippedVariant)};
-  info.defaults_variants = {std::string(kShippedVariant)};
+  info.variants = {
+      {std::string(kVariant), "sequential impulse with the scene's matched Kelvin-Voigt contact",
+       Capabilities{}},
+      {std::string(kShippedVariant),
+       "Bullet's own contact defaults (ERP, CFM, split impulse, speculative contacts)",
+       Capabilities{.engine_defaults = true}},
+  };
   info.limitations = {
       "the spin is imposed: the disk has infinite rotational inertia and its angular velocity is "
       "reset to the scene's spin before every step",

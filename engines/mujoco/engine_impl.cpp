@@ -244,7 +244,18 @@ EngineInfo MujocoEngine::info() const {
   i.name = "mujoco";
   i.version = mujoco_version();
   i.precision = sizeof(mjtNum) == sizeof(double) ? "float64" : "float32";
-  i.variants = {"native", "compensated"};  // the first is the default
+  // Not Coulomb (both variants): MuJoCo 2.2's friction rows take the normal row's damping as
+  // their velocity reference (gradual sticking, a steady slip while rolling) and its soft
+  // elliptic cone pushes a sliding disk off the wall (engine_impl.hpp, "Friction"; the
+  // limitations below).
+  const Capabilities soft_friction{.coulomb_friction = false};
+  i.variants = {
+      {"native", "MuJoCo's own constraint dynamics with the scene's solref/solimp",
+       soft_friction},
+      {"compensated",
+       "adds J a0 to the normal reference acceleration so the bending load acts in full",
+       soft_friction},
+  };  // the first is the default
   i.limitations = {
       "no faceted bore: MuJoCo collides meshes as their convex hulls, so a hollow mesh of the "
       "bore would be a solid cylinder; only the exact analytic bore (a collider installed in "
@@ -267,10 +278,6 @@ EngineInfo MujocoEngine::info() const {
       "bending force explicit: evaluated from the state at the start of each step",
   };
   i.thread_safe = true;  // one mjModel/mjData per instance; the collider reads only its arguments
-  // Not Coulomb: MuJoCo 2.2's friction rows take the normal row's damping as their velocity
-  // reference (gradual sticking, a steady slip while rolling) and its soft elliptic cone pushes
-  // a sliding disk off the wall (engine_impl.hpp, "Friction"; the limitations above).
-  i.coulomb_friction = false;
   return i;
 }
 

@@ -112,8 +112,12 @@ EngineInfo OdeEngine::info() const {
   i.name = "ode";
   i.version = ode_version();
   i.precision = ode_is_double_precision() ? "float64" : "float32";
-  i.variants = {"step", "quickstep"};
-  i.suite_variants = {"quickstep"};  // the iterative solver most ODE users step with
+  i.variants = {
+      {"step", "dWorldStep: the direct (Dantzig LCP) solver", Capabilities{}},
+      // the iterative solver most ODE users step with: in the default suite too
+      {"quickstep", "dWorldQuickStep: projected Gauss-Seidel with solver_iterations sweeps",
+       Capabilities{.in_default_suite = true}},
+  };
   i.limitations = {
       "not thread-safe: ODE keeps process-wide state (no thread-local collision caches in "
       "Debian's build, one global random generator); never step two instances at once",

@@ -25,14 +25,14 @@ EngineInfo ReferenceEngine::info() const {
   i.name = "reference";
   i.version = std::string("whirlbench ") + kVersion + "+" + kGitCommit;
   i.precision = "float64";
-  i.variants = {};
+  i.variants = {{"", "event-driven integration of eqs 1-5 to reference_rtol",
+                 Capabilities{.exact_between_steps = true}}};
   i.limitations = {
       "exact circular bore only: a faceted bore is refused",
       "no constraint solver: the contact mapping (textbook/matched) does not apply; the "
       "Kelvin-Voigt wall is integrated exactly",
       "solver_iterations do not apply (adaptive Runge-Kutta to reference_rtol)"};
   i.thread_safe = true;
-  i.exact_between_steps = true;
   return i;
 }
 

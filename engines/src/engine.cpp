@@ -1,6 +1,7 @@
 #include "whirlbench/engines/engine.hpp"
 
 #include <cmath>
+#include <stdexcept>
 
 #include "whirlbench/core/errors.hpp"
 
@@ -36,6 +37,40 @@ BoreKind parse_bore_kind(const std::string& s) {
   if (s == "exact") return BoreKind::exact;
   if (s == "faceted") return BoreKind::faceted;
   throw InvalidParameter("bore", s, "exact | faceted");
+}
+
+std::string to_string(ContactLaw law) {
+  switch (law) {
+    case ContactLaw::compliant:
+      return "compliant";
+    case ContactLaw::rigid:
+      return "rigid";
+  }
+  return "unknown";
+}
+
+const VariantInfo& EngineInfo::variant(const std::string& variant_name) const {
+  if (variants.empty()) throw std::logic_error("engine '" + name + "' declares no variant");
+  if (variant_name.empty()) return variants.front();
+  for (const VariantInfo& v : variants) {
+    if (!v.name.empty() && v.name == variant_name) return v;
+  }
+  std::string accepted;
+  for (const std::string& n : variant_names()) accepted += (accepted.empty() ? "" : " | ") + n;
+  throw InvalidParameter("variant", variant_name,
+                         accepted.empty() ? name + " has no variants" : accepted);
+}
+
+std::vector<std::string> EngineInfo::variant_names() const {
+  std::vector<std::string> names;
+  for (const VariantInfo& v : variants) {
+    if (!v.name.empty()) names.push_back(v.name);
+  }
+  return names;
+}
+
+Recipe Engine::recipe(const RecipeRequest&) const {
+  throw UnsupportedFeature(info().name + " provides no contact recipe");
 }
 
 double EngineSettings::resolved_time_step(const Scene& scene) const {

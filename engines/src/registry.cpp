@@ -176,6 +176,9 @@ void Registry::Impl::load(const fs::path& file) {
     rec.error =
         "descriptor name '" + rec.name + "' differs from info().name '" + rec.info.name + "'";
   }
+  if (rec.error.empty() && rec.info.variants.empty()) {
+    rec.error = "info() declares no variant (EngineInfo::variants needs at least one)";
+  }
   if (rec.error.empty()) {
     const auto found = engines.find(rec.name);
     if (found != engines.end()) {

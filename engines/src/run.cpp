@@ -58,7 +58,8 @@ RunSummary run_engine(Engine& engine, const Scene& scene, const EngineSettings& 
   // Health gates what the engine declares it models (observer.hpp): a declared non-Coulomb
   // friction is measured, not failed.
   ObserverOptions observer_options = options.observer;
-  observer_options.coulomb_friction = out.info.coulomb_friction;
+  observer_options.coulomb_friction =
+      out.info.capabilities(settings.variant).coulomb_friction;
   Observer observer(scene, observer_options);
   // hold <= 0: rolling never decides the outcome.
   const double hold = options.hold > 0.0 ? options.hold : std::numeric_limits<double>::infinity();

@@ -37,11 +37,21 @@ py::dict info_dict(const EngineInfo& i) {
   d["name"] = i.name;
   d["version"] = i.version;
   d["precision"] = i.precision;
-  d["variants"] = i.variants;
+  py::list variants;
+  for (const VariantInfo& v : i.variants) {
+    py::dict vd;
+    vd["name"] = v.name;
+    vd["description"] = v.description;
+    vd["contact_law"] = to_string(v.capabilities.contact_law);
+    vd["coulomb_friction"] = v.capabilities.coulomb_friction;
+    vd["exact_between_steps"] = v.capabilities.exact_between_steps;
+    vd["engine_defaults"] = v.capabilities.engine_defaults;
+    vd["in_default_suite"] = v.capabilities.in_default_suite;
+    variants.append(vd);
+  }
+  d["variants"] = variants;
   d["limitations"] = i.limitations;
   d["thread_safe"] = i.thread_safe;
-  d["exact_between_steps"] = i.exact_between_steps;
-  d["coulomb_friction"] = i.coulomb_friction;
   return d;
 }
 

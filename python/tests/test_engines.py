@@ -18,7 +18,7 @@ def test_engines_are_the_cli_engines(cli):
     assert names == cli_engine_names(cli)
     assert "reference" in names
     ref = next(p for p in wb.engines() if p["name"] == "reference")
-    assert ref["info"]["exact_between_steps"] is True
+    assert ref["info"]["variants"][0]["exact_between_steps"] is True
 
 
 def test_run_engine_observes_contacts_and_outcome():

@@ -25,8 +25,9 @@ def engines(*, all_plugins=False, rescan=False):
     tree; see engines/registry.hpp).
 
     Returns a list of dicts: name, path, loaded, error (why it failed to load), info (version,
-    precision, variants, limitations, thread_safe, exact_between_steps, coulomb_friction; None
-    when not loaded). all_plugins=False lists the loaded engines only.
+    precision, limitations, thread_safe, and variants: a list of dicts, the first the default, each
+    with name, description, contact_law, coulomb_friction, exact_between_steps, engine_defaults,
+    in_default_suite; None when not loaded). all_plugins=False lists the loaded engines only.
     """
     _require_engines()
     found = _core._plugins(rescan)

@@ -128,7 +128,7 @@ TEST_F(Results, SchemaCheckerRejectsViolations) {
   d["cases"][0]["id"] = "not-a-hash";
   EXPECT_NE(first_error(d).find("/cases/0/id"), std::string::npos);
   d = doc_;
-  d["schema_version"] = 2;
+  d["schema_version"] = 1;  // a document written before capabilities were per variant
   EXPECT_NE(first_error(d).find("/schema_version"), std::string::npos);
   // A keyword the checker does not implement is refused, never skipped.
   json bad = s;

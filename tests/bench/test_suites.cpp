@@ -326,13 +326,11 @@ TEST(Suites, TheDefaultEnginesAddEachEnginesSuiteVariants) {
   std::vector<std::string> expected;
   for (const auto& n : reg.engine_names()) {
     const auto info = reg.info(n);
-    expected.push_back(info.variants.empty() ? n : n + ":" + info.variants.front());
-    for (const auto& v : info.suite_variants) {
-      SCOPED_TRACE(n + ":" + v);
-      // A suite variant is one of the engine's variants and not its default.
-      EXPECT_NE(std::find(info.variants.begin(), info.variants.end(), v), info.variants.end());
-      EXPECT_NE(v, info.variants.front());
-      expected.push_back(n + ":" + v);
+    expected.push_back(info.variant().name.empty() ? n : n + ":" + info.variant().name);
+    for (std::size_t k = 1; k < info.variants.size(); ++k) {  // the default always runs
+      const auto& v = info.variants[k];
+      SCOPED_TRACE(n + ":" + v.name);
+      if (v.capabilities.in_default_suite) expected.push_back(n + ":" + v.name);
     }
   }
   EXPECT_EQ(labels(resolve_engines(reg, {})), expected);
@@ -342,7 +340,8 @@ TEST(Suites, TheDefaultEnginesAddEachEnginesSuiteVariants) {
     GTEST_SKIP() << "no ode plugin in this build";
   }
   const auto ode = reg.info("ode");
-  EXPECT_EQ(ode.suite_variants, std::vector<std::string>{"quickstep"});
+  EXPECT_TRUE(ode.capabilities("quickstep").in_default_suite);
+  EXPECT_FALSE(ode.capabilities("step").in_default_suite);
   const auto def = labels(resolve_engines(reg, {}));
   EXPECT_EQ(std::count(def.begin(), def.end(), "ode:step"), 1);
   EXPECT_EQ(std::count(def.begin(), def.end(), "ode:quickstep"), 1);

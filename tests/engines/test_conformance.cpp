@@ -327,7 +327,7 @@ class Conformance : public ::testing::TestWithParam<std::string> {
  protected:
   EnginePtr make() const { return registry().create(GetParam()); }
   EngineInfo info() const { return registry().info(GetParam()); }
-  bool exact() const { return info().exact_between_steps; }
+  bool exact() const { return info().capabilities().exact_between_steps; }
   // The variant for the contact-mapping checks: one named "compensated" when the engine has it
   // (MuJoCo's native step weights the external load along the contact normal by 1 - d, a declared
   // limitation that shifts restitution by up to 0.5 % at eta = 0.4 and, at eta = 0.01, outweighs
@@ -335,7 +335,7 @@ class Conformance : public ::testing::TestWithParam<std::string> {
   // the mapping alone is measured), else the default. The default is measured against the
   // reference in EveryVariantMatchesTheReferenceAndRepeats and by the bench.
   std::string mapping_variant() const {
-    for (const auto& v : info().variants) {
+    for (const auto& v : info().variant_names()) {
       if (v == "compensated") return v;
     }
     return "";
@@ -386,7 +386,7 @@ class Conformance : public ::testing::TestWithParam<std::string> {
   // asserted. Returns true when the caller should assert.
   bool coulomb_check(const std::string& key, const std::string& what, double measured,
                      const std::string& bound) {
-    if (info().coulomb_friction) return true;
+    if (info().capabilities().coulomb_friction) return true;
     const std::string note = "measured " + what + " " + fmt(measured, 3) + " against " + bound +
                              ": not asserted, " + GetParam() + " declares non-Coulomb friction";
     RecordProperty("not_asserted." + key, note);
@@ -848,17 +848,16 @@ TEST_P(Conformance, FacetedBoreRunsAndItsDeviationIsStated) {
 
 TEST_P(Conformance, EveryVariantMatchesTheReferenceAndRepeats) {
   const EngineInfo i = info();
-  if (i.variants.empty()) GTEST_SKIP() << GetParam() << " has no variants";
+  if (i.variant_names().empty()) GTEST_SKIP() << GetParam() << " has no named variants";
   auto e = make();
   const Scene scene = default_si_scene(base_parameters());
-  for (const std::string& v : i.variants) {
+  for (const std::string& v : i.variant_names()) {
     SCOPED_TRACE("variant " + v);
     EngineSettings st = settings_at(scene, 1.0 / 50.0);
     st.variant = v;
     const RestitutionCase c = restitution(*e, scene, st, 0.5, 0.0);
     report("restitution_error_vs_reference.eta=0.1.h=T/50.matched.variant=" + v, c.error);
-    const bool engine_defaults = std::find(i.defaults_variants.begin(), i.defaults_variants.end(),
-                                           v) != i.defaults_variants.end();
+    const bool engine_defaults = i.capabilities(v).engine_defaults;
     if (!engine_defaults) {  // a defaults variant is measured by the bench, not held to this
       gate("restitution_error_vs_reference.eta=0.1.h=T/50.matched.variant=" + v, c.error);
       EXPECT_TRUE(c.health.ok()) << c.health.reason;

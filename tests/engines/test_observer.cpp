@@ -463,6 +463,7 @@ class FaultyEngine final : public Engine {
     i.name = "faulty";
     i.version = "0";
     i.precision = "float64";
+    i.variants = {{"", "a stand-in", Capabilities{}}};
     return i;
   }
   void reset(const Scene& s, const EngineSettings& st) override {

@@ -240,7 +240,7 @@ class ReplayEngine final : public Engine {
     i.name = "replay";
     i.version = "0";
     i.precision = "float64";
-    i.coulomb_friction = coulomb_;
+    i.variants = {{"", "replays a sample stream", Capabilities{.coulomb_friction = coulomb_}}};
     return i;
   }
   void reset(const Scene&, const EngineSettings&) override { n_ = 0; }
@@ -335,7 +335,7 @@ TEST_P(ObserverHealthRegression, HardImpactExitsStayHealthyAndMatchTheReference)
               << "); friction power ratio max " << run.deviations.friction_power_ratio_max
               << ", slip in cone max " << run.deviations.slip_in_cone_max << ", normal-force error "
               << run.deviations.normal_force_error() << "\n";
-    if (!info.coulomb_friction) continue;  // its friction is its own: outcome measured only
+    if (!info.capabilities().coulomb_friction) continue;  // its friction is its own: outcome measured only
     EXPECT_EQ(run.outcome, ref.outcome);
     EXPECT_EQ(run.contacts.size(), ref.contacts.size());
     // A Coulomb engine never pushes along the slip (the measured ratio is <= 0 up to the

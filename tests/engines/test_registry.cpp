@@ -61,7 +61,9 @@ TEST(Registry, FindsAnExternalPluginThroughTheEnvironment) {
   EXPECT_TRUE(rec->loaded) << rec->error;
   EXPECT_EQ(fs::path(rec->path).parent_path(), fs::path(kFakeDir));
   EXPECT_EQ(r.info("fake").version, "fake 1.0");
-  EXPECT_EQ(r.info("fake").variants, std::vector<std::string>{"plain"});
+  EXPECT_EQ(r.info("fake").variant_names(), std::vector<std::string>{"plain"});
+  EXPECT_EQ(r.info("fake").variant().name, "plain");  // "" selects the first
+  EXPECT_THROW(r.info("fake").variant("bogus"), whirlbench::InvalidParameter);
 
   // Use it across the boundary: reset, step, observe.
   EnginePtr e = r.create("fake");
@@ -178,8 +180,10 @@ TEST(Registry, BuildTreePluginsLoadWithTheReferenceFirst) {
   EXPECT_EQ(r.engine_names().front(), "reference");
   const EngineInfo ref = r.info("reference");
   EXPECT_TRUE(ref.thread_safe);
-  EXPECT_TRUE(ref.exact_between_steps);
-  EXPECT_TRUE(ref.variants.empty());
+  EXPECT_TRUE(ref.capabilities().exact_between_steps);
+  EXPECT_EQ(ref.capabilities().contact_law, ContactLaw::compliant);
+  EXPECT_TRUE(ref.variant_names().empty());
+  ASSERT_EQ(ref.variants.size(), 1u);  // one unnamed variant
 }
 
 // The dynamic symbols a module defines, from `nm -D --defined-only` (binutils, present wherever

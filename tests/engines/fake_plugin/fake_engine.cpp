@@ -30,7 +30,7 @@ class FakeEngine final : public Engine {
     i.name = FAKE_ENGINE_NAME;
     i.version = "fake 1.0";
     i.precision = "float64";
-    i.variants = {"plain"};
+    i.variants = {{"plain", "the only one", Capabilities{}}};
     i.limitations = {"no wall: free flight only"};
     return i;
   }

@@ -62,29 +62,92 @@ struct Sample {
   double slip_velocity = 0.0;           // rho theta_dot - r |omega| at the disk surface (m/s)
 };
 
+// How an engine's contact law relates to the paper's Kelvin-Voigt wall, which decides the
+// reference it is scored against.
+enum class ContactLaw {
+  compliant,  // a finite stiffness K and damping c (or their constraint form): scored against the
+              // finite-kappa event-driven integrator (core/full_model.hpp)
+  rigid,      // impulsive contact handed the restitution X(eta) and mu: scored against the rigid
+              // closed forms (eq 7, eqs 8-10, the impact map of Section 3, eq 20)
+};
+
+std::string to_string(ContactLaw law);
+
+// What one variant of an engine does. Experiments, the observer and the tests decide by these,
+// never by an engine's or a variant's name.
+struct Capabilities {
+  ContactLaw contact_law = ContactLaw::compliant;
+  // true: the engine integrates exactly between samples (the event-driven reference), so h only
+  // sets the sampling; step-size effects (mapping errors, a step too large) do not exist for it.
+  bool exact_between_steps = false;
+  // friction obeys Coulomb's law exactly: true sticking inside the cone, sliding at mu N.
+  bool coulomb_friction = true;
+  // The variant keeps the engine's own contact defaults instead of the scene's matched
+  // Kelvin-Voigt contact (e.g. Bullet's "shipped"): measured beside the others, not expected to
+  // match the reference.
+  bool engine_defaults = false;
+  // The default suite runs this variant besides the engine's default one, for variants engine
+  // users run as often as the default (ODE's "quickstep"). An explicit --engines list is not
+  // extended by it. Ignored on the default variant (which always runs).
+  bool in_default_suite = false;
+};
+
+// One variant of an engine: a name accepted as EngineSettings::variant and what it does.
+struct VariantInfo {
+  std::string name;         // "" only for an engine without named variants (the reference)
+  std::string description;  // one line, for `whirlbench engines` and the report
+  Capabilities capabilities;
+};
+
 struct EngineInfo {
   std::string name;                      // "reference", "bullet", "ode", ...
   std::string version;                   // the engine library's version
   std::string precision;                 // "float64", "float32"
-  std::vector<std::string> variants;     // accepted EngineSettings::variant values; the first is
-                                         // the default (what "" selects)
   std::vector<std::string> limitations;  // what it cannot do (faceted bore, ...), in words
   // false: never step two instances of this engine at once in one process (ODE's Debian build
   // has no thread-local collision caches); callers serialise its runs.
   bool thread_safe = true;
-  // true: the engine integrates exactly between samples (the event-driven reference), so h only
-  // sets the sampling; step-size effects (mapping errors, a step too large) do not exist for it.
-  bool exact_between_steps = false;
-  bool coulomb_friction = true;  // friction obeys Coulomb's law exactly: true sticking inside the
-                                 // cone, sliding at mu N
-  // Variants that keep the engine's own contact defaults instead of the scene's matched
-  // Kelvin-Voigt contact (e.g. Bullet's "shipped"): measured beside the others, not expected to
-  // match the reference. A subset of variants.
-  std::vector<std::string> defaults_variants;
-  // Variants the default suite runs besides the default (the first of variants), for variants
-  // engine users run as often as the default (ODE's "quickstep"). A subset of variants; an explicit
-  // --engines list is not extended by them.
-  std::vector<std::string> suite_variants;
+  // At least one; the first is the default (what EngineSettings::variant "" selects). An engine
+  // without named variants has exactly one, named "".
+  std::vector<VariantInfo> variants;
+
+  // The variant a setting selects: "" the first, otherwise the one of that name. Throws
+  // InvalidParameter("variant", name, <the accepted names>) for any other.
+  const VariantInfo& variant(const std::string& name = "") const;
+  // The named variants' names, in order (empty for an engine without named variants).
+  std::vector<std::string> variant_names() const;
+  // The capabilities of the variant a setting selects (variant(name).capabilities).
+  const Capabilities& capabilities(const std::string& variant_name = "") const {
+    return variant(variant_name).capabilities;
+  }
+};
+
+// A contact recipe (`whirlbench recipe`): the engine's native parameters that make its contact a
+// Kelvin-Voigt wall of stiffness K and damping ratio eta for a contact of effective mass M_eff
+// stepped at h. Any scene, not only the disk in the bore.
+struct RecipeRequest {
+  double stiffness = 0.0;       // K (N/m), > 0
+  double damping_ratio = 0.0;   // eta = c / (2 sqrt(K M_eff)) (-), [0, 1)
+  double effective_mass = 0.0;  // M_eff (kg), > 0: 1/M_eff = 1/m1 + 1/m2 along the normal
+  double time_step = 0.0;       // h (s), > 0
+  ContactMapping mapping = ContactMapping::matched;
+  double friction = 0.0;  // mu (-), >= 0
+  std::string variant;    // the engine's variant ("" = its default)
+};
+
+struct RecipeParameter {
+  std::string name;  // the engine's own name for it, e.g. "soft_erp"
+  double value = 0.0;
+  std::string unit;   // SI unit, or "-" for a dimensionless one
+  std::string where;  // where it goes in the engine's own API (field, function, XML attribute)
+};
+
+struct Recipe {
+  std::string engine;
+  std::string variant;
+  ContactMapping mapping = ContactMapping::matched;
+  std::vector<RecipeParameter> parameters;
+  std::vector<std::string> notes;  // what else to set or disable, in words
 };
 
 class Engine {
@@ -100,6 +163,10 @@ class Engine {
   virtual Sample observe() const = 0;
   // Every setting actually used, for provenance (name -> value as text).
   virtual std::map<std::string, std::string> settings_used() const = 0;
+  // The native parameters for a Kelvin-Voigt contact (RecipeRequest). Throws InvalidParameter for
+  // a request the engine cannot meet (naming the parameter and its usable range) and
+  // UnsupportedFeature where the engine has no such recipe. The default: UnsupportedFeature.
+  virtual Recipe recipe(const RecipeRequest& request) const;
 };
 
 class UnsupportedFeature : public std::runtime_error {

@@ -16,7 +16,8 @@
 namespace whirlbench::engines {
 
 // Bump whenever Engine, EngineSettings, Sample, EngineInfo or Scene change layout.
-inline constexpr int kPluginAbiVersion = 5;
+// 6: capabilities per variant (VariantInfo), ContactLaw, Engine::recipe.
+inline constexpr int kPluginAbiVersion = 6;
 
 struct PluginDescriptor {
   int abi_version;
