@@ -85,17 +85,38 @@ std::string series_colour(int i) {
   return std::string("rgb '") + palette[((i % n) + n) % n] + "'";
 }
 
+namespace {
+
+// engine_colour's fixed table: distinct colours, none black or grey but the reference engine's.
+const std::vector<std::pair<std::string, std::string>>& fixed_engine_colours() {
+  static const std::vector<std::pair<std::string, std::string>> t = {
+      {"reference", "#7f7f7f"}, {"bullet", "#1f77b4"},  {"bullet-float32", "#17becf"},
+      {"ode", "#ff7f0e"},       {"mujoco", "#2ca02c"},  {"dart", "#d62728"},
+      {"simbody", "#9467bd"},   {"siconos", "#8c564b"}, {"box2d", "#e377c2"},
+      {"chrono", "#bcbd22"},    {"physx", "#000080"},   {"drake", "#808000"}};
+  return t;
+}
+
+}  // namespace
+
+const std::vector<std::string>& engines_with_fixed_colours() {
+  static const std::vector<std::string> names = [] {
+    std::vector<std::string> n;
+    for (const auto& [name, colour] : fixed_engine_colours()) n.push_back(name);
+    return n;
+  }();
+  return names;
+}
+
 std::string engine_colour(const std::string& label) {
   const std::string name = label.substr(0, label.find_first_of(": "));
-  static const std::map<std::string, std::string> fixed = {{"reference", "#7f7f7f"},
-                                                           {"bullet", "#1f77b4"},
-                                                           {"bullet-float32", "#17becf"},
-                                                           {"ode", "#ff7f0e"},
-                                                           {"mujoco", "#2ca02c"}};
-  const auto it = fixed.find(name);
-  if (it != fixed.end()) return "rgb '" + it->second + "'";
-  static const char* rest[] = {"#d62728", "#9467bd", "#8c564b", "#e377c2", "#bcbd22", "#000080"};
-  std::uint64_t h = 1469598103934665603ull;  // FNV-1a of the name: stable across runs
+  for (const auto& [known, colour] : fixed_engine_colours()) {
+    if (known == name) return "rgb '" + colour + "'";
+  }
+  // Any other engine: a stable hash of its name into colours the table does not use.
+  static const char* rest[] = {"#800000", "#4363d8", "#f032e6", "#469990",
+                               "#9a6324", "#911eb4", "#008080", "#e6194b"};
+  std::uint64_t h = 1469598103934665603ull;  // FNV-1a of the name: the same in every run
   for (unsigned char c : name) h = (h ^ c) * 1099511628211ull;
   return std::string("rgb '") + rest[h % (sizeof rest / sizeof rest[0])] + "'";
 }
@@ -130,13 +151,27 @@ int finite_points(const std::string& rows, int x, int y) {
 
 }  // namespace
 
-std::pair<std::string, json> structured_plot_script(const Plot& p) {
-  std::map<std::string, const std::string*> blocks;
-  for (const auto& [name, rows] : p.data) blocks[name] = &rows;
+std::string sweep_of(const json& record, const std::vector<std::string>& swept) {
+  const json& c = record.at("case");
+  json settings = c.at("settings");
+  settings.erase("time_step");
+  json params = c.at("params");
+  for (const auto& k : swept) params.erase(k);
+  return canonical(json{{"engine", c.at("engine")},
+                        {"variant", c.at("variant")},
+                        {"settings", settings},
+                        {"params", params}});
+}
+
+namespace {
+
+// The plot command of one panel's series and their description: {series, dropped}.
+std::pair<std::string, json> series_commands(
+    const std::map<std::string, const std::string*>& blocks,
+    const std::vector<PlotSeries>& series) {
   std::string cmd;
-  json desc = json{{"name", p.name}, {"xlabel", p.xlabel}, {"ylabel", p.ylabel}};
   json drawn = json::array(), dropped = json::array();
-  for (const auto& s : p.series) {
+  for (const auto& s : series) {
     const auto it = blocks.find(s.block);
     const int n = it == blocks.end() ? 0 : finite_points(*it->second, s.x, s.y);
     const std::string colour = s.engine.empty() ? s.colour : engine_colour(s.engine);
@@ -147,21 +182,63 @@ std::pair<std::string, json> structured_plot_script(const Plot& p) {
       continue;
     }
     drawn.push_back(d);
-    cmd += std::string(cmd.empty() ? "plot " : ", ") + "$" + s.block + " u " + std::to_string(s.x) +
-           ":" + std::to_string(s.y) + " w " + s.style +
-           (colour.empty() ? std::string() : " lc " + colour) +
+    std::string cols = std::to_string(s.x) + ":" + std::to_string(s.y);
+    for (int c : s.more_columns) {
+      cols += ':';
+      cols += std::to_string(c);
+    }
+    cmd += std::string(cmd.empty() ? "plot " : ", ") + "$" + s.block + " u " + cols + " w " +
+           s.style + (colour.empty() ? std::string() : " lc " + colour) +
            (s.title.empty() ? std::string(" notitle") : " t " + gp_quote(s.title));
   }
-  desc["series"] = drawn;
-  desc["dropped"] = dropped;
-  std::string script = "set xlabel " + gp_quote(p.xlabel) + "\nset ylabel " + gp_quote(p.ylabel) +
-                       "\nset grid\nset key outside right top font ',9'\n"
-                       // Ranges fitted to the data, with a small margin inside the frame.
-                       "set autoscale fix\nset offsets graph 0.02, graph 0.02, graph 0.04, "
-                       "graph 0.04\n" +
-                       p.script + "\n" + (cmd.empty() ? std::string("plot NaN notitle") : cmd) +
-                       "\n";
-  return {script, desc};
+  return {cmd.empty() ? std::string("plot NaN notitle") : cmd,
+          json{{"series", drawn}, {"dropped", dropped}}};
+}
+
+// Labels, grid, the legend outside the data and ranges fitted to the data (a small margin
+// inside the frame).
+std::string axes_settings(const std::string& xlabel, const std::string& ylabel,
+                          const std::string& key) {
+  return "set xlabel " + gp_quote(xlabel) + "\nset ylabel " + gp_quote(ylabel) +
+         "\nset grid\nset key " + key +
+         " font ',9'\n"
+         "set autoscale fix\nset offsets graph 0.02, graph 0.02, graph 0.04, graph 0.04\n";
+}
+
+}  // namespace
+
+std::pair<std::string, json> structured_plot_script(const Plot& p) {
+  std::map<std::string, const std::string*> blocks;
+  for (const auto& [name, rows] : p.data) blocks[name] = &rows;
+  json desc = json{{"name", p.name}, {"key", p.key}};
+  if (p.panels.empty()) {
+    const auto [cmd, d] = series_commands(blocks, p.series);
+    desc["xlabel"] = p.xlabel;
+    desc["ylabel"] = p.ylabel;
+    desc["series"] = d.at("series");
+    desc["dropped"] = d.at("dropped");
+    return {axes_settings(p.xlabel, p.ylabel, p.key) + p.script + "\n" + cmd + "\n", desc};
+  }
+  const int cols = std::max(1, p.columns);
+  const int rows = (static_cast<int>(p.panels.size()) + cols - 1) / cols;
+  std::string script =
+      "set multiplot layout " + std::to_string(rows) + "," + std::to_string(cols) + "\n";
+  json panels = json::array();
+  for (std::size_t i = 0; i < p.panels.size(); ++i) {
+    const PlotPanel& q = p.panels[i];
+    const auto [cmd, d] = series_commands(blocks, q.series);
+    // Nothing of one panel's settings carries into the next (reset keeps terminal and output).
+    if (i) script += "reset\n";
+    script += axes_settings(q.xlabel, q.ylabel, p.key) + "set title " + gp_quote(q.title) + "\n" +
+              p.script + "\n" + q.script + "\n" + cmd + "\n";
+    panels.push_back(json{{"title", q.title},
+                          {"xlabel", q.xlabel},
+                          {"ylabel", q.ylabel},
+                          {"series", d.at("series")},
+                          {"dropped", d.at("dropped")}});
+  }
+  desc["panels"] = panels;
+  return {script + "unset multiplot\n", desc};
 }
 
 namespace {
@@ -336,7 +413,7 @@ class HtmlBuilder final : public ReportBuilder {
       script +=
           "$" + name + " << EOD\n" + (rows.empty() ? std::string("NaN NaN\n") : rows) + "EOD\n";
     }
-    if (p.series.empty()) {
+    if (p.series.empty() && p.panels.empty()) {
       script += p.script + "\nunset output\n";
     } else {
       const auto [body, desc] = structured_plot_script(p);

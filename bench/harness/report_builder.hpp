@@ -21,6 +21,17 @@ struct PlotSeries {
   std::string style;   // gnuplot "with" clause without colour or title: "lp pt 7 dt 1", "l lw 2"
   // The sweeps its points come from (e.g. "reference exact h=T/50"): a line must join one only.
   std::vector<std::string> sweeps;
+  // Further columns after x:y, e.g. {3, 4} for yerrorbars' low and high (1-based).
+  std::vector<int> more_columns = {};
+};
+
+// One panel of a multi-panel structured figure (Plot::panels): its own title, axis labels (with
+// units), settings (after the figure's `script`) and series.
+struct PlotPanel {
+  std::string title;
+  std::string xlabel, ylabel;
+  std::string script;
+  std::vector<PlotSeries> series;
 };
 
 struct Plot {
@@ -36,6 +47,12 @@ struct Plot {
   int width = 760, height = 460;                          // pixels
   std::string xlabel, ylabel;                             // with units: "v^- (r |omega|)"
   std::vector<PlotSeries> series;
+  // A multi-panel structured figure (series empty): `columns` panels a row, each drawn as a
+  // structured figure of its own; the figure's `script` applies to every panel.
+  std::vector<PlotPanel> panels;
+  int columns = 2;
+  // Where the legend goes, outside the data: a gnuplot key position beginning with "outside".
+  std::string key = "outside right top";
 };
 
 class ReportBuilder {
@@ -57,16 +74,26 @@ std::string gp_quote(const std::string& s);
 std::string html_escape(const std::string& s);
 // A distinct colour for the i-th series (a fixed palette of 12, then repeating), as "rgb '#...'".
 std::string series_colour(int i);
-// The colour of an engine in every figure, from its name (the label's part before ':' or ' '):
-// a fixed table for the known engines, a stable hash into the rest of the palette for others;
-// black and greys are kept for the yardsticks. As "rgb '#...'".
+// The colour of an engine in every figure, from its name alone (the label's part before ':' or
+// ' '), never from its position in a run: a fixed table of distinct colours for the engines
+// whirlbench knows (reference, bullet, bullet-float32, ode, mujoco, dart, simbody, siconos, box2d,
+// chrono, physx, drake), and for any other name a stable hash (FNV-1a) into a second set of
+// colours. Black and greys are kept for the yardsticks. As "rgb '#...'".
 std::string engine_colour(const std::string& engine_label);
+// The engines engine_colour's fixed table names, in its order.
+const std::vector<std::string>& engines_with_fixed_colours();
 // gnuplot point type of a mapping/bore setting (matched/exact filled circle, textbook/exact
 // filled triangle, matched/faceted filled square, textbook/faceted filled diamond).
 int setting_point_type(const std::string& mapping, const std::string& bore);
-// The gnuplot commands of a structured figure (Plot::series set) after its terminal and output,
-// and its description for plots/<name>.json: {name, xlabel, ylabel, series: [{title, engine,
-// colour, points, sweeps, style}], dropped: [the series without finite points, not drawn]}.
+// The sweep a record's point belongs to when the params named in `swept` vary along a series:
+// the canonical text of its engine, variant, settings (but the time step, which follows h) and
+// every other param. Two records of one series must give the same text (PlotSeries::sweeps).
+std::string sweep_of(const json& record, const std::vector<std::string>& swept);
+// The gnuplot commands of a structured figure (Plot::series or Plot::panels set) after its
+// terminal and output, and its description for plots/<name>.json: {name, key, xlabel, ylabel,
+// series: [{title, engine, colour, points, sweeps, style}], dropped: [the series without finite
+// points, not drawn]}; for a multi-panel figure {name, key, panels: [{title, xlabel, ylabel,
+// series, dropped}]}.
 std::pair<std::string, json> structured_plot_script(const Plot& p);
 
 }  // namespace whirlbench::harness

@@ -1,14 +1,18 @@
 // Purpose: the figures compare engines honestly, checked on the data of the figures a real run
-// draws (plots/<name>.json, written beside each structured figure): one colour per engine in
-// every figure (and different engines in different colours), no legend entry without points,
-// units on every axis label, and no series whose points come from two sweeps (the sticking map
-// once joined the reference's two h sweeps with one line). Also the engine choice: a case of an
+// of every experiment draws (plots/<name>.json, written beside each structured figure): every
+// figure is structured, one colour per engine in every figure (and different engines in
+// different colours; ten and more engines by name), no legend entry without points, units on
+// every axis label, the legend outside the data and ranges fitted to it, no series whose points
+// come from two sweeps (the sticking map once joined the reference's two h sweeps with one
+// line), each engine's orbit over the reference integrator's from the same start (Fig 6) and its
+// Omega_bar(tau) over the closed form (Fig 7). Also the engine choice: a case of an
 // engine's default variant hashes the variant's name (MuJoCo's default is "native"), and the
 // sticking gate judges friction apart from restitution.
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
@@ -16,6 +20,7 @@
 #include <map>
 #include <set>
 #include <sstream>
+#include <vector>
 
 #include "harness/json_util.hpp"
 #include "harness/report_builder.hpp"
@@ -62,12 +67,12 @@ class Figures : public ::testing::Test {
     fs::remove_all(dir_);
     found_ = engines_found(dir_);
     std::string engines = "reference";
-    for (const char* e : {"ode", "bullet", "mujoco"}) {
-      if (found_.count(e)) engines += std::string(",") + e;
+    for (const char* e : {"ode", "ode:quickstep", "bullet", "mujoco"}) {
+      const std::string name(e);
+      if (found_.count(name.substr(0, name.find(':')))) engines += "," + name;
     }
-    // Two h sweeps and both mappings in the sticking map; the transients of every engine.
-    status_ = sh("WHIRLBENCH_ENGINE_PATH= " + exe() +
-                 " run sticking transients --quick --engines " + engines +
+    // Every experiment (quick grids); two h sweeps and both mappings in the sticking map.
+    status_ = sh("WHIRLBENCH_ENGINE_PATH= " + exe() + " run --quick --jobs 2 --engines " + engines +
                  " --set sticking.points=3 --set sticking.h_over_T=0.1,0.02 "
                  "--set sticking.mappings=textbook,matched --set transients.Omega_bar_0=2.0 "
                  "--out '" +
@@ -75,8 +80,15 @@ class Figures : public ::testing::Test {
     for (const auto& f : fs::directory_iterator(dir_ / "plots")) {
       if (f.path().extension() == ".json")
         figures_[f.path().stem().string()] = whirlbench::harness::read_json_file(f.path());
+      if (f.path().extension() == ".png") drawn_.insert(f.path().stem().string());
     }
   }
+  // The panels of a figure: itself when it has one.
+  static std::vector<json> panels(const json& fig) {
+    if (!fig.contains("panels")) return {fig};
+    return fig.at("panels").get<std::vector<json>>();
+  }
+  static std::set<std::string> drawn_;
   static fs::path dir_;
   static int status_;
   static std::set<std::string> found_;
@@ -86,64 +98,134 @@ fs::path Figures::dir_;
 int Figures::status_ = -1;
 std::set<std::string> Figures::found_;
 std::map<std::string, json> Figures::figures_;
+std::set<std::string> Figures::drawn_;
 
 }  // namespace
 
-TEST_F(Figures, TheRunDrewTheStructuredFigures) {
+TEST_F(Figures, EveryFigureIsStructured) {
   // Exit 1: some cases fail their tolerance (a finding), never 2 or 4.
   ASSERT_TRUE(status_ == 0 || status_ == 1 || status_ == 3) << slurp(dir_.string() + ".log");
-  for (const char* f : {"sticking_tangential_map", "transients_Omega_bar", "transients_error"}) {
+  for (const char* f :
+       {"restitution_vs_eta", "restitution_error_vs_h", "sticking_tangential_map", "onset_rolling",
+        "onset_rolling_absolute", "onset_sliding", "onset_sliding_absolute", "transients_Omega_bar",
+        "transients_error", "evolution_orbits_mu", "evolution_orbits_eta",
+        "evolution_orbits_omegaB_over_omega", "evolution_orbits_xi", "evolution_outcome_map",
+        "evolution_trends", "convergence_impact", "convergence_precession", "work_precision_impact",
+        "work_precision_precession"}) {
     EXPECT_TRUE(figures_.count(f)) << f;
   }
+  // Every figure drawn has its description: none is drawn from a hand-written plot command.
+  for (const auto& name : drawn_) EXPECT_TRUE(figures_.count(name)) << name << " is not structured";
 }
 
 TEST_F(Figures, OneColourPerEngineAcrossFigures) {
   std::map<std::string, std::string> colour_of;  // engine name -> colour
   std::map<std::string, std::string> engine_of;  // colour -> engine name
+  std::set<std::string> labels;                  // engine labels seen
   for (const auto& [name, fig] : figures_) {
-    for (const auto& s : fig.at("series")) {
-      const std::string label = s.at("engine").get<std::string>();
-      if (label.empty()) continue;  // a yardstick
-      const std::string engine = label.substr(0, label.find(':'));
-      const std::string colour = s.at("colour").get<std::string>();
-      const auto [it, fresh] = colour_of.emplace(engine, colour);
-      EXPECT_EQ(it->second, colour) << engine << " has two colours (figure " << name << ")";
-      const auto [jt, fresh2] = engine_of.emplace(colour, engine);
-      EXPECT_EQ(jt->second, engine) << "engines " << jt->second << " and " << engine
-                                    << " share a colour (figure " << name << ")";
+    for (const auto& panel : panels(fig)) {
+      for (const auto& s : panel.at("series")) {
+        const std::string label = s.at("engine").get<std::string>();
+        if (label.empty()) continue;  // a yardstick
+        labels.insert(label);
+        const std::string engine = label.substr(0, label.find(':'));
+        const std::string colour = s.at("colour").get<std::string>();
+        const auto [it, fresh] = colour_of.emplace(engine, colour);
+        EXPECT_EQ(it->second, colour) << engine << " has two colours (figure " << name << ")";
+        const auto [jt, fresh2] = engine_of.emplace(colour, engine);
+        EXPECT_EQ(jt->second, engine) << "engines " << jt->second << " and " << engine
+                                      << " share a colour (figure " << name << ")";
+      }
     }
   }
   EXPECT_GE(colour_of.size(), 1u);
+  // Two variants of one engine (ode:step, ode:quickstep) share its colour.
+  if (found_.count("ode")) {
+    EXPECT_TRUE(labels.count("ode:step") && labels.count("ode:quickstep"));
+  }
+}
+
+// Colours come from the engine's name, never from its position in a run: every engine with a
+// fixed colour (at least the ten whirlbench runs or will run) has its own, none of them black or
+// grey (the yardsticks') but the reference engine's, and a name outside the table gets the same
+// colour every time, whatever else is plotted.
+TEST(EngineColour, DistinctAndStableByName) {
+  using namespace whirlbench::harness;
+  const auto& names = engines_with_fixed_colours();
+  ASSERT_GE(names.size(), 10u);
+  for (const char* e : {"reference", "bullet", "bullet-float32", "ode", "mujoco", "dart", "simbody",
+                        "siconos", "box2d"}) {
+    EXPECT_NE(std::find(names.begin(), names.end(), e), names.end()) << e;
+  }
+  std::set<std::string> colours;
+  for (const auto& n : names) {
+    const std::string c = engine_colour(n);
+    EXPECT_TRUE(colours.insert(c).second) << n << " shares " << c;
+    EXPECT_EQ(engine_colour(n + ":some_variant"), c) << n;
+    EXPECT_EQ(engine_colour(n + " matched/exact"), c) << n;
+    if (n != "reference") {
+      for (const char* yard : {"rgb '#000000'", "rgb '#7f7f7f'", "rgb '#999999'"})
+        EXPECT_NE(c, yard) << n;
+    }
+  }
+  const std::string other = engine_colour("some-new-engine");
+  EXPECT_EQ(other, engine_colour("some-new-engine:variant"));
+  EXPECT_EQ(colours.count(other), 0u) << "a new engine takes a known engine's colour";
 }
 
 TEST_F(Figures, NoLegendEntryWithoutPoints) {
+  int dropped = 0;
   for (const auto& [name, fig] : figures_) {
-    for (const auto& s : fig.at("series")) {
-      EXPECT_GT(s.at("points").get<int>(), 0) << name << ": " << s.at("title");
-    }
-    for (const auto& s : fig.at("dropped")) {
-      EXPECT_EQ(s.at("points").get<int>(), 0) << name;
+    for (const auto& panel : panels(fig)) {
+      for (const auto& s : panel.at("series")) {
+        EXPECT_GT(s.at("points").get<int>(), 0) << name << ": " << s.at("title");
+      }
+      for (const auto& s : panel.at("dropped")) {
+        EXPECT_EQ(s.at("points").get<int>(), 0) << name;
+        ++dropped;
+      }
     }
   }
+  // The outcome map has a series per outcome in every panel, most of them empty: not drawn.
+  EXPECT_GT(dropped, 0);
 }
 
 TEST_F(Figures, EveryAxisLabelStatesItsUnit) {
   // "quantity (unit)": "1" for a dimensionless quantity.
   for (const auto& [name, fig] : figures_) {
-    for (const char* axis : {"xlabel", "ylabel"}) {
-      const std::string l = fig.at(axis).get<std::string>();
-      const auto open = l.rfind(" (");
-      EXPECT_TRUE(!l.empty() && l.back() == ')' && open != std::string::npos && open + 3 < l.size())
-          << name << " " << axis << ": '" << l << "'";
+    for (const auto& panel : panels(fig)) {
+      for (const char* axis : {"xlabel", "ylabel"}) {
+        const std::string l = panel.at(axis).get<std::string>();
+        const auto open = l.rfind(" (");
+        EXPECT_TRUE(!l.empty() && l.back() == ')' && open != std::string::npos &&
+                    open + 3 < l.size())
+            << name << " " << axis << ": '" << l << "'";
+      }
     }
+  }
+}
+
+TEST_F(Figures, LegendsOutsideTheDataAndRangesFittedToIt) {
+  for (const auto& [name, fig] : figures_) {
+    EXPECT_EQ(fig.at("key").get<std::string>().rfind("outside", 0), 0u) << name;
+    const std::string gp = slurp(dir_ / "plots" / (name + ".gp"));
+    std::size_t panels_n = panels(fig).size(), keys = 0, fits = 0;
+    for (std::size_t at = 0; (at = gp.find("\nset key outside", at)) != std::string::npos; ++at)
+      ++keys;
+    for (std::size_t at = 0; (at = gp.find("\nset autoscale fix", at)) != std::string::npos; ++at)
+      ++fits;
+    EXPECT_EQ(keys, panels_n) << name;
+    EXPECT_EQ(fits, panels_n) << name;
   }
 }
 
 TEST_F(Figures, NoSeriesSpansTwoSweeps) {
   for (const auto& [name, fig] : figures_) {
-    for (const auto& s : fig.at("series")) {
-      EXPECT_EQ(s.at("sweeps").size(), 1u)
-          << name << ": " << s.at("title") << " joins " << s.at("sweeps").dump();
+    for (const auto& panel : panels(fig)) {
+      for (const auto& s : panel.at("series")) {
+        EXPECT_EQ(s.at("sweeps").size(), 1u)
+            << name << ": " << s.at("title") << " joins " << s.at("sweeps").dump();
+      }
     }
   }
   // The sticking map has one series per (engine, mapping/bore, h): the reference's two h sweeps
@@ -152,6 +234,46 @@ TEST_F(Figures, NoSeriesSpansTwoSweeps) {
   int reference_sweeps = 0;
   for (const auto& s : st.at("series")) reference_sweeps += s.at("engine") == "reference";
   EXPECT_EQ(reference_sweeps, 2);
+}
+
+// Fig 6: in every orbit panel, each engine's orbit is drawn after (over) the reference
+// integrator's orbit from the same start; Fig 7: each engine's Omega_bar(tau) after the closed
+// form.
+TEST_F(Figures, EnginesOverTheirYardsticks) {
+  int orbit_panels = 0;
+  for (const auto& [name, fig] : figures_) {
+    if (name.rfind("evolution_orbits_", 0) != 0) continue;
+    for (const auto& panel : panels(fig)) {
+      int yard_at = -1, i = 0, engines = 0;
+      for (const auto& s : panel.at("series")) {
+        const std::string t = s.at("title").get<std::string>();
+        if (t.rfind("reference integrator", 0) == 0) {
+          EXPECT_EQ(yard_at, -1) << name << " " << panel.at("title") << ": two reference orbits";
+          yard_at = i;
+        }
+        if (!s.at("engine").get<std::string>().empty()) {
+          ++engines;
+          EXPECT_GE(yard_at, 0) << name << " " << panel.at("title") << ": " << t
+                                << " without the reference orbit under it";
+        }
+        ++i;
+      }
+      EXPECT_GE(engines, 1) << name << " " << panel.at("title");
+      ++orbit_panels;
+    }
+  }
+  EXPECT_EQ(orbit_panels, 8);  // 4 parameters x 2 values (quick grid)
+  const auto& tr = figures_.at("transients_Omega_bar");
+  bool closed_form = false;
+  int engines = 0;
+  for (const auto& s : tr.at("series")) {
+    if (s.at("title") == "eqs 22-24 (closed form)") closed_form = true;
+    if (!s.at("engine").get<std::string>().empty()) {
+      ++engines;
+      EXPECT_TRUE(closed_form) << s.at("title") << " drawn before the closed form";
+    }
+  }
+  EXPECT_GE(engines, 1);
 }
 
 // Friction judged apart from restitution: ODE with the textbook mapping at h = T/10 loses

@@ -111,7 +111,7 @@ TEST_F(Report, IsOneSelfContainedFileWithEveryFigure) {
   // A figure of every promised kind.
   for (const std::string fig :
        {"restitution_vs_eta", "restitution_error_vs_h", "sticking_tangential_map", "onset_rolling",
-        "onset_sliding", "transients_Omega_bar", "evolution_orbits_0", "evolution_outcome_map",
+        "onset_sliding", "transients_Omega_bar", "evolution_orbits_mu", "evolution_outcome_map",
         "evolution_trends", "convergence_impact", "work_precision_impact"}) {
     EXPECT_NE(html_.find("alt=\"" + fig + "\""), std::string::npos) << fig;
   }

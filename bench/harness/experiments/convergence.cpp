@@ -11,6 +11,7 @@
 #include <chrono>
 #include <cmath>
 #include <map>
+#include <set>
 #include <tuple>
 
 #include "harness/experiment.hpp"
@@ -242,69 +243,87 @@ class Convergence final : public Experiment {
   void report(ReportBuilder& out, const json& doc,
               const std::vector<json>& records) const override {
     for (const std::string measure : {"impact", "precession"}) {
+      // One series per engine and mapping (its h sweep), points in order of h.
+      struct Series {
+        std::string engine, mapping;
+        std::map<double, std::pair<double, double>> points;  // h -> (|error|, wall s per sim s)
+        std::set<std::string> sweeps;
+      };
+      std::map<std::string, Series> series;
+      for (const auto& r : records) {
+        const auto& prm = r.at("case").at("params");
+        if (prm.at("measure") != measure) continue;
+        const bool is_ref = r.at("case").at("engine") == "reference";
+        const std::string mapping = r.at("case").at("settings").at("mapping").get<std::string>();
+        const std::string label =
+            engine_label(r) + (is_ref ? std::string() : std::string(" ") + mapping);
+        auto& s = series[label];
+        s.engine = engine_label(r);
+        s.mapping = is_ref ? std::string("exact integrator") : mapping;
+        s.points[prm.at("h_over_T").get<double>()] = {
+            std::abs(number_at(r.at("errors"), "relative_vs_reference")),
+            number_at(r.at("timing"), "wall_s_per_simulated_s")};
+        s.sweeps.insert(sweep_of(r, {"h_over_T"}));
+      }
+      if (series.empty()) continue;
+      auto order_of = [&](const Series& s) {
+        for (const auto& g : doc.at("summary").at("groups")) {
+          if (g.at("measure") == measure && g.at("engine") == s.engine &&
+              g.at("mapping") == s.mapping)
+            return number_at(g, "observed_order");
+        }
+        return kNaN;
+      };
       Plot p;
       p.name = "convergence_" + measure;
+      p.width = 900;
       p.caption = "Error against h/T (" + measure +
                   (measure == "impact" ? ": |(u+, v+) - reference| / |reference|"
                                        : ": |Omega_bar(tau = 1) / reference - 1|") +
-                  ", log-log); dashed: the 0.5 % target.";
-      std::string cmd = "plot " + fmt_g(kTarget) + " w l dt 2 lc rgb 'red' t '0.5 %'";
-      bool any = false;
-      int i = 0;
-      for (const auto& g : doc.at("summary").at("groups")) {
-        if (g.at("measure") != measure) continue;
-        std::string rows;
-        for (const auto& pt : g.at("points"))
-          rows += data_row({pt.at("h_over_T").get<double>(), std::abs(number_at(pt, "error"))});
-        const std::string name = std::string("g") + std::to_string(i++);
-        p.data.push_back({name, rows});
-        cmd +=
-            ", $" + name + " w lp t " +
-            gp_quote(g.at("engine").get<std::string>() + " " + g.at("mapping").get<std::string>() +
-                     " (order " + fmt_g(number_at(g, "observed_order"), 2) + ")");
-        any = true;
-      }
-      p.script =
-          "set logscale xy\nset format y '10^{%T}'\nset xlabel 'h / T'\nset ylabel '|relative "
-          "error|'\nset grid\nset key bottom right\n" +
-          cmd + "\n";
-      if (any) out.plot(p);
-
-      // Work-precision: wall time per simulated second against error (from the timing fields).
+                  ", log-log; one colour per engine, one marker and dash per mapping); dashed "
+                  "red: the 0.5 % target.";
       Plot w;
       w.name = "work_precision_" + measure;
+      w.width = 900;
       w.caption =
           "Work-precision (" + measure +
           "): wall time per simulated second of a steady rolling "
           "contact against the error, one point per h (smaller h: more work). Timings from this "
           "run's worker processes running concurrently: compare within one run only.";
-      std::map<std::string, std::string> series;
-      for (const auto& r : records) {
-        const auto& prm = r.at("case").at("params");
-        if (prm.at("measure") != measure) continue;
-        const double t = number_at(r.at("timing"), "wall_s_per_simulated_s");
-        const std::string label =
-            engine_label(r) +
-            (r.at("case").at("engine") == "reference"
-                 ? std::string()
-                 : std::string(" ") + r.at("case").at("settings").at("mapping").get<std::string>());
-        series[label] +=
-            data_row({std::abs(number_at(r.at("errors"), "relative_vs_reference")), t});
+      double hmin = kNaN, hmax = kNaN;
+      int i = 0;
+      for (const auto& [label, s] : series) {
+        std::string rows, wrows;
+        for (const auto& [h, ew] : s.points) {
+          rows += data_row({h, ew.first});
+          wrows += data_row({ew.first, ew.second});
+          hmin = std::isnan(hmin) ? h : std::min(hmin, h);
+          hmax = std::isnan(hmax) ? h : std::max(hmax, h);
+        }
+        const std::string g = std::string("g") + std::to_string(i), wb = "w" + std::to_string(i);
+        ++i;
+        p.data.push_back({g, rows});
+        w.data.push_back({wb, wrows});
+        const bool textbook = s.mapping == "textbook";
+        const std::string style = "lp pt " +
+                                  std::to_string(setting_point_type(s.mapping, "exact")) +
+                                  " ps 0.9 dt " + (textbook ? "2" : "1");
+        const std::vector<std::string> sw(s.sweeps.begin(), s.sweeps.end());
+        p.series.push_back(
+            {g, 1, 2, label + " (order " + fmt_g(order_of(s), 2) + ")", s.engine, "", style, sw});
+        w.series.push_back({wb, 1, 2, label, s.engine, "", style, sw});
       }
-      std::string wcmd = "plot ";
-      i = 0;
-      for (const auto& [label, rows] : series) {
-        const std::string name = std::string("w") + std::to_string(i++);
-        w.data.push_back({name, rows});
-        wcmd += std::string(i > 1 ? ", " : "") + "$" + name + " w lp t " + gp_quote(label);
-      }
-      w.script =
-          "set logscale xy\nset format x '10^{%T}'\nset xlabel '|relative error|'\nset ylabel "
-          "'wall s per simulated s'\n"
-          "set grid\nset key top right\nset arrow from " +
-          fmt_g(kTarget) + ", graph 0 to " + fmt_g(kTarget) +
-          ", graph 1 nohead dt 2 lc rgb 'red'\n" + wcmd + "\n";
-      if (!series.empty()) out.plot(w);
+      p.data.push_back({"target", data_row({hmin, kTarget}) + data_row({hmax, kTarget})});
+      p.series.push_back({"target", 1, 2, "0.5 % target", "", "rgb 'red'", "l dt 2", {"target"}});
+      p.xlabel = "h / T (1)";
+      p.ylabel = "|relative error| (1)";
+      p.script = "set logscale xy\nset format y '10^{%T}'\n";
+      out.plot(p);
+      w.xlabel = "|relative error| (1)";
+      w.ylabel = "wall time per simulated time (s/s)";
+      w.script = "set logscale xy\nset format x '10^{%T}'\nset arrow from " + fmt_g(kTarget) +
+                 ", graph 0 to " + fmt_g(kTarget) + ", graph 1 nohead dt 2 lc rgb 'red'\n";
+      out.plot(w);
     }
     std::vector<std::vector<std::string>> t;
     for (const auto& g : doc.at("summary").at("groups")) {

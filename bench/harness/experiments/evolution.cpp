@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <cmath>
 #include <map>
+#include <numbers>
 #include <set>
 #include <tuple>
 
@@ -526,68 +527,102 @@ class Evolution final : public Experiment {
     const Combo base{pr.at("mu").get<double>(), pr.at("eta").get<double>(),
                      pr.at("omegaB_over_omega").get<double>(), pr.at("xi").get<double>()};
     const double rr = doc.at("scene_params").at("radius_ratio").get<double>();
-    // Orbits, Fig 6 style: one figure per source, four panels (one per varied parameter).
-    std::vector<std::string> sources;
-    for (const auto& r : records) {
-      const auto e = engine_label(r);
-      if (std::find(sources.begin(), sources.end(), e) == sources.end()) sources.push_back(e);
+    // Orbits, Fig 6: one figure per varied parameter, one panel per value; in each panel every
+    // engine's orbit (its colour, a dash per mapping/bore) over the reference integrator's orbit
+    // from the same start (black), inside the contact circle.
+    std::string circle;
+    for (int i = 0; i <= 200; ++i) {
+      const double t = 2.0 * std::numbers::pi * i / 200.0;
+      circle += data_row({std::cos(t), std::sin(t)});
     }
-    std::vector<std::string> figures = {"reference integrator"};
-    figures.insert(figures.end(), sources.begin(), sources.end());
-    for (std::size_t f = 0; f < figures.size(); ++f) {
-      const std::string& src = figures[f];
-      const bool yard = f == 0;
+    for (const auto& k : kParams) {
+      const auto values = pr.at("vary_" + k).get<std::vector<double>>();
       Plot p;
-      p.name = "evolution_orbits_" + std::to_string(f);
-      p.width = 900;
-      p.height = 860;
-      p.caption = "Orbits in the bore (x, y in units of R - r; circle: contact radius), " + src +
-                  ". Panels vary one parameter of Fig 6's base (mu = " + fmt_g(base.mu) +
-                  ", eta = " + fmt_g(base.eta) + ", omegaB/omega = " + fmt_g(base.wr) +
-                  ", xi = " + fmt_g(base.xi) + ", r/(R - r) = " + fmt_g(rr) +
-                  "), from (u0, v0) = (" + fmt_g(pr.at("orbit_u0").get<double>()) + ", " +
+      p.name = "evolution_orbits_" + k;
+      p.columns =
+          static_cast<int>(std::max<std::size_t>(1, std::min<std::size_t>(values.size(), 3)));
+      p.width = 400 * p.columns;
+      p.height = 560 * ((static_cast<int>(values.size()) + p.columns - 1) / p.columns);
+      p.key = "outside below maxrows 4";
+      p.caption = "Fig 6, varying " + k +
+                  ": orbits in the bore (x, y in units of R - r; grey circle: contact radius). "
+                  "In each panel the reference integrator's orbit (black) and each engine's orbit "
+                  "from the same start over it (one colour per engine, a dash per mapping/bore). "
+                  "Fig 6's base: mu = " +
+                  fmt_g(base.mu) + ", eta = " + fmt_g(base.eta) +
+                  ", omegaB/omega = " + fmt_g(base.wr) + ", xi = " + fmt_g(base.xi) +
+                  ", r/(R - r) = " + fmt_g(rr) + "; start (u0, v0) = (" +
+                  fmt_g(pr.at("orbit_u0").get<double>()) + ", " +
                   fmt_g(pr.at("orbit_v0").get<double>()) + ").";
-      std::string script =
-          "set multiplot layout 2,2\nset size ratio -1\nset xrange [-1.25:1.25]\n"
-          "set yrange [-1.25:1.25]\nset parametric\nset trange [0:2*pi]\nset key bottom right font "
-          "',8'\n";
-      int blk = 0;
+      p.data = {{"circle", circle}};
+      p.script = "set size ratio -1\n";
       bool any = false;
-      for (const auto& k : kParams) {
-        std::string cmd = "set title " + gp_quote("Fig 6: vary " + k) +
-                          "\nplot cos(t), sin(t) w l lc rgb 'gray50' notitle";
+      for (double value : values) {
+        PlotPanel panel;
+        panel.title = k + " = " + fmt_g(value);
+        panel.xlabel = "x (R - r)";
+        panel.ylabel = "y (R - r)";
+        panel.series.push_back(
+            {"circle", 1, 2, "contact radius", "", "rgb 'gray60'", "l lw 1", {"contact radius"}});
+        bool ref_done = false;
         for (const auto& r : records) {
           const auto& prm = r.at("case").at("params");
           if (!prm.at("orbit").get<bool>()) continue;
-          if (!yard && engine_label(r) != src) continue;
-          if (yard && engine_label(r) != sources.front()) continue;
           const Combo c = combo_of(prm);
-          bool on_line = true;
+          bool here = same(c.get(k), value);
           for (const auto& o : kParams) {
-            if (o != k && !same(c.get(o), base.get(o))) on_line = false;
+            if (o != k && !same(c.get(o), base.get(o))) here = false;
           }
-          if (!on_line) continue;
-          const auto& s = r.at("series");
-          const char* fx = yard ? "x_reference" : "x";
-          const char* fy = yard ? "y_reference" : "y";
-          if (!s.contains(fx)) continue;
-          std::string rows;
-          for (std::size_t i = 0; i < s.at(fx).size() && i < s.at(fy).size(); ++i) {
-            rows += data_row({s.at(fx)[i].get<double>(), s.at(fy)[i].get<double>()});
+          if (!here) continue;
+          const auto& sr = r.at("series");
+          auto rows_of = [&](const char* fx, const char* fy) {
+            std::string rows;
+            if (!sr.contains(fx) || !sr.contains(fy)) return rows;
+            for (std::size_t i = 0; i < sr.at(fx).size() && i < sr.at(fy).size(); ++i) {
+              const auto& x = sr.at(fx)[i];
+              const auto& y = sr.at(fy)[i];
+              rows += data_row(
+                  {x.is_number() ? x.get<double>() : kNaN, y.is_number() ? y.get<double>() : kNaN});
+            }
+            return rows;
+          };
+          if (!ref_done) {
+            // The reference integrator from this start (every engine's record carries the same).
+            ref_done = true;
+            const std::string name = "o" + std::to_string(p.data.size());
+            p.data.push_back({name, rows_of("x_reference", "y_reference")});
+            panel.series.push_back(
+                {name,
+                 1,
+                 2,
+                 "reference integrator: " +
+                     r.at("reference").value("outcome_reference_integrator", std::string()),
+                 "",
+                 "rgb 'black'",
+                 "l lw 2.5",
+                 {"reference integrator " + panel.title}});
           }
-          const std::string name = std::string("o") + std::to_string(blk++);
-          p.data.push_back({name, rows});
-          const std::string outcome =
-              yard ? r.at("reference").value("outcome_reference_integrator", std::string())
-                   : r.at("measured").value("outcome", std::string());
-          cmd += ", $" + name + " u 1:2 w l lw 1 t " +
-                 gp_quote(k + "=" + fmt_g(c.get(k)) + ": " + outcome);
+          const std::string name = "o" + std::to_string(p.data.size());
+          p.data.push_back({name, rows_of("x", "y")});
+          const auto& st = r.at("case").at("settings");
+          const bool is_ref = r.at("case").at("engine") == "reference";
+          const int pt = setting_point_type(st.at("mapping").get<std::string>(),
+                                            st.at("bore").get<std::string>());
+          const int dash = is_ref || pt == 7 ? 1 : pt == 9 ? 2 : pt == 5 ? 3 : 4;
+          panel.series.push_back({name,
+                                  1,
+                                  2,
+                                  engine_label(r) +
+                                      (is_ref ? std::string() : " " + setting_label(r)) + ": " +
+                                      r.at("measured").value("outcome", std::string()),
+                                  engine_label(r),
+                                  "",
+                                  "l lw 1 dt " + std::to_string(dash),
+                                  {sweep_of(r, {})}});
           any = true;
         }
-        script += cmd + "\n";
+        p.panels.push_back(std::move(panel));
       }
-      script += "unset multiplot\n";
-      p.script = script;
       if (any) out.plot(p);
     }
 
@@ -625,27 +660,27 @@ class Evolution final : public Experiment {
       };
       Plot p;
       p.name = "evolution_outcome_map";
-      p.width = static_cast<int>(300 * cols);
-      p.height = static_cast<int>(300 * rows_n + 60);
+      p.columns = static_cast<int>(cols);
+      p.width = static_cast<int>(330 * cols);
+      p.height = static_cast<int>(400 * rows_n);
+      p.key = "outside below maxrows 3";
       p.caption =
           "Outcome over initial impact states (u0, v0) at Fig 6's base parameters: the rigid "
           "impact map, the reference integrator at kappa = " +
           fmt_g(records.empty() ? kNaN : number_at(records.front().at("reference"), "kappa")) +
-          ", and each engine; a cross marks an engine cell that disagrees with the reference "
-          "integrator.";
-      std::string script = "set multiplot layout " + std::to_string(rows_n) + "," +
-                           std::to_string(cols) + "\nset xlabel 'v0'\nset ylabel 'u0'\n" +
-                           "set xtics " + tics(vs) + "\nset ytics " + tics(us) + "\n" +
-                           "set xrange [-0.6:" + fmt_g(static_cast<double>(vs.size()) - 0.4) +
-                           "]\nset yrange [-0.6:" + fmt_g(static_cast<double>(us.size()) - 0.4) +
-                           "]\nset style fill solid 1.0 noborder\n" + "set key off\n";
-      bool first_panel = true;
+          ", and each engine (one panel each; the colour of a cell is its outcome); a cross "
+          "marks an engine cell that disagrees with the reference integrator.";
+      // Cells on an index grid, the ranges the grid's cells.
+      p.script = "set xtics " + tics(vs) + "\nset ytics " + tics(us) +
+                 "\nset xrange [-0.6:" + fmt_g(static_cast<double>(vs.size()) - 0.4) +
+                 "]\nset yrange [-0.6:" + fmt_g(static_cast<double>(us.size()) - 0.4) +
+                 "]\nset style fill solid 1.0 noborder\nunset grid\n";
       auto panel = [&](const std::string& title, const std::string& field, const json& cells,
                        bool crosses) {
-        std::string cmd = "set title " + gp_quote(title) + "\n";
-        if (first_panel) cmd += "set key below font ',8' maxrows 3\n";
-        cmd += "plot ";
-        bool first = true;
+        PlotPanel q;
+        q.title = title;
+        q.xlabel = "v0 (r |omega|)";
+        q.ylabel = "u0 (r |omega|)";
         for (std::size_t o = 0; o < outcomes.size(); ++o) {
           std::string rows;
           for (const auto& cell : cells) {
@@ -656,9 +691,16 @@ class Evolution final : public Experiment {
           }
           const std::string name = std::string("m") + std::to_string(p.data.size());
           p.data.push_back({name, rows});
-          cmd += std::string(first ? "" : ", ") + "$" + name + " w boxxyerror lc rgb '" +
-                 colours[o] + "' t " + (first_panel ? gp_quote(outcomes[o]) : std::string("''"));
-          first = false;
+          // Boxes, one per start of this source's grid (never a line).
+          q.series.push_back({name,
+                              1,
+                              2,
+                              outcomes[o],
+                              "",
+                              "rgb '" + colours[o] + "'",
+                              "boxxyerror",
+                              {"outcome map " + title},
+                              {3, 4}});
         }
         if (crosses) {
           std::string rows;
@@ -670,18 +712,21 @@ class Evolution final : public Experiment {
           }
           const std::string name = std::string("m") + std::to_string(p.data.size());
           p.data.push_back({name, rows});
-          cmd += ", $" + name + " w p pt 2 ps 2.5 lw 2 lc rgb 'black' notitle";
+          q.series.push_back({name,
+                              1,
+                              2,
+                              "disagrees with the reference integrator",
+                              "",
+                              "rgb 'black'",
+                              "p pt 2 ps 2.5 lw 2",
+                              {"outcome map " + title}});
         }
-        if (first_panel) cmd += "\nset key off";
-        first_panel = false;
-        script += cmd + "\n";
+        p.panels.push_back(std::move(q));
       };
       panel("impact map (rigid)", "impact_map", maps.front().at("cells"), false);
       panel("reference integrator", "reference", maps.front().at("cells"), false);
       for (const auto& m : maps)
         panel(m.at("engine").get<std::string>(), "engine", m.at("cells"), true);
-      script += "unset multiplot\n";
-      p.script = script;
       out.plot(p);
       std::string legend = "Colours: ";
       for (std::size_t o = 0; o < outcomes.size(); ++o)
@@ -703,18 +748,21 @@ class Evolution final : public Experiment {
     // Trends.
     Plot tp;
     tp.name = "evolution_trends";
-    tp.width = 900;
-    tp.height = 700;
+    tp.width = 1000;
+    tp.height = 820;
+    tp.key = "outside below maxrows 3";
     tp.caption =
         "The paper's trends one at a time: fraction of the trend grid's initial states that end in "
-        "rolling precession, against each parameter (the others at Fig 6's base).";
-    std::string script =
-        "set multiplot layout 2,2\nset yrange [-0.05:1.05]\nset grid\nset key font ',8'\n";
+        "rolling precession, against each parameter (the others at Fig 6's base). One colour per "
+        "engine; black: the reference integrator, grey: the rigid impact map.";
+    tp.script = "set yrange [-0.05:1.05]\n";
     std::vector<std::vector<std::string>> t;
     for (const auto& tr : doc.at("summary").at("trends")) {
       const std::string k = tr.at("parameter").get<std::string>();
-      std::string cmd = "set xlabel " + gp_quote(k) + "\nset ylabel 'precession fraction'\nplot ";
-      bool first = true;
+      PlotPanel q;
+      q.title = "vary " + k;
+      q.xlabel = (k == "omegaB_over_omega" ? std::string("omegaB / |omega|") : k) + " (1)";
+      q.ylabel = "precession fraction (1)";
       for (const auto& s : tr.at("sources")) {
         std::string rows;
         for (std::size_t i = 0; i < tr.at("values").size(); ++i) {
@@ -724,19 +772,25 @@ class Evolution final : public Experiment {
         }
         const std::string name = std::string("t") + std::to_string(tp.data.size());
         tp.data.push_back({name, rows});
-        cmd += std::string(first ? "" : ", ") + "$" + name + " w lp t " +
-               gp_quote(s.at("source").get<std::string>());
-        first = false;
+        const std::string src = s.at("source").get<std::string>();
+        const bool integrator = src == "reference integrator", map = src == "impact map (rigid)";
+        q.series.push_back({name,
+                            1,
+                            2,
+                            src,
+                            integrator || map ? std::string() : src,
+                            integrator ? "rgb 'black'"
+                            : map      ? "rgb 'gray50'"
+                                       : "",
+                            integrator || map ? "lp pt 6 ps 1.2 lw 2" : "lp pt 7 ps 0.8",
+                            {"trend " + k + " " + src}});
         std::string fr;
         for (const auto& f : s.at("precession_fraction"))
           fr += (fr.empty() ? "" : ", ") + fmt_g(f.is_number() ? f.get<double>() : kNaN, 3);
-        t.push_back(
-            {k, s.at("source").get<std::string>(), fr, s.at("direction").get<std::string>()});
+        t.push_back({k, src, fr, s.at("direction").get<std::string>()});
       }
-      script += cmd + "\n";
+      tp.panels.push_back(std::move(q));
     }
-    script += "unset multiplot\n";
-    tp.script = script;
     out.plot(tp);
     out.table({"parameter", "source", "precession fraction over the values", "trend"}, t);
 

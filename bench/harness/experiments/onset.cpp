@@ -10,6 +10,8 @@
 #include <cmath>
 #include <map>
 #include <optional>
+#include <set>
+#include <sstream>
 
 #include "harness/experiment.hpp"
 #include "harness/report_builder.hpp"
@@ -494,85 +496,117 @@ class Onset final : public Experiment {
     return json{{"thresholds", rows}, {"faceted_onset", faceted}};
   }
 
-  void report(ReportBuilder& out, const json& doc, const std::vector<json>&) const override {
+  void report(ReportBuilder& out, const json& doc,
+              const std::vector<json>& records) const override {
     const auto& rows = doc.at("summary").at("thresholds");
     for (const std::string start : {"rolling", "sliding"}) {
-      std::map<std::string, std::string> series;
-      std::map<double, std::vector<double>> ref;  // xi/mu -> (ref, lim)
-      bool any = false;
-      for (const auto& r : rows) {
-        if (r.at("start") != start) continue;
-        any = true;
-        const double a = r.at("xi").get<double>() / r.at("mu").get<double>();
-        const double lim = r.at("eq20").get<double>();
-        auto v = [&](const char* k) { return number_at(r, k) / lim; };
-        ref[a] = {v("reference"), v("reference_lo"), v("reference_hi")};
-        std::string label =
-            r.at("engine").get<std::string>() + (r.at("engine") == "reference"
-                                                     ? std::string()
-                                                     : " " + r.at("setting").get<std::string>());
-        series[label] += data_row({a, v("threshold"), v("lo"), v("hi")});
+      // One series per sweep (engine, mapping/bore, h and any scene sweep), over the (mu, xi)
+      // grid: points with their final brackets, never joined by a line.
+      struct Series {
+        std::string engine, mapping, bore, rel, abs;
+        std::set<std::string> sweeps;
+      };
+      std::map<std::string, Series> series;
+      std::map<double, std::vector<double>> ref;  // xi/mu -> (ref, lo, hi) / eq 20
+      double amin = kNaN, amax = kNaN;
+      for (const auto& r : records) {
+        const auto& pr = r.at("case").at("params");
+        if (pr.value("check", std::string()) == "faceted_onset" || pr.at("start") != start)
+          continue;
+        const double a = pr.at("xi").get<double>() / pr.at("mu").get<double>();
+        amin = std::isnan(amin) ? a : std::min(amin, a);
+        amax = std::isnan(amax) ? a : std::max(amax, a);
+        const double lim = pr.at("omega_bar_lim_eq20").get<double>();
+        const auto& m = r.at("measured");
+        const auto& rf = r.at("reference");
+        ref[a] = {number_at(rf, "reference_threshold") / lim, number_at(rf, "reference_lo") / lim,
+                  number_at(rf, "reference_hi") / lim};
+        const bool is_ref = r.at("case").at("engine") == "reference";
+        const std::string label =
+            engine_label(r) + (is_ref ? std::string() : " " + setting_label(r)) +
+            " h=" + step_label(pr.at("h_over_T").get<double>()) + sweep_suffix(pr);
+        auto& s = series[label];
+        s.engine = engine_label(r);
+        s.mapping = r.at("case").at("settings").at("mapping").get<std::string>();
+        s.bore = r.at("case").at("settings").at("bore").get<std::string>();
+        s.rel += data_row({a, number_at(m, "threshold") / lim, number_at(m, "threshold_lo") / lim,
+                           number_at(m, "threshold_hi") / lim});
+        s.abs += data_row({a, number_at(m, "threshold")});
+        s.sweeps.insert(sweep_of(r, {"mu", "xi", "omega_bar_lim_eq20", "hold_tau"}));
       }
-      if (!any) continue;
+      if (series.empty()) continue;
       Plot p;
       p.name = "onset_" + start;
+      p.width = 900;
       p.caption =
           std::string(start == "rolling" ? "Threshold on omega_bar from a rolling start"
                                          : "Threshold on Omega_bar_0 from a sliding start") +
           ", divided by eq 20's value, against xi/mu: 1 is eq 20 (rigid limit); circles: "
-          "the reference integrator's bisection at the same kappa; bars: final brackets.";
+          "the reference integrator's bisection at the same kappa; bars: final brackets. One "
+          "colour per engine, one marker per mapping/bore; each series is moved right by 2 % "
+          "more than the previous one so that brackets at the same xi/mu do not hide each other.";
       std::string refd;
-      for (const auto& [a, v] : ref) refd += data_row({a, v[0], v[1], v[2]});
-      p.data = {{"ref", refd}};
-      std::string cmd =
-          "plot 1 w l lw 2 lc rgb 'black' t 'eq 20', $ref u 1:2:3:4 w yerrorbars pt 6 ps 1.8 lc "
-          "rgb 'black' t 'reference integrator'";
-      int i = 0;
-      for (const auto& [label, d] : series) {
-        const std::string blk = std::string("e") + std::to_string(i++);
-        p.data.push_back({blk, d});
-        cmd += ", $" + blk + " u ($1*(1+0.02*" + std::to_string(i) + ")):2:3:4 w yerrorbars pt " +
-               std::to_string(i + 4) + " t " + gp_quote(label);
-      }
-      p.script =
-          "set logscale x\nset xlabel 'xi / mu'\nset ylabel 'threshold / eq 20'\nset grid\n"
-          "set key top right\n" +
-          cmd + "\n";
-      out.plot(p);
-
-      // Eq 20 itself against xi/mu, with every engine's thresholds.
+      for (const auto& [x, v] : ref) refd += data_row({x, v[0], v[1], v[2]});
+      p.data = {{"eq20", data_row({amin, 1.0}) + data_row({amax, 1.0})}, {"ref", refd}};
+      p.series.push_back({"eq20", 1, 2, "eq 20", "", "rgb 'black'", "l lw 2", {"closed form"}});
+      p.series.push_back({"ref",
+                          1,
+                          2,
+                          "reference integrator",
+                          "",
+                          "rgb 'black'",
+                          "yerrorbars pt 6 ps 1.8",
+                          {"reference integrator"},
+                          {3, 4}});
       Plot q;
       q.name = "onset_" + start + "_absolute";
+      q.width = 900;
       q.caption =
           "The same thresholds unscaled: eq 20, omega_bar_lim = xi/mu + sqrt(1 + (xi/mu)^2), "
           "against xi/mu (line) with each engine's bisection midpoints.";
       std::string curve;
       for (int k = 0; k <= 200; ++k) {
-        const double a = std::pow(10.0, -1.5 + 2.5 * k / 200.0);
-        curve += data_row({a, a + std::sqrt(1.0 + a * a)});
+        const double x = amin * std::pow(amax / amin, k / 200.0);  // the grid's range
+        curve += data_row({x, x + std::sqrt(1.0 + x * x)});
       }
       q.data = {{"eq20", curve}};
-      std::string qcmd = "plot $eq20 w l lw 2 lc rgb 'black' t 'eq 20'";
-      i = 0;
-      std::map<std::string, std::string> abs_series;
-      for (const auto& r : rows) {
-        if (r.at("start") != start) continue;
-        const double a = r.at("xi").get<double>() / r.at("mu").get<double>();
-        std::string label =
-            r.at("engine").get<std::string>() + (r.at("engine") == "reference"
-                                                     ? std::string()
-                                                     : " " + r.at("setting").get<std::string>());
-        abs_series[label] += data_row({a, number_at(r, "threshold")});
+      q.series.push_back({"eq20", 1, 2, "eq 20", "", "rgb 'black'", "l lw 2", {"closed form"}});
+      int i = 0;
+      std::map<std::string, int> in_group;  // series so far per engine and mapping/bore
+      for (const auto& [label, s] : series) {
+        ++i;
+        std::string dodged;
+        {
+          std::istringstream in(s.rel);
+          std::string line;
+          while (std::getline(in, line)) {
+            std::istringstream ls(line);
+            double x = 0.0;
+            ls >> x;
+            dodged += line + " " + data_row({x * (1.0 + 0.02 * i)});
+          }
+        }
+        const std::string blk = std::string("e") + std::to_string(i);
+        p.data.push_back({blk, dodged});
+        // Further sweeps of one engine and mapping/bore (h, kappa, iterations): larger markers.
+        const int k = in_group[s.engine + " " + s.mapping + "/" + s.bore]++;
+        const std::string pt = " pt " + std::to_string(setting_point_type(s.mapping, s.bore)) +
+                               " ps " + fmt_g(1.0 + 0.4 * k);
+        const std::vector<std::string> sw(s.sweeps.begin(), s.sweeps.end());
+        p.series.push_back({blk, 5, 2, label, s.engine, "", "yerrorbars" + pt, sw, {3, 4}});
+        const std::string ablk = std::string("a") + std::to_string(i);
+        q.data.push_back({ablk, s.abs});
+        q.series.push_back({ablk, 1, 2, label, s.engine, "", "p" + pt, sw});
       }
-      for (const auto& [label, d] : abs_series) {
-        const std::string blk = std::string("a") + std::to_string(i++);
-        q.data.push_back({blk, d});
-        qcmd += ", $" + blk + " w p pt " + std::to_string(i + 4) + " ps 1.4 t " + gp_quote(label);
-      }
-      q.script =
-          "set logscale x\nset xlabel 'xi / mu'\nset ylabel 'threshold'\nset grid\nset key top "
-          "left\n" +
-          qcmd + "\n";
+      p.xlabel = "xi / mu (1)";
+      p.ylabel = (start == "rolling" ? std::string("omega_bar threshold / eq 20 (1)")
+                                     : std::string("Omega_bar_0 threshold / eq 20 (1)"));
+      p.script = "set logscale x\n";
+      out.plot(p);
+      q.xlabel = "xi / mu (1)";
+      q.ylabel = (start == "rolling" ? std::string("omega_bar threshold (1)")
+                                     : std::string("Omega_bar_0 threshold (1)"));
+      q.script = "set logscale x\n";
       out.plot(q);
     }
     std::vector<std::vector<std::string>> table;

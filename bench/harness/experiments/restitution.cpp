@@ -293,7 +293,13 @@ class Restitution final : public Experiment {
       if (std::abs(e - 0.1) < 1e-12) eta_plot = e;
     }
 
-    std::map<std::string, std::string> by_series_eta, by_series_h;
+    // One series per sweep: engine, mapping/bore and any scene sweep (kappa, iterations), at the
+    // plotted h (against eta) or the plotted eta (against h).
+    struct Series {
+      std::string engine, mapping, bore, rows;
+      std::set<std::string> sweeps;  // the sweeps of its records (one)
+    };
+    std::map<std::string, Series> by_series_eta, by_series_h;
     std::map<double, double> ref_by_eta;
     for (const auto& rec : records) {
       const auto& p = rec.at("case").at("params");
@@ -305,15 +311,28 @@ class Restitution final : public Experiment {
       const double eta = p.at("eta").get<double>(), h = p.at("h_over_T").get<double>();
       const double Xm = number_at(rec.at("measured"), "X_mean");
       if (sweep.empty()) ref_by_eta[eta] = number_at(rec.at("reference"), "X_reference_integrator");
+      auto fill = [&](Series& s) {
+        s.engine = engine_label(rec);
+        s.mapping = rec.at("case").at("settings").at("mapping").get<std::string>();
+        s.bore = rec.at("case").at("settings").at("bore").get<std::string>();
+      };
       if (std::abs(h - h_plot) < 1e-12) {
-        by_series_eta[series] += data_row({eta, Xm, number_at(rec.at("measured"), "X_min"),
-                                           number_at(rec.at("measured"), "X_max")});
+        auto& s = by_series_eta[series];
+        fill(s);
+        s.rows += data_row({eta, Xm, number_at(rec.at("measured"), "X_min"),
+                            number_at(rec.at("measured"), "X_max")});
+        s.sweeps.insert(sweep_of(rec, {"eta"}));
       }
       if (std::abs(eta - eta_plot) < 1e-12) {
-        by_series_h[series] +=
-            data_row({h, std::abs(number_at(rec.at("errors"), "relative_vs_reference"))});
+        auto& s = by_series_h[series];
+        fill(s);
+        s.rows += data_row({h, std::abs(number_at(rec.at("errors"), "relative_vs_reference"))});
+        s.sweeps.insert(sweep_of(rec, {"h_over_T"}));
       }
     }
+    auto style = [](const Series& s, const std::string& with) {
+      return with + " pt " + std::to_string(setting_point_type(s.mapping, s.bore)) + " ps 0.9";
+    };
 
     Plot a;
     a.name = "restitution_vs_eta";
@@ -321,46 +340,71 @@ class Restitution final : public Experiment {
         "Restitution X against eta at h = " + step_label(h_plot) +
         ": eq 7 (rigid limit, line), the reference integrator at kappa = " +
         fmt_g(records.empty() ? kNaN : number_at(records.front().at("reference"), "kappa")) +
-        " (circles), each engine and setting (mean over onset phases, bars: spread).";
+        " (circles), each engine and setting (one colour per engine, one marker per "
+        "mapping/bore; mean over onset phases, bars: spread).";
     std::string rigid;
+    double eta_max = 0.0;
+    for (double e : etas) eta_max = std::max(eta_max, e);
     for (int i = 0; i <= 100; ++i) {
-      const double eta = 0.95 * i / 100.0;
+      const double eta = eta_max * i / 100.0;  // the grid's range
       rigid += data_row({eta, restitution_coefficient(eta)});
     }
     std::string refd;
     for (const auto& [eta, X] : ref_by_eta) refd += data_row({eta, X});
     a.data = {{"rigid", rigid}, {"ref", refd}};
-    std::string cmd =
-        "plot $rigid w l lw 2 lc rgb 'black' t 'X({/Symbol h}), eq 7', "
-        "$ref w p pt 6 ps 1.6 lc rgb 'black' t 'reference integrator'";
+    a.series.push_back(
+        {"rigid", 1, 2, "X(eta), eq 7", "", "rgb 'black'", "l lw 2", {"closed form"}});
+    a.series.push_back({"ref",
+                        1,
+                        2,
+                        "reference integrator",
+                        "",
+                        "rgb 'black'",
+                        "p pt 6 ps 1.6",
+                        {"reference integrator h=" + step_label(h_plot)}});
     int i = 0;
-    for (const auto& [series, rows] : by_series_eta) {
+    for (const auto& [series, s] : by_series_eta) {
       const std::string blk = std::string("s") + std::to_string(i++);
-      a.data.push_back({blk, rows});
-      cmd += ", $" + blk + " u 1:2:3:4 w yerrorlines t " + gp_quote(series);
+      a.data.push_back({blk, s.rows});
+      a.series.push_back({blk,
+                          1,
+                          2,
+                          series,
+                          s.engine,
+                          "",
+                          style(s, "yerrorlines"),
+                          std::vector<std::string>(s.sweeps.begin(), s.sweeps.end()),
+                          {3, 4}});
     }
-    a.script =
-        "set xlabel 'contact damping {/Symbol h}'\nset ylabel 'restitution X'\n"
-        "set key top right\nset grid\n" +
-        cmd + "\n";
+    a.xlabel = "contact damping eta (1)";
+    a.ylabel = "restitution X = u^+ / u^- (1)";
+    a.width = 900;
     out.plot(a);
 
     Plot b;
     b.name = "restitution_error_vs_h";
     b.caption = "|X / X_reference - 1| against h/T at eta = " + fmt_g(eta_plot) +
-                " (log-log); the dashed line is the 0.5 % tolerance.";
-    std::string bcmd =
-        "plot " + fmt_g(kRestitutionTolerance) + " w l dt 2 lc rgb 'red' t 'tolerance'";
-    i = 0;
-    for (const auto& [series, rows] : by_series_h) {
-      const std::string blk = std::string("h") + std::to_string(i++);
-      b.data.push_back({blk, rows});
-      bcmd += ", $" + blk + " w lp t " + gp_quote(series);
+                " (log-log; one colour per engine, one marker per mapping/bore); the dashed line "
+                "is the 0.5 % tolerance.";
+    double hmin = kNaN, hmax = kNaN;
+    for (double h : hs) {
+      hmin = std::isnan(hmin) ? h : std::min(hmin, h);
+      hmax = std::isnan(hmax) ? h : std::max(hmax, h);
     }
-    b.script =
-        "set logscale xy\nset format y '10^{%T}'\nset xlabel 'h / T'\n"
-        "set ylabel '|relative error vs reference|'\nset key outside right font ',9'\nset grid\n" +
-        bcmd + "\n";
+    b.data = {
+        {"tol", data_row({hmin, kRestitutionTolerance}) + data_row({hmax, kRestitutionTolerance})}};
+    b.series.push_back({"tol", 1, 2, "tolerance", "", "rgb 'red'", "l dt 2", {"tolerance"}});
+    i = 0;
+    for (const auto& [series, s] : by_series_h) {
+      const std::string blk = std::string("h") + std::to_string(i++);
+      b.data.push_back({blk, s.rows});
+      b.series.push_back({blk, 1, 2, series, s.engine, "", style(s, "lp"),
+                          std::vector<std::string>(s.sweeps.begin(), s.sweeps.end())});
+    }
+    b.xlabel = "h / T (1)";
+    b.ylabel = "|X / X_reference - 1| (1)";
+    b.script = "set logscale xy\nset format y '10^{%T}'\n";
+    b.width = 900;
     out.plot(b);
 
     std::vector<std::vector<std::string>> rows;
