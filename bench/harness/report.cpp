@@ -741,8 +741,13 @@ void write_report(const fs::path& dir, const json& doc) {
       "<th>variants (first: the default)</th><th>Coulomb friction</th><th>limitations</th></tr>\n";
   for (const auto& e : prov.value("engines", json::array())) {
     std::string vars, lims;
-    for (const auto& v : e.value("variants", json::array()))
-      vars += (vars.empty() ? "" : ", ") + v.get<std::string>();
+    const json defaults = e.value("defaults_variants", json::array());
+    for (const auto& v : e.value("variants", json::array())) {
+      const bool own = std::find(defaults.begin(), defaults.end(), v) != defaults.end();
+      vars +=
+          (vars.empty() ? "" : ", ") + v.get<std::string>() +
+          (own ? " (the engine's own contact defaults, measured beside the matched settings)" : "");
+    }
     for (const auto& v : e.value("limitations", json::array()))
       lims += (lims.empty() ? "" : "; ") + v.get<std::string>();
     html +=

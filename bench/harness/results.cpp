@@ -101,6 +101,7 @@ json provenance(const engines::Registry& registry, const std::vector<EngineChoic
                        {"version", info.version},
                        {"precision", info.precision},
                        {"variants", info.variants},
+                       {"defaults_variants", info.defaults_variants},
                        {"limitations", info.limitations},
                        {"thread_safe", info.thread_safe},
                        {"coulomb_friction", info.coulomb_friction},

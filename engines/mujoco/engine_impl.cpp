@@ -32,14 +32,17 @@ std::string text(double value) {
 Variant parse_variant(const std::string& name) {
   if (name.empty() || name == "native") return Variant::native;
   if (name == "compensated") return Variant::compensated;
+  if (name == kShippedVariant) return Variant::shipped;
   throw InvalidParameter("variant", name,
-                         "\"native\" (the default: MuJoCo's own step, nothing edited) or "
+                         "\"native\" (the default: MuJoCo's own step, nothing edited), "
                          "\"compensated\" (the external load acts freely along the contact "
-                         "normal)");
+                         "normal) or \"shipped\" (MuJoCo's own contact and solver defaults)");
 }
 
 const char* to_text(Variant v) {
-  return v == Variant::compensated ? "compensated" : "native";
+  return v == Variant::compensated ? "compensated"
+         : v == Variant::shipped   ? kShippedVariant
+                                   : "native";
 }
 
 // MuJoCo's XML reader keeps a process-wide copy of the last model (its own mutex guards it); the
@@ -134,7 +137,7 @@ NativeScene::~NativeScene() {
 
 std::unique_ptr<NativeScene> build_native_scene(const Scene& scene, double time_step,
                                                 const UnitSpringDamper& contact,
-                                                int solver_iterations) {
+                                                int solver_iterations, bool mujoco_defaults) {
   install_bore_collider();
   const double M = scene.mass, r = scene.disk_radius, R = scene.bore_radius;
   const double mu = scene.friction;
@@ -146,18 +149,27 @@ std::unique_ptr<NativeScene> build_native_scene(const Scene& scene, double time_
   solref << text(-contact.stiffness) << " " << text(-contact.damping);
   solimp << text(d) << " " << text(d) << " " << text(kImpedanceWidth) << " 0.5 2";
   friction << text(std::max(mu, mjMINMU)) << " 0 0";
-  std::ostringstream contact_attributes;
-  contact_attributes << " condim=\"" << condim << "\" friction=\"" << friction.str()
-                     << "\" solref=\"" << solref.str() << "\" solimp=\"" << solimp.str()
-                     << "\" margin=\"0\" gap=\"0\" contype=\"1\" conaffinity=\"1\"";
+  std::ostringstream contact_attributes, options;
+  if (mujoco_defaults) {
+    // Variant "shipped": only the friction coefficient (MuJoCo's default torsional and rolling
+    // coefficients, unused at condim 3); solref, solimp, margin and gap at MuJoCo's defaults.
+    friction.str("");
+    friction << text(std::max(mu, mjMINMU)) << " 0.005 0.0001";
+    contact_attributes << " condim=\"" << condim << "\" friction=\"" << friction.str() << "\"";
+    options << "  <option timestep=\"" << text(time_step) << "\" gravity=\"0 0 0\">\n";
+  } else {
+    contact_attributes << " condim=\"" << condim << "\" friction=\"" << friction.str()
+                       << "\" solref=\"" << solref.str() << "\" solimp=\"" << solimp.str()
+                       << "\" margin=\"0\" gap=\"0\" contype=\"1\" conaffinity=\"1\"";
+    options << "  <option timestep=\"" << text(time_step)
+            << "\" gravity=\"0 0 0\" integrator=\"Euler\" cone=\"elliptic\" solver=\"Newton\""
+            << " jacobian=\"dense\" impratio=\"1\" iterations=\"" << solver_iterations
+            << "\" tolerance=\"" << text(kSolverTolerance) << "\">\n";
+  }
   std::ostringstream xml;
   xml << "<mujoco model=\"whirlbench_disk_in_bore\">\n"
       << "  <compiler angle=\"radian\" inertiafromgeom=\"false\"/>\n"
-      << "  <option timestep=\"" << text(time_step)
-      << "\" gravity=\"0 0 0\" integrator=\"Euler\" cone=\"elliptic\" solver=\"Newton\""
-      << " jacobian=\"dense\" impratio=\"1\" iterations=\"" << solver_iterations
-      << "\" tolerance=\"" << text(kSolverTolerance) << "\">\n"
-      << "    <flag energy=\"disable\"/>\n"
+      << options.str() << "    <flag energy=\"disable\"/>\n"
       << "  </option>\n"
       << "  <size nconmax=\"8\" njmax=\"24\"/>\n"
       << "  <worldbody>\n"
@@ -189,11 +201,12 @@ std::unique_ptr<NativeScene> build_native_scene(const Scene& scene, double time_
   // The exact numbers, whatever the XML round trip did to them.
   m->opt.timestep = time_step;
   for (int g : {ns->disk_geom, ns->bore_geom}) {
+    m->geom_friction[3 * g] = std::max(mu, mjMINMU);
+    if (mujoco_defaults) continue;  // MuJoCo's own solref and solimp
     m->geom_solref[mjNREF * g] = -contact.stiffness;
     m->geom_solref[mjNREF * g + 1] = -contact.damping;
     m->geom_solimp[mjNIMP * g] = d;
     m->geom_solimp[mjNIMP * g + 1] = d;
-    m->geom_friction[3 * g] = std::max(mu, mjMINMU);
   }
   if (m->body_mass[ns->disk_body] != M) {
     throw std::runtime_error("mujoco: the disk's mass did not survive the XML round trip");
@@ -203,7 +216,8 @@ std::unique_ptr<NativeScene> build_native_scene(const Scene& scene, double time_
   // inverse-inertia diagonal at qpos0, (1/M + 1/M + 0)/3 here (no z motion); the exact A of a
   // normal row through the disk's centre is 1/M, so that J a = (1 - d) J a0 + d aref holds
   // exactly (engine_impl.hpp).
-  m->body_invweight0[2 * ns->disk_body] = 1.0 / M;
+  // Variant "shipped" keeps MuJoCo's own value.
+  if (!mujoco_defaults) m->body_invweight0[2 * ns->disk_body] = 1.0 / M;
 
   ns->data = mj_makeData(m);
   if (ns->data == nullptr) throw std::runtime_error("mujoco: mj_makeData failed");
@@ -244,16 +258,17 @@ EngineInfo MujocoEngine::info() const {
   i.name = "mujoco";
   i.version = mujoco_version();
   i.precision = sizeof(mjtNum) == sizeof(double) ? "float64" : "float32";
-  i.variants = {"native", "compensated"};  // the first is the default
+  i.variants = {"native", "compensated", kShippedVariant};  // the first is the default
+  i.defaults_variants = {kShippedVariant};
   i.limitations = {
       "no faceted bore: MuJoCo collides meshes as their convex hulls, so a hollow mesh of the "
       "bore would be a solid cylinder; only the exact analytic bore (a collider installed in "
       "MuJoCo's process-wide collision table for sphere-cylinder pairs whose cylinder is named "
       "whirlbench_bore; other pairs keep MuJoCo's own function)",
-      "friction (both variants): MuJoCo 2.2's friction rows use the normal row's damping as "
+      "friction (every variant): MuJoCo 2.2's friction rows use the normal row's damping as "
       "their velocity reference, so sticking is gradual (slip decays as exp(-b t), "
       "b = c/M), not Coulomb's stop within a step, and a rolling disk carries a small steady slip",
-      "sliding friction couples back into the normal row through MuJoCo's soft elliptic cone "
+      "sliding friction couples back into the normal row through MuJoCo's soft cone "
       "(a separating push of about mu b |slip| per unit mass): in sliding contact the penetration "
       "can vanish while a normal force is reported, so sustained sliding contact chatters on the "
       "wall before it is lost",
@@ -261,6 +276,11 @@ EngineInfo MujocoEngine::info() const {
       "the weight 1 - d = 1e-4 only, so rolling penetration and the release of contact differ "
       "from a Kelvin-Voigt wall; the compensated variant adds J a0 to the normal "
       "reference acceleration to undo this",
+      "shipped variant: MuJoCo's own contact and solver defaults (solref 0.02 1, solimp 0.9 "
+      "0.95 0.001 0.5 2, pyramidal cone, Newton solver, 100 iterations, tolerance 1e-8), only "
+      "the friction coefficient set: a critically damped contact with a 0.02 s time constant, "
+      "not the scene's stiffness and damping (the contact mapping and solver_iterations do not "
+      "apply), measured beside the matched variants and not expected to match the reference",
       "explicit contact: forces from the start-of-step state (symplectic Euler), so the "
       "textbook mapping and the matched mapping differ from ODE's and Bullet's",
       "spin imposed by a hinge armature of 1e12 M r^2 reset to omega before every step",
@@ -294,7 +314,8 @@ void MujocoEngine::reset(const Scene& scene, const EngineSettings& settings) {
     throw InvalidParameter("time_step", h, "a step for which the contact's k and b are finite");
   }
 
-  native_ = build_native_scene(scene, h, contact, settings.solver_iterations);
+  native_ = build_native_scene(scene, h, contact, settings.solver_iterations,
+                               variant == Variant::shipped);
   scene_ = scene;
   settings_ = settings;
   variant_ = variant;
@@ -445,6 +466,28 @@ std::map<std::string, std::string> MujocoEngine::settings_used() const {
   }
   u["blow_up_bound"] = "|p| < " + text(kBlowUpFactor * scene_.bore_radius) + " m, |v| < " +
                        text(kBlowUpFactor * speed_scale_) + " m/s";
+  if (variant_ == Variant::shipped && native_) {
+    // What differs from the scene's matched contact: MuJoCo's defaults, read from the model.
+    const mjModel* m = native_->model;
+    const int g = native_->disk_geom;
+    for (const char* k : {"contact_stiffness_per_mass", "contact_damping_per_mass",
+                          "contact_stiffness_effective", "contact_damping_effective"}) {
+      u.erase(k);
+    }
+    u["mapping"] = "not used: MuJoCo's default contact";
+    u["contact_model"] = "MuJoCo defaults: only the friction coefficient set";
+    u["solref"] = text(m->geom_solref[mjNREF * g]) + " " + text(m->geom_solref[mjNREF * g + 1]) +
+                  " (MuJoCo default: time constant (s), damping ratio)";
+    std::string imp;
+    for (int k = 0; k < mjNIMP; ++k) {
+      if (k) imp += ' ';
+      imp += text(m->geom_solimp[mjNIMP * g + k]);
+    }
+    u["solimp"] = imp + " (MuJoCo default)";
+    u["solver_iterations"] = std::to_string(m->opt.iterations) +
+                             " (MuJoCo default; the solver_iterations setting does not apply)";
+    u["jacobian"] = m->opt.jacobian == mjJAC_AUTO ? "auto" : std::to_string(m->opt.jacobian);
+  }
   return u;
 }
 

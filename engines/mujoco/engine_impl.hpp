@@ -50,6 +50,15 @@
 //     normal force M (k x + b x') >= 0 and the release at zero force (eq 3 and
 //     core/conventions.hpp). The friction rows are left as MuJoCo builds them. A named variant
 //     for separating MuJoCo's normal-load weighting from the rest of its contact model.
+//   - "shipped" (kShippedVariant): MuJoCo's own contact defaults, what a MuJoCo user gets who
+//     sets only the geometry, the mass and the friction coefficient: solref and solimp left at
+//     MuJoCo's defaults (solref = (0.02, 1), a time constant of 0.02 s at critical damping;
+//     solimp = (0.9, 0.95, 0.001, 0.5, 2)), the default solver (Newton), iterations (100) and
+//     tolerance (1e-8), the default pyramidal cone, Jacobian and impratio, and MuJoCo's own
+//     body_invweight0. The scene's K, eta, the contact mapping and solver_iterations do not
+//     apply to it; the scene's geometry, mass, friction, bending load and imposed spin do. Its
+//     wall is therefore not the paper's Kelvin-Voigt wall: it is measured beside the others,
+//     not expected to match the reference.
 // Friction (both variants, elliptic cone): MuJoCo's friction rows have no position term and take
 // the normal row's B as their velocity reference, aref_t = -B vel_t, with R_t = R_n / impratio.
 // Inside the cone the slip therefore decays as exp(-b t) (b = c/M = 2 eta sqrt(K/M) for the
@@ -110,7 +119,8 @@ inline constexpr double kSolverTolerance = 0.0;
 // scene's speed scale) has blown up: it is reported as NaN and MuJoCo is no longer stepped.
 inline constexpr double kBlowUpFactor = 1.0e6;
 
-enum class Variant { compensated, native };
+enum class Variant { compensated, native, shipped };
+inline constexpr const char* kShippedVariant = "shipped";
 
 // "2.2.2" from mj_versionString() at run time; the header's mjVERSION_HEADER for the build.
 std::string mujoco_version();
@@ -140,11 +150,13 @@ struct NativeScene {
 };
 
 // Builds the scene (XML through a VFS, then the exact numbers written into mjModel) at the
-// scene's initial state. Throws InvalidParameter for what the scene cannot be, std::runtime_error
-// if MuJoCo refuses the model.
+// scene's initial state. With `mujoco_defaults` (variant "shipped") the contact and solver keep
+// MuJoCo's defaults and `contact` and `solver_iterations` are not used. Throws InvalidParameter
+// for what the scene cannot be, std::runtime_error if MuJoCo refuses the model.
 std::unique_ptr<NativeScene> build_native_scene(const Scene& scene, double time_step,
                                                 const UnitSpringDamper& contact,
-                                                int solver_iterations);
+                                                int solver_iterations,
+                                                bool mujoco_defaults = false);
 
 // The bending load (paper eqs 1-2, from the state at the start of the step) into qfrc_applied and
 // the imposed spin into the hinge's velocity: what the adapter does before every step.
