@@ -280,7 +280,10 @@ EngineInfo MujocoEngine::info() const {
       "0.95 0.001 0.5 2, pyramidal cone, Newton solver, 100 iterations, tolerance 1e-8), only "
       "the friction coefficient set: a critically damped contact with a 0.02 s time constant, "
       "not the scene's stiffness and damping (the contact mapping and solver_iterations do not "
-      "apply), measured beside the matched variants and not expected to match the reference",
+      "apply), measured beside the matched variants and not expected to match the reference. "
+      "Its wall, M/(0.02 s)^2 = 2500 N/m per kg of disk, is 400 times softer than the scene's at "
+      "kappa = 1e4, so the observer's tunnelling bound, drawn from the scene's stiffness, marks "
+      "most of its runs unhealthy",
       "explicit contact: forces from the start-of-step state (symplectic Euler), so the "
       "textbook mapping and the matched mapping differ from ODE's and Bullet's",
       "spin imposed by a hinge armature of 1e12 M r^2 reset to omega before every step",
@@ -487,6 +490,15 @@ std::map<std::string, std::string> MujocoEngine::settings_used() const {
     u["solver_iterations"] = std::to_string(m->opt.iterations) +
                              " (MuJoCo default; the solver_iterations setting does not apply)";
     u["jacobian"] = m->opt.jacobian == mjJAC_AUTO ? "auto" : std::to_string(m->opt.jacobian);
+    // The wall those defaults make (mj_makeImpedance, MuJoCo 2.2: K = 1/(dmax^2 tc^2 zeta^2),
+    // B = 2/(dmax tc), weighted by the impedance d = dmax beyond solimp's width): per unit mass
+    // k = 1/(tc zeta)^2 and b = 2/tc, i.e. M/(tc zeta)^2 (N/m) and 2 M/tc (N s/m).
+    const double tc = m->geom_solref[mjNREF * g], zeta = m->geom_solref[mjNREF * g + 1];
+    if (tc > 0.0 && zeta > 0.0) {
+      u["contact_stiffness_effective"] =
+          text(scene_.mass / (tc * tc * zeta * zeta)) + " (beyond solimp's width)";
+      u["contact_damping_effective"] = text(2.0 * scene_.mass / tc) + " (beyond solimp's width)";
+    }
   }
   return u;
 }
