@@ -17,6 +17,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <iostream>
 #include <map>
 #include <set>
 #include <sstream>
@@ -61,7 +62,7 @@ std::set<std::string> engines_found(const fs::path& dir) {
 }
 
 class Figures : public ::testing::Test {
- protected:
+ public:
   static void SetUpTestSuite() {
     dir_ = fs::path(::testing::TempDir()) / ("whirlbench_figures_" + std::to_string(::getpid()));
     fs::remove_all(dir_);
@@ -102,7 +103,20 @@ std::set<std::string> Figures::drawn_;
 
 }  // namespace
 
-TEST_F(Figures, EveryFigureIsStructured) {
+namespace {
+
+// The checks, on the one quick run of every experiment that the fixture makes (one run: each
+// check is a function called by the single test below).
+const fs::path& dir_ = Figures::dir_;
+const int& status_ = Figures::status_;
+const std::set<std::string>& found_ = Figures::found_;
+const std::map<std::string, json>& figures_ = Figures::figures_;
+const std::set<std::string>& drawn_ = Figures::drawn_;
+std::vector<json> panels(const json& fig) {
+  return Figures::panels(fig);
+}
+
+void EveryFigureIsStructured() {
   // Exit 1: some cases fail their tolerance (a finding), never 2 or 4.
   ASSERT_TRUE(status_ == 0 || status_ == 1 || status_ == 3) << slurp(dir_.string() + ".log");
   for (const char* f :
@@ -118,7 +132,7 @@ TEST_F(Figures, EveryFigureIsStructured) {
   for (const auto& name : drawn_) EXPECT_TRUE(figures_.count(name)) << name << " is not structured";
 }
 
-TEST_F(Figures, OneColourPerEngineAcrossFigures) {
+void OneColourPerEngineAcrossFigures() {
   std::map<std::string, std::string> colour_of;  // engine name -> colour
   std::map<std::string, std::string> engine_of;  // colour -> engine name
   std::set<std::string> labels;                  // engine labels seen
@@ -142,6 +156,219 @@ TEST_F(Figures, OneColourPerEngineAcrossFigures) {
   // Two variants of one engine (ode:step, ode:quickstep) share its colour.
   if (found_.count("ode")) {
     EXPECT_TRUE(labels.count("ode:step") && labels.count("ode:quickstep"));
+  }
+}
+
+void NoLegendEntryWithoutPoints() {
+  int dropped = 0;
+  for (const auto& [name, fig] : figures_) {
+    for (const auto& panel : panels(fig)) {
+      for (const auto& s : panel.at("series")) {
+        EXPECT_GT(s.at("points").get<int>(), 0) << name << ": " << s.at("title");
+      }
+      for (const auto& s : panel.at("dropped")) {
+        EXPECT_EQ(s.at("points").get<int>(), 0) << name;
+        ++dropped;
+      }
+    }
+  }
+  // The outcome map has a series per outcome in every panel, most of them empty: not drawn.
+  EXPECT_GT(dropped, 0);
+}
+
+void EveryAxisLabelStatesItsUnit() {
+  // "quantity (unit)": "1" for a dimensionless quantity.
+  for (const auto& [name, fig] : figures_) {
+    for (const auto& panel : panels(fig)) {
+      for (const char* axis : {"xlabel", "ylabel"}) {
+        const std::string l = panel.at(axis).get<std::string>();
+        const auto open = l.rfind(" (");
+        EXPECT_TRUE(!l.empty() && l.back() == ')' && open != std::string::npos &&
+                    open + 3 < l.size())
+            << name << " " << axis << ": '" << l << "'";
+      }
+    }
+  }
+}
+
+void LegendsOutsideTheDataAndRangesFittedToIt() {
+  for (const auto& [name, fig] : figures_) {
+    EXPECT_EQ(fig.at("key").get<std::string>().rfind("outside", 0), 0u) << name;
+    const std::string gp = slurp(dir_ / "plots" / (name + ".gp"));
+    std::size_t panels_n = panels(fig).size(), keys = 0, fits = 0;
+    for (std::size_t at = 0; (at = gp.find("\nset key outside", at)) != std::string::npos; ++at)
+      ++keys;
+    for (std::size_t at = 0; (at = gp.find("\nset autoscale fix", at)) != std::string::npos; ++at)
+      ++fits;
+    EXPECT_EQ(keys, panels_n) << name;
+    EXPECT_EQ(fits, panels_n) << name;
+  }
+}
+
+void NoSeriesSpansTwoSweeps() {
+  for (const auto& [name, fig] : figures_) {
+    for (const auto& panel : panels(fig)) {
+      for (const auto& s : panel.at("series")) {
+        EXPECT_EQ(s.at("sweeps").size(), 1u)
+            << name << ": " << s.at("title") << " joins " << s.at("sweeps").dump();
+      }
+    }
+  }
+  // The sticking map has one series per (engine, mapping/bore, h): the reference's two h sweeps
+  // are two series.
+  const auto& st = figures_.at("sticking_tangential_map");
+  int reference_sweeps = 0;
+  for (const auto& s : st.at("series")) reference_sweeps += s.at("engine") == "reference";
+  EXPECT_EQ(reference_sweeps, 2);
+}
+
+// Fig 6: in every orbit panel, each engine's orbit is drawn after (over) the reference
+// integrator's orbit from the same start; the trends over their yardsticks; Fig 7: each
+// engine's Omega_bar(tau) after the closed form.
+void EnginesOverTheirYardsticks() {
+  int orbit_panels = 0;
+  for (const auto& [name, fig] : figures_) {
+    if (name.rfind("evolution_orbits_", 0) != 0) continue;
+    for (const auto& panel : panels(fig)) {
+      int yard_at = -1, i = 0, engines = 0;
+      for (const auto& s : panel.at("series")) {
+        const std::string t = s.at("title").get<std::string>();
+        if (t.rfind("reference integrator", 0) == 0) {
+          EXPECT_EQ(yard_at, -1) << name << " " << panel.at("title") << ": two reference orbits";
+          yard_at = i;
+        }
+        if (!s.at("engine").get<std::string>().empty()) {
+          ++engines;
+          EXPECT_GE(yard_at, 0) << name << " " << panel.at("title") << ": " << t
+                                << " without the reference orbit under it";
+        }
+        ++i;
+      }
+      EXPECT_GE(engines, 1) << name << " " << panel.at("title");
+      ++orbit_panels;
+    }
+  }
+  EXPECT_EQ(orbit_panels, 8);  // 4 parameters x 2 values (quick grid)
+  // The trends: the reference integrator and the rigid map under every engine's curve.
+  for (const auto& panel : panels(figures_.at("evolution_trends"))) {
+    bool engine_seen = false;
+    for (const auto& s : panel.at("series")) {
+      const bool engine = !s.at("engine").get<std::string>().empty();
+      EXPECT_FALSE(!engine && engine_seen)
+          << panel.at("title") << ": " << s.at("title") << " drawn over an engine";
+      engine_seen = engine_seen || engine;
+    }
+  }
+  const auto& tr = figures_.at("transients_Omega_bar");
+  bool closed_form = false;
+  int engines = 0;
+  for (const auto& s : tr.at("series")) {
+    if (s.at("title") == "eqs 22-24 (closed form)") closed_form = true;
+    if (!s.at("engine").get<std::string>().empty()) {
+      ++engines;
+      EXPECT_TRUE(closed_form) << s.at("title") << " drawn before the closed form";
+    }
+  }
+  EXPECT_GE(engines, 1);
+}
+
+// Friction judged apart from restitution: ODE with the textbook mapping at h = T/10 loses
+// restitution (X = 0.494 against 0.746 at eta = 0.1; measured with `whirlbench run sticking`),
+// which alone moves the slip lines by mu (X_eng - X) u- = -0.137 q (reverse) and +0.144 q
+// (forward), outside the 5 % of q tolerance; against eqs 8-10 at its own restitution the same
+// impacts are within 0.005 q. So the gate (the friction error) passes where the comparison with
+// the reference's v+ fails.
+void StickingGatesOnFrictionAtTheEnginesOwnRestitution() {
+  if (!found_.count("ode")) {
+    std::cout << "[note] the ODE plugin is not built: the sticking gate was NOT checked\n";
+    return;
+  }
+  const json doc = whirlbench::harness::read_json_file(dir_ / "results.json");
+  int seen = 0;
+  for (const auto& r : doc.at("cases")) {
+    if (r.at("experiment") != "sticking" || r.at("engine") != "ode:step") continue;
+    const auto& c = r.at("case");
+    if (c.at("settings").at("mapping") != "textbook" || c.at("params").at("h_over_T") != 0.1)
+      continue;
+    const double v0 = c.at("params").at("v0").get<double>();
+    if (std::abs(v0 - 1.0) < 0.5 * c.at("params").at("q").get<double>()) continue;  // sticking
+    ++seen;
+    const double friction = r.at("errors").at("v_plus_friction_over_q").get<double>();
+    const double vs_ref = r.at("errors").at("v_plus_vs_reference_over_q").get<double>();
+    EXPECT_LE(std::abs(friction), 0.05) << "v- = " << v0;
+    EXPECT_GT(std::abs(vs_ref), 0.10) << "v- = " << v0;  // the restitution deficit
+    EXPECT_EQ(r.at("status"), "passed") << r.at("reason");
+  }
+  EXPECT_EQ(seen, 2);  // v- = 1 -/+ 2 q
+}
+
+void TheDefaultVariantIsHashedByName() {
+  if (!found_.count("mujoco")) {
+    std::cout << "[note] the MuJoCo plugin is not built: the variant hash was NOT checked\n";
+    return;
+  }
+  auto list = [&](const std::string& engines) {
+    const fs::path out = dir_.string() + "_list_" + std::to_string(engines.size()) + ".txt";
+    sh("WHIRLBENCH_ENGINE_PATH= " + exe() + " run restitution --quick --list-cases --engines " +
+       engines + " > '" + out.string() + "' 2>/dev/null");
+    return slurp(out);
+  };
+  const std::string by_default = list("mujoco"), native = list("mujoco:native"),
+                    compensated = list("mujoco:compensated");
+  // Lines: id, experiment, engine label, case label.
+  ASSERT_FALSE(by_default.empty());
+  EXPECT_NE(by_default.find("mujoco:native"), std::string::npos) << by_default.substr(0, 400);
+  EXPECT_EQ(by_default, native);  // the same cases, the same ids
+  EXPECT_NE(by_default, compensated);
+  // No id of the default is an id of the compensated variant.
+  std::istringstream in(by_default);
+  std::string line;
+  while (std::getline(in, line)) {
+    const std::string id = line.substr(0, 16);
+    if (id.size() == 16) {
+      EXPECT_EQ(compensated.find(id), std::string::npos) << id;
+    }
+  }
+}
+
+}  // namespace
+
+TEST_F(Figures, OfAQuickRunOfEveryExperiment) {
+  {
+    SCOPED_TRACE("EveryFigureIsStructured");
+    EveryFigureIsStructured();
+  }
+  {
+    SCOPED_TRACE("OneColourPerEngineAcrossFigures");
+    OneColourPerEngineAcrossFigures();
+  }
+  {
+    SCOPED_TRACE("NoLegendEntryWithoutPoints");
+    NoLegendEntryWithoutPoints();
+  }
+  {
+    SCOPED_TRACE("EveryAxisLabelStatesItsUnit");
+    EveryAxisLabelStatesItsUnit();
+  }
+  {
+    SCOPED_TRACE("LegendsOutsideTheDataAndRangesFittedToIt");
+    LegendsOutsideTheDataAndRangesFittedToIt();
+  }
+  {
+    SCOPED_TRACE("NoSeriesSpansTwoSweeps");
+    NoSeriesSpansTwoSweeps();
+  }
+  {
+    SCOPED_TRACE("EnginesOverTheirYardsticks");
+    EnginesOverTheirYardsticks();
+  }
+  {
+    SCOPED_TRACE("StickingGatesOnFrictionAtTheEnginesOwnRestitution");
+    StickingGatesOnFrictionAtTheEnginesOwnRestitution();
+  }
+  {
+    SCOPED_TRACE("TheDefaultVariantIsHashedByName");
+    TheDefaultVariantIsHashedByName();
   }
 }
 
@@ -171,162 +398,6 @@ TEST(EngineColour, DistinctAndStableByName) {
   const std::string other = engine_colour("some-new-engine");
   EXPECT_EQ(other, engine_colour("some-new-engine:variant"));
   EXPECT_EQ(colours.count(other), 0u) << "a new engine takes a known engine's colour";
-}
-
-TEST_F(Figures, NoLegendEntryWithoutPoints) {
-  int dropped = 0;
-  for (const auto& [name, fig] : figures_) {
-    for (const auto& panel : panels(fig)) {
-      for (const auto& s : panel.at("series")) {
-        EXPECT_GT(s.at("points").get<int>(), 0) << name << ": " << s.at("title");
-      }
-      for (const auto& s : panel.at("dropped")) {
-        EXPECT_EQ(s.at("points").get<int>(), 0) << name;
-        ++dropped;
-      }
-    }
-  }
-  // The outcome map has a series per outcome in every panel, most of them empty: not drawn.
-  EXPECT_GT(dropped, 0);
-}
-
-TEST_F(Figures, EveryAxisLabelStatesItsUnit) {
-  // "quantity (unit)": "1" for a dimensionless quantity.
-  for (const auto& [name, fig] : figures_) {
-    for (const auto& panel : panels(fig)) {
-      for (const char* axis : {"xlabel", "ylabel"}) {
-        const std::string l = panel.at(axis).get<std::string>();
-        const auto open = l.rfind(" (");
-        EXPECT_TRUE(!l.empty() && l.back() == ')' && open != std::string::npos &&
-                    open + 3 < l.size())
-            << name << " " << axis << ": '" << l << "'";
-      }
-    }
-  }
-}
-
-TEST_F(Figures, LegendsOutsideTheDataAndRangesFittedToIt) {
-  for (const auto& [name, fig] : figures_) {
-    EXPECT_EQ(fig.at("key").get<std::string>().rfind("outside", 0), 0u) << name;
-    const std::string gp = slurp(dir_ / "plots" / (name + ".gp"));
-    std::size_t panels_n = panels(fig).size(), keys = 0, fits = 0;
-    for (std::size_t at = 0; (at = gp.find("\nset key outside", at)) != std::string::npos; ++at)
-      ++keys;
-    for (std::size_t at = 0; (at = gp.find("\nset autoscale fix", at)) != std::string::npos; ++at)
-      ++fits;
-    EXPECT_EQ(keys, panels_n) << name;
-    EXPECT_EQ(fits, panels_n) << name;
-  }
-}
-
-TEST_F(Figures, NoSeriesSpansTwoSweeps) {
-  for (const auto& [name, fig] : figures_) {
-    for (const auto& panel : panels(fig)) {
-      for (const auto& s : panel.at("series")) {
-        EXPECT_EQ(s.at("sweeps").size(), 1u)
-            << name << ": " << s.at("title") << " joins " << s.at("sweeps").dump();
-      }
-    }
-  }
-  // The sticking map has one series per (engine, mapping/bore, h): the reference's two h sweeps
-  // are two series.
-  const auto& st = figures_.at("sticking_tangential_map");
-  int reference_sweeps = 0;
-  for (const auto& s : st.at("series")) reference_sweeps += s.at("engine") == "reference";
-  EXPECT_EQ(reference_sweeps, 2);
-}
-
-// Fig 6: in every orbit panel, each engine's orbit is drawn after (over) the reference
-// integrator's orbit from the same start; Fig 7: each engine's Omega_bar(tau) after the closed
-// form.
-TEST_F(Figures, EnginesOverTheirYardsticks) {
-  int orbit_panels = 0;
-  for (const auto& [name, fig] : figures_) {
-    if (name.rfind("evolution_orbits_", 0) != 0) continue;
-    for (const auto& panel : panels(fig)) {
-      int yard_at = -1, i = 0, engines = 0;
-      for (const auto& s : panel.at("series")) {
-        const std::string t = s.at("title").get<std::string>();
-        if (t.rfind("reference integrator", 0) == 0) {
-          EXPECT_EQ(yard_at, -1) << name << " " << panel.at("title") << ": two reference orbits";
-          yard_at = i;
-        }
-        if (!s.at("engine").get<std::string>().empty()) {
-          ++engines;
-          EXPECT_GE(yard_at, 0) << name << " " << panel.at("title") << ": " << t
-                                << " without the reference orbit under it";
-        }
-        ++i;
-      }
-      EXPECT_GE(engines, 1) << name << " " << panel.at("title");
-      ++orbit_panels;
-    }
-  }
-  EXPECT_EQ(orbit_panels, 8);  // 4 parameters x 2 values (quick grid)
-  const auto& tr = figures_.at("transients_Omega_bar");
-  bool closed_form = false;
-  int engines = 0;
-  for (const auto& s : tr.at("series")) {
-    if (s.at("title") == "eqs 22-24 (closed form)") closed_form = true;
-    if (!s.at("engine").get<std::string>().empty()) {
-      ++engines;
-      EXPECT_TRUE(closed_form) << s.at("title") << " drawn before the closed form";
-    }
-  }
-  EXPECT_GE(engines, 1);
-}
-
-// Friction judged apart from restitution: ODE with the textbook mapping at h = T/10 loses
-// restitution (X = 0.494 against 0.746 at eta = 0.1; measured with `whirlbench run sticking`),
-// which alone moves the slip lines by mu (X_eng - X) u- = -0.137 q (reverse) and +0.144 q
-// (forward), outside the 5 % of q tolerance; against eqs 8-10 at its own restitution the same
-// impacts are within 0.005 q. So the gate (the friction error) passes where the comparison with
-// the reference's v+ fails.
-TEST_F(Figures, StickingGatesOnFrictionAtTheEnginesOwnRestitution) {
-  if (!found_.count("ode")) GTEST_SKIP() << "the ODE plugin is not built: NOT checked";
-  const json doc = whirlbench::harness::read_json_file(dir_ / "results.json");
-  int seen = 0;
-  for (const auto& r : doc.at("cases")) {
-    if (r.at("experiment") != "sticking" || r.at("engine") != "ode:step") continue;
-    const auto& c = r.at("case");
-    if (c.at("settings").at("mapping") != "textbook" || c.at("params").at("h_over_T") != 0.1)
-      continue;
-    const double v0 = c.at("params").at("v0").get<double>();
-    if (std::abs(v0 - 1.0) < 0.5 * c.at("params").at("q").get<double>()) continue;  // sticking
-    ++seen;
-    const double friction = r.at("errors").at("v_plus_friction_over_q").get<double>();
-    const double vs_ref = r.at("errors").at("v_plus_vs_reference_over_q").get<double>();
-    EXPECT_LE(std::abs(friction), 0.05) << "v- = " << v0;
-    EXPECT_GT(std::abs(vs_ref), 0.10) << "v- = " << v0;  // the restitution deficit
-    EXPECT_EQ(r.at("status"), "passed") << r.at("reason");
-  }
-  EXPECT_EQ(seen, 2);  // v- = 1 -/+ 2 q
-}
-
-TEST_F(Figures, TheDefaultVariantIsHashedByName) {
-  if (!found_.count("mujoco")) GTEST_SKIP() << "the MuJoCo plugin is not built: NOT checked";
-  auto list = [&](const std::string& engines) {
-    const fs::path out = dir_.string() + "_list_" + std::to_string(engines.size()) + ".txt";
-    sh("WHIRLBENCH_ENGINE_PATH= " + exe() + " run restitution --quick --list-cases --engines " +
-       engines + " > '" + out.string() + "' 2>/dev/null");
-    return slurp(out);
-  };
-  const std::string by_default = list("mujoco"), native = list("mujoco:native"),
-                    compensated = list("mujoco:compensated");
-  // Lines: id, experiment, engine label, case label.
-  ASSERT_FALSE(by_default.empty());
-  EXPECT_NE(by_default.find("mujoco:native"), std::string::npos) << by_default.substr(0, 400);
-  EXPECT_EQ(by_default, native);  // the same cases, the same ids
-  EXPECT_NE(by_default, compensated);
-  // No id of the default is an id of the compensated variant.
-  std::istringstream in(by_default);
-  std::string line;
-  while (std::getline(in, line)) {
-    const std::string id = line.substr(0, 16);
-    if (id.size() == 16) {
-      EXPECT_EQ(compensated.find(id), std::string::npos) << id;
-    }
-  }
 }
 
 // The builder itself: a series with no finite point is not drawn and gets no legend entry; the

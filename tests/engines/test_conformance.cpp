@@ -855,11 +855,23 @@ TEST_P(Conformance, EveryVariantMatchesTheReferenceAndRepeats) {
     SCOPED_TRACE("variant " + v);
     EngineSettings st = settings_at(scene, 1.0 / 50.0);
     st.variant = v;
-    const RestitutionCase c = restitution(*e, scene, st, 0.5, 0.0);
-    report("restitution_error_vs_reference.eta=0.1.h=T/50.matched.variant=" + v, c.error);
     const bool engine_defaults = std::find(i.defaults_variants.begin(), i.defaults_variants.end(),
                                            v) != i.defaults_variants.end();
-    if (!engine_defaults) {  // a defaults variant is measured by the bench, not held to this
+    if (engine_defaults) {
+      // Measured by the bench, not held to the matched contact: an impact on the engine's own
+      // default wall need not end within the matched wall's time scale (MuJoCo's default wall is
+      // 400 times softer than the scene's).
+      const ImpactStatistics stats = measure_impact(*e, scene, st, 0.5, 0.0, 8);
+      report("impacts_observed.eta=0.1.h=T/50.variant=" + v, stats.all_observed ? 1.0 : 0.0,
+             stats.health.ok() ? "" : stats.health.reason);
+      if (stats.all_observed) {
+        const ContactEvent ref = reference_impact(scene, 0.5, 0.0);
+        report("restitution_error_vs_reference.eta=0.1.h=T/50.matched.variant=" + v,
+               stats.restitution_mean / (ref.u_plus / ref.u_minus) - 1.0);
+      }
+    } else {
+      const RestitutionCase c = restitution(*e, scene, st, 0.5, 0.0);
+      report("restitution_error_vs_reference.eta=0.1.h=T/50.matched.variant=" + v, c.error);
       gate("restitution_error_vs_reference.eta=0.1.h=T/50.matched.variant=" + v, c.error);
       EXPECT_TRUE(c.health.ok()) << c.health.reason;
       EXPECT_NEAR(c.error, 0.0, kMatchedRestitutionTolerance);

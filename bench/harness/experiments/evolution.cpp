@@ -763,7 +763,17 @@ class Evolution final : public Experiment {
       q.title = "vary " + k;
       q.xlabel = (k == "omegaB_over_omega" ? std::string("omegaB / |omega|") : k) + " (1)";
       q.ylabel = "precession fraction (1)";
+      // The yardsticks first, so that the engines are drawn over them.
+      std::vector<json> sources;
       for (const auto& s : tr.at("sources")) {
+        const std::string src = s.at("source").get<std::string>();
+        if (src == "reference integrator" || src == "impact map (rigid)") sources.push_back(s);
+      }
+      for (const auto& s : tr.at("sources")) {
+        const std::string src = s.at("source").get<std::string>();
+        if (src != "reference integrator" && src != "impact map (rigid)") sources.push_back(s);
+      }
+      for (const auto& s : sources) {
         std::string rows;
         for (std::size_t i = 0; i < tr.at("values").size(); ++i) {
           const auto& f = s.at("precession_fraction")[i];
