@@ -7,10 +7,12 @@ endif()
 # `ctest --preset release -j2` on a busy 2-core machine on 2026-12-18, and at least 10 s:
 # report 39 s (the page rendered in Chromium), harness 18 s (shards merged into the full run),
 # results 2 s, reference_cli 1.2 s, reference_common 0.3 s; figures 22 s at load average 5.8 and
-# 57 s at a higher load (one quick run of every experiment on four engines), onset_faceted 4.7 s.
+# 105 s at 16 (one quick run of every experiment on four engines), onset_faceted 4.7 s at 5.8 and
+# 20 s at 16, mujoco_shipped 1.7 s and 6.5 s.
 set(bench_timeout_test_report 200)
 set(bench_timeout_test_figures 300)
-set(bench_timeout_test_onset_faceted 30)
+set(bench_timeout_test_onset_faceted 100)
+set(bench_timeout_test_mujoco_shipped 40)
 set(bench_timeout_test_harness 100)
 file(GLOB bench_tests CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp")
 foreach(src ${bench_tests})
