@@ -4,7 +4,7 @@
 // the cases' scenes and settings; the restitution summary's largest usable step follows its
 // rule; the evolution experiment's dense start grid is summarised over exactly its starts, with
 // the xi = 0 closed form. With no --engines the default suite runs each engine's default variant
-// and the variants it declares in EngineInfo::suite_variants (ODE's quickstep); an explicit
+// and the variants it declares in Capabilities::in_default_suite (ODE's quickstep); an explicit
 // --engines list is not extended.
 #include <gtest/gtest.h>
 #include <sys/wait.h>
