@@ -292,15 +292,25 @@ void Observer::Impl::add(const Sample& s) {
          s.time);
   }
   speed_max = std::max(speed_max, std::hypot(s.vx, s.vy));
-  const double bound = opt.penetration_bound_factor *
-                       (speed_max * std::sqrt(M / K) + M * speed_max * speed_max / (L * K));
   const double penetration = std::max(s.penetration, d);
-  if (penetration > bound) {
-    fail(HealthIssue::tunnelling,
-         "penetration " + num(penetration) + " m beyond the physical bound " + num(bound) + " m (" +
-             num(opt.penetration_bound_factor) + " x the rigid-limit peak plus static " +
-             "penetration at the fastest speed seen, " + num(speed_max) + " m/s)",
-         s.time);
+  if (opt.engine_contact_law) {
+    if (penetration > scene.disk_radius) {
+      fail(HealthIssue::tunnelling,
+           "penetration " + num(penetration) + " m beyond the disk radius " +
+               num(scene.disk_radius) +
+               " m (the engine's own contact law: the disk's centre went through the wall)",
+           s.time);
+    }
+  } else {
+    const double bound = opt.penetration_bound_factor *
+                         (speed_max * std::sqrt(M / K) + M * speed_max * speed_max / (L * K));
+    if (penetration > bound) {
+      fail(HealthIssue::tunnelling,
+           "penetration " + num(penetration) + " m beyond the physical bound " + num(bound) +
+               " m (" + num(opt.penetration_bound_factor) + " x the rigid-limit peak plus static " +
+               "penetration at the fastest speed seen, " + num(speed_max) + " m/s)",
+           s.time);
+    }
   }
 
   // Unwrapped azimuth.

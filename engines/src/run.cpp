@@ -58,8 +58,9 @@ RunSummary run_engine(Engine& engine, const Scene& scene, const EngineSettings& 
   // Health gates what the engine declares it models (observer.hpp): a declared non-Coulomb
   // friction is measured, not failed.
   ObserverOptions observer_options = options.observer;
-  observer_options.coulomb_friction =
-      out.info.capabilities(settings.variant).coulomb_friction;
+  const Capabilities& caps = out.info.capabilities(settings.variant);
+  observer_options.coulomb_friction = caps.coulomb_friction;
+  observer_options.engine_contact_law = caps.engine_defaults;
   Observer observer(scene, observer_options);
   // hold <= 0: rolling never decides the outcome.
   const double hold = options.hold > 0.0 ? options.hold : std::numeric_limits<double>::infinity();

@@ -145,7 +145,8 @@ TEST(ObserverModelDeviations, NonCoulombFrictionPowerIsMeasuredNotFailed) {
 // A synthetic impact: exact free flight reaching the wall (rho = L, theta = 0) at t_c with
 // normal speed u0 r |omega|, a contact (force a half sine) until t_e, then exact free flight
 // from the wall with normal speed u_plus r |omega| inward.
-std::vector<Sample> impact(const Scene& sc, double h, double u0, double u_plus) {
+std::vector<Sample> impact(const Scene& sc, double h, double u0, double u_plus,
+                           double depth = 1.0e-4) {
   const double L = sc.gap(), ss = spin_speed(sc);
   const double t_c = 3.3 * h, t_e = t_c + sc.contact_time_scale();
   InitialState in{L, 0.0, u0 * ss, 0.0}, out{L, 0.0, -u_plus * ss, 0.0};
@@ -158,7 +159,7 @@ std::vector<Sample> impact(const Scene& sc, double h, double u0, double u_plus) 
       st = propagate_free_si(sc, in, t - t_c);
     } else if (t < t_e) {
       const double f = (t - t_c) / (t_e - t_c);
-      st = InitialState{L + 1.0e-4 * std::sin(kPi * f), 0.0, 0.0, 0.0};
+      st = InitialState{L + depth * std::sin(kPi * f), 0.0, 0.0, 0.0};
       s.in_contact = true;
       s.contact_points = 1;
       s.penetration = st.rho - L;
@@ -175,6 +176,22 @@ std::vector<Sample> impact(const Scene& sc, double h, double u0, double u_plus) 
     v.push_back(s);
   }
   return v;
+}
+
+// A variant with the engine's own contact law (MuJoCo's or Bullet's "shipped") has a wall much
+// softer than the scene's: a 2 cm penetration at 1 m/s is 4x the bound from the scene's K
+// (5 (v sqrt(M/K) + M v^2 / (L K)) = 5.05 mm here) and is no tunnelling for it; a penetration
+// beyond the disk radius (0.5 m) is tunnelling for every engine.
+TEST(ObserverTunnelling, TheBoundFollowsTheEnginesContactLaw) {
+  const Scene sc = scene_with_friction(0.0);
+  const double h = sc.contact_time_scale() / 20.0;
+  ObserverOptions own;
+  own.engine_contact_law = true;
+  const auto soft = impact(sc, h, 0.5, 0.4, 0.02);
+  EXPECT_TRUE(observe(sc, soft, own).health().ok()) << observe(sc, soft, own).health().reason;
+  EXPECT_EQ(observe(sc, soft, ObserverOptions{}).health().issue, HealthIssue::tunnelling);
+  const auto through = impact(sc, h, 0.5, 0.4, 1.2 * sc.disk_radius);
+  EXPECT_EQ(observe(sc, through, own).health().issue, HealthIssue::tunnelling);
 }
 
 TEST(ObserverModelDeviations, EnergyGainWithFrictionIsMeasuredForANonCoulombEngine) {

@@ -60,7 +60,9 @@
 //     declares Coulomb friction (ObserverOptions::coulomb_friction); otherwise it is measured.
 //   - tunnelling: max(penetration, d) above penetration_bound_factor times the largest physical
 //     penetration: v sqrt(M/K) (the undamped rigid-limit peak for the fastest speed v seen) plus
-//     M v^2 / (L K) (the static penetration of steady contact at that speed).
+//     M v^2 / (L K) (the static penetration of steady contact at that speed). For a variant that
+//     keeps the engine's own contact law (ObserverOptions::engine_contact_law) K is not the
+//     scene's, so the bound is the disk radius r: the centre through the wall's surface.
 //   - spin_drift: |spin - Scene::spin| > spin_tolerance |Scene::spin|.
 //   - non_planar: |z|, |vz| or r * tilt_rate above planar_tolerance.
 //   - bending_unstable: during a flight (no wall force), the free oscillator's energy
@@ -154,6 +156,11 @@ struct ObserverOptions {
   // from the engine's info). false: friction along the slip, and normal-energy gain across an
   // impact with friction, are measured (ModelDeviations), not health failures.
   bool coulomb_friction = true;
+  // The engine keeps its own contact law (Capabilities::engine_defaults; run_engine sets it): its
+  // wall is not the scene's Kelvin-Voigt wall (MuJoCo's default solref is 400 times softer), so
+  // the penetration bound from the scene's K does not apply and tunnelling means a penetration
+  // beyond the disk radius.
+  bool engine_contact_law = false;
 };
 
 // The engine's contact points per step, over the samples with a wall force (normal_force > 0).
