@@ -50,3 +50,11 @@ whirlbench_add_gtest(engines_test_bore_polygon SOURCES test_bore_polygon.cpp
 target_compile_definitions(engines_test_bore_polygon PRIVATE
   WHIRLBENCH_TEST_PLUGIN_DIR="${WHIRLBENCH_PLUGIN_BUILD_DIR}")
 add_dependencies(engines_test_bore_polygon whirlbench_engine_plugins)
+
+# The rigid engines' conformance against the rigid closed forms (eq 7, eqs 8-10), per engine
+# plugin variant whose capabilities say ContactLaw::rigid.
+whirlbench_add_gtest(engines_test_rigid_conformance SOURCES test_rigid_conformance.cpp
+                     LIBS whirlbench::engines LABELS "engines;conformance" TIMEOUT 60)
+target_compile_definitions(engines_test_rigid_conformance PRIVATE
+  WHIRLBENCH_TEST_PLUGIN_DIR="${WHIRLBENCH_PLUGIN_BUILD_DIR}")
+add_dependencies(engines_test_rigid_conformance whirlbench_engine_plugins)

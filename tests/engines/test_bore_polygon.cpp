@@ -176,6 +176,11 @@ TEST_P(EngineBorePolygon, FacetedMeshIsTheSharedPolygon) {
   Scene scene = default_si_scene(p);
   const BorePolygon poly(scene.bore_radius, 36);
   scene.initial = InitialState{scene.gap() - 0.5 * poly.sagitta(), 0.0, 0.0, 0.0};
+  // A rigid (impulsive) contact acts only on an approach: the disk moves outward at 0.01 m/s,
+  // 6e-7 m in one step, 5e-4 of s/2 (ContactLaw::rigid; a compliant wall pushes at rest).
+  if (registry().info(GetParam()).capabilities().contact_law == ContactLaw::rigid) {
+    scene.initial.rho_dot = 0.01;
+  }
   EngineSettings st;
   st.time_step = scene.contact_time_scale() / 50.0;
   st.bore = BoreKind::faceted;

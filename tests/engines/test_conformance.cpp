@@ -328,6 +328,17 @@ class Conformance : public ::testing::TestWithParam<std::string> {
   EnginePtr make() const { return registry().create(GetParam()); }
   EngineInfo info() const { return registry().info(GetParam()); }
   bool exact() const { return info().capabilities().exact_between_steps; }
+  // The gated variant's contact is rigid (ContactLaw::rigid): the checks against the
+  // finite-kappa reference integrator and the contact mappings do not apply to it; its checks
+  // against the rigid closed forms are test_rigid_conformance.cpp.
+  bool rigid() const {
+    return info().capabilities(gated_variant(GetParam())).contact_law == ContactLaw::rigid;
+  }
+  std::string rigid_skip(const std::string& what) const {
+    return GetParam() + " has rigid contact (ContactLaw::rigid): " + what +
+           " is scored against the finite-kappa reference integrator, which does not apply "
+           "(its rigid closed-form checks: test_rigid_conformance)";
+  }
   // The variant for the contact-mapping checks: one named "compensated" when the engine has it
   // (MuJoCo's native step weights the external load along the contact normal by 1 - d, a declared
   // limitation that shifts restitution by up to 0.5 % at eta = 0.4 and, at eta = 0.01, outweighs
@@ -436,6 +447,7 @@ class Conformance : public ::testing::TestWithParam<std::string> {
 // ---- Normal impact ------------------------------------------------------------------------
 
 TEST_P(Conformance, NormalImpactMatchedRestitution) {
+  if (rigid()) GTEST_SKIP() << rigid_skip("the matched restitution");
   auto e = make();
   for (double eta : {0.01, 0.1, 0.4}) {
     ScaledParameters p = base_parameters();
@@ -456,6 +468,7 @@ TEST_P(Conformance, NormalImpactMatchedRestitution) {
 }
 
 TEST_P(Conformance, NormalImpactTextbookErrorSignAndOrder) {
+  if (rigid()) GTEST_SKIP() << rigid_skip("the textbook mapping's error order");
   if (exact()) {
     GTEST_SKIP() << GetParam()
                  << " integrates exactly between samples: it has no contact mapping and no "
@@ -490,6 +503,7 @@ TEST_P(Conformance, NormalImpactTextbookErrorSignAndOrder) {
 }
 
 TEST_P(Conformance, MatchedMappingOnObliqueImpactOnTheCurvedBore) {
+  if (rigid()) GTEST_SKIP() << rigid_skip("the matched oblique restitution");
   auto e = make();
   ScaledParameters p = base_parameters();  // mu = 0: the normal law alone, on a curved wall
   const Scene scene = default_si_scene(p);
@@ -506,6 +520,7 @@ TEST_P(Conformance, MatchedMappingOnObliqueImpactOnTheCurvedBore) {
 // ---- Sustained rolling contact -----------------------------------------------------------
 
 TEST_P(Conformance, MatchedMappingInSustainedRolling) {
+  if (rigid()) GTEST_SKIP() << rigid_skip("the steady normal force of the matched contact");
   auto e = make();
   ScaledParameters p = base_parameters();
   p.mu = 0.2;  // omega_bar = 2 > omega_bar_lim = 1.618: rolling is stable
@@ -540,6 +555,7 @@ TEST_P(Conformance, MatchedMappingInSustainedRolling) {
 // ---- Tangential impact map ---------------------------------------------------------------
 
 TEST_P(Conformance, TangentialMapOneCasePerRegime) {
+  if (rigid()) GTEST_SKIP() << rigid_skip("the tangential map at finite kappa");
   auto e = make();
   ScaledParameters p = base_parameters();
   p.mu = 0.2;
@@ -605,6 +621,7 @@ TEST_P(Conformance, TangentialMapOneCasePerRegime) {
 // ---- Precession ----------------------------------------------------------------------------
 
 TEST_P(Conformance, PrecessionKeptAboveAndLostBelowTheLimit) {
+  if (rigid()) GTEST_SKIP() << rigid_skip("the loss time from rolling");
   auto e = make();
   ScaledParameters p = base_parameters();
   p.mu = 0.2;
@@ -760,6 +777,11 @@ TEST_P(Conformance, FarTooLargeStepIsDetectedUnhealthy) {
   // and Bullet: 13.5 mm against a physical bound of 7.1 mm). Nothing here looks at h; the
   // observer's checks must find the run unhealthy.
   for (ContactMapping m : {ContactMapping::matched, ContactMapping::textbook}) {
+    if (rigid() && m != ContactMapping::matched) {
+      std::cout << "[skipped] engine=" << GetParam() << " large_step." << to_string(m)
+                << ": rigid contact, no contact mapping\n";
+      continue;
+    }
     const ImpactObservation obs =
         run_impact(*e, scene, settings_at(scene, 10.0, m), 0.5, 0.0, 0.25, /*steps_before=*/1);
     report("large_step.h=10T." + to_string(m) + ".unhealthy", obs.run.health.ok() ? 0.0 : 1.0,
@@ -855,10 +877,19 @@ TEST_P(Conformance, EveryVariantMatchesTheReferenceAndRepeats) {
     SCOPED_TRACE("variant " + v);
     EngineSettings st = settings_at(scene, 1.0 / 50.0);
     st.variant = v;
-    const RestitutionCase c = restitution(*e, scene, st, 0.5, 0.0);
-    report("restitution_error_vs_reference.eta=0.1.h=T/50.matched.variant=" + v, c.error);
+    const bool variant_rigid = i.capabilities(v).contact_law == ContactLaw::rigid;
+    if (variant_rigid) {
+      std::cout << "[skipped] engine=" << GetParam() << " variant " << v
+                << ": rigid contact, scored against X(eta) in test_rigid_conformance\n";
+    }
+    const RestitutionCase c =
+        variant_rigid ? RestitutionCase{} : restitution(*e, scene, st, 0.5, 0.0);
+    if (!variant_rigid) {
+      report("restitution_error_vs_reference.eta=0.1.h=T/50.matched.variant=" + v, c.error);
+    }
     const bool engine_defaults = i.capabilities(v).engine_defaults;
-    if (!engine_defaults) {  // a defaults variant is measured by the bench, not held to this
+    if (!engine_defaults &&
+        !variant_rigid) {  // a defaults variant is measured by the bench, not held to this
       gate("restitution_error_vs_reference.eta=0.1.h=T/50.matched.variant=" + v, c.error);
       EXPECT_TRUE(c.health.ok()) << c.health.reason;
       EXPECT_NEAR(c.error, 0.0, kMatchedRestitutionTolerance);

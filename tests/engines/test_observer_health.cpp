@@ -335,7 +335,11 @@ TEST_P(ObserverHealthRegression, HardImpactExitsStayHealthyAndMatchTheReference)
               << "); friction power ratio max " << run.deviations.friction_power_ratio_max
               << ", slip in cone max " << run.deviations.slip_in_cone_max << ", normal-force error "
               << run.deviations.normal_force_error() << "\n";
-    if (!info.capabilities().coulomb_friction) continue;  // its friction is its own: outcome measured only
+    if (!info.capabilities().coulomb_friction)
+      continue;  // its friction is its own: outcome measured only
+    // Rigid contact: the finite-kappa reference's outcome and contact count do not apply (the
+    // rigid impact sequence is the bench's rigid class); health is asserted above.
+    if (info.capabilities().contact_law == ContactLaw::rigid) continue;
     EXPECT_EQ(run.outcome, ref.outcome);
     EXPECT_EQ(run.contacts.size(), ref.contacts.size());
     // A Coulomb engine never pushes along the slip (the measured ratio is <= 0 up to the

@@ -1,0 +1,335 @@
+#include "engine_impl.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <mutex>
+#include <sstream>
+
+#include "whirlbench/core/errors.hpp"
+#include "whirlbench/core/impact_law.hpp"
+#include "whirlbench/engines/bore_polygon.hpp"
+
+#ifndef WHIRLBENCH_BOX2D_VERSION
+#define WHIRLBENCH_BOX2D_VERSION "unknown"
+#endif
+
+namespace whirlbench::engines::box2d {
+
+namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+std::string text(double value) {
+  std::ostringstream out;
+  out.precision(17);
+  out << value;
+  return out.str();
+}
+
+// b2Contact fills its shape-pair registry on the first contact it creates, unguarded: do that
+// once per process before any engine steps, so that two engines in two threads never race on it.
+void ensure_box2d_initialised() {
+  static std::once_flag once;
+  std::call_once(once, [] {
+    b2World world(b2Vec2(0.0f, 0.0f));
+    b2BodyDef bd;
+    bd.type = b2_dynamicBody;
+    b2Body* a = world.CreateBody(&bd);
+    b2CircleShape c;
+    c.m_radius = 1.0f;
+    a->CreateFixture(&c, 1.0f);
+    bd.type = b2_staticBody;
+    world.CreateBody(&bd)->CreateFixture(&c, 0.0f);
+    world.Step(1.0f, 1, 1);
+  });
+}
+
+const VariantInfo kVariant{
+    "", "b2World::Step: sequential impulses, restitution X(eta), Coulomb friction (float32)",
+    Capabilities{.contact_law = ContactLaw::rigid}};
+
+}  // namespace
+
+std::string box2d_version() {
+  return std::to_string(b2_version.major) + "." + std::to_string(b2_version.minor) + "." +
+         std::to_string(b2_version.revision);
+}
+
+void build_world(Box2dWorld& w, const Scene& scene, const EngineSettings& settings, double X) {
+  ensure_box2d_initialised();
+  w.world.reset();
+  w.disk = nullptr;
+  w.disk_fixture = nullptr;
+  w.bore = nullptr;
+  w.world = std::make_unique<b2World>(b2Vec2(0.0f, 0.0f));
+  b2World& world = *w.world;
+  world.SetAllowSleeping(false);
+  world.SetWarmStarting(false);
+  world.SetContinuousPhysics(false);
+  world.SetSubStepping(false);
+  world.SetContactListener(&w.contacts);
+
+  w.bore = build_bore(world, settings.bore, scene.bore_radius, settings.facets);
+
+  const InitialState& s0 = scene.initial;
+  const double c = std::cos(s0.theta), s = std::sin(s0.theta);
+  const double v_theta = s0.rho * s0.theta_dot;
+  b2BodyDef bd;
+  bd.type = b2_dynamicBody;
+  bd.allowSleep = false;
+  bd.awake = true;
+  bd.bullet = false;
+  bd.linearDamping = 0.0f;
+  bd.angularDamping = 0.0f;
+  bd.position.Set(static_cast<float>(s0.rho * c), static_cast<float>(s0.rho * s));
+  // v = rho_dot e_rho + rho theta_dot e_theta, e_rho = (c, s), e_theta = (-s, c).
+  bd.linearVelocity.Set(static_cast<float>(s0.rho_dot * c - v_theta * s),
+                        static_cast<float>(s0.rho_dot * s + v_theta * c));
+  bd.angularVelocity = static_cast<float>(scene.spin);
+  w.disk = world.CreateBody(&bd);
+  b2CircleShape disk;
+  disk.m_p.Set(0.0f, 0.0f);
+  disk.m_radius = static_cast<float>(scene.disk_radius);
+  b2FixtureDef fd;
+  fd.shape = &disk;
+  fd.density = 1.0f;  // replaced by SetMassData below
+  fd.friction = static_cast<float>(scene.friction * scene.friction);  // sqrt(mu^2 * 1) = mu
+  fd.restitution = static_cast<float>(X);                             // max(X, 0) = X
+  fd.restitutionThreshold = 0.0f;
+  w.disk_fixture = w.disk->CreateFixture(&fd);
+  b2MassData md;
+  md.mass = static_cast<float>(scene.mass);
+  md.center.Set(0.0f, 0.0f);
+  md.I =
+      static_cast<float>(kSpinInertiaFactor * scene.mass * scene.disk_radius * scene.disk_radius);
+  w.disk->SetMassData(&md);
+  w.contacts.configure(w.disk_fixture, settings.bore, scene.bore_radius, scene.disk_radius);
+}
+
+Box2dEngine::Box2dEngine() = default;
+Box2dEngine::~Box2dEngine() = default;
+
+EngineInfo Box2dEngine::info() const {
+  EngineInfo i;
+  i.name = "box2d";
+  i.version = WHIRLBENCH_BOX2D_VERSION;
+  i.precision = "float32";
+  i.thread_safe = true;
+  i.variants = {kVariant};
+  i.limitations = {
+      "float32 only (Debian's build): positions near 0.1 m resolve to 7.5e-9 m, velocities "
+      "near 1 m/s to 6e-8 m/s",
+      "rigid (impulsive) contact: no stiffness or damping; restitution X(eta) (eq 7) handed to "
+      "the solver, restitutionThreshold set to 0 (its 1 m/s default removes every bounce at or "
+      "below 1 m/s); the contact mappings do not apply",
+      "exact bore through a manifold rewrite of a static proxy circle in b2ContactListener::"
+      "PreSolve (no custom shapes in Box2D 2.4); the contact point lies half the penetration "
+      "inside the disk's surface",
+      "faceted bore: a clockwise b2ChainShape loop; its 0.01 m skin (b2_polygonRadius) is "
+      "compensated by building the loop kSkin outside the shared polygon's facets; the corners "
+      "are rounded by the skin; at most max_loop_facets(R) facets (CreateLoop asserts corners "
+      "closer than 5 mm: 766 at R = 0.6 m, 1024 refused), larger counts refused",
+      "spin imposed by an inertia of 1e12 M r^2 reset to omega before every step",
+      "bending force explicit: evaluated from the state at the start of each step",
+      "continuous collision (time of impact), warm starting and sleeping off",
+  };
+  return i;
+}
+
+void Box2dEngine::reset(const Scene& scene, const EngineSettings& settings) {
+  validate(scene);
+  (void)info().variant(settings.variant);  // InvalidParameter for an unknown variant
+  const double h = settings.resolved_time_step(scene);
+  require_positive("time_step", h);
+  if (settings.solver_iterations < 1) {
+    throw InvalidParameter("solver_iterations", static_cast<double>(settings.solver_iterations),
+                           "[1, inf): Box2D's velocity iterations");
+  }
+  if (settings.mapping != ContactMapping::matched) {
+    throw UnsupportedFeature("box2d: rigid contact (restitution X(eta)): the " +
+                             to_string(settings.mapping) + " mapping of K and c does not apply");
+  }
+  if (settings.bore == BoreKind::faceted) {
+    (void)faceted_loop(scene.bore_radius, settings.facets);  // refuses what CreateLoop asserts
+  }
+  const double X = restitution_coefficient(scene.contact_damping);  // eq 7 (corrected)
+
+  scene_ = scene;
+  settings_ = settings;
+  time_step_ = h;
+  restitution_ = X;
+  speed_scale_ = std::max(
+      {scene.disk_radius * std::abs(scene.spin), scene.bore_radius * scene.bending_frequency,
+       std::hypot(scene.initial.rho_dot, scene.initial.rho * scene.initial.theta_dot)});
+  finite_ = true;
+  steps_ = 0;
+  build_world(w_, scene, settings, X);
+  // The sample at reset: the state, no wall impulse yet (a rigid contact has no force law of
+  // the state to report).
+  const b2Vec2 p = w_.disk->GetPosition();
+  const double rho = std::hypot(static_cast<double>(p.x), static_cast<double>(p.y));
+  update_sample(0.0, 0.0, 0, rho > 0.0 ? p.x / rho : 1.0, rho > 0.0 ? p.y / rho : 0.0);
+}
+
+double Box2dEngine::penetration(double x, double y) const {
+  if (settings_.bore == BoreKind::faceted) {
+    return BorePolygon(scene_.bore_radius, settings_.facets).penetration(x, y, scene_.disk_radius);
+  }
+  return std::max(0.0, std::hypot(x, y) + scene_.disk_radius - scene_.bore_radius);
+}
+
+void Box2dEngine::step() {
+  if (!w_.world) throw std::logic_error("box2d: step() before reset()");
+  ++steps_;
+  if (!finite_) {
+    update_sample(0.0, 0.0, 0, 1.0, 0.0);
+    return;
+  }
+  const b2Vec2 pf = w_.disk->GetPosition();
+  const b2Vec2 vf = w_.disk->GetLinearVelocity();
+  const double px = pf.x, py = pf.y, vx = vf.x, vy = vf.y;
+  const double p_bound = kBlowUpFactor * scene_.bore_radius, v_bound = kBlowUpFactor * speed_scale_;
+  if (!(px * px + py * py < p_bound * p_bound && vx * vx + vy * vy < v_bound * v_bound)) {
+    finite_ = false;
+    update_sample(0.0, 0.0, 0, 1.0, 0.0);
+    return;
+  }
+  const double M = scene_.mass, wB = scene_.bending_frequency, xi = scene_.bending_damping;
+  // Bending mode, paper eqs 1-2 in Cartesian form: M omegaB^2 rho and 2 xi omegaB M rho_dot.
+  w_.disk->ApplyForceToCenter(
+      b2Vec2(static_cast<float>(-M * wB * wB * px - 2.0 * xi * wB * M * vx),
+             static_cast<float>(-M * wB * wB * py - 2.0 * xi * wB * M * vy)),
+      true);
+  w_.disk->SetAngularVelocity(static_cast<float>(scene_.spin));
+  const double rho = std::hypot(px, py);
+  const double nx = rho > 0.0 ? px / rho : 1.0, ny = rho > 0.0 ? py / rho : 0.0;
+  w_.contacts.begin_step();
+  w_.world->Step(static_cast<float>(time_step_), settings_.solver_iterations, kPositionIterations);
+  const double fx = w_.contacts.impulse_x() / time_step_, fy = w_.contacts.impulse_y() / time_step_;
+  update_sample(fx, fy, w_.contacts.points(), nx, ny);
+}
+
+// The state at the end of the step, and the wall force of the step: the solver's impulse over h,
+// split along the radial direction (nx, ny) at the start of the step, where the contact was
+// found: N = -F.e_rho and F_theta = F.e_theta, e_theta = z x e_rho (the rolling direction).
+void Box2dEngine::update_sample(double fx, double fy, int points, double nx, double ny) {
+  Sample s;
+  s.time = static_cast<double>(steps_) * time_step_;
+  const b2Vec2 p = w_.disk->GetPosition();
+  const b2Vec2 v = w_.disk->GetLinearVelocity();
+  const double w = w_.disk->GetAngularVelocity();
+  if (finite_ &&
+      !(std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(v.x) && std::isfinite(v.y) &&
+        std::isfinite(w) && std::isfinite(fx) && std::isfinite(fy))) {
+    finite_ = false;
+  }
+  if (!finite_) {
+    s.x = s.y = s.z = s.vx = s.vy = s.vz = s.spin = s.tilt_rate = kNaN;
+    s.penetration = s.normal_force = s.friction_force = s.slip_velocity = kNaN;
+    sample_ = s;
+    return;
+  }
+  s.x = p.x;
+  s.y = p.y;
+  s.vx = v.x;
+  s.vy = v.y;
+  s.spin = w;
+  const double normal = -(fx * nx + fy * ny);
+  s.in_contact = points > 0 && normal > 0.0;
+  s.contact_points = s.in_contact ? points : 0;
+  s.normal_force = s.in_contact ? normal : 0.0;
+  s.friction_force = s.in_contact ? -fx * ny + fy * nx : 0.0;
+  s.penetration = penetration(s.x, s.y);
+  // The slip at the disk's surface point facing the wall (see the ODE adapter for the sign):
+  // rho theta_dot - r |omega|.
+  const double rho = std::hypot(s.x, s.y);
+  const double v_theta = rho > 0.0 ? (s.x * s.vy - s.y * s.vx) / rho : 0.0;
+  s.slip_velocity = v_theta - scene_.disk_radius * std::abs(s.spin);
+  sample_ = s;
+}
+
+std::map<std::string, std::string> Box2dEngine::settings_used() const {
+  std::map<std::string, std::string> m;
+  m["engine"] = "box2d";
+  m["box2d_version"] = WHIRLBENCH_BOX2D_VERSION;
+  m["box2d_b2_version"] = box2d_version();
+  m["precision"] = "float32";
+  m["contact_law"] = "rigid";
+  m["time_step"] = text(time_step_);
+  m["mapping"] = "not applicable (rigid contact)";
+  m["bore"] = to_string(settings_.bore);
+  m["restitution"] = text(restitution_);
+  m["restitution_source"] = "restitution_coefficient(eta), eq 7 corrected";
+  m["restitution_mix"] = "max(disk X, wall 0)";
+  m["restitution_threshold"] = "0 (disk and wall; Box2D default 1 m/s)";
+  m["friction_mu"] = text(scene_.friction);
+  m["friction_mix"] = "sqrt(disk mu^2 * wall 1)";
+  m["velocity_iterations"] = std::to_string(settings_.solver_iterations);
+  m["position_iterations"] = std::to_string(kPositionIterations);
+  m["gravity"] = "0 0";
+  m["sleeping"] = "off";
+  m["warm_starting"] = "off";
+  m["continuous_collision"] = "off";
+  m["spin_inertia"] = text(static_cast<float>(kSpinInertiaFactor * scene_.mass *
+                                              scene_.disk_radius * scene_.disk_radius));
+  m["linear_slop"] = text(b2_linearSlop);
+  m["polygon_radius_skin"] = text(b2_polygonRadius);
+  m["blow_up_bound"] = "|p| < " + text(kBlowUpFactor * scene_.bore_radius) + " m, |v| < " +
+                       text(kBlowUpFactor * speed_scale_) + " m/s";
+  m["steps"] = std::to_string(steps_);
+  if (settings_.bore == BoreKind::exact) {
+    m["bore_geometry"] = "static proxy circle of radius " +
+                         text(kExactProxyRadiusFactor * scene_.bore_radius) +
+                         " m, manifold rewritten in PreSolve to the exact bore";
+    m["exact_bore_manifolds_rewritten"] = std::to_string(w_.contacts.rewritten());
+    m["exact_bore_steps_disabled"] = std::to_string(w_.contacts.disabled());
+  } else {
+    m["facets"] = std::to_string(settings_.facets);
+    m["bore_geometry"] =
+        "clockwise b2ChainShape loop, facet planes kSkin outside the shared "
+        "polygon's (skin compensated)";
+    m["max_loop_facets"] = std::to_string(max_loop_facets(scene_.bore_radius));
+  }
+  return m;
+}
+
+Recipe Box2dEngine::recipe(const RecipeRequest& request) const {
+  require_positive("stiffness", request.stiffness);
+  require_positive("effective_mass", request.effective_mass);
+  require_positive("time_step", request.time_step);
+  if (!(request.damping_ratio >= 0.0 && request.damping_ratio < 1.0)) {
+    throw InvalidParameter("damping_ratio", request.damping_ratio, "[0, 1)");
+  }
+  if (!(request.friction >= 0.0 && std::isfinite(request.friction))) {
+    throw InvalidParameter("friction", request.friction, "[0, inf)");
+  }
+  (void)info().variant(request.variant);
+  const double X = restitution_coefficient(request.damping_ratio);
+  Recipe r;
+  r.engine = "box2d";
+  r.variant = request.variant;
+  r.mapping = request.mapping;
+  r.parameters = {
+      {"restitution", X, "-", "b2FixtureDef::restitution of the moving body (mixed by max)"},
+      {"restitution", 0.0, "-", "b2FixtureDef::restitution of the wall"},
+      {"restitutionThreshold", 0.0, "m/s", "b2FixtureDef::restitutionThreshold of both (min)"},
+      {"friction", request.friction * request.friction, "-",
+       "b2FixtureDef::friction of the moving body (mixed by sqrt with the wall's 1)"},
+      {"friction", 1.0, "-", "b2FixtureDef::friction of the wall"},
+  };
+  r.notes = {
+      "Box2D 2.4 contact is rigid: K and c cannot be set; the Kelvin-Voigt wall's rigid limit is "
+      "its restitution X(eta) (eq 7), the same for the textbook and matched mappings, which do "
+      "not apply",
+      "the 1 m/s default restitutionThreshold removes every bounce at or below 1 m/s: set it to 0",
+      "edges and chains carry a 0.01 m skin (b2_polygonRadius): build walls 0.01 m beyond the "
+      "intended surface; chains collide on one side only (wind them clockwise around an "
+      "enclosed body)",
+      "turn sleeping off (b2BodyDef::allowSleep, b2World::SetAllowSleeping) for a body that must "
+      "keep bouncing",
+  };
+  return r;
+}
+
+}  // namespace whirlbench::engines::box2d

@@ -1,0 +1,23 @@
+// The Box2D plugin's one exported symbol (engines/include/whirlbench/engines/plugin.hpp).
+#include "whirlbench/engines/plugin.hpp"
+
+#include "engine_impl.hpp"
+
+namespace {
+
+whirlbench::engines::Engine* create_engine() {
+  return new whirlbench::engines::box2d::Box2dEngine();
+}
+
+void destroy_engine(whirlbench::engines::Engine* engine) {
+  delete engine;
+}
+
+const whirlbench::engines::PluginDescriptor kDescriptor{whirlbench::engines::kPluginAbiVersion,
+                                                        "box2d", &create_engine, &destroy_engine};
+
+}  // namespace
+
+WHIRLBENCH_PLUGIN_EXPORT const whirlbench::engines::PluginDescriptor* whirlbench_engine_plugin() {
+  return &kDescriptor;
+}

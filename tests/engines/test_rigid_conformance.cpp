@@ -1,0 +1,365 @@
+// Purpose: the conformance checks of rigid (impulsive) engines against the paper's rigid closed
+// forms, written once through the Engine interface and instantiated for every engine plugin
+// variant whose capabilities say ContactLaw::rigid (the default or any named variant). A rigid
+// engine is handed the restitution X(eta) (core's corrected eq 7) and mu, so it should reproduce
+// eq 7 and the tangential map of eqs 8-10 directly, with no finite-kappa reference: what it does
+// at the step sizes T/50 and T/200, on the exact and the faceted bore, is what these measure.
+// The compliant-reference checks of test_conformance.cpp skip for such variants by capability.
+//
+// The scene is test_conformance's: the documented SI scene (M = 1 kg, r = 0.5 m, R = 0.6 m,
+// omegaB = 10 rad/s) at kappa = 1e4, whose T = pi sqrt(M/K) = 3.14 ms only sets the step size
+// here. Measured numbers are printed as "[measured] ..." lines and recorded as test properties.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <iostream>
+#include <map>
+#include <sstream>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "whirlbench/core/conventions.hpp"
+#include "whirlbench/core/impact_law.hpp"
+#include "whirlbench/engines/bore_polygon.hpp"
+#include "whirlbench/engines/registry.hpp"
+#include "whirlbench/engines/run.hpp"
+#include "whirlbench/engines/scenarios.hpp"
+
+namespace {
+
+using namespace whirlbench;
+using namespace whirlbench::engines;
+
+// ---- Tolerances, each with its reason -------------------------------------------------------
+
+// Restitution against X(eta), exact bore, per onset phase. A rigid engine applies vn+ = -X vn- at
+// the contact, to the velocity of a step that also carries the free acceleration (bending at the
+// wall, a = omegaB^2 (R - r) = 10 m/s^2; centrifugal on oblique impacts), and the observer
+// reconstructs u- and u+ at the onset and the exit from the samples around the step that carried
+// the impulse. Both are first order in h: a h / (u- r |omega|) = 6.3e-4 at h = T/50 and
+// u- r |omega| = 1 m/s. Measured for Box2D (float32, exact bore): mean -8.7e-4 at T/50 and
+// -2.2e-4 at T/200 at eta 0.01 (a quarter: first order), every phase within -1.2e-3 at T/50.
+// The bound is kRigidStepFactor times the step's share, 3 a h / (u- r |omega|): 1.9e-3 at T/50.
+constexpr double kRigidStepFactor = 3.0;
+double rigid_restitution_tolerance(const Scene& scene, double h, double u0) {
+  const double a = scene.bending_frequency * scene.bending_frequency * scene.gap();  // m/s^2
+  return kRigidStepFactor * a * h / (u0 * scene.disk_radius * std::abs(scene.spin));
+}
+// v+ against eqs 8-10 evaluated at the engine's own restitution and the observed (u-, v-), in
+// units of r |omega|, per onset phase. The engine applies the impulse in the radial frame at the
+// start of the step; the observer reads v+ in the frame at the exit, within that step: the frame
+// turns by v_t h / rho a step, which moves up to that share of the normal impulse (1 + X) u- into
+// the tangent. That is 1.6e-3 in forward slip at h = T/50 (v_t = 3 m/s); measured for Box2D
+// -1.4e-3 there, +6.3e-4 in stick, +4.1e-4 in reverse slip, a quarter of each at T/200. The
+// bound is kRigidFrameFactor times that one-step turn.
+constexpr double kRigidFrameFactor = 1.5;
+double rigid_tangential_tolerance(const Scene& scene, double h, double X, double u0, double v0) {
+  const double speed = scene.disk_radius * std::abs(scene.spin);  // r |omega| (m/s)
+  const double turn = std::abs(v0) * speed * h / scene.gap();     // rad over one step
+  return kRigidFrameFactor * (1.0 + X) * u0 * turn;
+}
+
+// ---- The rigid variants -------------------------------------------------------------------
+
+struct RigidCase {
+  std::string engine;
+  std::string variant;  // "" the default
+};
+
+const Registry& registry() {
+  static const Registry r = Registry::discover({WHIRLBENCH_TEST_PLUGIN_DIR});
+  return r;
+}
+
+std::vector<RigidCase> rigid_cases() {
+  std::vector<RigidCase> out;
+  for (const std::string& name : registry().engine_names()) {
+    const EngineInfo info = registry().info(name);
+    for (std::size_t i = 0; i < info.variants.size(); ++i) {
+      if (info.variants[i].capabilities.contact_law != ContactLaw::rigid) continue;
+      // The default variant is selected by "" (its name, when it has one, selects it too).
+      out.push_back({name, i == 0 ? std::string() : info.variants[i].name});
+    }
+  }
+  return out;
+}
+
+std::string fmt(double x, int precision = 6) {
+  std::ostringstream os;
+  os.precision(precision);
+  os << x;
+  return os.str();
+}
+
+ScaledParameters base_parameters() {
+  ScaledParameters p;
+  p.mu = 0.0;
+  p.eta = 0.1;
+  p.xi = 0.1;
+  p.omega_bar = 2.0;
+  p.kappa = 1.0e4;
+  p.radius_ratio = 5.0;
+  return p;
+}
+
+class RigidConformance : public ::testing::TestWithParam<RigidCase> {
+ protected:
+  EnginePtr make() const { return registry().create(GetParam().engine); }
+  std::string key() const {
+    return GetParam().variant.empty() ? GetParam().engine
+                                      : GetParam().engine + ":" + GetParam().variant;
+  }
+  EngineSettings settings_at(const Scene& scene, double h_over_T) const {
+    EngineSettings s;
+    s.time_step = h_over_T * scene.contact_time_scale();
+    s.variant = GetParam().variant;
+    return s;
+  }
+  void report(const std::string& k, double value, const std::string& note = "") {
+    RecordProperty(k, fmt(value, 8));
+    std::cout << "[measured] engine=" << key() << " " << k << "=" << fmt(value, 8)
+              << (note.empty() ? "" : " (" + note + ")") << "\n";
+  }
+};
+
+// ---- Eq 7: the restitution is X(eta) -------------------------------------------------------
+
+TEST_P(RigidConformance, RestitutionIsXOfEta) {
+  auto e = make();
+  for (double h_over_T : {1.0 / 50.0, 1.0 / 200.0}) {
+    for (double eta : {0.01, 0.1, 0.4}) {
+      ScaledParameters p = base_parameters();
+      p.eta = eta;
+      const Scene scene = default_si_scene(p);
+      const EngineSettings st = settings_at(scene, h_over_T);
+      const ImpactStatistics stats = measure_impact(*e, scene, st, 0.5, 0.0, 8);
+      const double X = restitution_coefficient(eta);
+      const std::string tag = "eta=" + fmt(eta) + ".h=T/" + fmt(1.0 / h_over_T) + ".exact_bore";
+      SCOPED_TRACE(tag);
+      ASSERT_TRUE(stats.all_observed) << "an impact was not seen to end";
+      EXPECT_TRUE(stats.health.ok()) << stats.health.reason;
+      const double error = stats.restitution_mean / X - 1.0;
+      report("rigid_restitution_error_vs_X." + tag, error,
+             "u+/u- " + fmt(stats.restitution_min) + " to " + fmt(stats.restitution_max) +
+                 " over 8 onset phases, X = " + fmt(X));
+      const double tol = rigid_restitution_tolerance(scene, st.resolved_time_step(scene), 0.5);
+      EXPECT_NEAR(error, 0.0, tol);
+      // Every phase, not only the mean.
+      EXPECT_NEAR(stats.restitution_min / X - 1.0, 0.0, tol);
+      EXPECT_NEAR(stats.restitution_max / X - 1.0, 0.0, tol);
+    }
+  }
+}
+
+// Slow and fast impacts bounce alike: the rigid law has no velocity threshold. u- r |omega| =
+// 0.02, 0.2, 1 and 3 m/s (Box2D's default restitutionThreshold of 1 m/s would remove the first
+// three bounces: its test is strict).
+TEST_P(RigidConformance, RestitutionHasNoSpeedThreshold) {
+  auto e = make();
+  const Scene scene = default_si_scene(base_parameters());
+  const double X = restitution_coefficient(scene.contact_damping);
+  for (double u0 : {0.01, 0.1, 0.5, 1.5}) {
+    SCOPED_TRACE("u0 = " + fmt(u0));
+    const ImpactStatistics stats =
+        measure_impact(*e, scene, settings_at(scene, 1.0 / 50.0), u0, 0.0, 4);
+    ASSERT_TRUE(stats.all_observed);
+    report("rigid_restitution_error_vs_X.u0=" + fmt(u0), stats.restitution_mean / X - 1.0);
+    // The free acceleration's share grows as 1/u0 (rigid_restitution_tolerance): at u0 = 0.01 it
+    // is 50 times that at u0 = 0.5. Measured for Box2D: -2.5e-2 at u0 = 0.01 against 9.4e-2.
+    const double h = settings_at(scene, 1.0 / 50.0).resolved_time_step(scene);
+    EXPECT_NEAR(stats.restitution_mean / X - 1.0, 0.0, rigid_restitution_tolerance(scene, h, u0));
+  }
+}
+
+// ---- Eqs 8-10 at the engine's own restitution -------------------------------------------------
+
+TEST_P(RigidConformance, TangentialMapFollowsEqs8To10) {
+  auto e = make();
+  ScaledParameters p = base_parameters();
+  p.mu = 0.2;
+  const Scene scene = default_si_scene(p);
+  const double u0 = 0.5;
+  const double q = p.mu * (1.0 + restitution_coefficient(p.eta)) * u0;  // 0.173
+  struct Case {
+    const char* regime;
+    ImpactRegime expected;
+    double v0;
+  };
+  // v- < 1 - q: reverse slip; |v- - 1| <= q: stick; v- > 1 + q: forward slip (eqs 8-10), and the
+  // plateau's inner edges (v0 = 1 -/+ 0.9 q) where the slip just reaches zero.
+  for (double h_over_T : {1.0 / 50.0, 1.0 / 200.0}) {
+    for (const Case& k : {Case{"reverse_slip", ImpactRegime::reverse_slip, 0.5},
+                          Case{"stick", ImpactRegime::stick, 1.05},
+                          Case{"stick_low_edge", ImpactRegime::stick, 1.0 - 0.9 * q},
+                          Case{"stick_high_edge", ImpactRegime::stick, 1.0 + 0.9 * q},
+                          Case{"forward_slip", ImpactRegime::forward_slip, 1.5}}) {
+      const std::string tag = std::string(k.regime) + ".h=T/" + fmt(1.0 / h_over_T);
+      SCOPED_TRACE(tag);
+      const ImpactStatistics st =
+          measure_impact(*e, scene, settings_at(scene, h_over_T), u0, k.v0, 8);
+      ASSERT_TRUE(st.all_observed);
+      EXPECT_TRUE(st.health.ok()) << st.health.reason;
+      double worst = 0.0;
+      for (const ImpactObservation& ph : st.per_phase) {
+        const ObservedContact& c = ph.contact;
+        const double X_engine = c.u_plus / c.u_minus;
+        const ImpactOutcome law = apply_impact_law_with_restitution(
+            p.mu, std::clamp(X_engine, 0.0, 1.0), c.u_minus, c.v_minus);
+        EXPECT_EQ(law.regime, k.expected) << "v- " << c.v_minus << ", q " << law.q;
+        const double dv = c.v_plus - law.v_plus;
+        if (std::abs(dv) > std::abs(worst)) worst = dv;
+      }
+      report("rigid_tangential_v_plus_error." + tag, worst,
+             "largest over 8 phases; v+ mean " + fmt(st.v_plus_mean) + ", rigid law " +
+                 fmt(apply_impact_law(p.mu, p.eta, u0, k.v0).v_plus));
+      EXPECT_NEAR(
+          worst, 0.0,
+          rigid_tangential_tolerance(scene, settings_at(scene, h_over_T).resolved_time_step(scene),
+                                     restitution_coefficient(p.eta), u0, k.v0));
+    }
+  }
+}
+
+// ---- Where the wall is ------------------------------------------------------------------------
+
+// The first contact begins where the disk's surface crosses the wall: the exact circle, or the
+// shared polygon's facet plane (bore_polygon.hpp) on a faceted bore, not a skin or margin before
+// it. The disk starts 5 mm clear of the wall at theta = 0 (a facet centre) moving outward at
+// 0.5 m/s (the bending spring decelerates it by about 10 m/s^2: it arrives at about 0.4 m/s) and
+// its first contact step must find it at a signed penetration in [0, v h]: the step's travel.
+TEST_P(RigidConformance, FirstContactIsAtTheWall) {
+  auto e = make();
+  for (BoreKind bore : {BoreKind::exact, BoreKind::faceted}) {
+    SCOPED_TRACE(to_string(bore));
+    Scene scene = default_si_scene(base_parameters());
+    EngineSettings st = settings_at(scene, 1.0 / 50.0);
+    st.bore = bore;
+    st.facets = 64;
+    const BorePolygon poly(scene.bore_radius, st.facets);
+    const double wall =
+        bore == BoreKind::exact ? scene.bore_radius : poly.apothem();  // m, at theta = 0
+    const double clearance = 5.0e-3;                                   // m
+    scene.initial = InitialState{wall - scene.disk_radius - clearance, 0.0, 0.5, 0.0};
+    try {
+      e->reset(scene, st);
+    } catch (const UnsupportedFeature& u) {
+      GTEST_SKIP() << key() << " has no " << to_string(bore) << " bore: " << u.what();
+    }
+    const double h = st.resolved_time_step(scene);
+    Sample before = e->observe();
+    EXPECT_FALSE(before.in_contact) << "in contact " << clearance << " m from the wall";
+    bool found = false;
+    for (int i = 0; i < 100000 && !found; ++i) {
+      e->step();
+      const Sample s = e->observe();
+      if (s.in_contact) {
+        found = true;
+        // Signed: the disk's surface beyond the wall at the start of the contact step (its
+        // collision sees the start-of-step state), for the disk near theta = 0.
+        const double signed_penetration = before.x + scene.disk_radius - wall;
+        report("rigid_first_contact_penetration." + to_string(bore), signed_penetration,
+               "step travel " + fmt(std::abs(before.vx) * h) + " m");
+        EXPECT_GE(signed_penetration, -1.0e-7) << "contact before the wall (float32 rounds "
+                                                  "0.1 m positions to 7.5e-9 m)";
+        EXPECT_LE(signed_penetration, std::abs(before.vx) * h + 1.0e-7);
+      }
+      before = s;
+    }
+    EXPECT_TRUE(found) << "no contact";
+  }
+}
+
+// ---- The faceted bore -------------------------------------------------------------------------
+
+// Its restitution and energy against X, at 64 and 256 facets, frictionless and at mu 0.2 (a
+// rolling-speed impact, v0 = 1): measured and reported, with the observer's verdict; asserted
+// only to run, to be seen to end and to stay finite (a faceted wall's deviation is the engine's
+// finding, its size the regression gate below).
+TEST_P(RigidConformance, FacetedBoreRestitutionAndEnergyAreStated) {
+  auto e = make();
+  for (int N : {64, 256}) {
+    for (double mu : {0.0, 0.2}) {
+      ScaledParameters p = base_parameters();
+      p.mu = mu;
+      const Scene scene = default_si_scene(p);
+      EngineSettings st = settings_at(scene, 1.0 / 50.0);
+      st.bore = BoreKind::faceted;
+      st.facets = N;
+      try {
+        e->reset(scene, st);
+      } catch (const UnsupportedFeature& u) {
+        GTEST_SKIP() << key() << " has no faceted bore: " << u.what();
+      }
+      const double v0 = mu > 0.0 ? 1.0 : 0.0;
+      const ImpactStatistics stats = measure_impact(*e, scene, st, 0.5, v0, 8);
+      const std::string tag = "N=" + std::to_string(N) + ".mu=" + fmt(mu);
+      SCOPED_TRACE(tag);
+      int observed = 0;
+      for (const auto& ph : stats.per_phase) observed += ph.observed ? 1 : 0;
+      EXPECT_GE(observed, 1) << "no impact on the faceted bore was seen to end";
+      EXPECT_NE(stats.health.issue, HealthIssue::not_finite) << stats.health.reason;
+      EXPECT_NE(stats.health.issue, HealthIssue::engine_failure) << stats.health.reason;
+      const double X = restitution_coefficient(scene.contact_damping);
+      // Energy: the disk's translational kinetic energy after the impact over before it (u, v in
+      // r |omega|); with friction the imposed spin may feed it, frictionless it cannot.
+      double gain_max = -1.0;
+      for (const auto& ph : stats.per_phase) {
+        if (!ph.observed) continue;
+        const ObservedContact& c = ph.contact;
+        const double before = c.u_minus * c.u_minus + c.v_minus * c.v_minus;
+        const double after = c.u_plus * c.u_plus + c.v_plus * c.v_plus;
+        gain_max = std::max(gain_max, after / before - 1.0);
+      }
+      const double err_mean = stats.restitution_mean / X - 1.0;
+      report("rigid_faceted_restitution_error_vs_X." + tag, err_mean,
+             "u+/u- " + fmt(stats.restitution_min) + " to " + fmt(stats.restitution_max) +
+                 " over " + std::to_string(observed) + " of 8 phases seen to end, X = " + fmt(X) +
+                 ", up to " + std::to_string(stats.max_contacts) + " contacts per impact, health " +
+                 to_string(stats.health.issue) + " " + stats.health.reason);
+      report("rigid_faceted_restitution_max_vs_X." + tag, stats.restitution_max / X - 1.0);
+      report("rigid_faceted_normal_energy_vs_rigid_law_max." + tag,
+             stats.restitution_max * stats.restitution_max / (X * X) - 1.0,
+             "(u+/u-)^2 / X^2 - 1: > 0 more normal energy kept than eq 7 allows");
+      report("rigid_faceted_unhealthy." + tag, stats.health.ok() ? 0.0 : 1.0,
+             to_string(stats.health.issue) + " " + stats.health.reason);
+      report("rigid_faceted_kinetic_energy_ratio_max_minus_1." + tag, gain_max);
+    }
+  }
+}
+
+// A facet count the engine cannot build is refused with UnsupportedFeature naming the facets,
+// never a crash (Box2D's CreateLoop asserts, and aborts, at 1024 facets for R = 0.6 m).
+TEST_P(RigidConformance, UnbuildableFacetCountsAreRefused) {
+  auto e = make();
+  const Scene scene = default_si_scene(base_parameters());
+  for (int N : {1024, 4096}) {
+    EngineSettings st = settings_at(scene, 1.0 / 50.0);
+    st.bore = BoreKind::faceted;
+    st.facets = N;
+    try {
+      e->reset(scene, st);
+      e->step();
+      std::cout << "[measured] engine=" << key() << " builds " << N << " facets\n";
+    } catch (const UnsupportedFeature& u) {
+      const std::string what = u.what();
+      std::cout << "[measured] engine=" << key() << " refuses " << N << " facets: " << what << "\n";
+      EXPECT_NE(what.find(std::to_string(N)), std::string::npos) << what;
+      EXPECT_NE(what.find("at most"), std::string::npos) << "the limit is not named: " << what;
+    }
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Engines, RigidConformance, ::testing::ValuesIn(rigid_cases()),
+                         [](const ::testing::TestParamInfo<RigidCase>& i) {
+                           std::string n = i.param.engine +
+                                           (i.param.variant.empty() ? "" : "_" + i.param.variant);
+                           for (char& ch : n) {
+                             if (!std::isalnum(static_cast<unsigned char>(ch))) ch = '_';
+                           }
+                           return n;
+                         });
+GTEST_ALLOW_UNINSTANTIATED_PARAMETERIZED_TEST(RigidConformance);
+
+}  // namespace
