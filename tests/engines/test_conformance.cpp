@@ -127,6 +127,9 @@ std::string gated_variant(const std::string& engine) {
 // gated_variant).
 // clang-format off
 const RegressionGate kGates[] = {
+    // box2d (rigid: its restitution and tangential checks are test_rigid_conformance's)
+    {"box2d", "invariants.max_out_of_plane", 0},
+    {"box2d", "invariants.max_relative_spin_error", 0},
     // bullet
     {"bullet", "invariants.max_out_of_plane", 0},
     {"bullet", "invariants.max_relative_spin_error", 0},

@@ -68,6 +68,30 @@ struct RigidCase {
   std::string variant;  // "" the default
 };
 
+void PrintTo(const RigidCase& c, std::ostream* os) {
+  *os << c.engine << (c.variant.empty() ? "" : ":" + c.variant);
+}
+
+// Regression bands of the findings that have no acceptance level (the faceted bore's): each
+// engine's (and variant's) measured value, held to |value - measured| <= kBandFraction |measured|
+// (measured 2026-12-18 in Release, this suite's "[measured] ..." lines). An engine without a band
+// is measured and reported only.
+constexpr double kBandFraction = 0.5;
+struct RigidBand {
+  const char* engine;  // "<engine>" or "<engine>:<variant>"
+  const char* key;
+  double measured;
+};
+const RigidBand kBands[] = {
+    {"box2d", "rigid_faceted_restitution_error_vs_X.N=64.mu=0", 0.00506},
+    {"box2d", "rigid_faceted_restitution_error_vs_X.N=256.mu=0", 0.000439},
+    {"box2d", "rigid_faceted_restitution_max_vs_X.N=64.mu=0", 0.00573},
+    {"box2d", "rigid_faceted_restitution_max_vs_X.N=256.mu=0", 0.00104},
+    {"box2d", "rigid_faceted_restitution_max_vs_X.N=64.mu=0.2", 0.0161},
+    {"box2d", "rigid_faceted_restitution_error_vs_X.N=256.mu=0.2", 0.0528},
+    {"box2d", "rigid_faceted_restitution_max_vs_X.N=256.mu=0.2", 0.110},
+};
+
 const Registry& registry() {
   static const Registry r = Registry::discover({WHIRLBENCH_TEST_PLUGIN_DIR});
   return r;
@@ -116,6 +140,16 @@ class RigidConformance : public ::testing::TestWithParam<RigidCase> {
     s.time_step = h_over_T * scene.contact_time_scale();
     s.variant = GetParam().variant;
     return s;
+  }
+  void band(const std::string& k, double value) {
+    for (const RigidBand& b : kBands) {
+      if (key() != b.engine || k != b.key) continue;
+      EXPECT_LE(std::abs(value - b.measured), kBandFraction * std::abs(b.measured))
+          << "regression band " << key() << " " << k << ": " << value << " against the "
+          << b.measured << " measured on 2026-12-18";
+      return;
+    }
+    std::cout << "[no regression band] engine=" << key() << " " << k << "\n";
   }
   void report(const std::string& k, double value, const std::string& note = "") {
     RecordProperty(k, fmt(value, 8));
@@ -319,6 +353,8 @@ TEST_P(RigidConformance, FacetedBoreRestitutionAndEnergyAreStated) {
                  ", up to " + std::to_string(stats.max_contacts) + " contacts per impact, health " +
                  to_string(stats.health.issue) + " " + stats.health.reason);
       report("rigid_faceted_restitution_max_vs_X." + tag, stats.restitution_max / X - 1.0);
+      if (stats.all_observed) band("rigid_faceted_restitution_error_vs_X." + tag, err_mean);
+      band("rigid_faceted_restitution_max_vs_X." + tag, stats.restitution_max / X - 1.0);
       report("rigid_faceted_normal_energy_vs_rigid_law_max." + tag,
              stats.restitution_max * stats.restitution_max / (X * X) - 1.0,
              "(u+/u-)^2 / X^2 - 1: > 0 more normal energy kept than eq 7 allows");
