@@ -130,6 +130,19 @@ EngineInfo Box2dEngine::info() const {
       "compensated by building the loop kSkin outside the shared polygon's facets; the corners "
       "are rounded by the skin; at most max_loop_facets(R) facets (CreateLoop asserts corners "
       "closer than 5 mm: 766 at R = 0.6 m, 1024 refused), larger counts refused",
+      "restitution against X(eta), exact bore, 8 onset phases (engines_test_rigid_conformance): "
+      "-8.7e-4, -7.7e-4, -3.3e-4 at eta 0.01, 0.1, 0.4 and h = T/50; -2.2e-4, -1.9e-4, -8.2e-5 "
+      "at T/200: first order in h (the step's bending acceleration beside the impulse)",
+      "tangential v+ against eqs 8-10 at its own restitution, exact bore, eta 0.01 to 0.4: up "
+      "to 5.9e-4 (reverse slip), 8.5e-4 (stick), -1.9e-3 (forward slip) r|omega| at h = T/50, a "
+      "quarter of that at T/200: the impulse acts in the radial frame at the start of its step",
+      "faceted bore at mu 0.2 (impacts at u- 0.5, v- 1): 64 facets keep up to 1.6 % more normal "
+      "speed than X and friction does positive work at a facet corner (unhealthy in 2 of 8 onset "
+      "phases); 256 facets 5.3 % more on average, up to 11 % (normal energy up to 23 % above eq "
+      "7's); frictionless 0.51 % (64) and 0.04 % (256)",
+      "no resting contact: each step's approach in sustained contact is bounced with X, so "
+      "accumulating impacts chatter (the default suite's evolution base case: 122 contacts, "
+      "undecided after 15 s at h = T/20, where the finite-kappa reference rolls after 66)",
       "spin imposed by an inertia of 1e12 M r^2 reset to omega before every step",
       "bending force explicit: evaluated from the state at the start of each step",
       "continuous collision (time of impact), warm starting and sleeping off",

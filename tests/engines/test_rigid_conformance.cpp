@@ -49,12 +49,14 @@ double rigid_restitution_tolerance(const Scene& scene, double h, double u0) {
 }
 // v+ against eqs 8-10 evaluated at the engine's own restitution and the observed (u-, v-), in
 // units of r |omega|, per onset phase. The engine applies the impulse in the radial frame at the
-// start of the step; the observer reads v+ in the frame at the exit, within that step: the frame
-// turns by v_t h / rho a step, which moves up to that share of the normal impulse (1 + X) u- into
-// the tangent. That is 1.6e-3 in forward slip at h = T/50 (v_t = 3 m/s); measured for Box2D
-// -1.4e-3 there, +6.3e-4 in stick, +4.1e-4 in reverse slip, a quarter of each at T/200. The
-// bound is kRigidFrameFactor times that one-step turn.
-constexpr double kRigidFrameFactor = 1.5;
+// start of its step; the observer reads v- in the frame at the onset and v+ in the frame at the
+// exit, each within one step of the impulse's frame. The frame turns by v_t h / rho a step, and a
+// turn delta moves u delta of a normal velocity u into the tangent: at most (1 + X) u- times
+// two steps' turn, kRigidFrameFactor = 2. That is 3.3e-3 in forward slip at h = T/50 and eta 0.1
+// (v_t = 3 m/s). Measured for Box2D (8 phases, eta 0.01 / 0.1 / 0.4, h = T/50): forward slip
+// -1.1e-3 / -1.4e-3 / -1.9e-3 (0.75 of the bound at eta 0.4), stick +8.5e-4 / +6.3e-4 /
+// +2.7e-4, reverse slip +5.9e-4 / +4.1e-4 / -2.0e-4; a quarter of each at T/200 (first order).
+constexpr double kRigidFrameFactor = 2.0;
 double rigid_tangential_tolerance(const Scene& scene, double h, double X, double u0, double v0) {
   const double speed = scene.disk_radius * std::abs(scene.spin);  // r |omega| (m/s)
   const double turn = std::abs(v0) * speed * h / scene.gap();     // rad over one step
@@ -211,11 +213,6 @@ TEST_P(RigidConformance, RestitutionHasNoSpeedThreshold) {
 
 TEST_P(RigidConformance, TangentialMapFollowsEqs8To10) {
   auto e = make();
-  ScaledParameters p = base_parameters();
-  p.mu = 0.2;
-  const Scene scene = default_si_scene(p);
-  const double u0 = 0.5;
-  const double q = p.mu * (1.0 + restitution_coefficient(p.eta)) * u0;  // 0.173
   struct Case {
     const char* regime;
     ImpactRegime expected;
@@ -223,35 +220,44 @@ TEST_P(RigidConformance, TangentialMapFollowsEqs8To10) {
   };
   // v- < 1 - q: reverse slip; |v- - 1| <= q: stick; v- > 1 + q: forward slip (eqs 8-10), and the
   // plateau's inner edges (v0 = 1 -/+ 0.9 q) where the slip just reaches zero.
-  for (double h_over_T : {1.0 / 50.0, 1.0 / 200.0}) {
-    for (const Case& k : {Case{"reverse_slip", ImpactRegime::reverse_slip, 0.5},
-                          Case{"stick", ImpactRegime::stick, 1.05},
-                          Case{"stick_low_edge", ImpactRegime::stick, 1.0 - 0.9 * q},
-                          Case{"stick_high_edge", ImpactRegime::stick, 1.0 + 0.9 * q},
-                          Case{"forward_slip", ImpactRegime::forward_slip, 1.5}}) {
-      const std::string tag = std::string(k.regime) + ".h=T/" + fmt(1.0 / h_over_T);
-      SCOPED_TRACE(tag);
-      const ImpactStatistics st =
-          measure_impact(*e, scene, settings_at(scene, h_over_T), u0, k.v0, 8);
-      ASSERT_TRUE(st.all_observed);
-      EXPECT_TRUE(st.health.ok()) << st.health.reason;
-      double worst = 0.0;
-      for (const ImpactObservation& ph : st.per_phase) {
-        const ObservedContact& c = ph.contact;
-        const double X_engine = c.u_plus / c.u_minus;
-        const ImpactOutcome law = apply_impact_law_with_restitution(
-            p.mu, std::clamp(X_engine, 0.0, 1.0), c.u_minus, c.v_minus);
-        EXPECT_EQ(law.regime, k.expected) << "v- " << c.v_minus << ", q " << law.q;
-        const double dv = c.v_plus - law.v_plus;
-        if (std::abs(dv) > std::abs(worst)) worst = dv;
+  for (double eta : {0.01, 0.1, 0.4}) {
+    ScaledParameters p = base_parameters();
+    p.mu = 0.2;
+    p.eta = eta;
+    const Scene scene = default_si_scene(p);
+    const double u0 = 0.5;
+    const double q = p.mu * (1.0 + restitution_coefficient(p.eta)) * u0;  // 0.197, 0.174, 0.136
+    for (double h_over_T : {1.0 / 50.0, 1.0 / 200.0}) {
+      for (const Case& k : {Case{"reverse_slip", ImpactRegime::reverse_slip, 0.5},
+                            Case{"stick", ImpactRegime::stick, 1.05},
+                            Case{"stick_low_edge", ImpactRegime::stick, 1.0 - 0.9 * q},
+                            Case{"stick_high_edge", ImpactRegime::stick, 1.0 + 0.9 * q},
+                            Case{"forward_slip", ImpactRegime::forward_slip, 1.5}}) {
+        const std::string tag =
+            "eta=" + fmt(eta) + "." + std::string(k.regime) + ".h=T/" + fmt(1.0 / h_over_T);
+        SCOPED_TRACE(tag);
+        const ImpactStatistics st =
+            measure_impact(*e, scene, settings_at(scene, h_over_T), u0, k.v0, 8);
+        ASSERT_TRUE(st.all_observed);
+        EXPECT_TRUE(st.health.ok()) << st.health.reason;
+        double worst = 0.0;
+        for (const ImpactObservation& ph : st.per_phase) {
+          const ObservedContact& c = ph.contact;
+          const double X_engine = c.u_plus / c.u_minus;
+          const ImpactOutcome law = apply_impact_law_with_restitution(
+              p.mu, std::clamp(X_engine, 0.0, 1.0), c.u_minus, c.v_minus);
+          EXPECT_EQ(law.regime, k.expected) << "v- " << c.v_minus << ", q " << law.q;
+          const double dv = c.v_plus - law.v_plus;
+          if (std::abs(dv) > std::abs(worst)) worst = dv;
+        }
+        report("rigid_tangential_v_plus_error." + tag, worst,
+               "largest over 8 phases; v+ mean " + fmt(st.v_plus_mean) + ", rigid law " +
+                   fmt(apply_impact_law(p.mu, p.eta, u0, k.v0).v_plus));
+        EXPECT_NEAR(worst, 0.0,
+                    rigid_tangential_tolerance(
+                        scene, settings_at(scene, h_over_T).resolved_time_step(scene),
+                        restitution_coefficient(p.eta), u0, k.v0));
       }
-      report("rigid_tangential_v_plus_error." + tag, worst,
-             "largest over 8 phases; v+ mean " + fmt(st.v_plus_mean) + ", rigid law " +
-                 fmt(apply_impact_law(p.mu, p.eta, u0, k.v0).v_plus));
-      EXPECT_NEAR(
-          worst, 0.0,
-          rigid_tangential_tolerance(scene, settings_at(scene, h_over_T).resolved_time_step(scene),
-                                     restitution_coefficient(p.eta), u0, k.v0));
     }
   }
 }
