@@ -98,13 +98,23 @@ Scene scene_from_json(const json& j) {
 }
 
 json to_json(const engines::EngineSettings& s) {
-  return json{{"time_step", s.time_step},
-              {"mapping", engines::to_string(s.mapping)},
-              {"bore", engines::to_string(s.bore)},
-              {"facets", s.facets},
-              {"solver_iterations", s.solver_iterations},
-              {"variant", s.variant},
-              {"reference_rtol", s.reference_rtol}};
+  json j{{"time_step", s.time_step},
+         {"mapping", engines::to_string(s.mapping)},
+         {"bore", engines::to_string(s.bore)},
+         {"facets", s.facets},
+         {"solver_iterations", s.solver_iterations},
+         {"variant", s.variant},
+         {"reference_rtol", s.reference_rtol}};
+  // Written only when set (not their defaults), so that the cases of earlier runs keep their ids
+  // (a case's id hashes these settings).
+  const engines::EngineSettings defaults;
+  if (s.friction_transition_speed != defaults.friction_transition_speed) {
+    j["friction_transition_speed"] = s.friction_transition_speed;
+  }
+  if (s.integrator_accuracy != defaults.integrator_accuracy) {
+    j["integrator_accuracy"] = s.integrator_accuracy;
+  }
+  return j;
 }
 
 engines::EngineSettings settings_from_json(const json& j) {
@@ -116,6 +126,12 @@ engines::EngineSettings settings_from_json(const json& j) {
   s.solver_iterations = j.at("solver_iterations").get<int>();
   s.variant = j.at("variant").get<std::string>();
   s.reference_rtol = j.at("reference_rtol").get<double>();
+  if (j.contains("friction_transition_speed")) {
+    s.friction_transition_speed = j.at("friction_transition_speed").get<double>();
+  }
+  if (j.contains("integrator_accuracy")) {
+    s.integrator_accuracy = j.at("integrator_accuracy").get<double>();
+  }
   return s;
 }
 

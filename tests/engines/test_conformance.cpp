@@ -462,6 +462,18 @@ TEST_P(Conformance, NormalImpactTextbookErrorSignAndOrder) {
                     "step-size error to measure";
   }
   auto e = make();
+  {
+    // An engine that integrates the continuous law (Simbody) has no textbook (backward-Euler
+    // ERP/CFM) form and refuses it with UnsupportedFeature: nothing to measure, the reason named.
+    const Scene scene = default_si_scene(base_parameters());
+    EngineSettings st = settings_at(scene, 1.0 / 50.0, ContactMapping::textbook);
+    st.variant = mapping_variant();
+    try {
+      e->reset(scene, st);
+    } catch (const UnsupportedFeature& u) {
+      GTEST_SKIP() << GetParam() << " has no textbook mapping: " << u.what();
+    }
+  }
   for (double eta : {0.01, 0.1, 0.4}) {
     ScaledParameters p = base_parameters();
     p.eta = eta;
@@ -515,7 +527,13 @@ TEST_P(Conformance, MatchedMappingInSustainedRolling) {
                                               /*average_after=*/0.15);
   ASSERT_TRUE(r.run.health.ok()) << r.run.health.reason;
   ASSERT_GT(r.steady.samples, 100);
-  EXPECT_TRUE(r.run.rolling) << "the disk should roll at omega_bar = 2";
+  // Rolling (a slip within the observer's stick threshold) needs true sticking: an engine with
+  // regularised friction (Simbody) transmits the rolling friction through a steady slip of about
+  // vt F_t / (mu N), reported and not asserted.
+  if (coulomb_check("rolling_at_omega_bar=2", "rolling (1) or not (0)", r.run.rolling ? 1.0 : 0.0,
+                    "1")) {
+    EXPECT_TRUE(r.run.rolling) << "the disk should roll at omega_bar = 2";
+  }
   // Eq 14: N = M rho (Omega^2 - omegaB^2), from the engine's own samples.
   const double balance = r.steady.normal_force_mean / r.steady.centripetal_mean - 1.0;
   // The exact steady rolling state at this kappa (core): rho_bar from static_contact_radius with
@@ -534,7 +552,13 @@ TEST_P(Conformance, MatchedMappingInSustainedRolling) {
   gate("rolling_normal_force_vs_eq14.h=T/50.matched", balance);
   gate("rolling_normal_force_vs_exact.h=T/50.matched", vs_exact);
   EXPECT_NEAR(balance, 0.0, kSteadyForceTolerance);
-  EXPECT_NEAR(vs_exact, 0.0, kSteadyForceTolerance);
+  // The exact state rolls at rho theta' = r |omega|; a steady slip s lowers N by about
+  // 2 s Omega^2 / (r|omega| (Omega^2 - omegaB^2)) relative (Simbody at vt = 0.01 m/s: -0.9 %).
+  if (coulomb_check("rolling_normal_force_vs_exact.h=T/50.matched", "N / N_exact - 1", vs_exact,
+                    "tolerance " + fmt(kSteadyForceTolerance, 3))) {
+    EXPECT_NEAR(vs_exact, 0.0, kSteadyForceTolerance);
+  }
+  skip_unasserted();
 }
 
 // ---- Tangential impact map ---------------------------------------------------------------
@@ -602,6 +626,52 @@ TEST_P(Conformance, TangentialMapOneCasePerRegime) {
   skip_unasserted();
 }
 
+// ---- Regularised stick ---------------------------------------------------------------------
+
+// An engine whose friction is regularised by a transition speed vt (it reports
+// "friction_transition_speed" in settings_used() and Capabilities::coulomb_friction = false) has
+// no true stick: in the stick regime of eqs 8-10 the slip settles at a fraction of vt instead of
+// zero, so v+ misses the reference's plateau by an amount that shrinks with vt. Measured at four
+// vt (the stick case of TangentialMapOneCasePerRegime, u- = 0.5, v- = 1.05 r|omega|, mu = 0.2,
+// h = T/50, 8 onset phases) and reported; asserted: the plateau error grows with vt over the
+// three largest, as a ramp of slope mu N / vt must make it (the smallest vt may instead be
+// limited by the explicit integrator's stability on the ramp, mu N h / (M vt) > 2.8 at the
+// impact's peak force: reported, not asserted).
+TEST_P(Conformance, RegularisedStickPlateauAgainstTransitionSpeed) {
+  if (info().capabilities(gated_variant(GetParam())).coulomb_friction) {
+    GTEST_SKIP() << GetParam() << " has Coulomb friction: its stick is exact, no vt to measure";
+  }
+  auto e = make();
+  ScaledParameters p = base_parameters();
+  p.mu = 0.2;
+  const Scene scene = default_si_scene(p);
+  e->reset(scene, settings_at(scene, 1.0 / 50.0));
+  if (e->settings_used().count("friction_transition_speed") == 0) {
+    GTEST_SKIP() << GetParam()
+                 << " does not regularise its friction by a transition speed (no "
+                    "friction_transition_speed in its settings_used())";
+  }
+  const ContactEvent ref = reference_impact(scene, 0.5, 1.05);
+  const std::vector<double> vts = {0.001, 0.003, 0.01, 0.03};  // m/s (r|omega| = 2 m/s)
+  std::vector<double> errors;
+  for (double vt : vts) {
+    EngineSettings st = settings_at(scene, 1.0 / 50.0);
+    st.friction_transition_speed = vt;
+    const ImpactStatistics stats = measure_impact(*e, scene, st, 0.5, 1.05, 8);
+    EXPECT_TRUE(stats.all_observed) << "vt = " << vt;
+    EXPECT_NE(stats.health.issue, HealthIssue::not_finite) << stats.health.reason;
+    const double error = stats.v_plus_mean - ref.v_plus;
+    errors.push_back(error);
+    report("stick_plateau_v_plus_error.vt=" + fmt(vt), error,
+           "engine v+ " + fmt(stats.v_plus_mean) + ", reference " + fmt(ref.v_plus) +
+               ", phase spread " + fmt(stats.v_plus_max - stats.v_plus_min) + ", time sticking " +
+               fmt(stats.time_sticking_mean) + " s, health " + to_string(stats.health.issue));
+    gate("stick_plateau_v_plus_error.vt=" + fmt(vt), error);
+  }
+  EXPECT_LT(std::abs(errors[1]), std::abs(errors[2])) << "plateau error should shrink with vt";
+  EXPECT_LT(std::abs(errors[2]), std::abs(errors[3])) << "plateau error should shrink with vt";
+}
+
 // ---- Precession ----------------------------------------------------------------------------
 
 TEST_P(Conformance, PrecessionKeptAboveAndLostBelowTheLimit) {
@@ -626,8 +696,16 @@ TEST_P(Conformance, PrecessionKeptAboveAndLostBelowTheLimit) {
     const Outcome expected = factor > 1.0 ? Outcome::rolling_precession : Outcome::loss_of_contact;
     EXPECT_TRUE(r.run.health.ok()) << r.run.health.reason;
     EXPECT_EQ(ref.outcome, expected) << "reference: " << ref.reason;
-    EXPECT_EQ(r.run.outcome, ref.outcome) << r.run.reason;
     const std::string tag = "precession.omega_bar=" + fmt(factor) + "_lim";
+    // A kept precession is rolling_precession only for a disk that rolls within the observer's
+    // stick threshold; with regularised friction the disk keeps contact while slipping steadily
+    // (outcome undecided): that outcome is reported, and the contact held throughout the hold
+    // (below) is asserted for every engine.
+    if (expected == Outcome::loss_of_contact ||
+        coulomb_check(tag + ".outcome", "outcome rolling_precession (1) or not (0)",
+                      r.run.outcome == ref.outcome ? 1.0 : 0.0, "1")) {
+      EXPECT_EQ(r.run.outcome, ref.outcome) << r.run.reason;
+    }
     report(tag + ".outcome_matches_reference", r.run.outcome == ref.outcome ? 1.0 : 0.0,
            std::string(to_string(r.run.outcome)) + " vs reference " +
                std::string(to_string(ref.outcome)));
@@ -639,7 +717,10 @@ TEST_P(Conformance, PrecessionKeptAboveAndLostBelowTheLimit) {
     if (expected == Outcome::rolling_precession) {
       EXPECT_EQ(r.run.contacts.size(), 1u);
       EXPECT_FALSE(r.run.contacts[0].ended);
-      EXPECT_GE(r.run.time_rolling, hold);
+      if (coulomb_check(tag + ".time_rolling_s", "time rolling (s)", r.run.time_rolling,
+                        "the hold " + fmt(hold, 4) + " s")) {
+        EXPECT_GE(r.run.time_rolling, hold);
+      }
     } else {
       const double t_ref = ref.contacts.back().tau_exit / scene.bending_frequency;
       const double t_first = r.run.contacts.front().exit_time;
@@ -760,6 +841,16 @@ TEST_P(Conformance, FarTooLargeStepIsDetectedUnhealthy) {
   // and Bullet: 13.5 mm against a physical bound of 7.1 mm). Nothing here looks at h; the
   // observer's checks must find the run unhealthy.
   for (ContactMapping m : {ContactMapping::matched, ContactMapping::textbook}) {
+    try {
+      e->reset(scene, settings_at(scene, 10.0, m));
+    } catch (const UnsupportedFeature& u) {
+      // The engine has no such mapping (Simbody: no textbook form): recorded with the reason.
+      ASSERT_NE(m, ContactMapping::matched) << "every engine takes the matched mapping";
+      RecordProperty("not_applicable.large_step.h=10T." + to_string(m), u.what());
+      std::cout << "[not applicable] engine=" << GetParam() << " large_step.h=10T." << to_string(m)
+                << ": " << u.what() << "\n";
+      continue;
+    }
     const ImpactObservation obs =
         run_impact(*e, scene, settings_at(scene, 10.0, m), 0.5, 0.0, 0.25, /*steps_before=*/1);
     report("large_step.h=10T." + to_string(m) + ".unhealthy", obs.run.health.ok() ? 0.0 : 1.0,

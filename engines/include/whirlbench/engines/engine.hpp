@@ -42,6 +42,13 @@ struct EngineSettings {
   int solver_iterations = 50;       // constraint-solver iterations, where the engine has them
   std::string variant;              // the engine's own variant ("" = its default), see EngineInfo
   double reference_rtol = 1.0e-10;  // the reference engine's integrator tolerance
+  // For engines whose friction is regularised (Capabilities::coulomb_friction = false) by a
+  // transition speed: the slip speed vt (m/s) below which the friction force ramps linearly from
+  // 0 to mu N. 0 means the engine's own default (stated in its settings_used()).
+  double friction_transition_speed = 0.0;
+  // For an error-controlled integrator variant: its relative accuracy (dimensionless). 0 means the
+  // engine's own default (stated in its settings_used()).
+  double integrator_accuracy = 0.0;
 
   // h after the 0 -> T/50 rule; throws InvalidParameter for a negative or non-finite time_step.
   double resolved_time_step(const Scene& scene) const;

@@ -1,0 +1,161 @@
+// The Simbody 3.7 adapter: the disk-in-bore scene built in Simbody and seen through the Engine
+// interface.
+//
+// The scene (SI, core/conventions.hpp): a MultibodySystem with a SimbodyMatterSubsystem, a
+// GeneralForceSubsystem, a ContactTrackerSubsystem and a CompliantContactSubsystem; no gravity.
+// The disk is a MobilizedBody::Planar on Ground (generalised coordinates: the rotation about z,
+// then x and y), of mass M, carrying a ContactGeometry::Sphere of radius r; the bore is a
+// ContactGeometry::Cylinder of radius R on Ground, axis z (bore.hpp).
+//
+// - Spin: Constraint::ConstantSpeed holds the rotation's speed at omega, so contact cannot change
+//   it and the friction sees the mass M alone (the constraint, not an inertia, carries the
+//   friction's moment).
+// - Bending mode (paper eqs 1-2): Force::MobilityLinearSpring (stiffness M omegaB^2) and
+//   Force::MobilityLinearDamper (2 xi omegaB M) on the x and y coordinates. Unlike the other
+//   engines' explicit force from the start of a step, Simbody integrates it with the rest of the
+//   equations of motion, at every stage of the integrator.
+// - Contact (paper eqs 3-5): the exact-bore tracker (bore.hpp) reports one CircularPointContact
+//   with depth rho + r - R and the outward normal (from the disk, surface 1, into the wall); the
+//   force on it comes from a ContactForceGenerator adopted for CircularPointContact
+//   (KelvinVoigtGenerator below, replacing Simbody's Hertz generator), except in the variant
+//   "hertz", which keeps Simbody's own HertzCircular law.
+//
+// The Kelvin-Voigt generator (all variants but "hertz"): with x the depth and xdot its rate (from
+// the relative velocity of the wall's material point at the contact point, on the disk's surface
+// at r along the normal),
+//     N = K x + c xdot,  c = 2 eta sqrt(M K)   (paper eq 3), released while N <= 0,
+//     F_t = -mu N v_t / max(|v_t|, vt)          (regularised Coulomb friction),
+// v_t the disk surface's slip at the contact point. Below the transition speed vt the friction
+// ramps linearly from 0 to mu N: there is no true stick, the slip of a "sticking" disk settles at
+// a fraction of vt (measured by the conformance suite as the plateau error against vt). Simbody's
+// own friction (Stribeck with us = ud = mu, smoothed by a quintic) has zero slope at zero slip, so
+// it holds no stick at all at small slip (simbody/simbody#245); the linear ramp does.
+//
+// The contact mappings: Simbody integrates the continuous law. The matched mapping of a
+// continuous-law engine is the identity (K' = K, c' = c: the integrator itself follows the exact
+// damped oscillator, to its own error); the textbook mapping, the backward-Euler ERP/CFM row of
+// the constraint engines, has no counterpart here and is refused with UnsupportedFeature.
+//
+// The variants (EngineInfo::variants, the first the default):
+//   - rk_merson (default): RungeKuttaMersonIntegrator with the fixed step h. Runge-Kutta-Merson is
+//     Simbody's and OpenSim's default integrator; fixed at h so that h means what it means for
+//     every other engine of the bench.
+//   - semi_explicit_euler: SemiExplicitEuler2Integrator with the fixed step h (each step two
+//     semi-explicit Euler half steps, the game-engine method), first order.
+//   - error_controlled: RungeKuttaMersonIntegrator under its own error control, accuracy
+//     EngineSettings::integrator_accuracy (default Simbody's 1e-3); h is only the sampling
+//     interval, so its cost per simulated second is what the work-precision figure compares.
+//   - hertz: Simbody's native Hertz / Hunt-Crossley law F = k_H x^1.5 (1 + 1.5 c xdot) with its
+//     native Stribeck friction (transition speed vt), fixed-step RK-Merson. k_H gives the linear
+//     wall's maximum penetration at the fit speed and c is fitted (a one-dimensional impact
+//     integrated at reset) so that the restitution at the fit speed is X(eta); at other speeds it
+//     drifts, which is what a Simbody user of the native law gets (engine_defaults).
+#pragma once
+
+#include <Simbody.h>
+
+#include <map>
+#include <memory>
+#include <string>
+
+#include "bore.hpp"
+#include "whirlbench/engines/engine.hpp"
+
+namespace whirlbench::engines::simbody {
+
+// Simbody's own default transition speed (CompliantContactSubsystem, m/s), used when
+// EngineSettings::friction_transition_speed is 0.
+inline constexpr double kDefaultTransitionSpeed = 0.01;
+// Simbody's own default integrator accuracy (Integrator::setAccuracy), used by the
+// error_controlled variant when EngineSettings::integrator_accuracy is 0.
+inline constexpr double kDefaultAccuracy = 1.0e-3;
+// The hertz variant's fit: the impact speed, in units of r |omega|, at which its stiffness and
+// dissipation reproduce the linear wall's maximum penetration and restitution X(eta). 0.5 is the
+// normal impact speed u- of the restitution experiment and of the conformance suite.
+inline constexpr double kHertzFitSpeed = 0.5;
+// A state this far out (positions beyond kBlowUpFactor R, speeds beyond kBlowUpFactor times the
+// scene's speed scale) has blown up: it is reported as NaN and Simbody is no longer stepped.
+inline constexpr double kBlowUpFactor = 1.0e6;
+
+enum class Variant { rk_merson, semi_explicit_euler, error_controlled, hertz };
+
+std::string simbody_version();
+
+// The Hunt-Crossley law the hertz variant hands to Simbody.
+struct HertzFit {
+  double stiffness = 0.0;        // k_H (N/m^1.5): F = k_H x^1.5 (1 + 1.5 c xdot)
+  double dissipation = 0.0;      // c (s/m)
+  double fit_speed = 0.0;        // the impact speed of the fit (m/s)
+  double youngs_modulus = 0.0;   // E (Pa) of both materials, giving k_H with Simbody's combining
+  double restitution_fit = 0.0;  // the fitted law's restitution at fit_speed (-)
+};
+// k_H from the undamped linear wall's maximum penetration v sqrt(M/K) at v = fit_speed; c by
+// bisection on the restitution of a free one-dimensional impact (RK4, 4000 steps per contact).
+// effective_radius is Simbody's R of the circular contact (r R / (R - r) for a sphere inside a
+// cylinder).
+HertzFit fit_hertz(double mass, double stiffness, double eta, double fit_speed,
+                   double effective_radius);
+// The restitution of the Hunt-Crossley impact F = k x^1.5 (1 + 1.5 c xdot) at speed v (free
+// one-dimensional, mass m).
+double hunt_crossley_restitution(double mass, double k, double c, double v);
+
+// The Simbody system of one scene: the subsystems, the disk and the integrator, owned together.
+struct NativeScene {
+  SimTK::MultibodySystem system;
+  SimTK::SimbodyMatterSubsystem matter{system};
+  SimTK::GeneralForceSubsystem forces{system};
+  SimTK::ContactTrackerSubsystem tracker{system};
+  SimTK::CompliantContactSubsystem contact{system, tracker};
+  SimTK::MobilizedBody::Planar disk;
+  std::unique_ptr<SimTK::Integrator> integrator;
+  double time_step = 0.0;  // h (s)
+  long long steps = 0;
+
+  NativeScene() = default;
+  NativeScene(const NativeScene&) = delete;
+  NativeScene& operator=(const NativeScene&) = delete;
+  // Advances the integrator to (steps + 1) h.
+  void step();
+  const SimTK::State& state() const { return integrator->getState(); }
+};
+
+struct NativeOptions {
+  Variant variant = Variant::rk_merson;
+  double time_step = 0.0;         // h (s)
+  double transition_speed = 0.0;  // vt (m/s)
+  double accuracy = 0.0;          // error_controlled only
+  HertzFit hertz{};               // hertz only
+};
+
+// Builds the scene at its initial state and initialises the integrator.
+std::unique_ptr<NativeScene> build_native_scene(const Scene& scene, const NativeOptions& options);
+
+class SimbodyEngine final : public Engine {
+ public:
+  SimbodyEngine();
+  ~SimbodyEngine() override;
+  SimbodyEngine(const SimbodyEngine&) = delete;
+  SimbodyEngine& operator=(const SimbodyEngine&) = delete;
+
+  EngineInfo info() const override;
+  void reset(const Scene& scene, const EngineSettings& settings) override;
+  void step() override;
+  Sample observe() const override { return sample_; }
+  std::map<std::string, std::string> settings_used() const override;
+  Recipe recipe(const RecipeRequest& request) const override;
+
+ private:
+  void update_sample();
+
+  std::unique_ptr<NativeScene> native_;
+  Scene scene_{};
+  EngineSettings settings_{};
+  NativeOptions options_{};
+  double speed_scale_ = 0.0;  // max(r |omega|, R omegaB, initial speed) (m/s)
+  bool finite_ = true;        // false once the state has blown up: Simbody is no longer called
+  std::string failure_;       // Simbody's exception text when a step failed
+  long long steps_ = 0;
+  Sample sample_{};
+};
+
+}  // namespace whirlbench::engines::simbody
