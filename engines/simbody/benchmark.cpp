@@ -6,7 +6,7 @@
 // Load: the documented SI scene (Scene::from_scaled with the default ScaledParameters: mu = 0.2,
 // eta = 0.1, xi = 0.1, omega_bar = 2 > omega_bar_lim = 1.618, kappa = 1e4) started in rolling
 // precession at its static penetration, so every step carries the wall contact; h = T/50, matched
-// mapping, exact bore (Simbody has no faceted one), vt = 0.01 m/s.
+// mapping, exact bore (Simbody has no faceted one), vt = 1e-3 m/s (the default).
 #include <benchmark/benchmark.h>
 
 #include <cmath>
@@ -56,9 +56,10 @@ class BareScene {
     o.transition_speed = wsb::kDefaultTransitionSpeed;
     o.accuracy = wsb::kDefaultAccuracy;
     if (o.variant == wsb::Variant::hertz) {
-      o.hertz = wsb::fit_hertz(s.mass, s.contact_stiffness, s.contact_damping,
-                               wsb::kHertzFitSpeed * s.disk_radius * std::abs(s.spin),
-                               s.disk_radius * s.bore_radius / (s.bore_radius - s.disk_radius));
+      o.hertz =
+          wsb::fit_hertz(s.mass, s.contact_stiffness, s.contact_damping,
+                         wsb::kHertzFitSpeed * s.disk_radius * std::abs(s.spin),
+                         s.disk_radius * s.bore_radius / (s.bore_radius - s.disk_radius), 0.0);
     }
     native_ = wsb::build_native_scene(s, o);
   }

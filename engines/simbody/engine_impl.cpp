@@ -73,14 +73,16 @@ std::string simbody_version() {
 
 // ---- The hertz variant's fit -------------------------------------------------------------
 
-double hunt_crossley_restitution(double mass, double k, double c, double v) {
-  // x'' = -(k/m) x^1.5 max(0, 1 + 1.5 c x'), from x = 0, x' = v > 0, until x returns to 0.
-  const double x_max = std::pow(1.25 * mass * v * v / k, 0.4);  // undamped maximum (m)
-  const double dt = (x_max / v) / 1000.0;                       // about 4000 steps a contact
-  auto accel = [&](double x, double xd) {
-    const double xp = std::max(x, 0.0);
-    return -(k / mass) * xp * std::sqrt(xp) * std::max(0.0, 1.0 + 1.5 * c * xd);
-  };
+namespace {
+
+// The restitution of a one-dimensional impact at speed v > 0 on a wall whose force per unit mass
+// is force(x, xdot) >= 0, with a constant load acceleration `load` (m/s^2) pushing into the wall:
+// x'' = load - force(x, x'), from x = 0 until x returns to 0 (RK4, about 4000 steps a contact of
+// length x_scale / v).
+template <class Force>
+double restitution_1d(double v, double load, double x_scale, const Force& force) {
+  const double dt = (x_scale / v) / 1000.0;
+  auto accel = [&](double x, double xd) { return load - force(std::max(x, 0.0), xd); };
   double x = 0.0, xd = v;
   for (int i = 0; i < 1000000; ++i) {
     const double k1x = xd, k1v = accel(x, xd);
@@ -90,8 +92,7 @@ double hunt_crossley_restitution(double mass, double k, double c, double v) {
     const double x1 = x + dt / 6.0 * (k1x + 2.0 * k2x + 2.0 * k3x + k4x);
     const double xd1 = xd + dt / 6.0 * (k1v + 2.0 * k2v + 2.0 * k3v + k4v);
     if (x1 <= 0.0 && i > 0) {
-      // Exit within this step: the speed at x = 0 by linear interpolation in x.
-      const double s = x / (x - x1);
+      const double s = x / (x - x1);  // the exit within this step, linear in x
       return -(xd + s * (xd1 - xd)) / v;
     }
     x = x1;
@@ -100,25 +101,46 @@ double hunt_crossley_restitution(double mass, double k, double c, double v) {
   return kNaN;
 }
 
+}  // namespace
+
+double hunt_crossley_restitution(double mass, double k, double c, double v, double load) {
+  const double x_max = std::pow(1.25 * mass * v * v / k, 0.4);  // undamped maximum (m)
+  return restitution_1d(v, load, x_max, [&](double x, double xd) {
+    return (k / mass) * x * std::sqrt(x) * std::max(0.0, 1.0 + 1.5 * c * xd);
+  });
+}
+
+double kelvin_voigt_restitution(double mass, double K, double c, double v, double load) {
+  return restitution_1d(v, load, v * std::sqrt(mass / K), [&](double x, double xd) {
+    return std::max(0.0, (K * x + c * xd) / mass);  // released at zero force (eq 3)
+  });
+}
+
 HertzFit fit_hertz(double mass, double stiffness, double eta, double fit_speed,
-                   double effective_radius_m) {
+                   double effective_radius_m, double load) {
   HertzFit f;
   f.fit_speed = fit_speed;
   // The same maximum penetration as the undamped linear wall at fit_speed: (1/2) M v^2 =
   // (2/5) k_H x^2.5 with x = v sqrt(M/K).
   const double x_max = fit_speed * std::sqrt(mass / stiffness);
   f.stiffness = 1.25 * mass * fit_speed * fit_speed / std::pow(x_max, 2.5);
-  const double target = restitution_coefficient(eta);  // X(eta), paper eq 7 (corrected)
+  // The target: the Kelvin-Voigt wall's restitution in the same one-dimensional impact under the
+  // same load (X(eta) without it).
+  const double c_kv = 2.0 * eta * std::sqrt(mass * stiffness);
+  f.restitution_target = kelvin_voigt_restitution(mass, stiffness, c_kv, fit_speed, load);
+  auto e = [&](double c) {
+    return hunt_crossley_restitution(mass, f.stiffness, c, fit_speed, load);
+  };
   double lo = 0.0, hi = 1.0 / fit_speed;
   if (eta > 0.0) {
-    while (hunt_crossley_restitution(mass, f.stiffness, hi, fit_speed) > target) hi *= 2.0;
+    while (e(hi) > f.restitution_target) hi *= 2.0;
     for (int i = 0; i < 60; ++i) {
       const double mid = 0.5 * (lo + hi);
-      (hunt_crossley_restitution(mass, f.stiffness, mid, fit_speed) > target ? lo : hi) = mid;
+      (e(mid) > f.restitution_target ? lo : hi) = mid;
     }
   }
   f.dissipation = eta > 0.0 ? 0.5 * (lo + hi) : 0.0;
-  f.restitution_fit = hunt_crossley_restitution(mass, f.stiffness, f.dissipation, fit_speed);
+  f.restitution_fit = e(f.dissipation);
   // Simbody's HertzCircular with two equal materials of modulus E: k = E^(2/3) / 2 and
   // F = (4/3) k^1.5 sqrt(R) x^1.5, so k_H = (4/3) sqrt(R) E / 2^1.5.
   f.youngs_modulus = f.stiffness * 3.0 * std::pow(2.0, 1.5) / (4.0 * std::sqrt(effective_radius_m));
@@ -228,7 +250,9 @@ EngineInfo SimbodyEngine::info() const {
   };
   i.limitations = {
       "friction regularised (every variant): below the transition speed vt "
-      "(friction_transition_speed, default Simbody's 0.01 m/s) the friction ramps linearly from "
+      "(friction_transition_speed, default 1e-3 m/s; Simbody's own default is 0.01 m/s) the "
+      "friction "
+      "ramps linearly from "
       "0 to mu N, so there is no true stick; a sticking disk keeps a slip of a fraction of vt",
       "no textbook mapping: Simbody integrates the continuous Kelvin-Voigt law (matched = K and c "
       "unchanged); the backward-Euler ERP/CFM form has no counterpart (UnsupportedFeature)",
@@ -257,7 +281,7 @@ void SimbodyEngine::reset(const Scene& scene, const EngineSettings& settings) {
                                                               : settings.friction_transition_speed;
   if (!std::isfinite(vt) || vt <= 0.0) {
     throw InvalidParameter("friction_transition_speed", settings.friction_transition_speed,
-                           "(0, inf) m/s, or 0 for Simbody's default 0.01 m/s");
+                           "(0, inf) m/s, or 0 for the default 1e-3 m/s");
   }
   const double accuracy =
       settings.integrator_accuracy == 0.0 ? kDefaultAccuracy : settings.integrator_accuracy;
@@ -282,7 +306,7 @@ void SimbodyEngine::reset(const Scene& scene, const EngineSettings& settings) {
   if (variant == Variant::hertz) {
     o.hertz = fit_hertz(scene.mass, scene.contact_stiffness, scene.contact_damping,
                         kHertzFitSpeed * scene.disk_radius * std::abs(scene.spin),
-                        effective_radius(scene));
+                        effective_radius(scene), /*load=*/0.0);  // a free drop (engine_impl.hpp)
   }
   native_.reset();
   native_ = build_native_scene(scene, o);
@@ -402,8 +426,10 @@ std::map<std::string, std::string> SimbodyEngine::settings_used() const {
     m["hertz_stiffness"] = text(options_.hertz.stiffness);
     m["hertz_dissipation"] = text(options_.hertz.dissipation);
     m["hertz_youngs_modulus"] = text(options_.hertz.youngs_modulus);
-    m["hertz_fit_speed"] = text(options_.hertz.fit_speed);
+    m["restitution_fit_speed"] = text(options_.hertz.fit_speed);
     m["hertz_restitution_at_fit_speed"] = text(options_.hertz.restitution_fit);
+    m["hertz_restitution_target"] = text(options_.hertz.restitution_target);
+    m["hertz_fit"] = "free one-dimensional impact (no load) at restitution_fit_speed";
     m["hertz_effective_radius"] = text(effective_radius(scene_));
   } else {
     m["contact_law"] = "Kelvin-Voigt ContactForceGenerator: N = K x + c xdot, released at N <= 0";

@@ -63,9 +63,15 @@
 
 namespace whirlbench::engines::simbody {
 
-// Simbody's own default transition speed (CompliantContactSubsystem, m/s), used when
-// EngineSettings::friction_transition_speed is 0.
-inline constexpr double kDefaultTransitionSpeed = 0.01;
+// The friction's transition speed vt (m/s) used when EngineSettings::friction_transition_speed is
+// 0: 5e-4 r|omega| in the documented scene. Simbody's CompliantContactSubsystem defaults to
+// 0.01 m/s, with which (measured by the conformance suite) the rolling disk's steady slip
+// (vt F_t / (mu N), 3.3e-3 r|omega|) lowers the rolling normal force by 0.9 % and brings the loss
+// of precession at 0.95 of the limit 3.7 % early; at 1e-3 m/s both are 0.09 % and 0.4 %, and the
+// stick plateau's v+ error falls from 1.5e-3 to 3.6e-4 r|omega|. Smaller vt makes the ramp stiffer
+// (mu N / (M vt) per second, 2e5 /s at an impact's peak force), which the fixed-step integrators
+// meet as a bounded chatter between +-mu N (the ramp saturates) rather than a blow-up.
+inline constexpr double kDefaultTransitionSpeed = 1.0e-3;
 // Simbody's own default integrator accuracy (Integrator::setAccuracy), used by the
 // error_controlled variant when EngineSettings::integrator_accuracy is 0.
 inline constexpr double kDefaultAccuracy = 1.0e-3;
@@ -83,21 +89,30 @@ std::string simbody_version();
 
 // The Hunt-Crossley law the hertz variant hands to Simbody.
 struct HertzFit {
-  double stiffness = 0.0;        // k_H (N/m^1.5): F = k_H x^1.5 (1 + 1.5 c xdot)
-  double dissipation = 0.0;      // c (s/m)
-  double fit_speed = 0.0;        // the impact speed of the fit (m/s)
-  double youngs_modulus = 0.0;   // E (Pa) of both materials, giving k_H with Simbody's combining
-  double restitution_fit = 0.0;  // the fitted law's restitution at fit_speed (-)
+  double stiffness = 0.0;           // k_H (N/m^1.5): F = k_H x^1.5 (1 + 1.5 c xdot)
+  double dissipation = 0.0;         // c (s/m)
+  double fit_speed = 0.0;           // the impact speed of the fit (m/s)
+  double youngs_modulus = 0.0;      // E (Pa) of both materials, giving k_H with Simbody's combining
+  double restitution_target = 0.0;  // the Kelvin-Voigt wall's restitution in the fit's impact (-)
+  double restitution_fit = 0.0;     // the fitted law's restitution at fit_speed (-)
 };
 // k_H from the undamped linear wall's maximum penetration v sqrt(M/K) at v = fit_speed; c by
-// bisection on the restitution of a free one-dimensional impact (RK4, 4000 steps per contact).
+// bisection so that a one-dimensional impact at fit_speed under the constant load acceleration
+// `load` (m/s^2, into the wall: the bending spring's omegaB^2 (R - r)) has the restitution of the
+// Kelvin-Voigt wall (K, eta) in the same impact. The adapter fits in a free drop (load 0), as a
+// Simbody user fits a law: in the scene (the curved wall, the bending load) the fitted law's
+// restitution at the fit speed is then 0.54 % above the reference's (measured, eta 0.1, by the
+// conformance suite's FittedDefaultsVariantDriftsWithImpactSpeed); fitting under the constant
+// load omegaB^2 (R - r) moves it to 0.82 %, so the load is not what the free fit misses.
 // effective_radius is Simbody's R of the circular contact (r R / (R - r) for a sphere inside a
 // cylinder).
 HertzFit fit_hertz(double mass, double stiffness, double eta, double fit_speed,
-                   double effective_radius);
-// The restitution of the Hunt-Crossley impact F = k x^1.5 (1 + 1.5 c xdot) at speed v (free
-// one-dimensional, mass m).
-double hunt_crossley_restitution(double mass, double k, double c, double v);
+                   double effective_radius, double load);
+// The restitution of the one-dimensional impact at speed v (mass m, load acceleration `load`) on
+// the Hunt-Crossley law F = k x^1.5 (1 + 1.5 c xdot) and on the Kelvin-Voigt law K x + c xdot,
+// both released at zero force.
+double hunt_crossley_restitution(double mass, double k, double c, double v, double load);
+double kelvin_voigt_restitution(double mass, double K, double c, double v, double load);
 
 // The Simbody system of one scene: the subsystems, the disk and the integrator, owned together.
 struct NativeScene {

@@ -963,6 +963,65 @@ TEST_P(Conformance, EveryVariantMatchesTheReferenceAndRepeats) {
   }
 }
 
+// A variant that keeps the engine's own contact law (Capabilities::engine_defaults) and fits it to
+// the scene's restitution at one impact speed (it reports "restitution_fit_speed", m/s, in
+// settings_used(): Simbody's Hertz / Hunt-Crossley law) matches the reference there, and drifts
+// at other speeds: the restitution error against the reference at u- = 0.25, 0.5 and 1 r|omega|
+// (eta = 0.1, mu = 0, h = T/50 and T/200, 8 onset phases). Asserted: within
+// kFittedRestitutionTolerance at the fit speed at T/200, and a drift at the other speeds of more
+// than 10 times that error (the Hunt-Crossley restitution depends on the impact speed: an expected
+// finding, reported); the errors at T/50 are reported beside them.
+// Simbody's hertz variant is fitted in a free one-dimensional drop (engines/simbody): in the scene
+// it is measured +0.54 % off the reference at the fit speed, both at T/50 and T/200 (so not the
+// step), against drifts of +15 % (u- = 0.25) and -20.5 % (u- = 1). 1 % bounds the fit speed's
+// error with a factor 1.85 and stays far below the drift.
+constexpr double kFittedRestitutionTolerance = 1.0e-2;
+TEST_P(Conformance, FittedDefaultsVariantDriftsWithImpactSpeed) {
+  const EngineInfo i = info();
+  auto e = make();
+  const Scene scene = default_si_scene(base_parameters());
+  bool any = false;
+  for (const std::string& v : i.variant_names()) {
+    if (!i.capabilities(v).engine_defaults) continue;
+    EngineSettings st = settings_at(scene, 1.0 / 200.0);
+    st.variant = v;
+    e->reset(scene, st);
+    const auto used = e->settings_used();
+    const auto it = used.find("restitution_fit_speed");
+    if (it == used.end()) continue;
+    any = true;
+    SCOPED_TRACE("variant " + v);
+    const double speed_scale = scene.disk_radius * std::abs(scene.spin);  // r |omega| (m/s)
+    const double u_fit = std::stod(it->second) / speed_scale;
+    double fit_error = 0.0, max_drift = 0.0;
+    for (double hT : {1.0 / 50.0, 1.0 / 200.0}) {
+      st.time_step = hT * scene.contact_time_scale();
+      for (double u0 : {0.25, 0.5, 1.0}) {
+        const RestitutionCase c = restitution(*e, scene, st, u0, 0.0);
+        EXPECT_TRUE(c.health.ok()) << c.health.reason;
+        const std::string key = "defaults_restitution_error_vs_reference.variant=" + v +
+                                ".u-=" + fmt(u0) + ".h=T/" + fmt(1.0 / hT);
+        report(key, c.error, "fit at u- = " + fmt(u_fit) + " r|omega|");
+        gate(key, c.error);
+        if (hT < 1.0 / 100.0) {
+          if (std::abs(u0 - u_fit) < 1.0e-9) {
+            fit_error = c.error;
+          } else {
+            max_drift = std::max(max_drift, std::abs(c.error));
+          }
+        }
+      }
+    }
+    EXPECT_NEAR(fit_error, 0.0, kFittedRestitutionTolerance) << "no match at the fit speed";
+    EXPECT_GT(max_drift, 10.0 * std::abs(fit_error)) << "no drift away from the fit speed";
+  }
+  if (!any) {
+    GTEST_SKIP() << GetParam()
+                 << " has no variant fitted at an impact speed (engine_defaults with "
+                    "restitution_fit_speed in settings_used())";
+  }
+}
+
 TEST_P(Conformance, ReportsWhatItIsAndWhatItUsed) {
   const EngineInfo i = info();
   EXPECT_EQ(i.name, GetParam());
