@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "harness/experiment.hpp"
+#include "harness/json_util.hpp"
 #include "harness/results.hpp"
 #include "harness/runner.hpp"
 #include "whirlbench/core/errors.hpp"
@@ -457,4 +458,21 @@ TEST(HarnessLibrary, CaseIdentityIsItsCanonicalForm) {
   EXPECT_EQ(c.id(), id);
   c.settings.time_step *= 1.0 + 1e-15;
   EXPECT_NE(c.id(), id);
+  // The settings added with the regularised-friction and error-controlled engines enter the
+  // canonical form only when set, so the cases of earlier runs keep their ids; set, they change it.
+  auto d = cases.front();
+  const std::string id0 = d.id();
+  const json canonical = whirlbench::harness::to_json(d.settings);
+  EXPECT_FALSE(canonical.contains("friction_transition_speed"));
+  EXPECT_FALSE(canonical.contains("integrator_accuracy"));
+  d.settings.friction_transition_speed = 0.003;
+  EXPECT_NE(d.id(), id0);
+  const auto d_back = whirlbench::harness::Case::from_json(json::parse(d.canonical_json().dump()));
+  EXPECT_EQ(d_back.settings.friction_transition_speed, 0.003);
+  EXPECT_EQ(d_back.id(), d.id());
+  d.settings.friction_transition_speed = 0.0;
+  d.settings.integrator_accuracy = 1.0e-6;
+  EXPECT_NE(d.id(), id0);
+  d.settings.integrator_accuracy = 0.0;
+  EXPECT_EQ(d.id(), id0);
 }
