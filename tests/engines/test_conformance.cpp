@@ -434,6 +434,14 @@ class Conformance : public ::testing::TestWithParam<std::string> {
     GTEST_SKIP() << all;
   }
 
+  // The engine regularises its friction by a transition speed vt (it reports
+  // "friction_transition_speed" in settings_used(), Simbody): it never rolls within the observer's
+  // stick threshold, so the checks of exact rolling go through coulomb_check() for it. Other
+  // engines, MuJoCo's gradual stick included, keep them asserted.
+  static bool regularised_by_transition_speed(const Engine& e) {
+    return e.settings_used().count("friction_transition_speed") == 1;
+  }
+
   void report(const std::string& key, double value, const std::string& note = "") {
     RecordProperty(key, fmt(value, 8));
     std::cout << "[measured] engine=" << GetParam() << " " << key << "=" << fmt(value, 8)
@@ -561,8 +569,9 @@ TEST_P(Conformance, MatchedMappingInSustainedRolling) {
   // Rolling (a slip within the observer's stick threshold) needs true sticking: an engine with
   // regularised friction (Simbody) transmits the rolling friction through a steady slip of about
   // vt F_t / (mu N), reported and not asserted.
-  if (coulomb_check("rolling_at_omega_bar=2", "rolling (1) or not (0)", r.run.rolling ? 1.0 : 0.0,
-                    "1")) {
+  const bool regularised = regularised_by_transition_speed(*e);
+  if (!regularised || coulomb_check("rolling_at_omega_bar=2", "rolling (1) or not (0)",
+                                    r.run.rolling ? 1.0 : 0.0, "1")) {
     EXPECT_TRUE(r.run.rolling) << "the disk should roll at omega_bar = 2";
   }
   // Eq 14: N = M rho (Omega^2 - omegaB^2), from the engine's own samples.
@@ -585,7 +594,8 @@ TEST_P(Conformance, MatchedMappingInSustainedRolling) {
   EXPECT_NEAR(balance, 0.0, kSteadyForceTolerance);
   // The exact state rolls at rho theta' = r |omega|; a steady slip s lowers N by about
   // 2 s Omega^2 / (r|omega| (Omega^2 - omegaB^2)) relative (Simbody at vt = 0.01 m/s: -0.9 %).
-  if (coulomb_check("rolling_normal_force_vs_exact.h=T/50.matched", "N / N_exact - 1", vs_exact,
+  if (!regularised ||
+      coulomb_check("rolling_normal_force_vs_exact.h=T/50.matched", "N / N_exact - 1", vs_exact,
                     "tolerance " + fmt(kSteadyForceTolerance, 3))) {
     EXPECT_NEAR(vs_exact, 0.0, kSteadyForceTolerance);
   }
@@ -732,7 +742,7 @@ TEST_P(Conformance, PrecessionKeptAboveAndLostBelowTheLimit) {
     // stick threshold; with regularised friction the disk keeps contact while slipping steadily
     // (outcome undecided): that outcome is reported, and the contact held throughout the hold
     // (below) is asserted for every engine.
-    if (expected == Outcome::loss_of_contact ||
+    if (expected == Outcome::loss_of_contact || !regularised_by_transition_speed(*e) ||
         coulomb_check(tag + ".outcome", "outcome rolling_precession (1) or not (0)",
                       r.run.outcome == ref.outcome ? 1.0 : 0.0, "1")) {
       EXPECT_EQ(r.run.outcome, ref.outcome) << r.run.reason;
@@ -748,7 +758,8 @@ TEST_P(Conformance, PrecessionKeptAboveAndLostBelowTheLimit) {
     if (expected == Outcome::rolling_precession) {
       EXPECT_EQ(r.run.contacts.size(), 1u);
       EXPECT_FALSE(r.run.contacts[0].ended);
-      if (coulomb_check(tag + ".time_rolling_s", "time rolling (s)", r.run.time_rolling,
+      if (!regularised_by_transition_speed(*e) ||
+          coulomb_check(tag + ".time_rolling_s", "time rolling (s)", r.run.time_rolling,
                         "the hold " + fmt(hold, 4) + " s")) {
         EXPECT_GE(r.run.time_rolling, hold);
       }
