@@ -268,6 +268,37 @@ const RegressionGate kGates[] = {
     {"ode:step", "tangential_v_plus_error.reverse_slip", 0.000169},
     {"ode:step", "tangential_v_plus_error.stick", 0.000631},
     {"ode:step", "tangential_time_sticking_s.stick", 0.00222, GateKind::band},  // likewise (was 3.77e-4 s)
+    // simbody (its default variant rk_merson; vt = 1e-3 m/s)
+    {"simbody", "restitution_error_vs_reference.eta=0.01.h=T/50.matched.exact_bore", -1.3e-06},
+    {"simbody", "restitution_error_vs_reference.eta=0.1.h=T/50.matched.exact_bore", -6.3e-06},
+    {"simbody", "restitution_error_vs_reference.eta=0.4.h=T/50.matched.exact_bore", -7.66e-06},
+    {"simbody", "restitution_error_vs_reference.oblique_v0=1.eta=0.1.h=T/50.matched", 3.96e-06},
+    {"simbody", "rolling_normal_force_vs_eq14.h=T/50.matched", -4.98e-10},
+    {"simbody", "rolling_normal_force_vs_exact.h=T/50.matched", -0.000889},
+    {"simbody", "tangential_v_plus_error.reverse_slip", -4.28e-07},
+    {"simbody", "tangential_restitution_error.reverse_slip", -5.31e-07},
+    {"simbody", "tangential_v_plus_error.stick", 0.000357},
+    {"simbody", "tangential_restitution_error.stick", 9.81e-06},
+    {"simbody", "tangential_time_sticking_s.stick", 0.000644, GateKind::band},
+    {"simbody", "tangential_v_plus_error.forward_slip", -1.8e-07},
+    {"simbody", "tangential_restitution_error.forward_slip", 8.37e-07},
+    {"simbody", "stick_plateau_v_plus_error.vt=0.001", 0.000357},
+    {"simbody", "stick_plateau_v_plus_error.vt=0.003", 0.000753},
+    {"simbody", "stick_plateau_v_plus_error.vt=0.01", 0.00149},
+    {"simbody", "stick_plateau_v_plus_error.vt=0.03", 0.00247},
+    {"simbody", "precession.omega_bar=0.95_lim.first_contact_end_vs_reference_loss_minus_1", -0.00396},
+    {"simbody", "precession.omega_bar=0.95_lim.loss_time_error", -0.00396},
+    {"simbody", "invariants.max_out_of_plane", 0},
+    {"simbody", "invariants.max_relative_spin_error", 0},
+    {"simbody", "restitution_error_vs_reference.eta=0.1.h=T/50.matched.variant=rk_merson", -6.3e-06},
+    {"simbody", "restitution_error_vs_reference.eta=0.1.h=T/50.matched.variant=semi_explicit_euler", -0.000804},
+    {"simbody", "restitution_error_vs_reference.eta=0.1.h=T/50.matched.variant=error_controlled", -0.00128},
+    {"simbody", "defaults_restitution_error_vs_reference.variant=hertz.u-=0.25.h=T/50", 0.152},
+    {"simbody", "defaults_restitution_error_vs_reference.variant=hertz.u-=0.5.h=T/50", 0.00529},
+    {"simbody", "defaults_restitution_error_vs_reference.variant=hertz.u-=1.h=T/50", -0.205},
+    {"simbody", "defaults_restitution_error_vs_reference.variant=hertz.u-=0.25.h=T/200", 0.153},
+    {"simbody", "defaults_restitution_error_vs_reference.variant=hertz.u-=0.5.h=T/200", 0.00538},
+    {"simbody", "defaults_restitution_error_vs_reference.variant=hertz.u-=1.h=T/200", -0.205},
     // reference
     {"reference", "invariants.max_out_of_plane", 0},
     {"reference", "invariants.max_relative_spin_error", 0},
@@ -417,6 +448,14 @@ class Conformance : public ::testing::TestWithParam<std::string> {
     GTEST_SKIP() << all;
   }
 
+  // The engine regularises its friction by a transition speed vt (it reports
+  // "friction_transition_speed" in settings_used(), Simbody): it never rolls within the observer's
+  // stick threshold, so the checks of exact rolling go through coulomb_check() for it. Other
+  // engines, MuJoCo's gradual stick included, keep them asserted.
+  static bool regularised_by_transition_speed(const Engine& e) {
+    return e.settings_used().count("friction_transition_speed") == 1;
+  }
+
   void report(const std::string& key, double value, const std::string& note = "") {
     RecordProperty(key, fmt(value, 8));
     std::cout << "[measured] engine=" << GetParam() << " " << key << "=" << fmt(value, 8)
@@ -478,6 +517,18 @@ TEST_P(Conformance, NormalImpactTextbookErrorSignAndOrder) {
                     "step-size error to measure";
   }
   auto e = make();
+  {
+    // An engine that integrates the continuous law (Simbody) has no textbook (backward-Euler
+    // ERP/CFM) form and refuses it with UnsupportedFeature: nothing to measure, the reason named.
+    const Scene scene = default_si_scene(base_parameters());
+    EngineSettings st = settings_at(scene, 1.0 / 50.0, ContactMapping::textbook);
+    st.variant = mapping_variant();
+    try {
+      e->reset(scene, st);
+    } catch (const UnsupportedFeature& u) {
+      GTEST_SKIP() << GetParam() << " has no textbook mapping: " << u.what();
+    }
+  }
   for (double eta : {0.01, 0.1, 0.4}) {
     ScaledParameters p = base_parameters();
     p.eta = eta;
@@ -533,7 +584,14 @@ TEST_P(Conformance, MatchedMappingInSustainedRolling) {
                                               /*average_after=*/0.15);
   ASSERT_TRUE(r.run.health.ok()) << r.run.health.reason;
   ASSERT_GT(r.steady.samples, 100);
-  EXPECT_TRUE(r.run.rolling) << "the disk should roll at omega_bar = 2";
+  // Rolling (a slip within the observer's stick threshold) needs true sticking: an engine with
+  // regularised friction (Simbody) transmits the rolling friction through a steady slip of about
+  // vt F_t / (mu N), reported and not asserted.
+  const bool regularised = regularised_by_transition_speed(*e);
+  if (!regularised || coulomb_check("rolling_at_omega_bar=2", "rolling (1) or not (0)",
+                                    r.run.rolling ? 1.0 : 0.0, "1")) {
+    EXPECT_TRUE(r.run.rolling) << "the disk should roll at omega_bar = 2";
+  }
   // Eq 14: N = M rho (Omega^2 - omegaB^2), from the engine's own samples.
   const double balance = r.steady.normal_force_mean / r.steady.centripetal_mean - 1.0;
   // The exact steady rolling state at this kappa (core): rho_bar from static_contact_radius with
@@ -552,7 +610,14 @@ TEST_P(Conformance, MatchedMappingInSustainedRolling) {
   gate("rolling_normal_force_vs_eq14.h=T/50.matched", balance);
   gate("rolling_normal_force_vs_exact.h=T/50.matched", vs_exact);
   EXPECT_NEAR(balance, 0.0, kSteadyForceTolerance);
-  EXPECT_NEAR(vs_exact, 0.0, kSteadyForceTolerance);
+  // The exact state rolls at rho theta' = r |omega|; a steady slip s lowers N by about
+  // 2 s Omega^2 / (r|omega| (Omega^2 - omegaB^2)) relative (Simbody at vt = 0.01 m/s: -0.9 %).
+  if (!regularised ||
+      coulomb_check("rolling_normal_force_vs_exact.h=T/50.matched", "N / N_exact - 1", vs_exact,
+                    "tolerance " + fmt(kSteadyForceTolerance, 3))) {
+    EXPECT_NEAR(vs_exact, 0.0, kSteadyForceTolerance);
+  }
+  skip_unasserted();
 }
 
 // ---- Tangential impact map ---------------------------------------------------------------
@@ -621,6 +686,52 @@ TEST_P(Conformance, TangentialMapOneCasePerRegime) {
   skip_unasserted();
 }
 
+// ---- Regularised stick ---------------------------------------------------------------------
+
+// An engine whose friction is regularised by a transition speed vt (it reports
+// "friction_transition_speed" in settings_used() and Capabilities::coulomb_friction = false) has
+// no true stick: in the stick regime of eqs 8-10 the slip settles at a fraction of vt instead of
+// zero, so v+ misses the reference's plateau by an amount that shrinks with vt. Measured at four
+// vt (the stick case of TangentialMapOneCasePerRegime, u- = 0.5, v- = 1.05 r|omega|, mu = 0.2,
+// h = T/50, 8 onset phases) and reported; asserted: the plateau error grows with vt over the
+// three largest, as a ramp of slope mu N / vt must make it (the smallest vt may instead be
+// limited by the explicit integrator's stability on the ramp, mu N h / (M vt) > 2.8 at the
+// impact's peak force: reported, not asserted).
+TEST_P(Conformance, RegularisedStickPlateauAgainstTransitionSpeed) {
+  if (info().capabilities(gated_variant(GetParam())).coulomb_friction) {
+    GTEST_SKIP() << GetParam() << " has Coulomb friction: its stick is exact, no vt to measure";
+  }
+  auto e = make();
+  ScaledParameters p = base_parameters();
+  p.mu = 0.2;
+  const Scene scene = default_si_scene(p);
+  e->reset(scene, settings_at(scene, 1.0 / 50.0));
+  if (e->settings_used().count("friction_transition_speed") == 0) {
+    GTEST_SKIP() << GetParam()
+                 << " does not regularise its friction by a transition speed (no "
+                    "friction_transition_speed in its settings_used())";
+  }
+  const ContactEvent ref = reference_impact(scene, 0.5, 1.05);
+  const std::vector<double> vts = {0.001, 0.003, 0.01, 0.03};  // m/s (r|omega| = 2 m/s)
+  std::vector<double> errors;
+  for (double vt : vts) {
+    EngineSettings st = settings_at(scene, 1.0 / 50.0);
+    st.friction_transition_speed = vt;
+    const ImpactStatistics stats = measure_impact(*e, scene, st, 0.5, 1.05, 8);
+    EXPECT_TRUE(stats.all_observed) << "vt = " << vt;
+    EXPECT_NE(stats.health.issue, HealthIssue::not_finite) << stats.health.reason;
+    const double error = stats.v_plus_mean - ref.v_plus;
+    errors.push_back(error);
+    report("stick_plateau_v_plus_error.vt=" + fmt(vt), error,
+           "engine v+ " + fmt(stats.v_plus_mean) + ", reference " + fmt(ref.v_plus) +
+               ", phase spread " + fmt(stats.v_plus_max - stats.v_plus_min) + ", time sticking " +
+               fmt(stats.time_sticking_mean) + " s, health " + to_string(stats.health.issue));
+    gate("stick_plateau_v_plus_error.vt=" + fmt(vt), error);
+  }
+  EXPECT_LT(std::abs(errors[1]), std::abs(errors[2])) << "plateau error should shrink with vt";
+  EXPECT_LT(std::abs(errors[2]), std::abs(errors[3])) << "plateau error should shrink with vt";
+}
+
 // ---- Precession ----------------------------------------------------------------------------
 
 TEST_P(Conformance, PrecessionKeptAboveAndLostBelowTheLimit) {
@@ -646,8 +757,16 @@ TEST_P(Conformance, PrecessionKeptAboveAndLostBelowTheLimit) {
     const Outcome expected = factor > 1.0 ? Outcome::rolling_precession : Outcome::loss_of_contact;
     EXPECT_TRUE(r.run.health.ok()) << r.run.health.reason;
     EXPECT_EQ(ref.outcome, expected) << "reference: " << ref.reason;
-    EXPECT_EQ(r.run.outcome, ref.outcome) << r.run.reason;
     const std::string tag = "precession.omega_bar=" + fmt(factor) + "_lim";
+    // A kept precession is rolling_precession only for a disk that rolls within the observer's
+    // stick threshold; with regularised friction the disk keeps contact while slipping steadily
+    // (outcome undecided): that outcome is reported, and the contact held throughout the hold
+    // (below) is asserted for every engine.
+    if (expected == Outcome::loss_of_contact || !regularised_by_transition_speed(*e) ||
+        coulomb_check(tag + ".outcome", "outcome rolling_precession (1) or not (0)",
+                      r.run.outcome == ref.outcome ? 1.0 : 0.0, "1")) {
+      EXPECT_EQ(r.run.outcome, ref.outcome) << r.run.reason;
+    }
     report(tag + ".outcome_matches_reference", r.run.outcome == ref.outcome ? 1.0 : 0.0,
            std::string(to_string(r.run.outcome)) + " vs reference " +
                std::string(to_string(ref.outcome)));
@@ -659,7 +778,11 @@ TEST_P(Conformance, PrecessionKeptAboveAndLostBelowTheLimit) {
     if (expected == Outcome::rolling_precession) {
       EXPECT_EQ(r.run.contacts.size(), 1u);
       EXPECT_FALSE(r.run.contacts[0].ended);
-      EXPECT_GE(r.run.time_rolling, hold);
+      if (!regularised_by_transition_speed(*e) ||
+          coulomb_check(tag + ".time_rolling_s", "time rolling (s)", r.run.time_rolling,
+                        "the hold " + fmt(hold, 4) + " s")) {
+        EXPECT_GE(r.run.time_rolling, hold);
+      }
     } else {
       const double t_ref = ref.contacts.back().tau_exit / scene.bending_frequency;
       const double t_first = r.run.contacts.front().exit_time;
@@ -783,6 +906,16 @@ TEST_P(Conformance, FarTooLargeStepIsDetectedUnhealthy) {
     if (rigid() && m != ContactMapping::matched) {
       std::cout << "[skipped] engine=" << GetParam() << " large_step." << to_string(m)
                 << ": rigid contact, no contact mapping\n";
+      continue;
+    }
+    try {
+      e->reset(scene, settings_at(scene, 10.0, m));
+    } catch (const UnsupportedFeature& u) {
+      // The engine has no such mapping (Simbody: no textbook form): recorded with the reason.
+      ASSERT_NE(m, ContactMapping::matched) << "every engine takes the matched mapping";
+      RecordProperty("not_applicable.large_step.h=10T." + to_string(m), u.what());
+      std::cout << "[not applicable] engine=" << GetParam() << " large_step.h=10T." << to_string(m)
+                << ": " << u.what() << "\n";
       continue;
     }
     const ImpactObservation obs =
@@ -910,6 +1043,65 @@ TEST_P(Conformance, EveryVariantMatchesTheReferenceAndRepeats) {
     opt.duration = 0.05;
     opt.stop_on_outcome = false;
     EXPECT_EQ(run_engine(*e, s2, st, opt).sample_hash, run_engine(*e, s2, st, opt).sample_hash);
+  }
+}
+
+// A variant that keeps the engine's own contact law (Capabilities::engine_defaults) and fits it to
+// the scene's restitution at one impact speed (it reports "restitution_fit_speed", m/s, in
+// settings_used(): Simbody's Hertz / Hunt-Crossley law) matches the reference there, and drifts
+// at other speeds: the restitution error against the reference at u- = 0.25, 0.5 and 1 r|omega|
+// (eta = 0.1, mu = 0, h = T/50 and T/200, 8 onset phases). Asserted: within
+// kFittedRestitutionTolerance at the fit speed at T/200, and a drift at the other speeds of more
+// than 10 times that error (the Hunt-Crossley restitution depends on the impact speed: an expected
+// finding, reported); the errors at T/50 are reported beside them.
+// Simbody's hertz variant is fitted in a free one-dimensional drop (engines/simbody): in the scene
+// it is measured +0.54 % off the reference at the fit speed, both at T/50 and T/200 (so not the
+// step), against drifts of +15 % (u- = 0.25) and -20.5 % (u- = 1). 1 % bounds the fit speed's
+// error with a factor 1.85 and stays far below the drift.
+constexpr double kFittedRestitutionTolerance = 1.0e-2;
+TEST_P(Conformance, FittedDefaultsVariantDriftsWithImpactSpeed) {
+  const EngineInfo i = info();
+  auto e = make();
+  const Scene scene = default_si_scene(base_parameters());
+  bool any = false;
+  for (const std::string& v : i.variant_names()) {
+    if (!i.capabilities(v).engine_defaults) continue;
+    EngineSettings st = settings_at(scene, 1.0 / 200.0);
+    st.variant = v;
+    e->reset(scene, st);
+    const auto used = e->settings_used();
+    const auto it = used.find("restitution_fit_speed");
+    if (it == used.end()) continue;
+    any = true;
+    SCOPED_TRACE("variant " + v);
+    const double speed_scale = scene.disk_radius * std::abs(scene.spin);  // r |omega| (m/s)
+    const double u_fit = std::stod(it->second) / speed_scale;
+    double fit_error = 0.0, max_drift = 0.0;
+    for (double hT : {1.0 / 50.0, 1.0 / 200.0}) {
+      st.time_step = hT * scene.contact_time_scale();
+      for (double u0 : {0.25, 0.5, 1.0}) {
+        const RestitutionCase c = restitution(*e, scene, st, u0, 0.0);
+        EXPECT_TRUE(c.health.ok()) << c.health.reason;
+        const std::string key = "defaults_restitution_error_vs_reference.variant=" + v +
+                                ".u-=" + fmt(u0) + ".h=T/" + fmt(1.0 / hT);
+        report(key, c.error, "fit at u- = " + fmt(u_fit) + " r|omega|");
+        gate(key, c.error);
+        if (hT < 1.0 / 100.0) {
+          if (std::abs(u0 - u_fit) < 1.0e-9) {
+            fit_error = c.error;
+          } else {
+            max_drift = std::max(max_drift, std::abs(c.error));
+          }
+        }
+      }
+    }
+    EXPECT_NEAR(fit_error, 0.0, kFittedRestitutionTolerance) << "no match at the fit speed";
+    EXPECT_GT(max_drift, 10.0 * std::abs(fit_error)) << "no drift away from the fit speed";
+  }
+  if (!any) {
+    GTEST_SKIP() << GetParam()
+                 << " has no variant fitted at an impact speed (engine_defaults with "
+                    "restitution_fit_speed in settings_used())";
   }
 }
 
