@@ -213,10 +213,16 @@ int merge_command(const std::string& out, const std::vector<std::string>& dirs_i
   }
   // The suite's case list, planned again from the recorded parameters and engines.
   std::vector<harness::EngineChoice> choices;
+  const auto registry = engines::Registry::discover();
   for (const auto& label : engines) {
     const auto colon = label.find(':');
-    choices.push_back({label.substr(0, colon),
-                       colon == std::string::npos ? std::string() : label.substr(colon + 1)});
+    harness::EngineChoice choice{label.substr(0, colon), colon == std::string::npos
+                                                             ? std::string()
+                                                             : label.substr(colon + 1)};
+    // The plan depends on the engines' capabilities: take them from the plugins found (an engine
+    // not found here plans as a compliant one).
+    if (registry.has(choice.name)) choice = harness::resolve_variant(registry, choice);
+    choices.push_back(choice);
   }
   std::vector<harness::ExperimentPlan> plans;
   std::map<std::string, json> planned;  // id -> {experiment, engine, label}

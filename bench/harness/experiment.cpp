@@ -7,10 +7,70 @@
 namespace whirlbench::harness {
 
 EngineChoice resolve_variant(const engines::Registry& registry, EngineChoice choice) {
-  if (choice.variant.empty()) {
-    choice.variant = registry.info(choice.name).variant().name;
-  }
+  const engines::EngineInfo info = registry.info(choice.name);
+  if (choice.variant.empty()) choice.variant = info.variant().name;
+  choice.capabilities = info.capabilities(choice.variant);
   return choice;
+}
+
+Yardstick yardstick(const engines::Capabilities& caps) {
+  if (caps.exact_between_steps) return Yardstick::self;
+  return caps.contact_law == engines::ContactLaw::rigid ? Yardstick::rigid_closed_forms
+                                                        : Yardstick::reference_integrator;
+}
+
+std::string to_string(Yardstick y) {
+  switch (y) {
+    case Yardstick::self:
+      return "reference integrator (itself)";
+    case Yardstick::rigid_closed_forms:
+      return "rigid closed forms";
+    case Yardstick::reference_integrator:
+      return "reference integrator";
+  }
+  return "reference integrator";
+}
+
+void for_each_setting(const std::vector<EngineChoice>& engines,
+                      const std::vector<SceneSweep>& sweeps,
+                      const std::vector<std::string>& mappings,
+                      const std::vector<std::string>& bores,
+                      const std::function<void(const Setting&)>& fn) {
+  const std::vector<std::string> one_mapping{"matched"}, exact_bore{"exact"};
+  for (const auto& e : engines) {
+    const Yardstick y = yardstick(e.capabilities);
+    const auto& ms = y == Yardstick::reference_integrator ? mappings : one_mapping;
+    const auto& bs = y == Yardstick::self ? exact_bore : bores;
+    for (const auto& sw : sweeps) {
+      if (y == Yardstick::self && sw.swept.contains("solver_iterations")) continue;
+      for (const auto& m : ms) {
+        for (const auto& b : bs) {
+          std::string label = y == Yardstick::self                 ? std::string()
+                              : y == Yardstick::rigid_closed_forms ? " rigid/" + b
+                                                                   : " " + m + "/" + b;
+          fn(Setting{e, sw, m, b, label + sw.label});
+        }
+      }
+    }
+  }
+}
+
+std::vector<std::string> settings_not_planned(const std::vector<EngineChoice>& engines,
+                                              const std::vector<std::string>& mappings) {
+  std::vector<std::string> out;
+  bool rigid = false;
+  for (const auto& e : engines) rigid |= yardstick(e.capabilities) == Yardstick::rigid_closed_forms;
+  if (rigid && mappings.size() > 1) {
+    out.push_back(
+        "rigid engines: the textbook and matched contact mappings do not apply (the engine is "
+        "handed X(eta) and mu): one setting per bore, labelled rigid");
+  }
+  return out;
+}
+
+engines::Capabilities case_capabilities(const RunContext& ctx, const Case& c) {
+  if (ctx.registry == nullptr) return c.engine.capabilities;
+  return ctx.registry->info(c.engine.name).capabilities(c.engine.variant);
 }
 
 json Case::canonical_json() const {

@@ -22,17 +22,60 @@
 namespace whirlbench::harness {
 
 // An engine as selected on the command line: "name" (default variant) or "name:variant".
+struct SceneSweep;
+
 struct EngineChoice {
   std::string name;
   std::string variant;  // "" = the engine's default
+  // The variant's capabilities (resolve_variant fills them from the registry). Not part of a
+  // case's identity: experiments plan and score by them, never by the engine's name.
+  engines::Capabilities capabilities{};
   std::string label() const { return variant.empty() ? name : name + ":" + variant; }
 };
 
 // The choice with its variant made explicit: "" becomes the engine's default variant (the first
-// of EngineInfo::variants; "" stays for an engine without variants). Cases are made from
-// resolved choices, so the case identity hashes the variant actually run and results of two
-// variants never share an id.
+// of EngineInfo::variants; "" stays for an engine without variants), and its capabilities filled
+// in. Cases are made from resolved choices, so the case identity hashes the variant actually run
+// and results of two variants never share an id.
 EngineChoice resolve_variant(const engines::Registry& registry, EngineChoice choice);
+
+// Which yardstick an engine's numbers are measured against, from its capabilities:
+//   exact_between_steps (the reference integrator itself): "reference integrator (itself)";
+//   contact_law rigid: "rigid closed forms" (eq 7 as corrected, eqs 8-10, the impact map of
+//   Section 3, eq 20); compliant: "reference integrator" (the finite-kappa event-driven
+//   integrator at the scene's kappa).
+enum class Yardstick { self, rigid_closed_forms, reference_integrator };
+Yardstick yardstick(const engines::Capabilities& caps);
+std::string to_string(Yardstick y);  // the phrases above, as written into results and reports
+
+// One engine setting of an experiment's grid (for_each_setting): the engine, a scene sweep, the
+// contact mapping and bore, and the label suffix naming them.
+struct Setting {
+  const EngineChoice& engine;
+  const SceneSweep& sweep;
+  std::string mapping;  // "textbook" | "matched" (rigid and exact engines: "matched", unused)
+  std::string bore;     // "exact" | "faceted"
+  // " matched/exact" for a compliant engine, " rigid/exact" for a rigid one, "" for an engine
+  // exact between steps; then the sweep's label.
+  std::string label;
+};
+
+// The engine x scene sweep x mapping x bore expansion every experiment shares, by capabilities:
+//   - exact between steps (the reference integrator): no contact mapping, no solver iterations
+//     (solver_iterations sweeps are not planned), an analytic bore only: one setting per sweep;
+//   - rigid contact: the engine is handed X(eta) and mu, so the textbook and matched mappings
+//     do not apply: one setting per bore (mapping left at its default, labelled "rigid");
+//   - compliant: every mapping x bore.
+// Cases not planned for these reasons are stated by settings_not_planned (for summaries).
+void for_each_setting(const std::vector<EngineChoice>& engines,
+                      const std::vector<SceneSweep>& sweeps,
+                      const std::vector<std::string>& mappings,
+                      const std::vector<std::string>& bores,
+                      const std::function<void(const Setting&)>& fn);
+// The reasons for_each_setting leaves settings out, one line per rule that applied to these
+// engines and mappings (empty when none did).
+std::vector<std::string> settings_not_planned(const std::vector<EngineChoice>& engines,
+                                              const std::vector<std::string>& mappings);
 
 struct Case {
   std::string experiment;
@@ -142,6 +185,10 @@ struct RunContext {
   std::map<std::string, json> cache;
 };
 
+// The capabilities of a case's engine variant, from the registry of the run (workers rebuild
+// cases from JSON, which does not carry them).
+engines::Capabilities case_capabilities(const RunContext& ctx, const Case& c);
+
 // The registry of experiments, in the order they are listed, run and reported.
 const std::vector<std::unique_ptr<Experiment>>& experiments();
 const Experiment* find_experiment(const std::string& name);  // nullptr if unknown
@@ -184,5 +231,6 @@ std::unique_ptr<Experiment> make_onset_experiment();
 std::unique_ptr<Experiment> make_transients_experiment();
 std::unique_ptr<Experiment> make_evolution_experiment();
 std::unique_ptr<Experiment> make_convergence_experiment();
+std::unique_ptr<Experiment> make_impact_sequence_experiment();
 
 }  // namespace whirlbench::harness

@@ -312,7 +312,8 @@ std::vector<EngineChoice> resolve_engines(const engines::Registry& registry,
       const EngineChoice def = resolve_variant(registry, {n, ""});
       out.push_back(def);
       for (const auto& v : registry.info(n).variants) {
-        if (v.capabilities.in_default_suite && v.name != def.variant) out.push_back({n, v.name});
+        if (v.capabilities.in_default_suite && v.name != def.variant)
+          out.push_back(resolve_variant(registry, {n, v.name}));
       }
     }
     return out;
@@ -328,8 +329,8 @@ std::vector<EngineChoice> resolve_engines(const engines::Registry& registry,
     const std::string variant = s.substr(colon + 1);
     const auto variants = registry.info(name).variant_names();
     if (variant == "*") {
-      if (variants.empty()) out.push_back({name, ""});
-      for (const auto& v : variants) out.push_back({name, v});
+      if (variants.empty()) out.push_back(resolve_variant(registry, {name, ""}));
+      for (const auto& v : variants) out.push_back(resolve_variant(registry, {name, v}));
       continue;
     }
     if (std::find(variants.begin(), variants.end(), variant) == variants.end()) {
@@ -338,7 +339,7 @@ std::vector<EngineChoice> resolve_engines(const engines::Registry& registry,
       throw InvalidParameter("--engines", s,
                              "a variant of " + name + ": " + (vs.empty() ? "none" : vs));
     }
-    out.push_back({name, variant});
+    out.push_back(resolve_variant(registry, {name, variant}));
   }
   // Duplicates would be the same cases twice.
   std::vector<EngineChoice> unique;

@@ -2,10 +2,12 @@
 
 #include <time.h>
 
+#include <algorithm>
 #include <cmath>
 #include <exception>
 #include <utility>
 
+#include "harness/report_builder.hpp"
 #include "whirlbench/core/errors.hpp"
 
 namespace whirlbench::harness {
@@ -183,10 +185,52 @@ std::string engine_label(const json& rec) {
   return v.empty() ? n : n + ":" + v;
 }
 
+void mark_yardstick(CaseResult& r, const engines::Capabilities& caps) {
+  r.reference["scored_against"] = to_string(yardstick(caps));
+}
+
+Yardstick record_yardstick(const json& rec) {
+  const json ref = rec.value("reference", json::object());
+  const std::string s = ref.is_object() ? ref.value("scored_against", std::string()) : "";
+  for (Yardstick y :
+       {Yardstick::self, Yardstick::rigid_closed_forms, Yardstick::reference_integrator}) {
+    if (s == to_string(y)) return y;
+  }
+  return Yardstick::reference_integrator;
+}
+
+json not_planned_notes(const json& params, const std::vector<json>& records) {
+  json out = json::array();
+  const bool many_mappings = params.is_object() && params.contains("mappings") &&
+                             params.at("mappings").is_array() && params.at("mappings").size() > 1;
+  const bool rigid = std::any_of(records.begin(), records.end(), [](const json& r) {
+    return record_yardstick(r) == Yardstick::rigid_closed_forms;
+  });
+  if (rigid && many_mappings) {
+    out.push_back(
+        "rigid engines: the textbook and matched contact mappings do not apply (the engine is "
+        "handed X(eta) and mu): one setting per bore, labelled rigid, scored against the rigid "
+        "closed forms");
+  }
+  return out;
+}
+
+void write_not_planned(ReportBuilder& out, const json& summary) {
+  if (!summary.is_object() || !summary.contains("not_planned")) return;
+  for (const auto& line : summary.at("not_planned"))
+    out.text("Not planned: " + line.get<std::string>());
+}
+
 std::string setting_label(const json& rec) {
-  // The reference engine integrates exactly: contact mapping and bore kind do not apply.
-  if (rec.at("case").at("engine") == "reference") return "exact integrator";
   const auto& s = rec.at("case").at("settings");
+  switch (record_yardstick(rec)) {
+    case Yardstick::self:  // integrates exactly: contact mapping and bore kind do not apply
+      return "exact integrator";
+    case Yardstick::rigid_closed_forms:  // handed X(eta): no contact mapping
+      return "rigid/" + s.at("bore").get<std::string>();
+    case Yardstick::reference_integrator:
+      break;
+  }
   return s.at("mapping").get<std::string>() + "/" + s.at("bore").get<std::string>();
 }
 

@@ -60,8 +60,19 @@ CaseResult guarded(const std::function<CaseResult()>& body);
 void record_run_measures(CaseResult& r, const engines::RunCollector& runs);
 
 // Helpers for summaries.
-std::string engine_label(const json& record);   // "bullet", "ode:quickstep"
-std::string setting_label(const json& record);  // "matched/exact" ("exact integrator": reference)
+std::string engine_label(const json& record);  // "bullet", "ode:quickstep"
+// "matched/exact"; "rigid/exact" for a rigid engine; "exact integrator" for an engine exact between
+// steps (from the record's reference.scored_against, written by mark_yardstick).
+std::string setting_label(const json& record);
+// Into r.reference: "scored_against", the yardstick of the case's engine (to_string(Yardstick)).
+void mark_yardstick(CaseResult& r, const engines::Capabilities& caps);
+// Why settings were not planned (settings_not_planned's rules, seen from the records: a rigid
+// engine among them and more than one mapping in params["mappings"]); an array of sentences.
+json not_planned_notes(const json& params, const std::vector<json>& records);
+// The summary's "not_planned" sentences as report text (nothing when there are none).
+void write_not_planned(ReportBuilder& out, const json& summary);
+// The yardstick a record was scored against (mark_yardstick); reference_integrator if absent.
+Yardstick record_yardstick(const json& record);
 json settings_used_json(const std::map<std::string, std::string>& used);
 
 }  // namespace whirlbench::harness

@@ -18,6 +18,7 @@
 #include "harness/scenarios.hpp"
 #include "harness/stats.hpp"
 #include "whirlbench/core/errors.hpp"
+#include "whirlbench/core/precession.hpp"
 
 namespace whirlbench::harness {
 namespace {
@@ -72,8 +73,11 @@ class Convergence final : public Experiment {
         throw InvalidParameter("convergence.measures", measure, "impact, precession");
       }
       for (const auto& e : engines) {
-        const bool ref = e.name == "reference";
-        const auto ms = ref ? std::vector<std::string>{"matched"}
+        // One setting for an engine exact between steps (no mapping) or a rigid one (handed
+        // X(eta): no mapping either); every mapping for a compliant one.
+        const Yardstick y = yardstick(e.capabilities);
+        const bool one = y != Yardstick::reference_integrator;
+        const auto ms = one ? std::vector<std::string>{"matched"}
                             : pr.at("mappings").get<std::vector<std::string>>();
         for (const auto& m : ms) {
           for (double h : pr.at("h_over_T").get<std::vector<double>>()) {
@@ -92,7 +96,10 @@ class Convergence final : public Experiment {
                             {"Omega_bar_0", pr.at("Omega_bar_0")},
                             {"tau", pr.at("precession_tau")},
                             {"timing_simulated_s", pr.at("timing_simulated_s")}};
-            c.label = measure + " h=" + step_label(h) + (ref ? "" : " " + m);
+            c.label = measure + " h=" + step_label(h) +
+                      (y == Yardstick::self                 ? std::string()
+                       : y == Yardstick::rigid_closed_forms ? std::string(" rigid")
+                                                            : " " + m);
             out.push_back(std::move(c));
           }
         }
@@ -109,6 +116,8 @@ class Convergence final : public Experiment {
       const double wB = c.scene.bending_frequency;
       r.health = healthy_json();
       double err = kNaN;
+      const engines::Capabilities caps = case_capabilities(ctx, c);
+      const bool rigid_engine = yardstick(caps) == Yardstick::rigid_closed_forms;
       if (pr.at("measure") == "impact") {
         const double u0 = pr.at("u0").get<double>(), v0 = pr.at("v0").get<double>();
         auto engine = make_engine(ctx, c);
@@ -134,13 +143,17 @@ class Convergence final : public Experiment {
           const ContactEvent ref = engines::reference_impact(c.scene, u0, v0);
           ctx.cache[key] = json{{"u_plus", ref.u_plus}, {"v_plus", ref.v_plus}};
         }
-        const double ur = ctx.cache[key].at("u_plus").get<double>(),
-                     vr = ctx.cache[key].at("v_plus").get<double>();
+        // A rigid engine's yardstick is the rigid impact law (eqs 7-10) itself.
+        const auto law = apply_impact_law(c.scene.friction, c.scene.contact_damping, u0, v0);
+        const double ur = rigid_engine ? law.u_plus : ctx.cache[key].at("u_plus").get<double>(),
+                     vr = rigid_engine ? law.v_plus : ctx.cache[key].at("v_plus").get<double>();
         const double du = mean(up) - ur, dv = mean(vp) - vr;
         err = std::sqrt(du * du + dv * dv) / std::hypot(ur, vr);
         r.measured = json{{"u_plus", number(mean(up))}, {"v_plus", number(mean(vp))}};
-        r.reference =
-            json{{"u_plus_reference_integrator", ur}, {"v_plus_reference_integrator", vr}};
+        r.reference = json{{"u_plus_reference_integrator", ctx.cache[key].at("u_plus")},
+                           {"v_plus_reference_integrator", ctx.cache[key].at("v_plus")},
+                           {"u_plus_rigid_eqs7_10", law.u_plus},
+                           {"v_plus_rigid_eqs7_10", law.v_plus}};
       } else {
         const double W0 = pr.at("Omega_bar_0").get<double>(), tau = pr.at("tau").get<double>();
         const ModelState z0 = state_in_contact(p, W0);
@@ -166,12 +179,17 @@ class Convergence final : public Experiment {
         IntegratorOptions io;
         FullModel m(p, z0, io);
         m.advance_to(tau);
-        const double Wr = orbital_rate(m.state());
+        const double W_integrator = orbital_rate(m.state());
+        // A rigid engine's yardstick: the corrected eqs 22-24 (continuous contact, rigid limit).
+        const auto cf = precession_evolution(p.mu, p.xi, p.omega_bar, W0).Omega_bar_at(tau);
+        const double Wr = rigid_engine ? (cf ? *cf : kNaN) : W_integrator;
         err = (W - Wr) / Wr;
         r.measured = json{{"Omega_bar", number(W)}};
-        r.reference = json{{"Omega_bar_reference_integrator", Wr}};
+        r.reference = json{{"Omega_bar_reference_integrator", W_integrator},
+                           {"Omega_bar_closed_form", number(cf ? *cf : kNaN)}};
       }
       r.errors = json{{"primary", number(err)}, {"relative_vs_reference", number(err)}};
+      mark_yardstick(r, caps);
       r.checks.push_back(
           {"error_vs_reference", err, kTarget, "1", tolerances().front().reason, false});
 
@@ -209,8 +227,9 @@ class Convergence final : public Experiment {
     std::map<std::tuple<std::string, std::string, std::string>, std::vector<const json*>> groups;
     for (const auto& r : records) {
       groups[{engine_label(r),
-              r.at("case").at("engine") == "reference"
-                  ? std::string("exact integrator")
+              record_yardstick(r) == Yardstick::self ? std::string("exact integrator")
+              : record_yardstick(r) == Yardstick::rigid_closed_forms
+                  ? std::string("rigid")
                   : r.at("case").at("settings").at("mapping").get<std::string>(),
               r.at("case").at("params").at("measure").get<std::string>()}]
           .push_back(&r);
@@ -285,8 +304,9 @@ class Convergence final : public Experiment {
         const double t = number_at(r.at("timing"), "wall_s_per_simulated_s");
         const std::string label =
             engine_label(r) +
-            (r.at("case").at("engine") == "reference"
-                 ? std::string()
+            (record_yardstick(r) == Yardstick::self ? std::string()
+             : record_yardstick(r) == Yardstick::rigid_closed_forms
+                 ? std::string(" rigid")
                  : std::string(" ") + r.at("case").at("settings").at("mapping").get<std::string>());
         series[label] +=
             data_row({std::abs(number_at(r.at("errors"), "relative_vs_reference")), t});

@@ -272,12 +272,26 @@ class Evolution final : public Experiment {
         r.reference["outcome_closed_form_xi0"] = to_string(cf.outcome);
         r.reference["friction_sum_closed_form_xi0"] = number(cf.friction_sum);
       }
-      r.errors = json{{"primary", eo == ro ? 0.0 : 1.0},
-                      {"outcome_agrees_with_reference", eo == ro},
+      // A rigid engine is scored against the rigid impact map (Section 3 and the hand-over to
+      // Section 4); a compliant one against the reference integrator at the same kappa.
+      const engines::Capabilities caps = case_capabilities(ctx, c);
+      const bool rigid_engine = yardstick(caps) == Yardstick::rigid_closed_forms;
+      const bool agrees = rigid_engine ? eo == mo : eo == ro;
+      r.errors = json{{"primary", agrees ? 0.0 : 1.0},
+                      {"outcome_agrees_with_reference", agrees},
+                      {"outcome_agrees_with_reference_integrator", eo == ro},
                       {"outcome_agrees_with_impact_map", eo == mo},
                       {"reference_agrees_with_impact_map", ro == mo}};
-      r.checks.push_back({"outcome_vs_reference", eo == ro ? 0.0 : 1.0, 0.0, "1",
-                          tolerances().front().reason, decided});
+      mark_yardstick(r, caps);
+      if (rigid_engine) {
+        r.checks.push_back({"outcome_vs_impact_map", agrees ? 0.0 : 1.0, 0.0, "1",
+                            "the same outcome as the rigid impact map from the same start (a "
+                            "rigid engine is the limit the map describes)",
+                            out != Outcome::undecided && rigid.outcome != Outcome::undecided});
+      } else {
+        r.checks.push_back({"outcome_vs_reference", eo == ro ? 0.0 : 1.0, 0.0, "1",
+                            tolerances().front().reason, decided});
+      }
       if (orbit) {
         json rx = json::array(), ry = json::array();
         for (const auto& t : ref.trajectory) {
@@ -308,10 +322,15 @@ class Evolution final : public Experiment {
       const auto e = engine_label(r);
       if (std::find(engines.begin(), engines.end(), e) == engines.end()) engines.push_back(e);
     }
-    const std::string yard_engine =
-        std::find(engines.begin(), engines.end(), "reference") != engines.end()
-            ? "reference"
-            : (engines.empty() ? "" : engines.front());
+    // The yardsticks' outcomes are read from the records of one engine: one exact between
+    // steps (the reference integrator) when the run has one, else the first.
+    std::string yard_engine = engines.empty() ? "" : engines.front();
+    for (const auto& r : records) {
+      if (record_yardstick(r) == Yardstick::self) {
+        yard_engine = engine_label(r);
+        break;
+      }
+    }
     json trends = json::array();
     for (const auto& k : kParams) {
       const auto values = pr.at("vary_" + k).get<std::vector<double>>();

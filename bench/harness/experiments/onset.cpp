@@ -183,42 +183,31 @@ class Onset final : public Experiment {
               std::min(pr.at("tau_cap").get<double>(),
                        std::max(2.0 * kKeepTau, (std::log(1.0 / d) + 3.0) / (2.0 * mu * beta)));
           const double omega_bar = start == "rolling" ? lim : factor * lim;
-          for (const auto& e : engines) {
-            const bool ref = e.name == "reference";
-            const auto ms = ref ? std::vector<std::string>{"matched"}
-                                : pr.at("mappings").get<std::vector<std::string>>();
-            const auto bs = ref ? std::vector<std::string>{"exact"}
-                                : pr.at("bores").get<std::vector<std::string>>();
-            for (const auto& sw : sweeps) {
-              // The reference engine has no solver iterations.
-              if (ref && sw.swept.contains("solver_iterations")) continue;
-              for (const auto& m : ms) {
-                for (const auto& b : bs) {
-                  for (double h : pr.at("h_over_T").get<std::vector<double>>()) {
-                    Case c;
-                    c.experiment = name();
-                    c.engine = e;
-                    c.scene =
-                        make_scene(sw.scene_params, mu, pr.at("eta").get<double>(), xi, omega_bar);
-                    c.settings = make_settings(sw.scene_params, c.scene, h, m, b, e.variant);
-                    c.params = json{{"start", start},
-                                    {"mu", mu},
-                                    {"xi", xi},
-                                    {"omega_bar_lim_eq20", lim},
-                                    {"bracket", bracket},
-                                    {"iterations", it},
-                                    {"reference_iterations", rit},
-                                    {"hold_tau", hold},
-                                    {"h_over_T", h}};
-                    c.params.update(sw.swept);
-                    c.label = start + " mu=" + fmt_g(mu) + " xi=" + fmt_g(xi) +
-                              " h=" + step_label(h) + (ref ? "" : " " + m + "/" + b) + sw.label;
-                    out.push_back(std::move(c));
-                  }
-                }
-              }
-            }
-          }
+          for_each_setting(engines, sweeps, pr.at("mappings").get<std::vector<std::string>>(),
+                           pr.at("bores").get<std::vector<std::string>>(), [&](const Setting& st) {
+                             for (double h : pr.at("h_over_T").get<std::vector<double>>()) {
+                               Case c;
+                               c.experiment = name();
+                               c.engine = st.engine;
+                               c.scene = make_scene(st.sweep.scene_params, mu,
+                                                    pr.at("eta").get<double>(), xi, omega_bar);
+                               c.settings = make_settings(st.sweep.scene_params, c.scene, h,
+                                                          st.mapping, st.bore, st.engine.variant);
+                               c.params = json{{"start", start},
+                                               {"mu", mu},
+                                               {"xi", xi},
+                                               {"omega_bar_lim_eq20", lim},
+                                               {"bracket", bracket},
+                                               {"iterations", it},
+                                               {"reference_iterations", rit},
+                                               {"hold_tau", hold},
+                                               {"h_over_T", h}};
+                               c.params.update(st.sweep.swept);
+                               c.label = start + " mu=" + fmt_g(mu) + " xi=" + fmt_g(xi) +
+                                         " h=" + step_label(h) + st.label;
+                               out.push_back(std::move(c));
+                             }
+                           });
         }
       }
     }
@@ -238,7 +227,8 @@ class Onset final : public Experiment {
     for (const auto& sw : scene_sweep(name(), sp, facet_only)) {
       if (!sw.swept.contains("facets")) continue;
       for (const auto& e : engines) {
-        if (e.name == "reference") continue;  // the reference engine has no faceted bore
+        // An engine exact between steps (the reference integrator) has no faceted bore.
+        if (e.capabilities.exact_between_steps) continue;
         for (const auto& m : pr.at("mappings").get<std::vector<std::string>>()) {
           for (double h : pr.at("h_over_T").get<std::vector<double>>()) {
             Case c;
@@ -405,9 +395,16 @@ class Onset final : public Experiment {
             return rolling ? engine_trial(c, ctx, v, v, hold, b)
                            : engine_trial(c, ctx, omega_fixed, v, hold, b);
           });
-      // The reference integrator's bisection at the same kappa (cached: engines share it).
+      // The reference integrator's bisection at the same kappa (cached: engines share it). A
+      // rigid engine is scored against eq 20 (the rigid limit) alone: no bisection of the
+      // finite-kappa integrator is run for it.
+      const engines::Capabilities caps = case_capabilities(ctx, c);
+      const bool rigid_engine = yardstick(caps) == Yardstick::rigid_closed_forms;
       const std::string key = "onset/" + canonical(json{{"s", to_json(c.scene)}, {"p", pr}});
-      if (!ctx.cache.count(key)) {
+      if (rigid_engine && !ctx.cache.count(key)) {
+        ctx.cache[key + "/rigid"] =
+            json{{"bracketed", false}, {"lo", nullptr}, {"hi", nullptr}, {"trials", json::array()}};
+      } else if (!ctx.cache.count(key)) {
         const Bisection ref = bisect(lim, bracket, pr.at("reference_iterations").get<int>(), upper,
                                      [&](double v, Bisection&) {
                                        return rolling ? reference_trial(c, v, v, hold)
@@ -418,7 +415,8 @@ class Onset final : public Experiment {
                               {"hi", number(ref.hi)},
                               {"trials", trials_json(ref.trials)}};
       }
-      const json& ref = ctx.cache[key];
+      const json& ref =
+          rigid_engine && !ctx.cache.count(key) ? ctx.cache[key + "/rigid"] : ctx.cache[key];
       r.health = eng.health;
       r.settings_used = eng.settings_used;
       const double mid = 0.5 * (eng.lo + eng.hi);
@@ -440,14 +438,31 @@ class Onset final : public Experiment {
                {"omega_bar_fixed", rolling ? json(nullptr) : json(omega_fixed)},
                {"kappa", c.scene.kappa()}};
       const double gap = std::max({0.0, eng.lo - rhi, rlo - eng.hi}) / lim;
-      r.errors = json{{"primary", number((mid - rmid) / lim)},
-                      {"relative_vs_reference", number((mid - rmid) / lim)},
-                      {"bracket_gap_vs_reference", number(eng.bracketed ? gap : kNaN)},
-                      {"relative_vs_eq20", number(mid / lim - 1.0)},
-                      {"reference_vs_eq20", number(rmid / lim - 1.0)}};
+      // Against eq 20 (rigid engines): the distance from eq 20's value to the engine's final
+      // bracket (0 when the bracket holds it).
+      const double gap_eq20 = std::max({0.0, eng.lo - lim, lim - eng.hi}) / lim;
+      r.errors = json{
+          {"primary", number(rigid_engine ? mid / lim - 1.0 : (mid - rmid) / lim)},
+          {"relative_vs_reference", number(rigid_engine ? mid / lim - 1.0 : (mid - rmid) / lim)},
+          {"relative_vs_reference_integrator", number((mid - rmid) / lim)},
+          {"bracket_gap_vs_reference", number(eng.bracketed ? gap : kNaN)},
+          {"bracket_gap_vs_eq20", number(eng.bracketed ? gap_eq20 : kNaN)},
+          {"relative_vs_eq20", number(mid / lim - 1.0)},
+          {"reference_vs_eq20", number(rmid / lim - 1.0)}};
       r.series = json{{"trials", trials_json(eng.trials)}, {"reference_trials", ref.at("trials")}};
-      r.checks.push_back({"threshold_vs_reference", eng.bracketed ? gap : kNaN, kThresholdTolerance,
-                          "omega_bar_lim", tolerances().front().reason, true});
+      if (rigid_engine) {
+        r.checks.push_back({"threshold_vs_eq20", eng.bracketed ? gap_eq20 : kNaN,
+                            kThresholdTolerance, "omega_bar_lim",
+                            "1 % of eq 20's value between eq 20 and the engine's final bracket "
+                            "(0 when the bracket holds it): a rigid engine is the limit eq 20 "
+                            "describes",
+                            true});
+      } else {
+        r.checks.push_back({"threshold_vs_reference", eng.bracketed ? gap : kNaN,
+                            kThresholdTolerance, "omega_bar_lim", tolerances().front().reason,
+                            true});
+      }
+      mark_yardstick(r, caps);
       if (!eng.bracketed && r.reason.empty())
         r.reason = "the engine's trials did not bracket a threshold";
       r.finalise();
@@ -489,7 +504,8 @@ class Onset final : public Experiment {
                {"reference", r.at("reference").value("reference_threshold", json(nullptr))},
                {"eq20", pr.at("omega_bar_lim_eq20")},
                {"finite_kappa",
-                r.at("reference").value("threshold_finite_kappa_rolling", json(nullptr))}});
+                r.at("reference").value("threshold_finite_kappa_rolling", json(nullptr))},
+               {"scored_against", to_string(record_yardstick(r))}});
     }
     return json{{"thresholds", rows}, {"faceted_onset", faceted}};
   }
@@ -506,11 +522,12 @@ class Onset final : public Experiment {
         const double a = r.at("xi").get<double>() / r.at("mu").get<double>();
         const double lim = r.at("eq20").get<double>();
         auto v = [&](const char* k) { return number_at(r, k) / lim; };
-        ref[a] = {v("reference"), v("reference_lo"), v("reference_hi")};
-        std::string label =
-            r.at("engine").get<std::string>() + (r.at("engine") == "reference"
-                                                     ? std::string()
-                                                     : " " + r.at("setting").get<std::string>());
+        if (r.value("scored_against", std::string()) != to_string(Yardstick::rigid_closed_forms))
+          ref[a] = {v("reference"), v("reference_lo"), v("reference_hi")};
+        std::string label = r.at("engine").get<std::string>() +
+                            (r.value("scored_against", std::string()) == to_string(Yardstick::self)
+                                 ? std::string()
+                                 : " " + r.at("setting").get<std::string>());
         series[label] += data_row({a, v("threshold"), v("lo"), v("hi")});
       }
       if (!any) continue;
@@ -558,10 +575,10 @@ class Onset final : public Experiment {
       for (const auto& r : rows) {
         if (r.at("start") != start) continue;
         const double a = r.at("xi").get<double>() / r.at("mu").get<double>();
-        std::string label =
-            r.at("engine").get<std::string>() + (r.at("engine") == "reference"
-                                                     ? std::string()
-                                                     : " " + r.at("setting").get<std::string>());
+        std::string label = r.at("engine").get<std::string>() +
+                            (r.value("scored_against", std::string()) == to_string(Yardstick::self)
+                                 ? std::string()
+                                 : " " + r.at("setting").get<std::string>());
         abs_series[label] += data_row({a, number_at(r, "threshold")});
       }
       for (const auto& [label, d] : abs_series) {
@@ -584,10 +601,15 @@ class Onset final : public Experiment {
                        r.at("start").get<std::string>(), fmt_g(r.at("mu").get<double>()),
                        fmt_g(r.at("xi").get<double>()), fmt_g(r.at("eq20").get<double>(), 5),
                        fmt_g(number_at(r, "finite_kappa"), 5), br("reference_lo", "reference_hi"),
-                       br("lo", "hi"), r.at("status").get<std::string>()});
+                       br("lo", "hi"), r.value("scored_against", std::string()),
+                       r.at("status").get<std::string>()});
     }
+    out.text(
+        "Each engine's bracket is measured against the yardstick of its class: the reference "
+        "integrator's bracket at the same kappa (compliant engines) or eq 20 itself (rigid "
+        "engines, the limit eq 20 describes; no integrator bisection is run for them).");
     out.table({"engine", "mapping/bore", "start", "mu", "xi", "eq 20", "finite kappa (rolling)",
-               "reference bracket", "engine bracket", "status"},
+               "reference bracket", "engine bracket", "measured against", "status"},
               table);
     const auto& summary = doc.at("summary");
     if (summary.contains("faceted_onset") && !summary.at("faceted_onset").empty()) {

@@ -74,35 +74,23 @@ class Restitution final : public Experiment {
     require_positive("restitution.u0", u0);
     std::vector<Case> out;
     const auto sweeps = scene_sweep(name(), sp, pr);
-    for (const auto& e : engines) {
-      const bool ref = e.name == "reference";
-      // The reference engine integrates exactly: no contact mapping, an analytic bore only.
-      const std::vector<std::string> ms = ref ? std::vector<std::string>{"matched"} : mappings;
-      const std::vector<std::string> bs = ref ? std::vector<std::string>{"exact"} : bores;
-      for (const auto& sw : sweeps) {
-        // ... and no solver iterations.
-        if (ref && sw.swept.contains("solver_iterations")) continue;
-        for (const auto& m : ms) {
-          for (const auto& b : bs) {
-            for (double h : hs) {
-              for (double eta : etas) {
-                Case c;
-                c.experiment = name();
-                c.engine = e;
-                c.scene = make_scene(sw.scene_params, 0.0, eta, pr.at("xi").get<double>(),
-                                     pr.at("omega_bar").get<double>());
-                c.settings = make_settings(sw.scene_params, c.scene, h, m, b, e.variant);
-                c.params = json{{"eta", eta}, {"h_over_T", h}, {"phases", phases}, {"u0", u0}};
-                c.params.update(sw.swept);
-                c.label = "eta=" + fmt_g(eta) + " h=" + step_label(h) +
-                          (ref ? "" : " " + m + "/" + b) + sw.label;
-                out.push_back(std::move(c));
-              }
-            }
-          }
+    for_each_setting(engines, sweeps, mappings, bores, [&](const Setting& st) {
+      for (double h : hs) {
+        for (double eta : etas) {
+          Case c;
+          c.experiment = name();
+          c.engine = st.engine;
+          c.scene = make_scene(st.sweep.scene_params, 0.0, eta, pr.at("xi").get<double>(),
+                               pr.at("omega_bar").get<double>());
+          c.settings = make_settings(st.sweep.scene_params, c.scene, h, st.mapping, st.bore,
+                                     st.engine.variant);
+          c.params = json{{"eta", eta}, {"h_over_T", h}, {"phases", phases}, {"u0", u0}};
+          c.params.update(st.sweep.swept);
+          c.label = "eta=" + fmt_g(eta) + " h=" + step_label(h) + st.label;
+          out.push_back(std::move(c));
         }
       }
-    }
+    });
     return out;
   }
 
@@ -148,20 +136,35 @@ class Restitution final : public Experiment {
                          {"X_rigid_eq7", X_rigid},
                          {"contact_duration_tau", ctx.cache[key].at("duration")},
                          {"kappa", c.scene.kappa()}};
-      const double err_ref = Xm / X_ref - 1.0;
-      r.errors = json{{"primary", number(err_ref)},
-                      {"relative_vs_reference", number(err_ref)},
-                      {"relative_vs_rigid", number(Xm / X_rigid - 1.0)},
-                      {"phase_spread", number((max_of(X) - min_of(X)) / X_ref)}};
+      // A rigid engine is handed X(eta) itself: its yardstick is eq 7 (the rigid limit); a
+      // compliant one is scored against the reference integrator at the same kappa.
+      const bool rigid = yardstick(case_capabilities(ctx, c)) == Yardstick::rigid_closed_forms;
+      const double err_ref = Xm / X_ref - 1.0, err_rigid = Xm / X_rigid - 1.0;
+      const double err = rigid ? err_rigid : err_ref;
+      r.errors =
+          json{{"primary", number(err)},
+               {"relative_vs_reference", number(err)},
+               {"relative_vs_reference_integrator", number(err_ref)},
+               {"relative_vs_rigid", number(err_rigid)},
+               {"phase_spread", number((max_of(X) - min_of(X)) / (rigid ? X_rigid : X_ref))}};
       r.series = json{{"X_by_phase", X}};
-      r.checks.push_back({"restitution_vs_reference", err_ref, kRestitutionTolerance,
-                          "1 (relative)", tolerances().front().reason, true});
+      if (rigid) {
+        r.checks.push_back({"restitution_vs_rigid_eq7", err_rigid, kRestitutionTolerance,
+                            "1 (relative)",
+                            "0.5 % as for the compliant engines' acceptance; a rigid engine "
+                            "handed X(eta) should reach it at every h",
+                            true});
+      } else {
+        r.checks.push_back({"restitution_vs_reference", err_ref, kRestitutionTolerance,
+                            "1 (relative)", tolerances().front().reason, true});
+      }
+      mark_yardstick(r, case_capabilities(ctx, c));
       r.finalise();
       return r;
     });
   }
 
-  json summarise(const json&, const std::vector<json>& records) const override {
+  json summarise(const json& params, const std::vector<json>& records) const override {
     // Per engine, setting and h: the largest |error| over eta; per engine, setting and eta: the
     // observed order of the error in h and its sign.
     struct Key {
@@ -195,6 +198,7 @@ class Restitution final : public Experiment {
                           {"setting", k.setting},
                           {"h_over_T", k.h},
                           {"max_abs_error_vs_reference", number(worst)},
+                          {"scored_against", to_string(record_yardstick(*recs.front()))},
                           {"passed", passed},
                           {"skipped", skipped},
                           {"total", total}});
@@ -275,7 +279,10 @@ class Restitution final : public Experiment {
                {"first_unusable_error", number(bad_error)},
                {"reason", std::isnan(first_bad) ? "every h of the grid is usable" : why}});
     }
-    return json{{"by_step", rows}, {"orders", orders}, {"largest_usable_step", usable}};
+    return json{{"by_step", rows},
+                {"orders", orders},
+                {"largest_usable_step", usable},
+                {"not_planned", not_planned_notes(params, records)}};
   }
 
   void report(ReportBuilder& out, const json& doc,
@@ -300,11 +307,12 @@ class Restitution final : public Experiment {
       const std::string sweep = sweep_suffix(p);
       const std::string series =
           engine_label(rec) +
-          (rec.at("case").at("engine") == "reference" ? std::string() : " " + setting_label(rec)) +
+          (record_yardstick(rec) == Yardstick::self ? std::string() : " " + setting_label(rec)) +
           sweep;
       const double eta = p.at("eta").get<double>(), h = p.at("h_over_T").get<double>();
       const double Xm = number_at(rec.at("measured"), "X_mean");
-      if (sweep.empty()) ref_by_eta[eta] = number_at(rec.at("reference"), "X_reference_integrator");
+      if (sweep.empty() && record_yardstick(rec) != Yardstick::rigid_closed_forms)
+        ref_by_eta[eta] = number_at(rec.at("reference"), "X_reference_integrator");
       if (std::abs(h - h_plot) < 1e-12) {
         by_series_eta[series] += data_row({eta, Xm, number_at(rec.at("measured"), "X_min"),
                                            number_at(rec.at("measured"), "X_max")});
@@ -370,10 +378,13 @@ class Restitution final : public Experiment {
                       r.value("skipped", 0) == r.at("total").get<int>()
                           ? std::string("skipped (unsupported)")
                           : fmt_g(100.0 * number_at(r, "max_abs_error_vs_reference"), 3) + " %",
+                      r.value("scored_against", std::string("reference integrator")),
                       std::to_string(r.at("passed").get<int>()) + "/" +
                           std::to_string(r.at("total").get<int>())});
     }
-    out.table({"engine", "mapping/bore", "h", "max |error| over eta", "passed"}, rows);
+    out.table({"engine", "mapping/bore", "h", "max |error| over eta", "measured against", "passed"},
+              rows);
+    write_not_planned(out, doc.at("summary"));
     std::vector<std::vector<std::string>> orows;
     for (const auto& r : doc.at("summary").at("orders")) {
       orows.push_back({r.at("engine").get<std::string>(), r.at("setting").get<std::string>(),

@@ -100,32 +100,26 @@ class Sticking final : public Experiment {
     require_positive("sticking.span", span);
     const double q = mu * (1.0 + restitution_coefficient(eta)) * u0;  // eqs 8-10
     std::vector<Case> out;
-    for (const auto& e : engines) {
-      const bool ref = e.name == "reference";
-      const auto ms = ref ? std::vector<std::string>{"matched"}
-                          : pr.at("mappings").get<std::vector<std::string>>();
-      const auto bs =
-          ref ? std::vector<std::string>{"exact"} : pr.at("bores").get<std::vector<std::string>>();
-      for (const auto& m : ms) {
-        for (const auto& b : bs) {
+    const std::vector<SceneSweep> base{SceneSweep{sp, json::object(), ""}};
+    for_each_setting(
+        engines, base, pr.at("mappings").get<std::vector<std::string>>(),
+        pr.at("bores").get<std::vector<std::string>>(), [&](const Setting& st) {
           for (double h : pr.at("h_over_T").get<std::vector<double>>()) {
             for (int i = 0; i < points; ++i) {
               const double v0 = 1.0 + span * q * (2.0 * i / (points - 1) - 1.0);
               Case c;
               c.experiment = name();
-              c.engine = e;
+              c.engine = st.engine;
               c.scene = make_scene(sp, mu, eta, pr.at("xi").get<double>(),
                                    pr.at("omega_bar").get<double>());
-              c.settings = make_settings(sp, c.scene, h, m, b, e.variant);
+              c.settings = make_settings(sp, c.scene, h, st.mapping, st.bore, st.engine.variant);
               c.params =
                   json{{"u0", u0}, {"v0", v0}, {"q", q}, {"h_over_T", h}, {"phases", phases}};
-              c.label = "v-=" + fmt_g(v0) + " h=" + step_label(h) + (ref ? "" : " " + m + "/" + b);
+              c.label = "v-=" + fmt_g(v0) + " h=" + step_label(h) + st.label;
               out.push_back(std::move(c));
             }
           }
-        }
-      }
-    }
+        });
     return out;
   }
 
@@ -145,8 +139,9 @@ class Sticking final : public Experiment {
       }
       if (!st.per_phase.empty())
         r.settings_used = settings_used_json(st.per_phase.front().run.settings_used);
-      std::vector<double> vplus, vminus, uminus, uplus, x_own, vplus_own;
+      std::vector<double> vplus, vminus, uminus, uplus, x_own, vplus_own, vplus_rigid_own;
       int stuck = 0;
+      const double X_eq7 = restitution_coefficient(c.scene.contact_damping);
       for (const auto& obs : st.per_phase) {
         if (!obs.observed) continue;
         vplus.push_back(obs.contact.v_plus);
@@ -163,6 +158,14 @@ class Sticking final : public Experiment {
                                       c.scene.friction, x, obs.contact.u_minus, obs.contact.v_minus)
                                       .v_plus
                                 : kNaN);
+        // The rigid closed form (eqs 8-10 at X(eta), the restitution a rigid engine is handed)
+        // from this impact's own u-, v-.
+        vplus_rigid_own.push_back(obs.contact.u_minus >= 0.0
+                                      ? apply_impact_law_with_restitution(c.scene.friction, X_eq7,
+                                                                          obs.contact.u_minus,
+                                                                          obs.contact.v_minus)
+                                            .v_plus
+                                      : kNaN);
       }
       const std::string key =
           "sticking/" + canonical(json{{"s", to_json(c.scene)}, {"u0", u0}, {"v0", v0}});
@@ -212,23 +215,43 @@ class Sticking final : public Experiment {
       const double ref_offset = ref.at("v_plus").get<double>() -
                                 ref.at("v_plus_eqs8_10_at_own_restitution").get<double>();
       const double err_friction = (vp - vp_own - ref_offset) / q;
-      r.errors =
-          json{{"primary", number(err_friction)},
-               {"v_plus_friction_over_q", number(err_friction)},
-               {"v_plus_vs_reference_over_q", number(err)},
-               {"v_plus_vs_rigid_over_q", number((vp - rigid.v_plus) / q)},
-               {"restitution_vs_reference", number(x_eng - ref.at("restitution").get<double>())},
-               {"regime_agrees_with_reference", regime == ref_regime}};
+      // A rigid engine is scored against the rigid closed form itself: eqs 8-10 at X(eta) from
+      // its own u-, v- (no finite-kappa offset to remove), its regime against eqs 8-10's.
+      const bool rigid_engine =
+          yardstick(case_capabilities(ctx, c)) == Yardstick::rigid_closed_forms;
+      const double vp_rigid_own = mean(vplus_rigid_own);
+      const double err_rigid = (vp - vp_rigid_own) / q;
+      const std::string rigid_regime = regime_from_v_plus(v0, rigid.v_plus, q);
+      r.reference["v_plus_rigid_eqs8_10_at_engine_onset"] = number(vp_rigid_own);
+      r.errors = json{
+          {"primary", number(rigid_engine ? err_rigid : err_friction)},
+          {"v_plus_friction_over_q", number(err_friction)},
+          {"v_plus_vs_reference_over_q", number(err)},
+          {"v_plus_vs_rigid_over_q", number((vp - rigid.v_plus) / q)},
+          {"v_plus_vs_rigid_at_engine_onset_over_q", number(err_rigid)},
+          {"restitution_vs_reference", number(x_eng - ref.at("restitution").get<double>())},
+          {"restitution_vs_rigid_eq7", number(x_eng - X_eq7)},
+          {"regime_agrees_with_reference", regime == (rigid_engine ? rigid_regime : ref_regime)}};
       const auto tol = tolerances();
-      r.checks.push_back({"v_plus_vs_eqs8_10_at_own_restitution", err_friction, kVplusTolerance,
-                          "q", tol[0].reason, true});
-      r.checks.push_back({"v_plus_vs_reference", err, kVplusTolerance, "q", tol[1].reason, false});
+      if (rigid_engine) {
+        r.checks.push_back({"v_plus_vs_rigid_eqs8_10", err_rigid, kVplusTolerance, "q",
+                            "v+ against eqs 8-10 at X(eta) from the engine's own u-, v- (the "
+                            "rigid closed form the engine is handed); 5 % of q as for the "
+                            "compliant engines",
+                            true});
+      } else {
+        r.checks.push_back({"v_plus_vs_eqs8_10_at_own_restitution", err_friction, kVplusTolerance,
+                            "q", tol[0].reason, true});
+        r.checks.push_back(
+            {"v_plus_vs_reference", err, kVplusTolerance, "q", tol[1].reason, false});
+      }
+      mark_yardstick(r, case_capabilities(ctx, c));
       r.finalise();
       return r;
     });
   }
 
-  json summarise(const json&, const std::vector<json>& records) const override {
+  json summarise(const json& params, const std::vector<json>& records) const override {
     // Per engine, setting and h: regime agreement with the reference, and the plateau edges:
     // bracketed between the last slipping and first sticking v- (and by the slip lines' fit).
     std::map<std::tuple<std::string, std::string, double>, std::vector<const json*>> groups;
@@ -265,7 +288,9 @@ class Sticking final : public Experiment {
       std::vector<double> restitution;
       for (const auto* r : recs) {
         q = r->at("case").at("params").at("q").get<double>();
-        const double ef = number_at(r->at("errors"), "v_plus_friction_over_q");
+        // The gating error: friction at own restitution (compliant), or against the rigid
+        // closed form (rigid) -- "primary" in both cases.
+        const double ef = number_at(r->at("errors"), "primary");
         const double er = number_at(r->at("errors"), "v_plus_vs_reference_over_q");
         if (std::isfinite(ef)) worst_friction = std::max(worst_friction, std::abs(ef));
         if (std::isfinite(er)) worst_reference = std::max(worst_reference, std::abs(er));
@@ -296,9 +321,10 @@ class Sticking final : public Experiment {
                           {"worst_friction_error_over_q", number(worst_friction)},
                           {"worst_vs_reference_over_q", number(worst_reference)},
                           {"outside_tolerance_friction", friction_fail},
-                          {"outside_tolerance_vs_reference", reference_fail}});
+                          {"outside_tolerance_vs_reference", reference_fail},
+                          {"scored_against", to_string(record_yardstick(*recs.front()))}});
     }
-    return json{{"groups", rows}};
+    return json{{"groups", rows}, {"not_planned", not_planned_notes(params, records)}};
   }
 
   void report(ReportBuilder& out, const json& doc,
@@ -410,7 +436,8 @@ class Sticking final : public Experiment {
                fmt_g(number_at(g, "upper_edge_from_slip_line")),
            fmt_g(1.0 - q) + " / " + fmt_g(1.0 + q), fmt_g(number_at(g, "restitution_mean")),
            fmt_g(number_at(g, "worst_friction_error_over_q"), 3) + " (" +
-               std::to_string(g.value("outside_tolerance_friction", 0)) + " outside)",
+               std::to_string(g.value("outside_tolerance_friction", 0)) + " outside, vs " +
+               g.value("scored_against", std::string("reference integrator")) + ")",
            fmt_g(number_at(g, "worst_vs_reference_over_q"), 3) + " (" +
                std::to_string(g.value("outside_tolerance_vs_reference", 0)) + " outside)"});
     }
@@ -424,7 +451,10 @@ class Sticking final : public Experiment {
         "restitution; and v+ against the reference integrator (informational: friction and "
         "restitution together). A restitution deficit alone moves the slip lines by "
         "mu (X_engine - X) u-: the textbook mapping at a coarse step shows it in the second "
-        "column and not in the first.");
+        "column and not in the first. A rigid engine (measured against the rigid closed forms) "
+        "is handed X(eta): its gating error is v+ against eqs 8-10 at X(eta) from its own u-, v-, "
+        "and its regimes are compared with eqs 8-10's.");
+    write_not_planned(out, doc.at("summary"));
     out.table({"engine", "mapping/bore", "h", "regime agrees with reference",
                "plateau edges (engine, bracket)", "plateau edges (reference, bracket)",
                "edges from the slip lines", "1 - q / 1 + q (rigid)", "restitution X (engine)",

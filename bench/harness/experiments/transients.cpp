@@ -80,33 +80,27 @@ class Transients final : public Experiment {
         throw InvalidParameter("transients.Omega_bar_0", W0,
                                "(1, inf): contact needs Omega_bar > 1 (eq 16)");
       const auto pe = precession_evolution(mu, xi, omega_bar, W0);
-      for (const auto& e : engines) {
-        const bool ref = e.name == "reference";
-        const auto ms = ref ? std::vector<std::string>{"matched"}
-                            : pr.at("mappings").get<std::vector<std::string>>();
-        const auto bs = ref ? std::vector<std::string>{"exact"}
-                            : pr.at("bores").get<std::vector<std::string>>();
-        for (const auto& m : ms) {
-          for (const auto& b : bs) {
-            for (double h : pr.at("h_over_T").get<std::vector<double>>()) {
-              Case c;
-              c.experiment = name();
-              c.engine = e;
-              c.scene = make_scene(sp, mu, pr.at("eta").get<double>(), xi, omega_bar);
-              c.settings = make_settings(sp, c.scene, h, m, b, e.variant);
-              c.params = json{{"Omega_bar_0", W0},
-                              {"case", to_string(pe.precession_case)},
-                              {"sample_tau", pr.at("sample_tau")},
-                              {"tau_after", pr.at("tau_after")},
-                              {"tau_max", pr.at("tau_max")},
-                              {"h_over_T", h}};
-              c.label = "Omega0=" + fmt_g(W0) + " (" + to_string(pe.precession_case) +
-                        ") h=" + step_label(h) + (ref ? "" : " " + m + "/" + b);
-              out.push_back(std::move(c));
-            }
-          }
-        }
-      }
+      const std::vector<SceneSweep> base{SceneSweep{sp, json::object(), ""}};
+      for_each_setting(engines, base, pr.at("mappings").get<std::vector<std::string>>(),
+                       pr.at("bores").get<std::vector<std::string>>(), [&](const Setting& st) {
+                         for (double h : pr.at("h_over_T").get<std::vector<double>>()) {
+                           Case c;
+                           c.experiment = name();
+                           c.engine = st.engine;
+                           c.scene = make_scene(sp, mu, pr.at("eta").get<double>(), xi, omega_bar);
+                           c.settings = make_settings(sp, c.scene, h, st.mapping, st.bore,
+                                                      st.engine.variant);
+                           c.params = json{{"Omega_bar_0", W0},
+                                           {"case", to_string(pe.precession_case)},
+                                           {"sample_tau", pr.at("sample_tau")},
+                                           {"tau_after", pr.at("tau_after")},
+                                           {"tau_max", pr.at("tau_max")},
+                                           {"h_over_T", h}};
+                           c.label = "Omega0=" + fmt_g(W0) + " (" + to_string(pe.precession_case) +
+                                     ") h=" + step_label(h) + st.label;
+                           out.push_back(std::move(c));
+                         }
+                       });
     }
     return out;
   }
@@ -206,13 +200,19 @@ class Transients final : public Experiment {
                {"event_tau_closed_form", number(pe.tau_end)},
                {"precession_case", to_string(pe.precession_case)},
                {"omega_bar_lim_eq20", number(precession_limit(p.mu, p.xi).value_or(kNaN))}};
-      const double et = ev.tau / rev.tau - 1.0;
-      r.errors = json{{"primary", number(err_ref)},
+      // A rigid engine is scored against the closed forms (eqs 22-24, the rigid limit); a
+      // compliant one against the reference integrator at the same kappa.
+      const engines::Capabilities caps = case_capabilities(ctx, c);
+      const bool rigid_engine = yardstick(caps) == Yardstick::rigid_closed_forms;
+      const double et = ev.tau / rev.tau - 1.0, et_cf = ev.tau / pe.tau_end - 1.0;
+      r.errors = json{{"primary", number(rigid_engine ? err_cf : err_ref)},
                       {"max_abs_Omega_bar_vs_reference", number(err_ref)},
                       {"max_abs_Omega_bar_vs_closed_form", number(err_cf)},
                       {"event_time_vs_reference", number(et)},
-                      {"event_time_vs_closed_form", number(ev.tau / pe.tau_end - 1.0)},
-                      {"event_agrees_with_reference", ev.kind == rev.kind}};
+                      {"event_time_vs_closed_form", number(et_cf)},
+                      {"event_agrees_with_reference", ev.kind == rev.kind},
+                      {"event_agrees_with_closed_form", ev.kind == cf_kind}};
+      mark_yardstick(r, caps);
       // Decimated curves for the report (at most ~400 points).
       const std::size_t stride = std::max<std::size_t>(1, taus.size() / 400);
       json st = json::array(), se = json::array(), sr = json::array(), sc = json::array();
@@ -227,12 +227,23 @@ class Transients final : public Experiment {
                       {"Omega_bar_reference", sr},
                       {"Omega_bar_closed_form", sc}};
       const auto& tol = tolerances();
-      r.checks.push_back(
-          {"Omega_bar_vs_reference", err_ref, kOmegaTolerance, "omegaB", tol[0].reason, true});
-      r.checks.push_back(
-          {"event_time_vs_reference", et, kEventTimeTolerance, "1", tol[1].reason, true});
-      r.checks.push_back({"event_kind_vs_reference", ev.kind == rev.kind ? 0.0 : 1.0, 0.0, "1",
-                          tol[2].reason, true});
+      if (rigid_engine) {
+        r.checks.push_back({"Omega_bar_vs_closed_form", err_cf, kOmegaTolerance, "omegaB",
+                            "0.01 in Omega_bar as for the compliant engines, against the corrected "
+                            "eqs 22-24 (the rigid limit a rigid engine is)",
+                            true});
+        r.checks.push_back(
+            {"event_time_vs_closed_form", et_cf, kEventTimeTolerance, "1", tol[1].reason, true});
+        r.checks.push_back({"event_kind_vs_closed_form", ev.kind == cf_kind ? 0.0 : 1.0, 0.0, "1",
+                            tol[2].reason, true});
+      } else {
+        r.checks.push_back(
+            {"Omega_bar_vs_reference", err_ref, kOmegaTolerance, "omegaB", tol[0].reason, true});
+        r.checks.push_back(
+            {"event_time_vs_reference", et, kEventTimeTolerance, "1", tol[1].reason, true});
+        r.checks.push_back({"event_kind_vs_reference", ev.kind == rev.kind ? 0.0 : 1.0, 0.0, "1",
+                            tol[2].reason, true});
+      }
       r.finalise();
       return r;
     });
@@ -323,7 +334,7 @@ class Transients final : public Experiment {
       p.data.push_back({blk, rows});
       // One colour per engine, one dash per mapping/bore, one legend entry per engine and
       // setting whatever the start.
-      const bool is_ref = r.at("case").at("engine") == "reference";
+      const bool is_ref = record_yardstick(r) == Yardstick::self;
       const std::string label = engine_label(r) + (is_ref ? std::string() : " " + setting_label(r));
       const auto& st = r.at("case").at("settings");
       const int dash = is_ref ? 1
