@@ -143,6 +143,7 @@ const std::vector<std::unique_ptr<Experiment>>& experiments() {
     v.push_back(make_transients_experiment());
     v.push_back(make_evolution_experiment());
     v.push_back(make_convergence_experiment());
+    v.push_back(make_impact_sequence_experiment());
     return v;
   }();
   return all;

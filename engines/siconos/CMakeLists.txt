@@ -39,8 +39,12 @@ target_compile_definitions(whirlbench_engine_siconos PRIVATE
 # std::allocator::construct, removed in C++20: the files that include them are compiled as C++17
 # (a source file's own -std flag comes after the target's, and the later one wins), as Siconos
 # itself is (its targets require cxx_std_17).
-set_source_files_properties(plugin.cpp engine_impl.cpp bore.cpp benchmark.cpp
+set_source_files_properties(plugin.cpp engine_impl.cpp bore.cpp benchmark.cpp test_siconos.cpp
                             PROPERTIES COMPILE_OPTIONS "-std=c++17")
+# The plugin's own tests (tests/engines/CMakeLists.txt builds them from these sources).
+set(WHIRLBENCH_SICONOS_TEST_SOURCES "${CMAKE_CURRENT_SOURCE_DIR}/test_siconos.cpp"
+    "${CMAKE_CURRENT_SOURCE_DIR}/engine_impl.cpp" "${CMAKE_CURRENT_SOURCE_DIR}/bore.cpp"
+    CACHE INTERNAL "the Siconos plugin's test sources")
 
 # Steps per second through the Engine interface against a bare loop of the same Siconos calls.
 if(WHIRLBENCH_BUILD_BENCH)
@@ -56,3 +60,4 @@ if(WHIRLBENCH_BUILD_BENCH)
     message(STATUS "whirlbench: Google Benchmark not found, Siconos benchmark off")
   endif()
 endif()
+

@@ -50,3 +50,14 @@ whirlbench_add_gtest(engines_test_bore_polygon SOURCES test_bore_polygon.cpp
 target_compile_definitions(engines_test_bore_polygon PRIVATE
   WHIRLBENCH_TEST_PLUGIN_DIR="${WHIRLBENCH_PLUGIN_BUILD_DIR}")
 add_dependencies(engines_test_bore_polygon whirlbench_engine_plugins)
+
+# The Siconos plugin's own tests (engines/siconos/test_siconos.cpp, with the plugin's sources:
+# compiled as C++17 there, see engines/siconos/CMakeLists.txt): the rigid closed forms it is
+# handed, determinism, refusals. Only when the plugin is built.
+if(TARGET whirlbench_siconos_native)
+  whirlbench_add_gtest(engines_test_siconos SOURCES ${WHIRLBENCH_SICONOS_TEST_SOURCES}
+                       LIBS whirlbench::engines whirlbench::core whirlbench_siconos_native
+                       LABELS "engines;siconos" TIMEOUT 60)
+  set_source_files_properties(${WHIRLBENCH_SICONOS_TEST_SOURCES} TARGET_DIRECTORY
+                              engines_test_siconos PROPERTIES COMPILE_OPTIONS "-std=c++17")
+endif()
