@@ -17,8 +17,8 @@
 namespace {
 
 using whirlbench::ImpactOutcome;
-using whirlbench::Scene;
 using whirlbench::ScaledParameters;
+using whirlbench::Scene;
 using whirlbench::engines::EngineSettings;
 using whirlbench::engines::Sample;
 using whirlbench::engines::siconos::SiconosEngine;
@@ -171,15 +171,16 @@ TEST(Siconos, AccumulationMatchesImpactMapHandOver) {
   const auto& cont = run.contacts[static_cast<std::size_t>(impacts)];
   // Omega_bar at the start of continuous contact: v- of that contact times omega_bar.
   first_continuous_Omega = cont.v_minus * omega_bar;
-  std::printf("[measured] impacts before continuous contact %d (map: %d to u_min %.g); "
-              "Omega_bar_0 engine %.6g, map %.6g\n",
-              impacts, map.impacts, map.u_min, first_continuous_Omega, *map.Omega_bar_0);
+  std::printf(
+      "[measured] impacts before continuous contact %d (map: %d to u_min %.g); "
+      "Omega_bar_0 engine %.6g, map %.6g\n",
+      impacts, map.impacts, map.u_min, first_continuous_Omega, *map.Omega_bar_0);
   // The map's v changes by at most q_p = mu (1 + X) u_p per impact after the engine's last one;
   // with u below the engine's last resolved impact the remaining change is bounded by
   // mu (1 + X) u_last / (1 - X): the tolerance is that bound, from the engine's own last u+.
   const double X = whirlbench::restitution_coefficient(eta);
-  const double u_last = impacts > 0 ? run.contacts[static_cast<std::size_t>(impacts - 1)].u_plus
-                                    : u0;
+  const double u_last =
+      impacts > 0 ? run.contacts[static_cast<std::size_t>(impacts - 1)].u_plus : u0;
   const double bound = mu * (1.0 + X) * u_last / (1.0 - X) * omega_bar;
   EXPECT_NEAR(first_continuous_Omega, *map.Omega_bar_0, bound);
 }

@@ -328,6 +328,8 @@ class Conformance : public ::testing::TestWithParam<std::string> {
   EnginePtr make() const { return registry().create(GetParam()); }
   EngineInfo info() const { return registry().info(GetParam()); }
   bool exact() const { return info().capabilities().exact_between_steps; }
+  // Impulsive contact handed X(eta) and mu: scored against the rigid closed forms.
+  bool rigid() const { return info().capabilities().contact_law == ContactLaw::rigid; }
   // The variant for the contact-mapping checks: one named "compensated" when the engine has it
   // (MuJoCo's native step weights the external load along the contact normal by 1 - d, a declared
   // limitation that shifts restitution by up to 0.5 % at eta = 0.4 and, at eta = 0.01, outweighs
@@ -461,6 +463,10 @@ TEST_P(Conformance, NormalImpactTextbookErrorSignAndOrder) {
                  << " integrates exactly between samples: it has no contact mapping and no "
                     "step-size error to measure";
   }
+  if (rigid()) {
+    GTEST_SKIP() << GetParam()
+                 << " has rigid contact handed X(eta): the textbook mapping does not apply";
+  }
   auto e = make();
   for (double eta : {0.01, 0.1, 0.4}) {
     ScaledParameters p = base_parameters();
@@ -562,7 +568,15 @@ TEST_P(Conformance, TangentialMapOneCasePerRegime) {
     const std::string regime = k.regime;
     const ImpactStatistics st =
         measure_impact(*e, scene, settings_at(scene, 1.0 / 50.0), u0, k.v0, 8);
-    const ContactEvent ref = reference_impact(scene, u0, k.v0);
+    ContactEvent ref = reference_impact(scene, u0, k.v0);
+    if (rigid()) {
+      // A rigid engine's yardstick is the rigid impact law (eqs 7-10), not the finite-kappa
+      // integrator (whose curvature and bending offsets it does not share).
+      const auto law = apply_impact_law(p.mu, p.eta, u0, k.v0);
+      ref.u_minus = u0;
+      ref.u_plus = law.u_plus;
+      ref.v_plus = law.v_plus;
+    }
     EXPECT_TRUE(st.health.ok()) << st.health.reason;
     EXPECT_TRUE(st.all_observed);
     const double dv = st.v_plus_mean - ref.v_plus;
@@ -753,6 +767,11 @@ TEST_P(Conformance, FarTooLargeStepIsDetectedUnhealthy) {
   if (exact()) {
     GTEST_SKIP() << GetParam()
                  << " integrates exactly between samples: a large step only thins the samples";
+  }
+  if (rigid()) {
+    GTEST_SKIP() << GetParam()
+                 << " has rigid contact: an impact takes one step whatever h, so h = 10 T has no "
+                    "contact duration to miss";
   }
   auto e = make();
   const Scene scene = default_si_scene(base_parameters());

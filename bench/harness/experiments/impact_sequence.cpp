@@ -128,9 +128,8 @@ class ImpactSequence final : public Experiment {
       r.health = run.health.ok() ? healthy_json() : health_json(run.health);
       const auto& cs = run.contacts;
       if (cs.empty() || !cs.front().onset_observed) {
-        r.health = json{{"issue", "no_impact"},
-                        {"reason", "no first impact observed"},
-                        {"time_s", nullptr}};
+        r.health = json{
+            {"issue", "no_impact"}, {"reason", "no first impact observed"}, {"time_s", nullptr}};
         r.finalise();
         return r;
       }
@@ -138,8 +137,8 @@ class ImpactSequence final : public Experiment {
       const auto& p = model_parameters(c.scene);
       SequenceOptions so;
       so.keep_first = 100000;
-      const SequenceResult map = impact_sequence(p.mu, p.eta, p.xi, p.omega_bar,
-                                                 cs.front().u_minus, cs.front().v_minus, so);
+      const SequenceResult map = impact_sequence(p.mu, p.eta, p.xi, p.omega_bar, cs.front().u_minus,
+                                                 cs.front().v_minus, so);
       const double h_tau = h * wB;
       int agreed = 0;
       std::string reason = "agrees_to_end";
@@ -149,10 +148,8 @@ class ImpactSequence final : public Experiment {
         if (k >= n_map) break;  // the map handed over, was lost or stopped: the end
         const ImpactRecord& m = map.first[k];
         const bool engine_has = k < cs.size();
-        const bool engine_impact =
-            engine_has && cs[k].ended && cs[k].samples <= kImpactSamples;
-        const double flight_before =
-            k == 0 ? kInf : m.tau - map.first[k - 1].tau;  // scaled time
+        const bool engine_impact = engine_has && cs[k].ended && cs[k].samples <= kImpactSamples;
+        const double flight_before = k == 0 ? kInf : m.tau - map.first[k - 1].tau;  // scaled time
         const double rest = map.contact_reached ? map.tau - m.tau : kInf;
         if (engine_impact) {
           du = std::abs(cs[k].u_plus - m.u_plus) / std::max(m.u_minus, 1e-300);
@@ -163,10 +160,10 @@ class ImpactSequence final : public Experiment {
           }
         }
         if (!engine_has && !run.in_contact) break;  // the run ended in flight: nothing to compare
-        reason = rest < h_tau                                ? "zeno_accumulation"
+        reason = rest < h_tau                               ? "zeno_accumulation"
                  : flight_before < kResolvableSteps * h_tau ? "step_too_large"
-                 : !engine_impact                            ? "velocity_threshold"
-                                                             : "mismatch";
+                 : !engine_impact                           ? "velocity_threshold"
+                                                            : "mismatch";
         break;
       }
       r.measured = json{{"agreed_impacts", agreed},
@@ -207,8 +204,9 @@ class ImpactSequence final : public Experiment {
       }
       std::sort(idx.begin(), idx.end());
       const double median = idx.empty() ? kNaN
-                            : idx.size() % 2 ? idx[idx.size() / 2]
-                                             : 0.5 * (idx[idx.size() / 2 - 1] + idx[idx.size() / 2]);
+                            : idx.size() % 2
+                                ? idx[idx.size() / 2]
+                                : 0.5 * (idx[idx.size() / 2 - 1] + idx[idx.size() / 2]);
       rows.push_back(json{{"engine", k},
                           {"starts", idx.size()},
                           {"min_index", number(idx.empty() ? kNaN : idx.front())},
@@ -223,7 +221,8 @@ class ImpactSequence final : public Experiment {
                               "map to follow impact by impact"})}};
   }
 
-  void report(ReportBuilder& out, const json& doc, const std::vector<json>& records) const override {
+  void report(ReportBuilder& out, const json& doc,
+              const std::vector<json>& records) const override {
     out.text(
         "Each rigid engine's impact sequence against the rigid impact map from the engine's own "
         "first impact: the index of the first impact whose (u+, v+) differ from the map's by more "
@@ -237,7 +236,8 @@ class ImpactSequence final : public Experiment {
       std::string counts;
       for (const char* reason : kReasons) {
         const int n = r.at("reasons").value(reason, 0);
-        if (n > 0) counts += (counts.empty() ? "" : ", ") + std::string(reason) + " " + std::to_string(n);
+        if (n > 0)
+          counts += (counts.empty() ? "" : ", ") + std::string(reason) + " " + std::to_string(n);
       }
       rows.push_back({r.at("engine").get<std::string>(), std::to_string(r.at("starts").get<int>()),
                       fmt_g(number_at(r, "min_index")), fmt_g(number_at(r, "median_index")),
@@ -251,10 +251,10 @@ class ImpactSequence final : public Experiment {
     for (const auto& r : records) {
       const auto& m = r.at("measured");
       if (!m.contains("departure_index")) continue;
-      cases.push_back({engine_label(r), r.at("case").value("label", r.value("label", std::string())),
-                       std::to_string(m.at("departure_index").get<int>()),
-                       m.at("reason").get<std::string>(),
-                       std::to_string(r.at("reference").at("impact_map_impacts").get<int>())});
+      cases.push_back(
+          {engine_label(r), r.at("case").value("label", r.value("label", std::string())),
+           std::to_string(m.at("departure_index").get<int>()), m.at("reason").get<std::string>(),
+           std::to_string(r.at("reference").at("impact_map_impacts").get<int>())});
     }
     out.table({"engine", "start", "departure index", "reason", "map impacts to hand-over"}, cases);
   }

@@ -133,6 +133,11 @@ class Onset final : public Experiment {
         {"reference_iterations", 12, 6, "1", "bisection steps for the reference integrator"},
         {"tau_cap", 200.0, 100.0, "1/omegaB", "longest hold of one trial"},
         {"h_over_T", json::array({0.02}), json::array({0.02}), "1", "time steps / T"},
+        {"rigid_h_over_T", json::array({0.2}), json::array({0.2}), "1",
+         "time steps / T for rigid engines: no contact duration to resolve, the step samples the "
+         "flight and the continuous contact only (omegaB h = 6e-3 at T/5, kappa 1e4); ten times "
+         "cheaper than T/50 (extended: both)",
+         json::array({0.02, 0.2})},
         {"mappings", json::array({"matched"}), json::array({"matched"}), "", "contact mappings"},
         {"bores", json::array({"exact"}), json::array({"exact"}), "", "bore representations"},
         sweep_parameter("kappa", json::array({1e3, 1e4, 1e5, 1e6})),
@@ -185,7 +190,10 @@ class Onset final : public Experiment {
           const double omega_bar = start == "rolling" ? lim : factor * lim;
           for_each_setting(engines, sweeps, pr.at("mappings").get<std::vector<std::string>>(),
                            pr.at("bores").get<std::vector<std::string>>(), [&](const Setting& st) {
-                             for (double h : pr.at("h_over_T").get<std::vector<double>>()) {
+                             const bool rigid_engine =
+                                 yardstick(st.engine.capabilities) == Yardstick::rigid_closed_forms;
+                             for (double h : pr.at(rigid_engine ? "rigid_h_over_T" : "h_over_T")
+                                                 .get<std::vector<double>>()) {
                                Case c;
                                c.experiment = name();
                                c.engine = st.engine;
