@@ -40,8 +40,10 @@ struct Impact {
 // One impact on a scene whose bending spring is negligible (omegaB = 1e-6 rad/s: the free flight
 // is straight to 1e-12 over the steps involved): the disk starts 2.5 steps of flight inside the
 // wall's reach with (u0, v0) in units of r |omega|. u-, v- from the sample before the impact step
-// and u+, v+ from the sample after it, both in the radial frame of the sample before (where
-// Siconos takes the relation's rows for the step).
+// and u+, v+ from the sample after it, both in the radial frame of the sample after: TimeStepping
+// iterates a nonlinear relation to convergence (Newton loop), so the rows that carry the step's
+// impulses are taken at the end-of-step position (in the start-of-step frame the error was 2e-3,
+// growing with v-: the frame turns by v h / rho over the step).
 Impact one_impact(double mu, double eta, double u0, double v0) {
   Scene s = scene(mu, eta, 0.0, 2.0);
   const double speed = s.disk_radius * std::abs(s.spin);  // r |omega| (m/s)
@@ -60,10 +62,9 @@ Impact one_impact(double mu, double eta, double u0, double v0) {
     e.step();
     const Sample now = e.observe();
     if (now.normal_force > 0.0) {
-      e.step();  // the impact's impulse acted in this step: the sample is after it
-      const Sample after = now;
-      const double rho = std::hypot(before.x, before.y);
-      const double c = before.x / rho, sn = before.y / rho;
+      const Sample after = now;  // the impact's impulse acted in this step
+      const double rho = std::hypot(after.x, after.y);
+      const double c = after.x / rho, sn = after.y / rho;
       out.u_minus = (before.vx * c + before.vy * sn) / speed;
       out.v_minus = (-before.vx * sn + before.vy * c) / speed;
       out.u_plus = -(after.vx * c + after.vy * sn) / speed;
@@ -135,7 +136,9 @@ TEST(Siconos, PrecessionLimitEq20LostBelow) {
 // Accumulation into continuous contact: from an impacting start the impacts accumulate and the
 // engine ends in the impact map's outcome, at the map's hand-over rate Omega_bar_0 = v+ omega_bar.
 TEST(Siconos, AccumulationMatchesImpactMapHandOver) {
-  const double mu = 0.2, eta = 0.1, xi = 0.1, omega_bar = 2.0, u0 = 0.5, v0 = 0.0;
+  // A start the map hands over to rolling (`whirlbench reference sequence --mu 0.2 --eta 0.1
+  // --xi 0.1 --omega-bar 2 --u0 0.5 --v0 1`: rolling_precession, contact reached).
+  const double mu = 0.2, eta = 0.1, xi = 0.1, omega_bar = 2.0, u0 = 0.5, v0 = 1.0;
   const auto map = whirlbench::impact_sequence(mu, eta, xi, omega_bar, u0, v0);
   ASSERT_TRUE(map.contact_reached);
   Scene s = scene(mu, eta, xi, omega_bar);
@@ -189,9 +192,9 @@ TEST(Siconos, Deterministic) {
   Scene s = scene(0.2, 0.1, 0.1, 2.0);
   EngineSettings es;
   const double h = es.resolved_time_step(s);
-  s.initial = whirlbench::engines::state_arriving_at_wall(s, 0.5, 0.0, 10.5 * h);
+  s.initial = whirlbench::engines::state_arriving_at_wall(s, 0.5, 1.0, 10.5 * h);
   whirlbench::engines::RunOptions o;
-  o.duration = 2000 * h;
+  o.duration = 20000 * h;
   o.stop_on_outcome = false;
   SiconosEngine a, b;
   const auto ra = whirlbench::engines::run_engine(a, s, es, o);
