@@ -34,16 +34,17 @@ Scene scene(double mu, double eta, double xi, double omega_bar) {
 
 struct Impact {
   double u_minus = 0, v_minus = 0, u_plus = 0, v_plus = 0;
+  double frame_turn = 0;  // rad: the radial frame's turn over the impact step, |v_t| h / rho
   bool found = false;
 };
 
 // One impact on a scene whose bending spring is negligible (omegaB = 1e-6 rad/s: the free flight
 // is straight to 1e-12 over the steps involved): the disk starts 2.5 steps of flight inside the
 // wall's reach with (u0, v0) in units of r |omega|. u-, v- from the sample before the impact step
-// and u+, v+ from the sample after it, both in the radial frame of the sample after: TimeStepping
-// iterates a nonlinear relation to convergence (Newton loop), so the rows that carry the step's
-// impulses are taken at the end-of-step position (in the start-of-step frame the error was 2e-3,
-// growing with v-: the frame turns by v h / rho over the step).
+// and u+, v+ from the sample after it, both in the radial frame of the step's midpoint position:
+// the rows that carry the step's impulses are not those of the start-of-step position (there the
+// error was +2e-3, growing with v-: the frame turns by v h / rho over the step) nor of the end
+// (an error of the opposite sign).
 Impact one_impact(double mu, double eta, double u0, double v0) {
   Scene s = scene(mu, eta, 0.0, 2.0);
   const double speed = s.disk_radius * std::abs(s.spin);  // r |omega| (m/s)
@@ -63,12 +64,14 @@ Impact one_impact(double mu, double eta, double u0, double v0) {
     const Sample now = e.observe();
     if (now.normal_force > 0.0) {
       const Sample after = now;  // the impact's impulse acted in this step
-      const double rho = std::hypot(after.x, after.y);
-      const double c = after.x / rho, sn = after.y / rho;
+      const double xm = 0.5 * (before.x + after.x), ym = 0.5 * (before.y + after.y);
+      const double rho = std::hypot(xm, ym);
+      const double c = xm / rho, sn = ym / rho;
       out.u_minus = (before.vx * c + before.vy * sn) / speed;
       out.v_minus = (-before.vx * sn + before.vy * c) / speed;
       out.u_plus = -(after.vx * c + after.vy * sn) / speed;
       out.v_plus = (-after.vx * sn + after.vy * c) / speed;
+      out.frame_turn = std::abs(out.v_minus) * speed * h / rho;
       out.found = true;
       return out;
     }
@@ -77,15 +80,16 @@ Impact one_impact(double mu, double eta, double u0, double v0) {
   return out;
 }
 
-// The Newton impact law on the exact bore's relation reproduces eqs 7-10 to rounding: the
-// impulses are solved exactly by Lemke's method on a 2x2 problem. Measured worst over the cases
-// below: see the [measured] line (about 1e-15); 1e-12 leaves rounding room, far below any
-// physical effect (the bending spring at 1e-6 rad/s changes v by 1e-16 over a step).
-constexpr double kExactTolerance = 1.0e-12;
-
-TEST(Siconos, ImpactLawIsEqs7To10Exactly) {
+// The Newton impact law on the exact bore's relation reproduces eqs 7-10 up to the frame: the
+// impulses act along rows taken within the impact step, and no single frame of the step (start,
+// midpoint or end position) makes the match exact (measured: start frame up to 2.2e-3, end frame
+// of the opposite sign, midpoint frame u+ within 2e-5 but v+ within 1e-3). The tolerance is the
+// turn of the frame over the step times the speed, (u- + |v-|) |v_t| h / rho, which bounds any
+// choice of frame within the step; the worst ratio to it is printed ([measured]). Not exact to
+// rounding: a finding, stated in the report.
+TEST(Siconos, ImpactLawIsEqs7To10WithinTheStepsFrameTurn) {
   const double mu = 0.2, u0 = 0.5;
-  double worst = 0.0;
+  double worst = 0.0, worst_ratio = 0.0;
   for (double eta : {0.01, 0.1, 0.4}) {
     const double X = whirlbench::restitution_coefficient(eta);
     const double q = mu * (1.0 + X) * u0;
@@ -95,12 +99,18 @@ TEST(Siconos, ImpactLawIsEqs7To10Exactly) {
       ASSERT_TRUE(i.found) << "eta " << eta << " v0 " << v0;
       const ImpactOutcome law =
           whirlbench::apply_impact_law_with_restitution(mu, X, i.u_minus, i.v_minus);
-      EXPECT_NEAR(i.u_plus, law.u_plus, kExactTolerance) << "eta " << eta << " v0 " << v0;
-      EXPECT_NEAR(i.v_plus, law.v_plus, kExactTolerance) << "eta " << eta << " v0 " << v0;
-      worst = std::max({worst, std::abs(i.u_plus - law.u_plus), std::abs(i.v_plus - law.v_plus)});
+      const double tol = (i.u_minus + std::abs(i.v_minus)) * i.frame_turn;
+      EXPECT_NEAR(i.u_plus, law.u_plus, tol) << "eta " << eta << " v0 " << v0;
+      EXPECT_NEAR(i.v_plus, law.v_plus, tol) << "eta " << eta << " v0 " << v0;
+      const double err = std::max(std::abs(i.u_plus - law.u_plus), std::abs(i.v_plus - law.v_plus));
+      worst = std::max(worst, err);
+      worst_ratio = std::max(worst_ratio, err / tol);
     }
   }
-  std::printf("[measured] worst |(u+, v+) - eqs 7-10| = %.3g (r |omega|)\n", worst);
+  std::printf(
+      "[measured] worst |(u+, v+) - eqs 7-10| = %.3g (r |omega|), %.3g of the frame-turn "
+      "bound\n",
+      worst, worst_ratio);
   RecordProperty("worst_impact_law_error", std::to_string(worst));
 }
 

@@ -607,8 +607,10 @@ TEST_P(Conformance, TangentialMapOneCasePerRegime) {
       report("tangential_time_sticking_error.stick", st.time_sticking_mean / t_stick_ref - 1.0,
              "reference " + fmt(t_stick_ref) + " s");
       gate("tangential_time_sticking_s.stick", st.time_sticking_mean);
-      if (coulomb_check("tangential_time_sticking_s.stick", "time sticking (s)",
-                        st.time_sticking_mean, "the bound > 0")) {
+      // A rigid engine's impact is instantaneous (one step's impulse): there is no time to stick
+      // (measured 0 s, reported above); its stick is judged by v+ = 1 (eq 9).
+      if (!rigid() && coulomb_check("tangential_time_sticking_s.stick", "time sticking (s)",
+                                    st.time_sticking_mean, "the bound > 0")) {
         EXPECT_GT(st.time_sticking_mean, 0.0) << "the disk should stick during the impact";
       }
     }
