@@ -516,6 +516,10 @@ TEST_P(Conformance, NormalImpactTextbookErrorSignAndOrder) {
                  << " integrates exactly between samples: it has no contact mapping and no "
                     "step-size error to measure";
   }
+  if (rigid()) {
+    GTEST_SKIP() << GetParam()
+                 << " has rigid contact handed X(eta): the textbook mapping does not apply";
+  }
   auto e = make();
   {
     // An engine that integrates the continuous law (Simbody) has no textbook (backward-Euler
@@ -646,7 +650,15 @@ TEST_P(Conformance, TangentialMapOneCasePerRegime) {
     const std::string regime = k.regime;
     const ImpactStatistics st =
         measure_impact(*e, scene, settings_at(scene, 1.0 / 50.0), u0, k.v0, 8);
-    const ContactEvent ref = reference_impact(scene, u0, k.v0);
+    ContactEvent ref = reference_impact(scene, u0, k.v0);
+    if (rigid()) {
+      // A rigid engine's yardstick is the rigid impact law (eqs 7-10), not the finite-kappa
+      // integrator (whose curvature and bending offsets it does not share).
+      const auto law = apply_impact_law(p.mu, p.eta, u0, k.v0);
+      ref.u_minus = u0;
+      ref.u_plus = law.u_plus;
+      ref.v_plus = law.v_plus;
+    }
     EXPECT_TRUE(st.health.ok()) << st.health.reason;
     EXPECT_TRUE(st.all_observed);
     const double dv = st.v_plus_mean - ref.v_plus;
@@ -677,8 +689,10 @@ TEST_P(Conformance, TangentialMapOneCasePerRegime) {
       report("tangential_time_sticking_error.stick", st.time_sticking_mean / t_stick_ref - 1.0,
              "reference " + fmt(t_stick_ref) + " s");
       gate("tangential_time_sticking_s.stick", st.time_sticking_mean);
-      if (coulomb_check("tangential_time_sticking_s.stick", "time sticking (s)",
-                        st.time_sticking_mean, "the bound > 0")) {
+      // A rigid engine's impact is instantaneous (one step's impulse): there is no time to stick
+      // (measured 0 s, reported above); its stick is judged by v+ = 1 (eq 9).
+      if (!rigid() && coulomb_check("tangential_time_sticking_s.stick", "time sticking (s)",
+                                    st.time_sticking_mean, "the bound > 0")) {
         EXPECT_GT(st.time_sticking_mean, 0.0) << "the disk should stick during the impact";
       }
     }
@@ -896,6 +910,11 @@ TEST_P(Conformance, FarTooLargeStepIsDetectedUnhealthy) {
   if (exact()) {
     GTEST_SKIP() << GetParam()
                  << " integrates exactly between samples: a large step only thins the samples";
+  }
+  if (rigid()) {
+    GTEST_SKIP() << GetParam()
+                 << " has rigid contact: an impact takes one step whatever h, so h = 10 T has no "
+                    "contact duration to miss";
   }
   auto e = make();
   const Scene scene = default_si_scene(base_parameters());
