@@ -4,7 +4,7 @@ if(EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/interface.cmake")
   include(interface.cmake)
 endif()
 
-foreach(engine reference bullet ode mujoco)
+foreach(engine reference bullet ode mujoco dart)
   if(EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/${engine}/CMakeLists.txt")
     if(engine STREQUAL "reference" OR WHIRLBENCH_BUILD_ENGINES)
       add_subdirectory(${engine})

@@ -119,6 +119,10 @@ constexpr const char* kGatesMeasured = "2026-12-18";
 std::string gated_variant(const std::string& engine) {
   if (engine == "mujoco") return "compensated";
   if (engine == "ode") return "step";
+  // DART's default "soft" has no Coulomb friction (its global CFM softens the friction rows):
+  // the suite holds "kv", the variant with the compliance on the normal row only; "soft" is
+  // measured beside it in EveryVariantMatchesTheReferenceAndRepeats.
+  if (engine == "dart") return "kv";
   return "";
 }
 
@@ -327,18 +331,20 @@ class Conformance : public ::testing::TestWithParam<std::string> {
  protected:
   EnginePtr make() const { return registry().create(GetParam()); }
   EngineInfo info() const { return registry().info(GetParam()); }
-  bool exact() const { return info().capabilities().exact_between_steps; }
+  // The capabilities of the variant the cases run (gated_variant).
+  Capabilities capabilities() const { return info().capabilities(gated_variant(GetParam())); }
+  bool exact() const { return capabilities().exact_between_steps; }
   // The variant for the contact-mapping checks: one named "compensated" when the engine has it
   // (MuJoCo's native step weights the external load along the contact normal by 1 - d, a declared
   // limitation that shifts restitution by up to 0.5 % at eta = 0.4 and, at eta = 0.01, outweighs
   // the textbook mapping's numerical damping; its compensated variant removes that weighting so
-  // the mapping alone is measured), else the default. The default is measured against the
+  // the mapping alone is measured), else the gated variant (gated_variant). The default is measured against the
   // reference in EveryVariantMatchesTheReferenceAndRepeats and by the bench.
   std::string mapping_variant() const {
     for (const auto& v : info().variant_names()) {
       if (v == "compensated") return v;
     }
-    return "";
+    return gated_variant(GetParam());
   }
 
   // The settings of every case: the step h = h_over_T T, the mapping, the exact bore and the
@@ -386,7 +392,7 @@ class Conformance : public ::testing::TestWithParam<std::string> {
   // asserted. Returns true when the caller should assert.
   bool coulomb_check(const std::string& key, const std::string& what, double measured,
                      const std::string& bound) {
-    if (info().capabilities().coulomb_friction) return true;
+    if (capabilities().coulomb_friction) return true;
     const std::string note = "measured " + what + " " + fmt(measured, 3) + " against " + bound +
                              ": not asserted, " + GetParam() + " declares non-Coulomb friction";
     RecordProperty("not_asserted." + key, note);

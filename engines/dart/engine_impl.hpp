@@ -1,0 +1,152 @@
+// The DART 6.12 adapter: the disk-in-bore scene built in DART and seen through the Engine
+// interface.
+//
+// The scene (SI, core/conventions.hpp): a skeleton of one body node, the disk, of mass M on a
+// PlanarJoint in the xy plane (x, y and the rotation about z), with a SphereShape of radius r
+// (collision and dynamics aspects); the wall is an immobile skeleton that is not added to the
+// world (the world's own collision detection then finds nothing: every contact is handed to the
+// constraint solver by the adapter). No gravity.
+//
+// - Spin: the disk's moment of inertia about z is kSpinInertiaFactor M r^2 and the rotation's
+//   velocity is set to omega before every step, so contact cannot change the spin and the
+//   friction row sees the mass M alone (relative error r^2 M / I = 1 / kSpinInertiaFactor).
+// - Bending mode (paper eqs 1-2): the force -M omegaB^2 p - 2 xi omegaB M v, from the state at the
+//   start of the step, added with BodyNode::addExtForce before every step (World::step clears it).
+// - Contact (paper eqs 3-5): each step the bore's contacts (bore.hpp) become constraints built
+//   just before World::step (their Jacobians are taken in the constructor), added with
+//   ConstraintSolver::addConstraint and removed after the step. Friction: DART's friction rows
+//   are its primary direction (for an in-plane normal n and the default first friction direction
+//   z: -z) and the secondary n x z (the in-plane tangent), each bounded by its coefficient times
+//   the normal impulse (Coulomb's box); the disk's primary coefficient is 0 and its secondary mu
+//   (DART takes the minimum of the two shapes'; the wall's are mu as well).
+//
+// How DART applies ERP and CFM (read in DART 6.12, constraint/ContactConstraint.cpp and
+// BoxedLcpConstraintSolver.cpp): per contact row the LCP is A (1 + cfm) lambda = b + w with A the
+// row's inverse effective mass (1/M on the normal row through the disk's centre), lambda the
+// impulse, b = -J v0 + ERP depth0 / h on the normal row (v0 the velocity after the free step)
+// and cfm a *relative* constraint force mixing added to A's diagonal (A_ii *= 1 + cfm). With
+// F = lambda / h that is
+//     J v1 + (cfm h / M) F = ERP depth0 / h,
+// ODE's form with CFM_ode = cfm h / M. So ERP = h K' / (h K' + c') and cfm = M / (h (h K' + c'))
+// give the backward-Euler Kelvin-Voigt wall F = K' (depth0 - h s) - c' s, clamped at F >= 0
+// (engines/contact_mapping.hpp), textbook (K, c) or matched (K', c').
+//
+// The variants differ in where that cfm goes:
+// - soft: DART's own ContactConstraint with the global statics ERP and CFM (what a DART user
+//   gets). DART applies the same relative CFM to the friction rows: a sticking contact creeps at
+//   v_t = -(cfm h / M) F_t, so sticking is lost (Capabilities::coulomb_friction = false).
+// - kv: a ContactConstraint subclass (NormalCompliantContactConstraint) that applies cfm to the
+//   normal row only and kTinyCfm to the friction rows: Coulomb friction, eqs 8-10.
+// - rigid: DART's ContactConstraint with the restitution coefficient X(eta) (eq 7, core's
+//   restitution_coefficient) on the disk (1 on the wall: DART multiplies them), ERP 0 and CFM
+//   kTinyCfm: an impulsive wall. DART bounces only when X times the approach speed exceeds its
+//   compile-time DART_BOUNCING_VELOCITY_THRESHOLD (kDartBounceThreshold, 0.1 m/s); below it the
+//   contact becomes plastic.
+//
+// The ERP, CFM, error allowance and maximum error-reduction velocity are process-wide statics of
+// constraint::ContactConstraint: every step() writes them (so instances stepped one after the
+// other in one thread never see each other's), and two instances must never step at once
+// (EngineInfo::thread_safe = false).
+#pragma once
+
+#include <dart/collision/Contact.hpp>
+#include <dart/constraint/ContactConstraint.hpp>
+#include <dart/dynamics/BodyNode.hpp>
+#include <dart/dynamics/ShapeNode.hpp>
+#include <dart/dynamics/Skeleton.hpp>
+#include <dart/simulation/World.hpp>
+#include <map>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "bore.hpp"
+#include "whirlbench/engines/contact_mapping.hpp"
+#include "whirlbench/engines/engine.hpp"
+
+namespace whirlbench::engines::dart_engine {
+
+// The disk's moment of inertia about z, in units of M r^2 (dimensionless).
+inline constexpr double kSpinInertiaFactor = 1.0e12;
+// The faceted wall's height (m per m of r): the sphere touches it on its equator only.
+inline constexpr double kWallHeightFactor = 0.4;
+// The relative CFM of rows meant to be rigid (DART's setter clamps anything smaller to 1e-9).
+inline constexpr double kTinyCfm = 1.0e-9;
+// DART_BOUNCING_VELOCITY_THRESHOLD in constraint/ContactConstraint.cpp (m/s), a compile-time
+// constant of the library: no bounce while restitution x approach speed is at or below it.
+inline constexpr double kDartBounceThreshold = 0.1;
+// A state this far out (positions beyond kBlowUpFactor R, speeds beyond kBlowUpFactor times the
+// scene's speed scale) has blown up: it is reported as NaN and DART is no longer stepped.
+inline constexpr double kBlowUpFactor = 1.0e6;
+
+enum class Variant { soft, kv, rigid };
+
+std::string dart_version();
+
+// DART's ContactConstraint with the compliance on the normal row only: the relative CFM
+// cfm_normal on row 0 and cfm_friction on the friction rows (instead of the global CFM on all).
+// It records the row whose unit impulse DART applies (applyUnitImpulse) and scales that row's
+// diagonal in getVelocityChange. Holds the Contact by reference (DART's base does): keep it alive
+// until the constraint is removed.
+class NormalCompliantContactConstraint final : public ::dart::constraint::ContactConstraint {
+ public:
+  NormalCompliantContactConstraint(::dart::collision::Contact& contact, double time_step,
+                                   double cfm_normal, double cfm_friction);
+
+ protected:
+  void applyUnitImpulse(std::size_t index) override;
+  void getVelocityChange(double* vel, bool withCfm) override;
+
+ private:
+  double cfm_normal_, cfm_friction_;
+  std::size_t row_ = 0;
+};
+
+class DartEngine final : public Engine {
+ public:
+  DartEngine();
+  ~DartEngine() override;
+  DartEngine(const DartEngine&) = delete;
+  DartEngine& operator=(const DartEngine&) = delete;
+
+  EngineInfo info() const override;
+  void reset(const Scene& scene, const EngineSettings& settings) override;
+  void step() override;
+  Sample observe() const override { return sample_; }
+  std::map<std::string, std::string> settings_used() const override;
+  Recipe recipe(const RecipeRequest& request) const override;
+
+  // For the benchmark's bare loop: the same native calls without the observation.
+  void step_native();
+
+ private:
+  void apply_globals(std::size_t contacts) const;
+  void observe_initial_contacts();
+  void update_sample(std::size_t contacts, double fx, double fy, double nx, double ny);
+  double relative_cfm(std::size_t contacts) const;
+
+  Scene scene_{};
+  EngineSettings settings_{};
+  Variant variant_ = Variant::soft;
+  double time_step_ = 0.0;  // h (s)
+  SpringDamper spring_damper_{};
+  ErpCfm erp_cfm_{};          // the compliant variants' ERP and CFM (ODE's form), 0 for rigid
+  double restitution_ = 0.0;  // the rigid variant's X(eta), 0 for the compliant ones
+  double speed_scale_ = 0.0;  // max(r |omega|, R omegaB, initial speed) (m/s)
+
+  std::shared_ptr<::dart::simulation::World> world_;
+  std::shared_ptr<::dart::dynamics::Skeleton> disk_, wall_;
+  ::dart::dynamics::BodyNode* disk_body_ = nullptr;
+  ::dart::dynamics::ShapeNode* disk_shape_ = nullptr;
+  ::dart::dynamics::ShapeNode* wall_shape_ = nullptr;
+  std::unique_ptr<Bore> bore_;
+  std::vector<::dart::collision::Contact> contacts_;  // held by reference by the constraints
+  std::vector<std::shared_ptr<::dart::constraint::ContactConstraint>> constraints_;
+
+  bool finite_ = true;  // false once the state has blown up: DART is no longer called
+  long long steps_ = 0;
+  std::size_t max_contacts_ = 0;
+  Sample sample_{};
+};
+
+}  // namespace whirlbench::engines::dart_engine
