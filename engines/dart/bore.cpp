@@ -11,6 +11,8 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "whirlbench/core/conventions.hpp"
+
 namespace whirlbench::engines::dart_engine {
 
 ExactBore::ExactBore(double bore_radius, const ::dart::dynamics::ShapeNode* disk,
@@ -50,10 +52,11 @@ std::string ExactBore::description() const {
 
 namespace {
 
-// The wall as a Wavefront OBJ text: 2N vertices (bottom ring, then top ring) on the shared
-// polygon's corners, and for the quad between corners k (B_k bottom, T_k top) and k + 1 the
-// triangles (B_k, T_k, B_k+1) and (B_k+1, T_k, T_k+1), whose normals point to the axis with
-// counter-clockwise corners.
+// The wall as a Wavefront OBJ text: on the shared polygon's corners, 2N vertices (bottom ring,
+// then top ring) and N facet centres at z = 0; each facet is four triangles fanned around its
+// centre C_k: (B_k, B_k+1, C_k), (B_k+1, T_k+1, C_k), (T_k+1, T_k, C_k), (T_k, B_k, C_k), normals
+// towards the axis with counter-clockwise corners. The fan is symmetric about the facet's
+// mid-line and about z = 0, where the sphere touches it (a quad split along one diagonal is not).
 std::string wall_obj(const BorePolygon& polygon, double height) {
   std::ostringstream obj;
   obj.precision(17);
@@ -66,10 +69,19 @@ std::string wall_obj(const BorePolygon& polygon, double height) {
       obj << "v " << x << ' ' << y << ' ' << z << '\n';
     }
   }
+  for (int k = 0; k < N; ++k) {  // the centre of the facet between corners k and k + 1
+    double x0 = 0.0, y0 = 0.0, x1 = 0.0, y1 = 0.0;
+    polygon.corner(k, x0, y0);
+    polygon.corner(k + 1, x1, y1);
+    obj << "v " << 0.5 * (x0 + x1) << ' ' << 0.5 * (y0 + y1) << " 0\n";
+  }
   for (int k = 0; k < N; ++k) {
     const int b0 = 1 + k, b1 = 1 + (k + 1) % N, t0 = 1 + N + k, t1 = 1 + N + (k + 1) % N;
-    obj << "f " << b0 << ' ' << t0 << ' ' << b1 << '\n';
-    obj << "f " << b1 << ' ' << t0 << ' ' << t1 << '\n';
+    const int c = 1 + 2 * N + k;
+    obj << "f " << b0 << ' ' << b1 << ' ' << c << '\n';
+    obj << "f " << b1 << ' ' << t1 << ' ' << c << '\n';
+    obj << "f " << t1 << ' ' << t0 << ' ' << c << '\n';
+    obj << "f " << t0 << ' ' << b0 << ' ' << c << '\n';
   }
   return obj.str();
 }
@@ -109,7 +121,13 @@ void FacetedBore::contacts(double x, double y, double,
   out.clear();
   result_.clear();
   group_->collide(option_, &result_);
-  out.reserve(result_.getNumContacts());
+  // One contact per facet, the deepest of its triangles': DART's FCL pipeline reports one
+  // contact per triangle and drops some that lie close to one already found, in an order that
+  // depends on the traversal, so counting its contacts would weight the facets unevenly (and
+  // asymmetrically about the disk's azimuth: a tangential force of up to 0.3 % of the normal one).
+  const int N = polygon_.facets();
+  const double facet_angle = 2.0 * kPi / N;
+  facet_of_.clear();
   for (std::size_t i = 0; i < result_.getNumContacts(); ++i) {
     ::dart::collision::Contact c = result_.getContact(i);
     if (c.normal.squaredNorm() < 1.0e-12) continue;  // DART's solver drops these too
@@ -119,12 +137,23 @@ void FacetedBore::contacts(double x, double y, double,
     // next, the normal +e_rho and the depth -|overlap| on both). Each contact is put in the
     // convention DART's constraint reads: object 1 the disk, the normal from the wall into the
     // disk (towards the disk's centre from the contact point), the depth the overlap's size.
-    if (c.collisionObject1->getShapeFrame() != disk_)
+    if (c.collisionObject1->getShapeFrame() != disk_) {
       std::swap(c.collisionObject1, c.collisionObject2);
+    }
     const Eigen::Vector3d to_centre = Eigen::Vector3d(x, y, 0.0) - c.point;
     if (c.normal.dot(to_centre) < 0.0) c.normal = -c.normal;
     c.penetrationDepth = std::abs(c.penetrationDepth);
-    out.push_back(c);
+    const long k =
+        std::lround(std::atan2(c.point.y(), c.point.x()) / facet_angle) % static_cast<long>(N);
+    const int facet = static_cast<int>(k < 0 ? k + N : k);
+    const auto it = std::find(facet_of_.begin(), facet_of_.end(), facet);
+    if (it == facet_of_.end()) {
+      facet_of_.push_back(facet);
+      out.push_back(c);
+    } else {
+      auto& kept = out[static_cast<std::size_t>(it - facet_of_.begin())];
+      if (c.penetrationDepth > kept.penetrationDepth) kept = c;
+    }
   }
 }
 

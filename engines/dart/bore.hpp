@@ -70,9 +70,10 @@ class ExactBore final : public Bore {
 
 // The project's one faceted bore (whirlbench/engines/bore_polygon.hpp: N facets, corners on the
 // circle of radius R, facet k centred on the azimuth 2 pi k / N), as a triangle mesh of height
-// `height` centred on z = 0 (two triangles a facet, normals towards the axis), loaded into a DART
-// MeshShape through assimp (an in-memory Wavefront OBJ) and collided with the disk's sphere by
-// DART's FCL collision detector with FCL's primitive sphere (not DART's default mesh stand-in).
+// `height` centred on z = 0 (four triangles a facet fanned around its centre, normals towards the
+// axis), loaded into a DART MeshShape through assimp (an in-memory Wavefront OBJ) and collided with
+// the disk's sphere by DART's FCL collision detector with FCL's primitive sphere (not DART's
+// default mesh stand-in).
 class FacetedBore final : public Bore {
  public:
   // Builds the mesh; the caller attaches mesh() to the wall's body node and then calls attach().
@@ -94,6 +95,7 @@ class FacetedBore final : public Bore {
   std::shared_ptr<::dart::collision::FCLCollisionDetector> detector_;
   std::shared_ptr<::dart::collision::CollisionGroup> group_;
   const ::dart::dynamics::ShapeFrame* disk_ = nullptr;
+  std::vector<int> facet_of_;  // the facet of each contact handed out by contacts()
   ::dart::collision::CollisionOption option_;
   ::dart::collision::CollisionResult result_;
 };

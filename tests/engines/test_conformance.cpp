@@ -31,6 +31,7 @@
 
 #include "whirlbench/core/errors.hpp"
 #include "whirlbench/core/impact_law.hpp"
+#include "whirlbench/core/impact_map.hpp"
 #include "whirlbench/core/precession.hpp"
 #include "whirlbench/engines/registry.hpp"
 #include "whirlbench/engines/run.hpp"
@@ -87,6 +88,17 @@ constexpr double kLossTimeTolerance = 2.0e-2;
 // Bullet: -0.11 % (reverse slip), -0.25 % (stick), -0.42 % (forward slip). 0.5 % bounds the
 // largest with a factor 1.2 (the same level as the normal impact's, for its own reason).
 constexpr double kTangentialRestitutionTolerance = 5.0e-3;
+
+// A rigid variant's normal impact u+/u- against its restitution X(eta) (eq 7), u- = 0.5: the
+// explicit bending spring acts on the normal motion during the steps around the impulse, a
+// first-order error in h. DART rigid measured -8.7e-4 (eta 0.01), -7.7e-4 (0.1), -3.3e-4 (0.4)
+// at h = T/50 and a quarter of each at T/200; 3e-3 bounds the largest with a factor 3.5.
+constexpr double kRigidRestitutionTolerance = 3.0e-3;
+// The same law along an accumulating sequence, whose slower impacts make the bending spring's
+// share larger: the bound on |u+ - X u-| is the spring's velocity change over this many steps at
+// the wall (omegaB^2 R h each); DART rigid measured 3.8e-3 m/s at h = T/50, one step's worth
+// (3.77e-3 m/s): the bound is 3 of them.
+constexpr double kRigidImpactSteps = 3.0;
 
 // ---- Regression gates --------------------------------------------------------------------
 
@@ -199,6 +211,41 @@ const RegressionGate kGates[] = {
     {"bullet-float32", "tangential_v_plus_error.reverse_slip", 0.000169},
     {"bullet-float32", "tangential_v_plus_error.stick", 0.000637},
     {"bullet-float32", "tangential_time_sticking_s.stick", 0.00222, GateKind::band},  // likewise (was 3.69e-4 s)
+    // dart:kv (the same row equations as ODE's dWorldStep: the same numbers to 3 digits)
+    {"dart:kv", "invariants.max_out_of_plane", 0},
+    {"dart:kv", "invariants.max_relative_spin_error", 3.77e-15},
+    {"dart:kv", "precession.omega_bar=0.95_lim.first_contact_end_vs_reference_loss_minus_1", -0.00117},
+    {"dart:kv", "precession.omega_bar=0.95_lim.loss_time_error", -0.00117},
+    {"dart:kv", "restitution_error_order_minus_1.eta=0.01.textbook", -0.0248},
+    {"dart:kv", "restitution_error_order_minus_1.eta=0.1.textbook", -0.0243},
+    {"dart:kv", "restitution_error_order_minus_1.eta=0.4.textbook", -0.0248},
+    {"dart:kv", "restitution_error_vs_reference.eta=0.01.h=T/100.textbook.exact_bore", -0.0468},
+    {"dart:kv", "restitution_error_vs_reference.eta=0.01.h=T/200.textbook.exact_bore", -0.0238},
+    {"dart:kv", "restitution_error_vs_reference.eta=0.01.h=T/25.textbook.exact_bore", -0.169},
+    {"dart:kv", "restitution_error_vs_reference.eta=0.01.h=T/50.matched.exact_bore", -0.000116},
+    {"dart:kv", "restitution_error_vs_reference.eta=0.01.h=T/50.textbook.exact_bore", -0.0904},
+    {"dart:kv", "restitution_error_vs_reference.eta=0.1.h=T/100.textbook.exact_bore", -0.0415},
+    {"dart:kv", "restitution_error_vs_reference.eta=0.1.h=T/200.textbook.exact_bore", -0.0211},
+    {"dart:kv", "restitution_error_vs_reference.eta=0.1.h=T/25.textbook.exact_bore", -0.15},
+    {"dart:kv", "restitution_error_vs_reference.eta=0.1.h=T/50.matched.exact_bore", -3.15e-05},
+    {"dart:kv", "restitution_error_vs_reference.eta=0.1.h=T/50.matched.variant=kv", -3.15e-05},
+    {"dart:kv", "restitution_error_vs_reference.eta=0.1.h=T/50.matched.variant=soft", -3.15e-05},
+    {"dart:kv", "restitution_error_vs_reference.eta=0.1.h=T/50.textbook.exact_bore", -0.0803},
+    {"dart:kv", "restitution_error_vs_reference.eta=0.4.h=T/100.textbook.exact_bore", -0.0258},
+    {"dart:kv", "restitution_error_vs_reference.eta=0.4.h=T/200.textbook.exact_bore", -0.0131},
+    {"dart:kv", "restitution_error_vs_reference.eta=0.4.h=T/25.textbook.exact_bore", -0.0934},
+    {"dart:kv", "restitution_error_vs_reference.eta=0.4.h=T/50.matched.exact_bore", 0.000379},
+    {"dart:kv", "restitution_error_vs_reference.eta=0.4.h=T/50.textbook.exact_bore", -0.05},
+    {"dart:kv", "restitution_error_vs_reference.oblique_v0=1.eta=0.1.h=T/50.matched", -0.00337},
+    {"dart:kv", "rolling_normal_force_vs_eq14.h=T/50.matched", -8.33e-05},
+    {"dart:kv", "rolling_normal_force_vs_exact.h=T/50.matched", -8.44e-05},
+    {"dart:kv", "tangential_restitution_error.forward_slip", -0.00421},
+    {"dart:kv", "tangential_restitution_error.reverse_slip", -0.00115},
+    {"dart:kv", "tangential_restitution_error.stick", -0.00255},
+    {"dart:kv", "tangential_time_sticking_s.stick", 0.00222, GateKind::band},
+    {"dart:kv", "tangential_v_plus_error.forward_slip", 0.000494},
+    {"dart:kv", "tangential_v_plus_error.reverse_slip", 0.000169},
+    {"dart:kv", "tangential_v_plus_error.stick", 0.000631},
     // mujoco:compensated
     {"mujoco:compensated", "invariants.max_out_of_plane", 0},
     {"mujoco:compensated", "invariants.max_relative_spin_error", 1.33e-15},
@@ -338,8 +385,8 @@ class Conformance : public ::testing::TestWithParam<std::string> {
   // (MuJoCo's native step weights the external load along the contact normal by 1 - d, a declared
   // limitation that shifts restitution by up to 0.5 % at eta = 0.4 and, at eta = 0.01, outweighs
   // the textbook mapping's numerical damping; its compensated variant removes that weighting so
-  // the mapping alone is measured), else the gated variant (gated_variant). The default is measured against the
-  // reference in EveryVariantMatchesTheReferenceAndRepeats and by the bench.
+  // the mapping alone is measured), else the gated variant (gated_variant). The default is measured
+  // against the reference in EveryVariantMatchesTheReferenceAndRepeats and by the bench.
   std::string mapping_variant() const {
     for (const auto& v : info().variant_names()) {
       if (v == "compensated") return v;
@@ -814,7 +861,8 @@ TEST_P(Conformance, FacetedBoreRunsAndItsDeviationIsStated) {
   // a step, mean 49); before the share each point carried the full K', c' and it was 0.333 to
   // 0.373 (-0.526). Bullet (no share, see its limitations): 0.716 to 0.746 (1-2 points a step,
   // mean 1.4). Bullet float32: 0.731 to 0.740 (1 point). An engine not listed is measured and
-  // reported only.
+  // reported only. DART (variant kv, one contact per facet from FCL's sphere-triangle test, K' and
+  // c' shared): 0.706 to 0.714 (up to 15 points a step, mean 12).
   struct Band {
     double deviation, spread;
   };
@@ -822,6 +870,7 @@ TEST_P(Conformance, FacetedBoreRunsAndItsDeviationIsStated) {
       {"ode", {-0.043051, 0.010394}},
       {"bullet", {-0.025444, 0.041117}},
       {"bullet-float32", {-0.010637, 0.010969}},
+      {"dart", {-0.044655, 0.010269}},
   };
   EXPECT_TRUE(fac.health.ok()) << to_string(fac.health.issue) << ": " << fac.health.reason;
   if (const auto it = measured_faceted.find(GetParam()); it != measured_faceted.end()) {
@@ -861,13 +910,45 @@ TEST_P(Conformance, EveryVariantMatchesTheReferenceAndRepeats) {
     SCOPED_TRACE("variant " + v);
     EngineSettings st = settings_at(scene, 1.0 / 50.0);
     st.variant = v;
-    const RestitutionCase c = restitution(*e, scene, st, 0.5, 0.0);
-    report("restitution_error_vs_reference.eta=0.1.h=T/50.matched.variant=" + v, c.error);
-    const bool engine_defaults = i.capabilities(v).engine_defaults;
-    if (!engine_defaults) {  // a defaults variant is measured by the bench, not held to this
-      gate("restitution_error_vs_reference.eta=0.1.h=T/50.matched.variant=" + v, c.error);
-      EXPECT_TRUE(c.health.ok()) << c.health.reason;
-      EXPECT_NEAR(c.error, 0.0, kMatchedRestitutionTolerance);
+    const Capabilities& cap = i.capabilities(v);
+    if (cap.contact_law == ContactLaw::rigid) {
+      // Scored against the rigid closed forms (RigidVariantsRestitutionIsX), not against the
+      // finite-kappa reference integrator.
+      const std::string note = "variant " + v +
+                               " has rigid contact (Capabilities::contact_law): the compliant "
+                               "reference does not apply";
+      RecordProperty("skipped_check.restitution_vs_reference.variant=" + v, note);
+      std::cout << "[skipped check] engine=" << GetParam() << " " << note << "\n";
+    } else {
+      const RestitutionCase c = restitution(*e, scene, st, 0.5, 0.0);
+      report("restitution_error_vs_reference.eta=0.1.h=T/50.matched.variant=" + v, c.error);
+      const bool engine_defaults = cap.engine_defaults;
+      if (!engine_defaults) {  // a defaults variant is measured by the bench, not held to this
+        gate("restitution_error_vs_reference.eta=0.1.h=T/50.matched.variant=" + v, c.error);
+        EXPECT_TRUE(c.health.ok()) << c.health.reason;
+        EXPECT_NEAR(c.error, 0.0, kMatchedRestitutionTolerance);
+      }
+      if (!cap.coulomb_friction) {
+        // A variant without Coulomb friction: the stick regime's v+
+        // (TangentialMapOneCasePerRegime's stick case) measured and recorded as the variant's
+        // finding, not asserted.
+        ScaledParameters p = base_parameters();
+        p.mu = 0.2;
+        const Scene tangential = default_si_scene(p);
+        EngineSettings ts = settings_at(tangential, 1.0 / 50.0);
+        ts.variant = v;
+        const ImpactStatistics stick = measure_impact(*e, tangential, ts, 0.5, 1.05, 8);
+        const ContactEvent ref = reference_impact(tangential, 0.5, 1.05);
+        const std::string note = "measured v+ error " + fmt(stick.v_plus_mean - ref.v_plus, 3) +
+                                 " (engine " + fmt(stick.v_plus_mean) + ", reference " +
+                                 fmt(ref.v_plus) + ", units r|omega|) against tolerance " +
+                                 fmt(kTangentialTolerance, 3) + ": not asserted, variant " + v +
+                                 " declares non-Coulomb friction";
+        RecordProperty("not_asserted.tangential_v_plus_error.stick.variant=" + v, note);
+        std::cout << "[not asserted] engine=" << GetParam()
+                  << " tangential_v_plus_error.stick.variant=" << v << ": " << note << "\n";
+        report("tangential_v_plus_error.stick.variant=" + v, stick.v_plus_mean - ref.v_plus);
+      }
     }
     Scene s2 = scene;
     s2.initial = state_arriving_at_wall(scene, 0.3, 0.2, 0.01);
@@ -875,6 +956,82 @@ TEST_P(Conformance, EveryVariantMatchesTheReferenceAndRepeats) {
     opt.duration = 0.05;
     opt.stop_on_outcome = false;
     EXPECT_EQ(run_engine(*e, s2, st, opt).sample_hash, run_engine(*e, s2, st, opt).sample_hash);
+  }
+}
+
+// Every variant with rigid contact (Capabilities::contact_law = rigid) is handed X(eta) (eq 7) as
+// its restitution: a normal impact's u+/u- against X at two steps and three dampings, and an
+// impact sequence that accumulates (mu 0.2, xi 0.1) against the rigid impact map (Section 3),
+// reporting where the engine's sequence ends and at which approach speed.
+TEST_P(Conformance, RigidVariantsRestitutionIsX) {
+  const EngineInfo i = info();
+  std::vector<std::string> rigid;
+  for (const VariantInfo& v : i.variants) {
+    if (v.capabilities.contact_law == ContactLaw::rigid) rigid.push_back(v.name);
+  }
+  if (rigid.empty()) GTEST_SKIP() << GetParam() << " has no variant with rigid contact";
+  auto e = make();
+  for (const std::string& v : rigid) {
+    SCOPED_TRACE("variant " + v);
+    for (double eta : {0.01, 0.1, 0.4}) {
+      ScaledParameters p = base_parameters();
+      p.eta = eta;
+      const Scene scene = default_si_scene(p);
+      for (double hT : {1.0 / 50.0, 1.0 / 200.0}) {
+        EngineSettings st = settings_at(scene, hT);
+        st.variant = v;
+        const RestitutionCase c = restitution(*e, scene, st, 0.5, 0.0);
+        const std::string tag = "eta=" + fmt(eta) + ".h=T/" + fmt(1.0 / hT) + ".variant=" + v;
+        report("rigid_restitution_error_vs_X." + tag, c.vs_X,
+               "u+/u- " + fmt(c.engine_mean) + ", X " +
+                   fmt(restitution_coefficient(scene.contact_damping)) + ", phase spread " +
+                   fmt(c.spread));
+        EXPECT_TRUE(c.health.ok()) << c.health.reason;
+        EXPECT_NEAR(c.vs_X, 0.0, kRigidRestitutionTolerance) << tag;
+      }
+    }
+    // The accumulation: impacts until the engine holds the contact.
+    ScaledParameters p = base_parameters();
+    p.mu = 0.2;
+    Scene scene = default_si_scene(p);
+    const double u0 = 0.5, v0 = 1.0;
+    scene.initial = state_arriving_at_wall(scene, u0, v0, 0.01);
+    EngineSettings st = settings_at(scene, 1.0 / 50.0);
+    st.variant = v;
+    RunOptions opt;
+    opt.duration = 0.3;
+    opt.stop_on_outcome = false;
+    const RunSummary r = run_engine(*e, scene, st, opt);
+    EXPECT_TRUE(r.health.ok()) << r.health.reason;
+    ASSERT_FALSE(r.contacts.empty());
+    int bounces = 0;
+    while (bounces < static_cast<int>(r.contacts.size()) && r.contacts[bounces].ended) ++bounces;
+    const double speed_unit = scene.disk_radius * std::abs(scene.spin);  // r |omega| (m/s)
+    const double X = restitution_coefficient(scene.contact_damping);
+    const SequenceResult map =
+        impact_sequence(p.mu, p.eta, p.xi, p.omega_bar, u0, v0, SequenceOptions{});
+    const ObservedContact& last = r.contacts[static_cast<std::size_t>(
+        std::min<int>(bounces, static_cast<int>(r.contacts.size()) - 1))];
+    report("rigid_sequence_bounces.variant=" + v, bounces,
+           "then a held contact from u- = " + fmt(last.u_minus * speed_unit) +
+               " m/s (X u- = " + fmt(X * last.u_minus * speed_unit) +
+               " m/s); the rigid impact map accumulates over " + std::to_string(map.impacts) +
+               " impacts to u_min = " + fmt(map.u_min));
+    report("rigid_sequence_end_approach_speed_m_per_s.variant=" + v, last.u_minus * speed_unit);
+    // Every bounce before the engine holds the contact obeys eq 7, u+ = X u-, to the bending
+    // spring's velocity change over kRigidImpactSteps steps (the impulse acts one step after
+    // the penetration is found, and the observer takes u- and u+ across the steps around it).
+    const double bending_dv = kRigidImpactSteps * scene.bending_frequency *
+                              scene.bending_frequency * scene.bore_radius * st.time_step;  // m/s
+    double max_du = 0.0;
+    for (int k = 0; k < bounces; ++k) {
+      const double du = (r.contacts[k].u_plus - X * r.contacts[k].u_minus) * speed_unit;  // m/s
+      max_du = std::max(max_du, std::abs(du));
+      EXPECT_LE(std::abs(du), bending_dv) << "impact " << k;
+    }
+    report("rigid_sequence_max_u_plus_error_m_per_s.variant=" + v, max_du,
+           "bound " + fmt(bending_dv) + " m/s");
+    EXPECT_TRUE(r.in_contact) << "the impacts should accumulate into a held contact";
   }
 }
 
