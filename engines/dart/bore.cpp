@@ -56,7 +56,10 @@ namespace {
 // then top ring) and N facet centres at z = 0; each facet is four triangles fanned around its
 // centre C_k: (B_k, B_k+1, C_k), (B_k+1, T_k+1, C_k), (T_k+1, T_k, C_k), (T_k, B_k, C_k), normals
 // towards the axis with counter-clockwise corners. The fan is symmetric about the facet's
-// mid-line and about z = 0, where the sphere touches it (a quad split along one diagonal is not).
+// mid-line and about z = 0, where the sphere touches it. A quad split along one diagonal is not:
+// with it (and one contact per facet) all 8 onset phases of the conformance suite's impact
+// (eta 0.1, T/50, mu 0) carry a tangential wall force of 0.1-0.2 % of the normal force, in the
+// diagonal's sense, which the observer flags as friction doing positive work.
 std::string wall_obj(const BorePolygon& polygon, double height) {
   std::ostringstream obj;
   obj.precision(17);
