@@ -4,7 +4,9 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <atomic>
 #include <cerrno>
+#include <csignal>
 #include <cstdlib>
 #include <cstring>
 #include <stdexcept>
@@ -19,6 +21,41 @@ constexpr std::size_t kBufferLimit = 1 << 20;
 
 std::string errno_text() {
   return std::strerror(errno);
+}
+
+// The temporary files of the live writers, for the signal handler (which may only read these
+// slots and call unlink). A slot is free (0), being written (1) or holds a path (2).
+constexpr int kSlots = 64;
+constexpr std::size_t kPathBytes = 4096;
+struct TempSlot {
+  std::atomic<int> state{0};
+  char path[kPathBytes];
+};
+TempSlot g_slots[kSlots];
+
+int register_temp(const std::string& path) {
+  if (path.size() >= kPathBytes) return -1;
+  for (int i = 0; i < kSlots; ++i) {
+    int expected = 0;
+    if (g_slots[i].state.compare_exchange_strong(expected, 1)) {
+      std::memcpy(g_slots[i].path, path.c_str(), path.size() + 1);
+      g_slots[i].state.store(2);
+      return i;
+    }
+  }
+  return -1;
+}
+
+void unregister_temp(int slot) {
+  if (slot >= 0) g_slots[slot].state.store(0);
+}
+
+extern "C" void remove_temp_files_and_die(int sig) {
+  for (auto& slot : g_slots) {
+    if (slot.state.load() == 2) ::unlink(slot.path);
+  }
+  ::signal(sig, SIG_DFL);
+  ::raise(sig);
 }
 
 }  // namespace
@@ -44,6 +81,7 @@ AtomicFileWriter::AtomicFileWriter(std::filesystem::path path) : path_(std::move
                    "': " + errno_text());
   }
   temp_path_ = name.data();
+  slot_ = register_temp(temp_path_.string());
   // mkstemp creates the file mode 0600; an output file should have the usual permissions.
   const mode_t mask = ::umask(0);
   ::umask(mask);
@@ -64,6 +102,8 @@ void AtomicFileWriter::discard() noexcept {
     ::unlink(temp_path_.c_str());
     temp_path_.clear();
   }
+  unregister_temp(slot_);
+  slot_ = -1;
 }
 
 void AtomicFileWriter::write(std::string_view text) {
@@ -101,6 +141,8 @@ void AtomicFileWriter::commit() {
     throw std::runtime_error("renaming onto '" + path_.string() + "': " + errno_text());
   }
   temp_path_.clear();
+  unregister_temp(slot_);
+  slot_ = -1;
   committed_ = true;
   // Make the rename itself durable.
   std::filesystem::path dir = path_.parent_path();
@@ -109,6 +151,18 @@ void AtomicFileWriter::commit() {
   if (dfd >= 0) {
     ::fsync(dfd);
     ::close(dfd);
+  }
+}
+
+void install_temp_file_cleanup() {
+  struct sigaction sa {};
+  sa.sa_handler = remove_temp_files_and_die;
+  sigemptyset(&sa.sa_mask);
+  for (int sig : {SIGINT, SIGTERM, SIGHUP, SIGPIPE}) {
+    struct sigaction old {};
+    sigaction(sig, nullptr, &old);
+    if (old.sa_handler == SIG_IGN) continue;  // ignored by the parent (nohup): keep it so
+    sigaction(sig, &sa, nullptr);
   }
 }
 

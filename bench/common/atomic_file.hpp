@@ -40,7 +40,15 @@ class AtomicFileWriter {
   int fd_ = -1;
   std::string buffer_;
   bool committed_ = false;
+  int slot_ = -1;  // the temporary file's slot for the signal handler (install_temp_file_cleanup)
 };
+
+// Removes every temporary file of a live AtomicFileWriter when the process is ended by SIGINT,
+// SIGTERM, SIGHUP or SIGPIPE, then ends it by the same signal (its default action). Installed
+// once by the executable's main(); a command that handles a signal itself (the runner's graceful
+// interrupt) restores this handler afterwards. At most 64 writers at once are covered (the
+// commands hold one or two).
+void install_temp_file_cleanup();
 
 // Writes the whole content atomically (AtomicFileWriter, then commit()).
 void write_file_atomically(const std::filesystem::path& path, std::string_view content);

@@ -23,6 +23,7 @@
 #include <thread>
 
 #include "common/bad_input.hpp"
+#include "harness/limits.hpp"
 #include "harness/report.hpp"
 #include "whirlbench/core/errors.hpp"
 
@@ -362,32 +363,10 @@ Suite run_suite(const RunOptions& o) {
 namespace {
 
 // Engine settings of the [scene] table, checked before any case runs (an engine would otherwise
-// fail, or run for days, case after case). Bounds: at least one solver iteration, at most 1e5
-// (work); a faceted bore of 16 to 65536 facets (16 facets already put the polygon's radial error
-// R (1 - cos(pi/n)) = 11.5 mm at 11.5 % of the documented 0.1 m gap; 65536 bounds the mesh);
-// kappa in [1, 1e8] (at 1e8 a contact lasts T = 31 us, so a step of T/50 costs about 1.6e6 steps
-// per simulated second).
+// fail, or run for days, case after case): harness/limits.hpp.
 void check_scene_settings(const json& sp) {
-  auto integer_in = [&](const char* key, double lo, double hi, const std::string& why) {
-    if (!sp.contains(key)) return;
-    const json& v = sp.at(key);
-    const double x = v.is_number() ? v.get<double>() : kNaN;
-    if (!(x >= lo && x <= hi) || std::floor(x) != x) {
-      throw InvalidParameter(
-          std::string("scene.") + key, v.dump(),
-          "an integer in [" + fmt_g(lo, 8) + ", " + fmt_g(hi, 8) + "] (" + why + ")");
-    }
-  };
-  integer_in("solver_iterations", 1, 1.0e5, "constraint-solver iterations");
-  integer_in("facets", 16, 65536,
-             "a faceted bore: 16 facets give 11.5 % of the gap as radial error");
-  if (sp.contains("kappa")) {
-    const json& v = sp.at("kappa");
-    const double k = v.is_number() ? v.get<double>() : kNaN;
-    if (!(k >= 1.0 && k <= 1.0e8)) {
-      throw InvalidParameter("scene.kappa", v.dump(),
-                             "[1, 1e8] (K / (M omegaB^2); at 1e8 a contact lasts 31 us)");
-    }
+  for (const char* key : {"solver_iterations", "facets", "kappa"}) {
+    if (sp.contains(key)) check_scene_setting(key, sp.at(key), std::string("scene.") + key);
   }
 }
 
@@ -429,7 +408,21 @@ Plan make_plan(const engines::Registry& registry, const RunOptions& o) {
     ExperimentPlan ep{
         e, resolve_parameters(e->name(), e->parameters(), cfg.value(e->name(), json()), suite),
         scene_params};
-    auto cs = e->cases(ep.params, scene_params, plan.engines);
+    check_parameter_limits(e->name(), ep.params);
+    std::vector<Case> cs;
+    if (case_count_bound(ep.params, plan.engines.size()) <= double(kMaxPlannedCases)) {
+      cs = e->cases(ep.params, scene_params, plan.engines);
+    } else {
+      // Possibly too large to hold: planned within a bounded address space.
+      try {
+        with_planning_memory_limit([&] { cs = e->cases(ep.params, scene_params, plan.engines); });
+      } catch (const std::bad_alloc&) {
+        throw InvalidParameter("plan", "more cases of " + e->name() + " than 1 GB holds",
+                               "at most " + std::to_string(kMaxPlannedCases) +
+                                   " cases (fewer experiments, engines or grid values)");
+      }
+    }
+    check_case_count(all.size() + cs.size());
     int order = 0;
     for (auto& c : cs) {
       validate(c.scene);

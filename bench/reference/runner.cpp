@@ -420,9 +420,9 @@ std::vector<GridAxis> parse_grid(const CommandState& state) {
       const double lo = number(body.substr(0, colon), "LO");
       const double hi = number(body.substr(colon + 1, colon2 - colon - 1), "HI");
       const double n = number(body.substr(colon2 + 1), "N");
-      if (!(n >= 1.0) || std::floor(n) != n || n > 1.0e7) {
+      if (!(n >= 1.0) || std::floor(n) != n || n > 1.0e6) {
         throw BadInput("--grid '" + spec + "': N = " + body.substr(colon2 + 1) +
-                       " must be an integer in [1, 1e7]");
+                       " must be an integer in [1, 1e6]");
       }
       const auto count = static_cast<long long>(n);
       for (long long i = 0; i < count; ++i) {
@@ -448,12 +448,37 @@ std::vector<GridAxis> parse_grid(const CommandState& state) {
   }
   double total = 1.0;
   for (const auto& a : axes) total *= static_cast<double>(a.values.size());
-  if (total > 1.0e7) {
-    throw BadInput(
-        fmt::format("--grid: {} points is more than the limit of 1e7; split the grid", total));
+  if (total > static_cast<double>(state.spec.max_points)) {
+    throw InvalidParameter(
+        "--grid", fmt::format("{:g} points", total),
+        fmt::format("at most {:g} points for reference {} (output under about "
+                    "1 GB); split the grid",
+                    static_cast<double>(state.spec.max_points), state.spec.name));
   }
   return axes;
 }
+
+// The summed work of the batch forms' points (CommandSpec::work), refused beyond work_limit.
+class WorkBudget {
+ public:
+  explicit WorkBudget(const CommandSpec& spec) : spec_(spec) {}
+  void add(const Point& point) {
+    if (!spec_.work) return;
+    total_ += spec_.work(point);
+  }
+  void check(const char* form) const {
+    if (spec_.work && total_ > spec_.work_limit) {
+      throw InvalidParameter(std::string(form) + ": " + spec_.work_name,
+                             fmt::format("{:g}", total_),
+                             fmt::format("at most {:g} (about an hour of work); split the {}",
+                                         spec_.work_limit, form + 2));
+    }
+  }
+
+ private:
+  const CommandSpec& spec_;
+  double total_ = 0.0;
+};
 
 int run_grid(const CommandState& state) {
   for (std::size_t i = 0; i < state.spec.params.size(); ++i) {
@@ -482,8 +507,10 @@ int run_grid(const CommandState& state) {
     }
   };
   // Pass 1: every point's parameters are checked before anything is printed.
+  WorkBudget budget(state.spec);
   for_each_point(
-      [&](long long, const Json& overrides) { (void)resolver.resolve(overrides, "grid"); });
+      [&](long long, const Json& overrides) { budget.add(resolver.resolve(overrides, "grid")); });
+  budget.check("--grid");
   // Pass 2: compute and print.
   long long failures = 0;
   std::string first_failure;
@@ -513,6 +540,44 @@ int run_grid(const CommandState& state) {
   return kExitOk;
 }
 
+}  // namespace
+
+std::vector<std::string> read_batch_input(std::istream& in, long long max_lines) {
+  std::string all;
+  char buf[65536];
+  while (in) {
+    in.read(buf, sizeof buf);
+    const auto got = static_cast<std::size_t>(in.gcount());
+    if (all.size() + got > kMaxBatchInputBytes) {
+      throw InvalidParameter("--batch input", "more than 64 MiB",
+                             "at most 64 MiB (67108864 bytes) on stdin; split the batch");
+    }
+    all.append(buf, got);
+  }
+  std::vector<std::string> lines;
+  std::size_t start = 0;
+  while (start < all.size()) {
+    auto nl = all.find('\n', start);
+    if (nl == std::string::npos) nl = all.size();
+    if (nl - start > kMaxBatchLineBytes) {
+      throw InvalidParameter(fmt::format("--batch line {}", lines.size() + 1),
+                             fmt::format("{} bytes", nl - start),
+                             "at most 65536 bytes a line (an object of option values)");
+    }
+    if (static_cast<long long>(lines.size()) >= max_lines) {
+      throw InvalidParameter("--batch input", fmt::format("more than {} lines", max_lines),
+                             fmt::format("at most {} lines (output under about 1 GB); split the "
+                                         "batch",
+                                         max_lines));
+    }
+    lines.push_back(all.substr(start, nl - start));
+    start = nl + 1;
+  }
+  return lines;
+}
+
+namespace {
+
 int run_batch(const CommandState& state) {
   for (std::size_t i = 0; i < state.spec.params.size(); ++i) {
     if (state.spec.params[i].output_file && state.given(i)) {
@@ -521,19 +586,27 @@ int run_batch(const CommandState& state) {
                      "\": \"FILE\")");
     }
   }
+  // The whole input is read (bounded) and every line resolved before the first is computed:
+  // a bound beyond its limit refuses the batch with nothing on stdout.
+  const std::vector<std::string> input_lines = read_batch_input(std::cin, state.spec.max_points);
   PointResolver resolver(state);
-  long long line_number = 0, lines = 0, failures = 0;
+  struct Line {
+    long long number = 0;
+    std::optional<Point> point;
+    std::optional<Json> error;
+  };
+  std::vector<Line> parsed;
+  long long lines = 0, failures = 0;
   std::string first_failure;
-  std::vector<Json> rows;
-  std::string line;
-  while (std::getline(std::cin, line)) {
-    ++line_number;
+  WorkBudget budget(state.spec);
+  for (std::size_t k = 0; k < input_lines.size(); ++k) {
+    const std::string& line = input_lines[k];
     if (line.find_first_not_of(" \t\r") == std::string::npos) continue;
     ++lines;
-    Json row = Json::object();
-    row["line"] = line_number;
-    Json input;
+    Line entry;
+    entry.number = static_cast<long long>(k) + 1;
     try {
+      Json input;
       try {
         input = Json::parse(line);
       } catch (const Json::parse_error& e) {
@@ -550,18 +623,36 @@ int run_batch(const CommandState& state) {
         }
         overrides[key] = parse_json_value(*p, *it);
       }
-      const Point point = resolver.resolve(overrides, "batch");
-      Json result = state.spec.compute(point);
-      result.erase("units");  // stated once in the single form's output, not on every line
-      for (auto it = result.begin(); it != result.end(); ++it) row[it.key()] = *it;
-      row["input"] = point.values();
+      entry.point = resolver.resolve(overrides, "batch");
+      budget.add(*entry.point);
     } catch (const std::exception& e) {
-      // Whatever goes wrong with one line (a number JSON cannot hold, a computation the library
-      // refuses, a math domain error) is that line's error record; the batch goes on.
-      Json err = error_object(e);
-      for (auto it = err.begin(); it != err.end(); ++it) row[it.key()] = *it;
+      entry.error = error_object(e);
       if (failures++ == 0)
-        first_failure = fmt::format("line {}: {}", line_number, one_line(e.what()));
+        first_failure = fmt::format("line {}: {}", entry.number, one_line(e.what()));
+    }
+    parsed.push_back(std::move(entry));
+  }
+  budget.check("--batch");
+  std::vector<Json> rows;
+  for (const Line& entry : parsed) {
+    Json row = Json::object();
+    row["line"] = entry.number;
+    if (entry.point) {
+      try {
+        Json result = state.spec.compute(*entry.point);
+        result.erase("units");  // stated once in the single form's output, not on every line
+        for (auto it = result.begin(); it != result.end(); ++it) row[it.key()] = *it;
+        row["input"] = entry.point->values();
+      } catch (const std::exception& e) {
+        // Whatever goes wrong with one line (a number JSON cannot hold, a computation the
+        // library refuses, a math domain error) is that line's error record; the batch goes on.
+        Json err = error_object(e);
+        for (auto it = err.begin(); it != err.end(); ++it) row[it.key()] = *it;
+        if (failures++ == 0)
+          first_failure = fmt::format("line {}: {}", entry.number, one_line(e.what()));
+      }
+    } else {
+      for (auto it = entry.error->begin(); it != entry.error->end(); ++it) row[it.key()] = *it;
     }
     emit(state, row, rows);
   }

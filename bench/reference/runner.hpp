@@ -26,6 +26,7 @@
 #pragma once
 
 #include <functional>
+#include <istream>
 #include <map>
 #include <optional>
 #include <string>
@@ -39,6 +40,14 @@
 namespace whirlbench::cli::reference {
 
 enum class Kind { real, integer, flag, text };
+
+// Bounds of the batch forms. Points: 1e6 output lines of at most about 1 kB (the longest, a
+// `sequence` line with its first impacts, is about 1 kB) stay under about 1 GB. --batch input:
+// lines of at most 64 KiB (an object of option values is under 1 kB), 64 MiB in all (read whole
+// before any line is computed, so that a bound is met before any output).
+inline constexpr long long kMaxPoints = 1000000;
+inline constexpr std::size_t kMaxBatchLineBytes = 65536;
+inline constexpr std::size_t kMaxBatchInputBytes = 64u << 20;
 
 // An interval of allowed values; the value must also be finite.
 struct Range {
@@ -96,7 +105,19 @@ struct CommandSpec {
   std::function<void(Point&)> check;
   // The result (no "input": the runner adds it). Throws InvalidParameter for refused input.
   std::function<Json(const Point&)> compute;
+  // The batch forms' bounds, checked over every point before anything is printed: at most
+  // max_points points (--grid points, --batch lines), and, if `work` is set, the sum of work(point)
+  // over the points at most work_limit (work_name says what is summed).
+  long long max_points = kMaxPoints;
+  std::function<double(const Point&)> work;
+  double work_limit = 0.0;
+  std::string work_name;
 };
+
+// The --batch input: every line of `in` (without its newline), read whole. Throws
+// InvalidParameter for more than kMaxBatchInputBytes in all, a line longer than
+// kMaxBatchLineBytes, or more than max_lines lines (blank ones included).
+std::vector<std::string> read_batch_input(std::istream& in, long long max_lines);
 
 // Adds `reference <spec.name>` to the `reference` subcommand.
 void add_command(CLI::App& reference, Action& action, CommandSpec spec);

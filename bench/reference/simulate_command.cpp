@@ -17,6 +17,16 @@ namespace {
 
 constexpr const char* kTrajectoryColumns = "tau,x,y,vx,vy,phase,normal_force,friction_force";
 
+// Sizes the user controls, bounded so that one command's output stays under about 1 GB and its
+// work under about an hour. Measured with `reference simulate --mu 0 --eta 0 --xi 0 --omega-bar 2
+// --kappa 1e4 --Omega0 1.5 --tau-max 2000 --trajectory t.csv --trajectory-interval 0.01`: 2000
+// units of scaled time in 0.4 s without a trajectory (1e7 units: about 35 min), 200,001 rows of
+// 122 bytes (24 MB) and about 200 bytes of memory per sample (2e6 samples: 244 MB of CSV,
+// about 400 MB of memory).
+constexpr double kMaxTauMax = 1.0e7;
+constexpr double kMaxTrajectorySamples = 2.0e6;
+constexpr double kMaxContacts = 1.0e6;  // a contact event is about 100 bytes in memory
+
 Json state_json(const ModelState& s) {
   const double rho = std::hypot(s.x, s.y);
   Json j = Json::object();
@@ -79,22 +89,28 @@ CommandSpec simulate_command() {
       real_option("rtol", "relative tolerance of the contact phases", Range{0.0, 1.0, false, false},
                   defaults.rtol),
       real_option("atol", "absolute tolerance (scaled units)", above(0.0), defaults.atol),
-      real_option("tau-max", "time limit (reaching it: outcome undecided)", above(0.0),
-                  defaults.tau_max),
+      real_option("tau-max",
+                  "time limit (reaching it: outcome undecided); at most 1e7 (about 35 min of work)",
+                  Range{0.0, kMaxTauMax, false, true}, defaults.tau_max),
       integer_option("max-contacts", "contact limit (reaching it: outcome undecided)",
-                     at_least(1.0), defaults.max_contacts),
+                     Range{1.0, kMaxContacts, true, true}, defaults.max_contacts),
       real_option("rolling-hold", "sticking this long with a friction margin: rolling precession",
                   above(0.0), defaults.rolling_hold),
       text_option("trajectory",
                   "write the trajectory to this CSV file (" + std::string(kTrajectoryColumns) + ")",
                   {}, ""),
-      real_option("trajectory-interval", "scaled time between trajectory samples", above(0.0),
-                  0.01),
+      real_option("trajectory-interval",
+                  "scaled time between trajectory samples; at least tau-max / 2e6 (at most 2e6 "
+                  "samples: 244 MB of CSV)",
+                  above(0.0), 0.01),
       integer_option("events", "how many contact events to list (the count is always given)",
-                     at_least(0.0), 1000),
+                     Range{0.0, kMaxContacts, true, true}, 1000),
   };
   c.params[14].required = false;
   c.params[14].output_file = true;
+  c.work = [](const Point& p) { return p.real("tau_max"); };
+  c.work_limit = kMaxTauMax;
+  c.work_name = "--tau-max summed over the points (scaled time simulated)";
   c.check = [](Point& p) {
     const bool before_impact = p.has("u0") || p.has("v0");
     const int starts = int(before_impact) + int(p.has("Omega0")) + int(p.flag("rolling"));
@@ -116,6 +132,16 @@ CommandSpec simulate_command() {
     if (p.has("Omega0") && !(std::abs(p.real("Omega0")) > 1.0)) {
       throw InvalidParameter("--Omega0", p.real("Omega0"),
                              "|Omega0| > 1 (contact needs Omega_bar^2 > 1, eq 16), finite");
+    }
+    // At most kMaxTrajectorySamples samples (checked before the run, like every bound).
+    if (p.has("trajectory")) {
+      const double lo = p.real("tau_max") / kMaxTrajectorySamples;
+      if (!(p.real("trajectory_interval") >= lo)) {
+        throw InvalidParameter(
+            "--trajectory-interval", p.real("trajectory_interval"),
+            fmt::format("[{:g}, inf) with --tau-max {:g} (at most 2e6 samples, 244 MB of CSV)", lo,
+                        p.real("tau_max")));
+      }
     }
     if (p.flag("rolling") && !(p.real("omega_bar") > 1.0)) {
       throw InvalidParameter("--omega-bar", p.real("omega_bar"),

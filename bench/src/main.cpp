@@ -4,6 +4,7 @@
 #include <exception>
 #include <iostream>
 
+#include "common/atomic_file.hpp"
 #include "common/bad_input.hpp"
 #include "common/commands.hpp"
 #include "whirlbench/core/errors.hpp"
@@ -11,6 +12,7 @@
 
 int main(int argc, char** argv) {
   using namespace whirlbench::cli;
+  install_temp_file_cleanup();  // no `.NAME.tmp.*` outlives an interrupted command
   CLI::App app{
       "whirlbench: exact reference and physics-engine validation bench for drillstring whirl"};
   app.set_version_flag("--version", std::string("whirlbench ") + whirlbench::kVersion +
