@@ -138,7 +138,7 @@ CommandSpec simulate_command() {
       const double lo = p.real("tau_max") / kMaxTrajectorySamples;
       if (!(p.real("trajectory_interval") >= lo)) {
         throw InvalidParameter(
-            "--trajectory-interval", p.real("trajectory_interval"),
+            "--trajectory-interval", fmt::format("{}", p.real("trajectory_interval")),
             fmt::format("[{:g}, inf) with --tau-max {:g} (at most 2e6 samples, 244 MB of CSV)", lo,
                         p.real("tau_max")));
       }

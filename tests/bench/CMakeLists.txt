@@ -9,6 +9,8 @@ endif()
 # results 2 s, reference_cli 1.2 s, reference_common 0.3 s.
 set(bench_timeout_test_report 200)
 set(bench_timeout_test_harness 100)
+# limits: the plan refused at its bounded planning memory takes 4.3 s on an idle machine.
+set(bench_timeout_test_limits 40)
 file(GLOB bench_tests CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp")
 foreach(src ${bench_tests})
   get_filename_component(name ${src} NAME_WE)
