@@ -147,13 +147,40 @@ Scene parse_scene_toml(std::string_view text, const std::string& source) {
   return scene;
 }
 
-Scene read_scene_file(const std::filesystem::path& path) {
+std::string read_input_file(const std::filesystem::path& path, const std::string& what,
+                            std::uintmax_t max_bytes) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  const fs::file_status st = fs::status(path, ec);  // follows symbolic links
+  if (ec || !fs::exists(st)) {
+    throw BadInput(what + " '" + path.string() + "' does not exist");
+  }
+  if (!fs::is_regular_file(st)) {
+    const char* kind = fs::is_directory(st)        ? "a directory"
+                       : fs::is_character_file(st) ? "a character device"
+                       : fs::is_block_file(st)     ? "a block device"
+                       : fs::is_fifo(st)           ? "a pipe"
+                       : fs::is_socket(st)         ? "a socket"
+                                                   : "not a file";
+    throw BadInput(what + " '" + path.string() + "' is " + kind + ", not a regular file");
+  }
+  const auto size = fs::file_size(path, ec);
+  if (ec) throw BadInput(what + " '" + path.string() + "' cannot be read: " + ec.message());
+  if (size > max_bytes) {
+    throw BadInput(what + " '" + path.string() + "' is " + std::to_string(size) +
+                   " bytes; at most " + std::to_string(max_bytes) + " bytes are read");
+  }
   std::ifstream in(path, std::ios::binary);
-  if (!in) throw BadInput("scene file '" + path.string() + "' cannot be read");
-  std::ostringstream text;
-  text << in.rdbuf();
-  if (in.bad()) throw BadInput("scene file '" + path.string() + "' cannot be read");
-  return parse_scene_toml(text.str(), path.string());
+  if (!in) throw BadInput(what + " '" + path.string() + "' cannot be read");
+  std::string text(static_cast<std::size_t>(size), '\0');
+  in.read(text.data(), static_cast<std::streamsize>(size));
+  text.resize(static_cast<std::size_t>(in.gcount()));
+  if (in.bad()) throw BadInput(what + " '" + path.string() + "' cannot be read");
+  return text;
+}
+
+Scene read_scene_file(const std::filesystem::path& path) {
+  return parse_scene_toml(read_input_file(path, "scene file", kMaxSceneFileBytes), path.string());
 }
 
 std::string scene_to_toml(const Scene& scene) {

@@ -29,6 +29,7 @@
 // ignores "units" and "scaled" (they are derived).
 #pragma once
 
+#include <cstdint>
 #include <filesystem>
 #include <string>
 #include <string_view>
@@ -39,6 +40,15 @@
 
 namespace whirlbench::cli {
 
+// A scene file is under 1 kB; larger files (up to 1 MiB, comments) are read, anything larger is
+// refused before it is read.
+inline constexpr std::uintmax_t kMaxSceneFileBytes = 1u << 20;
+// The text of an input file: a regular file (after symbolic links) of at most max_bytes. Throws
+// BadInput naming `what` and the path otherwise ("scene file '/tmp' is a directory, not a regular
+// file", "... is a character device ..."), so that a device or a directory never hangs or
+// misleads a reader.
+std::string read_input_file(const std::filesystem::path& path, const std::string& what,
+                            std::uintmax_t max_bytes);
 Scene read_scene_file(const std::filesystem::path& path);
 // `source` names the text in error messages (a file name).
 Scene parse_scene_toml(std::string_view text, const std::string& source = "scene");

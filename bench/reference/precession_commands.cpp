@@ -1,5 +1,7 @@
 // `reference precession-limit` (eqs 20-21) and `reference precession-rate` (eqs 22-24,
 // corrected): continuous contact, Section 4. The closed forms are core/precession.hpp.
+#include <fmt/format.h>
+
 #include <cmath>
 #include <limits>
 
@@ -68,6 +70,21 @@ CommandSpec limit_command() {
     const double mu = p.real("mu"), xi = p.real("xi");
     Json j = Json::object();
     const auto lim = precession_limit(mu, xi);
+    if (mu > 0.0 && !std::isfinite(xi / mu)) {
+      // A subnormal mu: xi / mu overflows a double, and eq 20 with it.
+      const std::string note = fmt::format(
+          "mu = {} is so small that xi / mu = {} / {} overflows a double (it exceeds 1.8e308): "
+          "eq 20's limit is beyond any finite spin, as for mu = 0",
+          mu, xi, mu);
+      j["omega_bar_lim"] = nullptr;
+      j["note"] = note;
+      if (p.has("omegaB")) {
+        j["omega_lim"] = nullptr;
+        j["omega_lim_note"] = note;
+      }
+      j["units"] = {{"omega_bar_lim", "1 (r |omega| / ((R - r) omegaB))"}, {"omega_lim", "rad/s"}};
+      return j;
+    }
     if (lim) {
       j["omega_bar_lim"] = *lim;
       j["alpha"] = xi / mu;

@@ -26,25 +26,22 @@ bool Range::contains(double x) const {
 }
 
 std::string Range::text() const {
-  auto bound = [](double b, bool low) {
-    if (b <= -1.0e308) return std::string("-inf");
-    if (b >= 1.0e308) return std::string("inf");
-    (void)low;
+  auto bound = [](double b) {
+    if (std::isinf(b)) return std::string(b > 0 ? "inf" : "-inf");
     return fmt::format("{}", b);
   };
-  const bool open_lo = lo <= -1.0e308, open_hi = hi >= 1.0e308;
-  return std::string(lo_closed && !open_lo ? "[" : "(") + bound(lo, true) + ", " +
-         bound(hi, false) + (hi_closed && !open_hi ? "]" : ")") + ", finite";
+  return std::string(lo_closed && !std::isinf(lo) ? "[" : "(") + bound(lo) + ", " + bound(hi) +
+         (hi_closed && !std::isinf(hi) ? "]" : ")") + ", finite";
 }
 
 Range any_finite() {
   return Range{};
 }
 Range at_least(double lo) {
-  return Range{lo, 1.0e308, true, false};
+  return Range{lo, std::numeric_limits<double>::infinity(), true, false};
 }
 Range above(double lo) {
-  return Range{lo, 1.0e308, false, false};
+  return Range{lo, std::numeric_limits<double>::infinity(), false, false};
 }
 Range unit_interval_open() {
   return Range{0.0, 1.0, true, false};
@@ -98,7 +95,10 @@ Param text_option(std::string option, std::string help, std::vector<std::string>
 }
 
 Param mu_param() {
-  Param p = real_option("mu", "Coulomb friction coefficient mu (eqs 4-5)", at_least(0.0));
+  // At most 100: a Coulomb coefficient (steel on rock is below 1); beyond, mu times a contact
+  // force overflows long before it means anything.
+  Param p = real_option("mu", "Coulomb friction coefficient mu (eqs 4-5), at most 100",
+                        Range{0.0, 100.0, true, true});
   p.from_scene = [](const Scene& s) { return s.friction; };
   p.scene_field = "friction";
   return p;
@@ -116,14 +116,20 @@ Param xi_param() {
   return p;
 }
 Param omega_bar_param() {
+  // At most 1e4: the paper's spins are 1 to 10; beyond, the speeds (omega_bar squared) overflow
+  // the integrator's error control.
   Param p =
-      real_option("omega-bar", "scaled spin omega_bar = r |omega| / ((R - r) omegaB)", above(0.0));
+      real_option("omega-bar", "scaled spin omega_bar = r |omega| / ((R - r) omegaB), at most 1e4",
+                  Range{0.0, 1.0e4, false, true});
   p.from_scene = [](const Scene& s) { return s.omega_bar(); };
   p.scene_field = "disk_radius |spin| / ((bore_radius - disk_radius) bending_frequency)";
   return p;
 }
 Param kappa_param() {
-  Param p = real_option("kappa", "scaled contact stiffness kappa = K / (M omegaB^2)", above(0.0));
+  // At most 1e12: a contact a million times stiffer than the bending mode (the bench's [scene]
+  // allows 1e8).
+  Param p = real_option("kappa", "scaled contact stiffness kappa = K / (M omegaB^2), at most 1e12",
+                        Range{0.0, 1.0e12, false, true});
   p.from_scene = [](const Scene& s) { return s.kappa(); };
   p.scene_field = "contact_stiffness / (mass bending_frequency^2)";
   return p;

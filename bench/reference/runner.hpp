@@ -27,6 +27,7 @@
 
 #include <functional>
 #include <istream>
+#include <limits>
 #include <map>
 #include <optional>
 #include <string>
@@ -49,9 +50,10 @@ inline constexpr long long kMaxPoints = 1000000;
 inline constexpr std::size_t kMaxBatchLineBytes = 65536;
 inline constexpr std::size_t kMaxBatchInputBytes = 64u << 20;
 
-// An interval of allowed values; the value must also be finite.
+// An interval of allowed values; the value must also be finite. An infinite end is open.
 struct Range {
-  double lo = -1.0e308, hi = 1.0e308;
+  double lo = -std::numeric_limits<double>::infinity();
+  double hi = std::numeric_limits<double>::infinity();
   bool lo_closed = true, hi_closed = true;
   bool contains(double x) const;
   std::string text() const;

@@ -71,9 +71,13 @@ CommandSpec simulate_command() {
   CommandSpec c;
   c.name = "simulate";
   c.summary = "the exact integrator of the full model (eqs 1-5) at finite stiffness, to an outcome";
+  // Speeds in units of r |omega| (rolling is v = 1): at most 1e3 in size, beyond which the
+  // contact forces (speed squared times kappa) leave the range of a double.
   Param u0 = optional_real_option(
-      "u0", "start at the wall moving outward with this normal speed, / (r |omega|)", above(0.0));
-  Param v0 = optional_real_option("v0", "with --u0: the tangential velocity, / (r |omega|)");
+      "u0", "start at the wall moving outward with this normal speed, / (r |omega|)",
+      Range{0.0, 1.0e3, false, true});
+  Param v0 = optional_real_option("v0", "with --u0: the tangential velocity, / (r |omega|)",
+                                  Range{-1.0e3, 1.0e3, true, true});
   Param Omega0 = optional_real_option(
       "Omega0", "start in sliding contact at the static penetration, orbital rate Omega_bar_0");
   c.params = {
@@ -86,8 +90,8 @@ CommandSpec simulate_command() {
       v0,
       Omega0,
       flag_option("rolling", "start rolling: sliding contact with Omega0 = omega_bar"),
-      real_option("rtol", "relative tolerance of the contact phases", Range{0.0, 1.0, false, false},
-                  defaults.rtol),
+      real_option("rtol", "relative tolerance of the contact phases",
+                  Range{1.0e-14, 1.0, true, false}, defaults.rtol),
       real_option("atol", "absolute tolerance (scaled units)", above(0.0), defaults.atol),
       real_option("tau-max",
                   "time limit (reaching it: outcome undecided); at most 1e7 (about 35 min of work)",
@@ -129,9 +133,18 @@ CommandSpec simulate_command() {
     }
     // Continuous contact needs the centrifugal force to beat the bending spring: |Omega| > 1
     // (eq 16; core/precession.hpp static_contact_radius).
-    if (p.has("Omega0") && !(std::abs(p.real("Omega0")) > 1.0)) {
-      throw InvalidParameter("--Omega0", p.real("Omega0"),
-                             "|Omega0| > 1 (contact needs Omega_bar^2 > 1, eq 16), finite");
+    // The static penetration delta solves (1 + kappa) delta^2 + (2 + kappa) delta = Omega0^2 - 1
+    // (core's state_in_contact); at most the gap R - r (delta <= 1): Omega0^2 <= 4 + 2 kappa.
+    if (p.has("Omega0")) {
+      const double W = std::abs(p.real("Omega0"));
+      const double hi = std::sqrt(4.0 + 2.0 * p.real("kappa"));
+      if (!(W > 1.0 && W <= hi)) {
+        throw InvalidParameter(
+            "--Omega0", fmt::format("{}", p.real("Omega0")),
+            fmt::format("1 < |Omega0| <= sqrt(4 + 2 kappa) = {:.6g} (contact needs Omega_bar^2 > "
+                        "1, eq 16; the static penetration at most the gap R - r), finite",
+                        hi));
+      }
     }
     // At most kMaxTrajectorySamples samples (checked before the run, like every bound).
     if (p.has("trajectory")) {

@@ -21,6 +21,31 @@ int main(int argc, char** argv) {
   Action action;
   register_reference_commands(app, action);
   register_harness_commands(app, action);
+  // An unknown command word ("reference bogus") is named, with the valid ones (CLI11 would say
+  // only that a subcommand is required).
+  {
+    const CLI::App* at = &app;
+    std::string path = "whirlbench";
+    for (int i = 1; i < argc; ++i) {
+      const std::string word = argv[i];
+      if (word.empty() || word[0] == '-') break;
+      const auto subs = at->get_subcommands([](const CLI::App*) { return true; });
+      if (subs.empty()) break;
+      const CLI::App* next = nullptr;
+      std::string valid;
+      for (const CLI::App* s : subs) {
+        if (s->check_name(word)) next = s;
+        if (!s->get_group().empty()) valid += (valid.empty() ? "" : ", ") + s->get_name();
+      }
+      if (!next) {
+        std::cerr << "whirlbench: unknown command '" << path << " " << word << "' (valid: " << valid
+                  << ")\n";
+        return kExitBadInput;
+      }
+      at = next;
+      path += " " + word;
+    }
+  }
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
