@@ -12,6 +12,7 @@
 
 #include "common/bad_input.hpp"
 #include "harness/experiment.hpp"
+#include "harness/limits.hpp"
 #include "harness/report.hpp"
 #include "harness/results.hpp"
 #include "harness/runner.hpp"
@@ -385,6 +386,17 @@ const char* const kExitStatusHelp =
     "only under --fail-on (3 wins when both apply); 2 bad input (nothing written); 4 an "
     "internal error (I/O, an output folder held by another run, a worker that died twice).";
 
+const char* const kConfigHelp =
+    "--config FILE: a run configuration, TOML whose top level holds only tables: [scene] (the "
+    "bench's scene in scaled form: mass kg, gap m = R - r, bending_frequency rad/s, radius_ratio "
+    "= r / (R - r), kappa = K / (M omegaB^2), solver_iterations, facets) and one table per "
+    "experiment ([restitution], [onset], ...) whose keys are that experiment's parameters, as "
+    "`whirlbench list` prints them (a number, a string, or an array for a grid). Example:\n"
+    "  [scene]\n  kappa = 1e5\n  [onset]\n  mu = [0.1, 0.3]\n"
+    "--set TABLE.KEY=VALUE overrides one key and wins over the file. A scene file (mass, "
+    "disk_radius, ... at the top level, for `whirlbench reference --scene`) is refused with the "
+    "[scene] table to write instead.";
+
 void add_fail_on(CLI::App* app, const std::shared_ptr<std::vector<std::string>>& values) {
   app->add_option("--fail-on", *values,
                   "Exit non-zero for these findings: failed (1; 3 if a run was also unhealthy) "
@@ -418,7 +430,8 @@ void register_harness_commands(CLI::App& app, Action& action) {
       ->expected(1)
       ->allow_extra_args(false)
       ->take_all();
-  run->add_option("--config", opts->config_file, "Scenario file (TOML, SI units)");
+  run->add_option("--config", opts->config_file,
+                  "Run configuration (TOML: [scene] and one table per experiment; see below)");
   run->add_option("--set", opts->sets,
                   "Override TABLE.KEY=VALUE (repeatable; VALUE a number, a comma list "
                   "0.1,0.4 or a TOML array [0.1,0.3])")
@@ -441,6 +454,7 @@ void register_harness_commands(CLI::App& app, Action& action) {
       ->capture_default_str();
   run->add_flag("--no-report", *no_report, "Do not write report.html and summary.md");
   add_fail_on(run, fail_on);
+  run->footer(std::string(kConfigHelp) + "\n\n" + harness::kLimitsHelp + "\n\n" + kExitStatusHelp);
   run->add_flag("--list-cases", opts->list_cases,
                 "Print the planned cases (id, experiment, engine, case) and stop");
   const CLI::App* run_app = run;

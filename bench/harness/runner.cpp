@@ -23,6 +23,7 @@
 #include <thread>
 
 #include "common/bad_input.hpp"
+#include "common/scene_io.hpp"
 #include "harness/limits.hpp"
 #include "harness/report.hpp"
 #include "whirlbench/core/errors.hpp"
@@ -262,16 +263,54 @@ void parse_shard(const std::string& text, int& k, int& n) {
   if (n < 1 || k < 1 || k > n) throw InvalidParameter("--shard", text, "K/N with 1 <= K <= N");
 }
 
+json parse_config_toml(const std::string& text, const std::string& file) {
+  toml::table table;
+  try {
+    table = toml::parse(text, file);
+  } catch (const toml::parse_error& e) {
+    throw InvalidParameter("--config", file,
+                           std::string("valid TOML (line ") +
+                               std::to_string(e.source().begin.line) + ": " +
+                               std::string(e.description()) + ")");
+  }
+  // A scene file (core/scene.hpp's SI fields at the top level) where a run configuration is
+  // meant: say exactly what to write instead.
+  if (table.contains("mass") || table.contains("disk_radius") || table.contains("bore_radius")) {
+    std::string hint;
+    try {
+      const Scene s = cli::parse_scene_toml(text, file);
+      hint = "; for this scene write [scene] mass = " + fmt_g(s.mass, 12) +
+             ", gap = " + fmt_g(s.gap(), 12) +
+             ", bending_frequency = " + fmt_g(s.bending_frequency, 12) +
+             ", radius_ratio = " + fmt_g(s.radius_ratio(), 12) +
+             ", kappa = " + fmt_g(s.kappa(), 12) +
+             " (friction, damping and spin are each experiment's parameters: --set "
+             "restitution.eta=..., see `whirlbench list`), or give the file to `whirlbench "
+             "reference ... --scene`";
+    } catch (const std::exception& e) {
+      hint = " (and as a scene file: " + cli::one_line(e.what()) + ")";
+    }
+    throw InvalidParameter("--config", file,
+                           "a run configuration: tables [scene] and [EXPERIMENT] (`whirlbench run "
+                           "--help`), not a scene file" +
+                               hint);
+  }
+  for (const auto& [k, v] : table) {
+    if (!v.is_table()) {
+      throw InvalidParameter("--config", file + ": top-level key '" + std::string(k.str()) + "'",
+                             "tables only: [scene] and one per experiment (`whirlbench run "
+                             "--help`)");
+    }
+  }
+  return toml_to_json(table);
+}
+
 json load_config(const std::string& file, const std::vector<std::string>& sets) {
   json cfg = json::object();
   if (!file.empty()) {
     if (!fs::exists(file)) throw InvalidParameter("--config", file, "an existing TOML file");
-    try {
-      cfg = toml_to_json(toml::parse_file(file));
-    } catch (const toml::parse_error& e) {
-      throw InvalidParameter("--config", file,
-                             std::string("valid TOML (") + std::string(e.description()) + ")");
-    }
+    cfg = parse_config_toml(cli::read_input_file(file, "--config file", cli::kMaxSceneFileBytes),
+                            file);
   }
   for (const auto& s : sets) {
     const auto eq = s.find('=');

@@ -47,6 +47,10 @@ struct Plan {
   std::size_t total_before_filter = 0;
 };
 
+// A --config file's text (`file` names it in messages): TOML whose top level holds only tables,
+// "scene" and one per experiment, as JSON. A scene file (the SI fields of core/scene.hpp) is
+// refused with the [scene] table to write instead. Throws InvalidParameter.
+json parse_config_toml(const std::string& text, const std::string& file);
 // The configuration: TOML file (tables "scene" and one per experiment) merged with --set.
 json load_config(const std::string& file, const std::vector<std::string>& sets);
 

@@ -11,6 +11,9 @@ set(bench_timeout_test_report 200)
 set(bench_timeout_test_harness 100)
 # limits: the plan refused at its bounded planning memory takes 4.3 s on an idle machine.
 set(bench_timeout_test_limits 40)
+# readme_examples: three quick reference runs and about twenty commands, 6 s on an idle machine
+# (the extended suite's plan alone 1.5 s).
+set(bench_timeout_test_readme_examples 60)
 file(GLOB bench_tests CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp")
 foreach(src ${bench_tests})
   get_filename_component(name ${src} NAME_WE)
