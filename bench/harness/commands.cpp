@@ -45,7 +45,49 @@ std::string invocation() {
   return out;
 }
 
-int list_command() {
+json list_json() {
+  auto params_json = [](const std::vector<harness::ParamSpec>& ps) {
+    json a = json::array();
+    for (const auto& p : ps) {
+      a.push_back({{"name", p.name},
+                   {"default", p.default_value},
+                   {"quick", p.quick_value},
+                   {"extended", p.extended_value.is_null() ? p.default_value : p.extended_value},
+                   {"unit", p.unit},
+                   {"description", p.description}});
+    }
+    return a;
+  };
+  json exps = json::array();
+  for (const auto& e : harness::experiments()) {
+    json tols = json::array();
+    for (const auto& t : e->tolerances()) {
+      tols.push_back({{"name", t.name},
+                      {"value", t.value},
+                      {"unit", t.unit},
+                      {"gating", t.gating},
+                      {"reason", t.reason}});
+    }
+    exps.push_back({{"name", e->name()},
+                    {"description", e->description()},
+                    {"parameters", params_json(e->parameters())},
+                    {"tolerances", tols}});
+  }
+  return {{"experiments", exps}, {"scene", params_json(harness::scene_parameters())}};
+}
+
+void check_format(const std::string& format) {
+  if (format != "text" && format != "json") {
+    throw InvalidParameter("--format", "'" + format + "'", "text | json");
+  }
+}
+
+int list_command(const std::string& format) {
+  check_format(format);
+  if (format == "json") {
+    std::printf("%s\n", list_json().dump(1).c_str());
+    return kExitOk;
+  }
   std::printf(
       "Experiments (run with `whirlbench run NAME ...`; parameters take --set NAME.KEY=VALUE "
       "or a [NAME] table in --config FILE):\n\n");
@@ -74,8 +116,31 @@ int list_command() {
   return kExitOk;
 }
 
-int engines_command() {
+json engines_json(const engines::Registry& reg) {
+  json plugins = json::array();
+  for (const auto& p : reg.plugins()) {
+    json j = {{"name", p.name}, {"path", p.path}, {"loaded", p.loaded}};
+    if (!p.loaded) {
+      j["error"] = p.error;
+    } else {
+      j["version"] = p.info.version;
+      j["precision"] = p.info.precision;
+      j["variants"] = p.info.variants;
+      j["thread_safe"] = p.info.thread_safe;
+      j["limitations"] = p.info.limitations;
+    }
+    plugins.push_back(j);
+  }
+  return {{"search_path", reg.search_path()}, {"plugins", plugins}};
+}
+
+int engines_command(const std::string& format) {
+  check_format(format);
   const auto reg = engines::Registry::discover();
+  if (format == "json") {
+    std::printf("%s\n", engines_json(reg).dump(1).c_str());
+    return kExitOk;
+  }
   std::printf("Search path (WHIRLBENCH_ENGINE_PATH, build tree, install tree):\n");
   for (const auto& d : reg.search_path()) std::printf("  %s\n", d.c_str());
   std::printf("\n");
@@ -411,10 +476,21 @@ void add_fail_on(CLI::App* app, const std::shared_ptr<std::vector<std::string>>&
 }  // namespace
 
 void register_harness_commands(CLI::App& app, Action& action) {
-  app.add_subcommand("list", "List the experiments, their parameters and tolerances")
-      ->callback([&action] { action = list_command; });
-  app.add_subcommand("engines", "List the engine plugins found (and why any failed to load)")
-      ->callback([&action] { action = engines_command; });
+  auto list_format = std::make_shared<std::string>("text");
+  auto* list = app.add_subcommand("list", "List the experiments, their parameters and tolerances");
+  list->add_option("--format", *list_format, "text (default) or json")->type_name("text|json");
+  list->callback([&action, list, list_format] {
+    refuse_empty_values(*list);
+    action = [list_format] { return list_command(*list_format); };
+  });
+  auto engines_format = std::make_shared<std::string>("text");
+  auto* eng =
+      app.add_subcommand("engines", "List the engine plugins found (and why any failed to load)");
+  eng->add_option("--format", *engines_format, "text (default) or json")->type_name("text|json");
+  eng->callback([&action, eng, engines_format] {
+    refuse_empty_values(*eng);
+    action = [engines_format] { return engines_command(*engines_format); };
+  });
 
   auto opts = std::make_shared<harness::RunOptions>();
   auto fail_on = std::make_shared<std::vector<std::string>>();
@@ -450,6 +526,15 @@ void register_harness_commands(CLI::App& app, Action& action) {
       ->expected(1)
       ->allow_extra_args(false)
       ->take_all();
+  run->add_option("-k", opts->name_patterns,
+                  "Only the cases whose name (EXPERIMENT ENGINE LABEL, as --list-cases prints) "
+                  "contains PATTERN (repeatable: every pattern)")
+      ->type_name("PATTERN")
+      ->expected(1)
+      ->allow_extra_args(false)
+      ->take_all();
+  run->add_flag("--quiet,-q", opts->quiet,
+                "No progress or summary on stderr (warnings and errors still)");
   run->add_option("--case-timeout", opts->case_timeout_s, "Seconds before a case is stopped")
       ->capture_default_str();
   run->add_flag("--no-report", *no_report, "Do not write report.html and summary.md");

@@ -149,9 +149,10 @@ std::string duration(double s) {
 
 class Progress {
  public:
-  explicit Progress(std::size_t total) : total_(total), tty_(::isatty(2) == 1) {}
+  Progress(std::size_t total, bool quiet) : total_(total), tty_(::isatty(2) == 1), quiet_(quiet) {}
   void done(const std::string& what, const std::string& status, double wall_s) {
     ++done_;
+    if (quiet_) return;
     if (tty_) {
       if (status == "unhealthy" || status == "failed") {
         std::fprintf(stderr, "\r\033[K  %s: %s\n", status.c_str(), what.c_str());
@@ -163,10 +164,10 @@ class Progress {
     }
   }
   void tick() {
-    if (tty_ && Clock::now() - last_draw_ > std::chrono::milliseconds(500)) draw(last_);
+    if (!quiet_ && tty_ && Clock::now() - last_draw_ > std::chrono::milliseconds(500)) draw(last_);
   }
   void finish() {
-    if (tty_ && total_ > 0) std::fprintf(stderr, "\n");
+    if (!quiet_ && tty_ && total_ > 0) std::fprintf(stderr, "\n");
   }
 
  private:
@@ -189,7 +190,7 @@ class Progress {
     std::fflush(stderr);
   }
   std::size_t total_, done_ = 0;
-  bool tty_;
+  bool tty_, quiet_;
   Clock::time_point start_ = Clock::now(), last_draw_{};
   std::string last_;
 };
@@ -411,6 +412,10 @@ void check_scene_settings(const json& sp) {
 
 }  // namespace
 
+std::string case_name(const Case& c) {
+  return c.experiment + " " + c.engine.label() + " " + c.label;
+}
+
 Plan make_plan(const engines::Registry& registry, const RunOptions& o) {
   Plan plan;
   plan.engines = resolve_engines(registry, o.engines);
@@ -484,8 +489,18 @@ Plan make_plan(const engines::Registry& registry, const RunOptions& o) {
 
   std::set<std::string> wanted(o.only_cases.begin(), o.only_cases.end());
   std::set<std::string> found;
+  for (const auto& k : o.name_patterns) {
+    if (k.empty()) throw InvalidParameter("-k", "''", "a non-empty part of a case name");
+  }
+  std::size_t name_matches = 0;
   for (std::size_t i = 0; i < all.size(); ++i) {
     const std::string id = all[i].id();
+    const std::string name = case_name(all[i]);
+    if (!std::all_of(o.name_patterns.begin(), o.name_patterns.end(),
+                     [&](const std::string& k) { return name.find(k) != std::string::npos; })) {
+      continue;
+    }
+    ++name_matches;
     if (!wanted.empty()) {
       if (!wanted.count(id)) continue;
       found.insert(id);
@@ -498,6 +513,14 @@ Plan make_plan(const engines::Registry& registry, const RunOptions& o) {
     }
     plan.cases.push_back(all[i]);
     plan.commands.push_back(commands[i]);
+  }
+  if (!o.name_patterns.empty() && name_matches == 0) {
+    std::string ks;
+    for (const auto& k : o.name_patterns) ks += (ks.empty() ? "'" : " and '") + k + "'";
+    throw InvalidParameter("-k", ks,
+                           "a part of some planned case's name (EXPERIMENT ENGINE LABEL, as "
+                           "--list-cases prints); none of the " +
+                               std::to_string(all.size()) + " cases matches");
   }
   for (const auto& w : wanted) {
     if (!found.count(w)) {
@@ -731,9 +754,11 @@ int run_command(const RunOptions& o) {
                   c.engine.label().c_str(), c.label.c_str());
       per[c.experiment + " " + c.engine.label()]++;
     }
-    for (const auto& [k, n] : per) std::fprintf(stderr, "%5d  %s\n", n, k.c_str());
-    std::fprintf(stderr, "%zu cases (of %zu in the full plan)\n", plan.cases.size(),
-                 plan.total_before_filter);
+    if (!o.quiet) {
+      for (const auto& [k, n] : per) std::fprintf(stderr, "%5d  %s\n", n, k.c_str());
+      std::fprintf(stderr, "%zu cases (of %zu in the full plan)\n", plan.cases.size(),
+                   plan.total_before_filter);
+    }
     return 0;
   }
   // Every input has been checked: what fails from here on (an unwritable or full output folder,
@@ -802,8 +827,10 @@ int execute_plan(const RunOptions& o, const engines::Registry& registry, const P
   int jobs =
       o.jobs > 0 ? o.jobs : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   jobs = static_cast<int>(std::min<std::size_t>(static_cast<std::size_t>(jobs), pending.size()));
-  std::fprintf(stderr, "whirlbench: %zu cases (%zu already done), %d worker process%s, out %s\n",
-               plan.cases.size(), resumed, jobs, jobs == 1 ? "" : "es", o.out.string().c_str());
+  if (!o.quiet) {
+    std::fprintf(stderr, "whirlbench: %zu cases (%zu already done), %d worker process%s, out %s\n",
+                 plan.cases.size(), resumed, jobs, jobs == 1 ? "" : "es", o.out.string().c_str());
+  }
 
   struct sigaction sa {};
   sa.sa_handler = on_interrupt;
@@ -816,7 +843,7 @@ int execute_plan(const RunOptions& o, const engines::Registry& registry, const P
   ign.sa_handler = SIG_IGN;
   sigaction(SIGPIPE, &ign, &old_pipe);
 
-  Progress progress(pending.size());
+  Progress progress(pending.size(), o.quiet);
   const std::string exe = jobs > 0 ? self_executable() : std::string();
   std::vector<Worker> workers;
   std::size_t next = 0, finished = 0;
@@ -1024,6 +1051,7 @@ int execute_plan(const RunOptions& o, const engines::Registry& registry, const P
     const auto s = r.at("status").get<std::string>();
     counts[s == "passed" ? 0 : s == "failed" ? 1 : s == "unhealthy" ? 2 : s == "error" ? 4 : 3]++;
   }
+  if (o.quiet) return status;
   std::fprintf(
       stderr,
       "whirlbench: %d passed, %d failed, %d unhealthy, %d skipped, %d error; results in %s "

@@ -30,8 +30,11 @@ struct RunOptions {
   std::string suite = "default";  // --suite: default, quick or extended (experiment.hpp Suite)
   bool resume = false;
   int shard_k = 1, shard_n = 1;
-  std::vector<std::string> only_cases;  // --case ID: run only these cases
-  double case_timeout_s = 900.0;        // a case running longer is killed and unhealthy
+  std::vector<std::string> only_cases;     // --case ID: run only these cases
+  std::vector<std::string> name_patterns;  // -k PATTERN: only cases whose name (EXPERIMENT
+                                           // ENGINE LABEL) contains every pattern
+  bool quiet = false;                      // --quiet: no progress or summary on stderr
+  double case_timeout_s = 900.0;           // a case running longer is killed and unhealthy
   bool report = true;
   bool list_cases = false;   // print the plan (one case per line) and stop
   cli::FailOn fail_on;       // which findings make the exit status non-zero
