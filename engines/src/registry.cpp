@@ -1,12 +1,21 @@
 #include "whirlbench/engines/registry.hpp"
 
 #include <dlfcn.h>
+#include <poll.h>
+#include <signal.h>
+#include <sys/stat.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
 #include <algorithm>
+#include <cerrno>
+#include <chrono>
 #include <cstdlib>
+#include <cstring>
 #include <exception>
 #include <filesystem>
 #include <map>
+#include <mutex>
 #include <system_error>
 
 #include "whirlbench/core/errors.hpp"
@@ -66,6 +75,107 @@ std::string directory_key(const std::string& dir) {
   return ec ? fs::path(dir).lexically_normal().string() : canonical.string();
 }
 
+// Seconds a plugin's probe may take (WHIRLBENCH_PLUGIN_TIMEOUT, default 10: loading the
+// largest engine here takes well under a second).
+double probe_timeout_s() {
+  const char* v = std::getenv("WHIRLBENCH_PLUGIN_TIMEOUT");
+  if (v != nullptr) {
+    char* end = nullptr;
+    const double t = std::strtod(v, &end);
+    if (end != v && t > 0.0 && t <= 3600.0) return t;
+  }
+  return 10.0;
+}
+
+// Loads `file` in a child process (dlopen, the entry point, the descriptor, create(), info(),
+// destroy()) and reports how the child ended: "" when it finished, else "crashed (signal N,
+// NAME)", "timed out after T s" or "exited with status N". A plugin that crashes or hangs while
+// loaded is thereby named, and never loaded into this process. Results are cached per process by
+// path, size and modification time (every Registry of a process probes a file once).
+std::string probe_in_child(const fs::path& file) {
+  struct stat st {};
+  const std::string key = file.string();
+  std::string stamp;
+  if (::stat(key.c_str(), &st) == 0) {
+    stamp = std::to_string(st.st_size) + ":" + std::to_string(st.st_mtim.tv_sec) + "." +
+            std::to_string(st.st_mtim.tv_nsec);
+  }
+  static std::mutex mutex;
+  static std::map<std::string, std::pair<std::string, std::string>> cache;
+  const std::lock_guard<std::mutex> lock(mutex);
+  const auto hit = cache.find(key);
+  if (hit != cache.end() && hit->second.first == stamp) return hit->second.second;
+
+  int fds[2];
+  if (::pipe(fds) != 0) return "";  // no probe possible: load in-process as before
+  const pid_t pid = ::fork();
+  if (pid < 0) {
+    ::close(fds[0]);
+    ::close(fds[1]);
+    return "";
+  }
+  if (pid == 0) {
+    ::close(fds[0]);
+    ::signal(SIGALRM, SIG_DFL);
+    void* handle = ::dlopen(key.c_str(), RTLD_NOW | RTLD_LOCAL);
+    if (handle != nullptr) {
+      void* symbol = ::dlsym(handle, kPluginEntryPoint);
+      if (symbol != nullptr) {
+        try {
+          const PluginDescriptor* d = reinterpret_cast<PluginEntryPoint>(symbol)();
+          if (d != nullptr && d->abi_version == kPluginAbiVersion && d->name != nullptr &&
+              d->name[0] != '\0' && d->create != nullptr && d->destroy != nullptr) {
+            Engine* e = d->create();
+            if (e != nullptr) {
+              (void)e->info();
+              d->destroy(e);
+            }
+          }
+        } catch (...) {
+          // Exceptions are reported by the in-process load, which catches them.
+        }
+      }
+    }
+    const char done = 'k';
+    (void)!::write(fds[1], &done, 1);
+    ::_exit(0);
+  }
+  ::close(fds[1]);
+  const double timeout = probe_timeout_s();
+  const auto start = std::chrono::steady_clock::now();
+  bool finished = false;
+  while (!finished) {
+    const double left =
+        timeout - std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    if (left <= 0.0) break;
+    pollfd p{fds[0], POLLIN, 0};
+    const int n = ::poll(&p, 1, static_cast<int>(left * 1000.0) + 1);
+    if (n < 0 && errno == EINTR) continue;
+    finished = n != 0;  // a byte, or the pipe closed by the child's death
+  }
+  ::close(fds[0]);
+  std::string result;
+  int status = 0;
+  if (!finished) {
+    ::kill(pid, SIGKILL);
+    ::waitpid(pid, &status, 0);
+    char buf[64];
+    std::snprintf(buf, sizeof buf, "timed out after %g s", timeout);
+    result = buf;
+  } else {
+    while (::waitpid(pid, &status, 0) < 0 && errno == EINTR) {
+    }
+    if (WIFSIGNALED(status)) {
+      result = "crashed (signal " + std::to_string(WTERMSIG(status)) + ", " +
+               ::strsignal(WTERMSIG(status)) + ")";
+    } else if (WIFEXITED(status) && WEXITSTATUS(status) != 0) {
+      result = "exited with status " + std::to_string(WEXITSTATUS(status));
+    }
+  }
+  cache[key] = {stamp, result};
+  return result;
+}
+
 }  // namespace
 
 struct Registry::Impl {
@@ -107,6 +217,13 @@ void Registry::Impl::scan(const std::vector<std::string>& dirs) {
 void Registry::Impl::load(const fs::path& file) {
   PluginRecord rec;
   rec.path = file.string();
+  // Probed in a child first: a plugin that crashes or hangs there is never loaded here.
+  const std::string probe = probe_in_child(file);
+  if (!probe.empty()) {
+    rec.error = "failed to load: " + probe;
+    records.push_back(std::move(rec));
+    return;
+  }
   // Handles are never closed: engines created from a plugin may outlive any Registry, and the
   // modules hold code that a live engine's vtable points into.
   void* handle = ::dlopen(rec.path.c_str(), RTLD_NOW | RTLD_LOCAL);

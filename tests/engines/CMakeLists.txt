@@ -16,6 +16,7 @@ whirlbench_add_gtest(engines_test_registry SOURCES test_registry.cpp LIBS whirlb
                      LABELS engines TIMEOUT 30)
 target_compile_definitions(engines_test_registry PRIVATE
   WHIRLBENCH_FAKE_PLUGIN_DIR="${FAKE_PLUGIN_DIR}"
+  WHIRLBENCH_FAKE_BAD_PLUGIN_DIR="${FAKE_BAD_PLUGIN_DIR}"
   WHIRLBENCH_TEST_PLUGIN_DIR="${WHIRLBENCH_PLUGIN_BUILD_DIR}")
 add_dependencies(engines_test_registry whirlbench_fake_plugins whirlbench_engine_plugins)
 

@@ -217,3 +217,35 @@ TEST(Registry, PluginsExportOnlyTheEntryPoint) {
 }
 
 }  // namespace
+
+// Plugins that crash while loaded (a static constructor, the entry point), return a descriptor
+// whose name points into unmapped memory, or hang in the entry point are each named with how
+// their probe ended, and the good plugin beside them still loads.
+TEST(Registry, BadPluginsAreProbedInAChildAndNamed) {
+  ::setenv("WHIRLBENCH_PLUGIN_TIMEOUT", "1", 1);
+  const auto t0 = std::chrono::steady_clock::now();
+  const Registry r = Registry::discover({WHIRLBENCH_FAKE_BAD_PLUGIN_DIR});
+  const double took =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  ::unsetenv("WHIRLBENCH_PLUGIN_TIMEOUT");
+  const std::string crashed = "failed to load: crashed (signal 11, Segmentation fault)";
+  for (const char* name : {"fake_crash_entry", "fake_crash_load", "fake_malformed"}) {
+    const PluginRecord* rec = find_record(r, std::string("whirlbench_engine_") + name + ".so");
+    ASSERT_NE(rec, nullptr) << name;
+    EXPECT_FALSE(rec->loaded) << name;
+    EXPECT_EQ(rec->error, crashed) << name;
+  }
+  const PluginRecord* hang = find_record(r, "whirlbench_engine_fake_hang.so");
+  ASSERT_NE(hang, nullptr);
+  EXPECT_EQ(hang->error, "failed to load: timed out after 1 s");
+  EXPECT_TRUE(r.has("fake_good"));
+  EXPECT_EQ(r.engine_names(), std::vector<std::string>{"fake_good"});
+  // One time limit for the hanging plugin, the others well under it (measured: 1.0 s in all).
+  EXPECT_LT(took, 3.0);
+  // A second scan in this process reuses the probes (no second second of waiting).
+  const auto t1 = std::chrono::steady_clock::now();
+  const Registry again = Registry::discover({WHIRLBENCH_FAKE_BAD_PLUGIN_DIR});
+  EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - t1).count(), 0.5);
+  EXPECT_EQ(find_record(again, "whirlbench_engine_fake_hang.so")->error,
+            "failed to load: timed out after 1 s");
+}

@@ -1,7 +1,11 @@
 // A fake engine for the plugin-loading tests: the disk in free flight (the exact closed form of the
 // bending oscillator, no wall), built as a plugin outside engines/. Its reset() throws
 // whirlbench's own exception types so the tests can check that they cross the module boundary.
+#include <unistd.h>
+
 #include <cmath>
+#include <csignal>
+#include <cstdint>
 #include <map>
 #include <string>
 
@@ -79,8 +83,30 @@ const PluginDescriptor kDescriptor{kPluginAbiVersion + FAKE_ABI_OFFSET, FAKE_ENG
 
 }  // namespace
 
+#if defined(FAKE_CRASH_IN_CONSTRUCTOR)
+// A static constructor that crashes while the module is loaded (dlopen).
+__attribute__((constructor)) static void fake_crash_on_load() {
+  std::raise(SIGSEGV);
+}
+#endif
+
+#if defined(FAKE_MALFORMED_DESCRIPTOR)
+// The right ABI version, then a name pointer into unmapped memory: reading it faults.
+const PluginDescriptor kMalformed{
+    kPluginAbiVersion, reinterpret_cast<const char*>(std::uintptr_t{8}), nullptr, nullptr};
+#endif
+
 #ifndef FAKE_NO_ENTRY_POINT
 WHIRLBENCH_PLUGIN_EXPORT const PluginDescriptor* whirlbench_engine_plugin() {
+#if defined(FAKE_CRASH_IN_ENTRY)
+  std::raise(SIGSEGV);
+#endif
+#if defined(FAKE_HANG_IN_ENTRY)
+  for (;;) ::pause();
+#endif
+#if defined(FAKE_MALFORMED_DESCRIPTOR)
+  return &kMalformed;
+#endif
   return &kDescriptor;
 }
 #else

@@ -5,6 +5,11 @@
 // twice is scanned once. In each directory, files named *whirlbench_engine_*.so are tried in name
 // order. The first plugin of a given name wins; later ones with the same name are reported as
 // shadowed. Modules are never unloaded (an engine may outlive every Registry).
+// Each file is first probed in a child process (loaded, its descriptor read, an engine created
+// and asked for its info), with a time limit of WHIRLBENCH_PLUGIN_TIMEOUT seconds (default 10): a
+// plugin that crashes there is recorded as "failed to load: crashed (signal 11, Segmentation
+// fault)", one that hangs as "failed to load: timed out after 10 s", and the others still load.
+// Probe results are cached per process (path, size, modification time).
 #pragma once
 
 #include <memory>
