@@ -91,3 +91,22 @@ TEST(Messages, SubnormalMuExplainsTheMissingLimit) {
             "1.8e308): eq 20's limit is beyond any finite spin, as for mu = 0");
   EXPECT_FALSE(j.contains("alpha"));
 }
+
+TEST(Messages, SceneFileGivenToConfigSaysWhatToWrite) {
+  const auto d = fresh_dir("msg_config_scene");
+  const auto scene = d / "my-scene.toml";
+  std::ofstream(scene) << "mass = 1.0\ndisk_radius = 0.5\nbore_radius = 0.6\n"
+                          "contact_stiffness = 1e6\ncontact_damping = 0.1\nfriction = 0.2\n"
+                          "spin = -4.0\nbending_frequency = 10.0\nbending_damping = 0.1\n";
+  expect_refused(
+      run_wb("run --config " + quote(scene) + " --out " + quote(d / "o"), d),
+      "parameter '--config' = " + scene.string() +
+          " is invalid: valid range a run configuration: tables [scene] and [EXPERIMENT] "
+          "(`whirlbench run --help`), not a scene file; for this scene write [scene] mass = 1, "
+          "gap = 0.1, bending_frequency = 10, radius_ratio = 5, kappa = 10000 (friction, damping "
+          "and spin are each experiment's parameters: --set restitution.eta=..., see `whirlbench "
+          "list`), or give the file to `whirlbench reference ... --scene`");
+  EXPECT_FALSE(fs::exists(d / "o"));
+  expect_refused(run_wb("run --config /dev/zero", d),
+                 "--config file '/dev/zero' is a character device, not a regular file");
+}
