@@ -23,6 +23,8 @@
 #include <thread>
 
 #include "common/bad_input.hpp"
+#include "common/scene_io.hpp"
+#include "harness/limits.hpp"
 #include "harness/report.hpp"
 #include "whirlbench/core/errors.hpp"
 
@@ -147,9 +149,10 @@ std::string duration(double s) {
 
 class Progress {
  public:
-  explicit Progress(std::size_t total) : total_(total), tty_(::isatty(2) == 1) {}
+  Progress(std::size_t total, bool quiet) : total_(total), tty_(::isatty(2) == 1), quiet_(quiet) {}
   void done(const std::string& what, const std::string& status, double wall_s) {
     ++done_;
+    if (quiet_) return;
     if (tty_) {
       if (status == "unhealthy" || status == "failed") {
         std::fprintf(stderr, "\r\033[K  %s: %s\n", status.c_str(), what.c_str());
@@ -161,10 +164,10 @@ class Progress {
     }
   }
   void tick() {
-    if (tty_ && Clock::now() - last_draw_ > std::chrono::milliseconds(500)) draw(last_);
+    if (!quiet_ && tty_ && Clock::now() - last_draw_ > std::chrono::milliseconds(500)) draw(last_);
   }
   void finish() {
-    if (tty_ && total_ > 0) std::fprintf(stderr, "\n");
+    if (!quiet_ && tty_ && total_ > 0) std::fprintf(stderr, "\n");
   }
 
  private:
@@ -187,7 +190,7 @@ class Progress {
     std::fflush(stderr);
   }
   std::size_t total_, done_ = 0;
-  bool tty_;
+  bool tty_, quiet_;
   Clock::time_point start_ = Clock::now(), last_draw_{};
   std::string last_;
 };
@@ -261,16 +264,54 @@ void parse_shard(const std::string& text, int& k, int& n) {
   if (n < 1 || k < 1 || k > n) throw InvalidParameter("--shard", text, "K/N with 1 <= K <= N");
 }
 
+json parse_config_toml(const std::string& text, const std::string& file) {
+  toml::table table;
+  try {
+    table = toml::parse(text, file);
+  } catch (const toml::parse_error& e) {
+    throw InvalidParameter("--config", file,
+                           std::string("valid TOML (line ") +
+                               std::to_string(e.source().begin.line) + ": " +
+                               std::string(e.description()) + ")");
+  }
+  // A scene file (core/scene.hpp's SI fields at the top level) where a run configuration is
+  // meant: say exactly what to write instead.
+  if (table.contains("mass") || table.contains("disk_radius") || table.contains("bore_radius")) {
+    std::string hint;
+    try {
+      const Scene s = cli::parse_scene_toml(text, file);
+      hint = "; for this scene write [scene] mass = " + fmt_g(s.mass, 12) +
+             ", gap = " + fmt_g(s.gap(), 12) +
+             ", bending_frequency = " + fmt_g(s.bending_frequency, 12) +
+             ", radius_ratio = " + fmt_g(s.radius_ratio(), 12) +
+             ", kappa = " + fmt_g(s.kappa(), 12) +
+             " (friction, damping and spin are each experiment's parameters: --set "
+             "restitution.eta=..., see `whirlbench list`), or give the file to `whirlbench "
+             "reference ... --scene`";
+    } catch (const std::exception& e) {
+      hint = " (and as a scene file: " + cli::one_line(e.what()) + ")";
+    }
+    throw InvalidParameter("--config", file,
+                           "a run configuration: tables [scene] and [EXPERIMENT] (`whirlbench run "
+                           "--help`), not a scene file" +
+                               hint);
+  }
+  for (const auto& [k, v] : table) {
+    if (!v.is_table()) {
+      throw InvalidParameter("--config", file + ": top-level key '" + std::string(k.str()) + "'",
+                             "tables only: [scene] and one per experiment (`whirlbench run "
+                             "--help`)");
+    }
+  }
+  return toml_to_json(table);
+}
+
 json load_config(const std::string& file, const std::vector<std::string>& sets) {
   json cfg = json::object();
   if (!file.empty()) {
     if (!fs::exists(file)) throw InvalidParameter("--config", file, "an existing TOML file");
-    try {
-      cfg = toml_to_json(toml::parse_file(file));
-    } catch (const toml::parse_error& e) {
-      throw InvalidParameter("--config", file,
-                             std::string("valid TOML (") + std::string(e.description()) + ")");
-    }
+    cfg = parse_config_toml(cli::read_input_file(file, "--config file", cli::kMaxSceneFileBytes),
+                            file);
   }
   for (const auto& s : sets) {
     const auto eq = s.find('=');
@@ -363,36 +404,18 @@ Suite run_suite(const RunOptions& o) {
 namespace {
 
 // Engine settings of the [scene] table, checked before any case runs (an engine would otherwise
-// fail, or run for days, case after case). Bounds: at least one solver iteration, at most 1e5
-// (work); a faceted bore of 16 to 65536 facets (16 facets already put the polygon's radial error
-// R (1 - cos(pi/n)) = 11.5 mm at 11.5 % of the documented 0.1 m gap; 65536 bounds the mesh);
-// kappa in [1, 1e8] (at 1e8 a contact lasts T = 31 us, so a step of T/50 costs about 1.6e6 steps
-// per simulated second).
+// fail, or run for days, case after case): harness/limits.hpp.
 void check_scene_settings(const json& sp) {
-  auto integer_in = [&](const char* key, double lo, double hi, const std::string& why) {
-    if (!sp.contains(key)) return;
-    const json& v = sp.at(key);
-    const double x = v.is_number() ? v.get<double>() : kNaN;
-    if (!(x >= lo && x <= hi) || std::floor(x) != x) {
-      throw InvalidParameter(
-          std::string("scene.") + key, v.dump(),
-          "an integer in [" + fmt_g(lo, 8) + ", " + fmt_g(hi, 8) + "] (" + why + ")");
-    }
-  };
-  integer_in("solver_iterations", 1, 1.0e5, "constraint-solver iterations");
-  integer_in("facets", 16, 65536,
-             "a faceted bore: 16 facets give 11.5 % of the gap as radial error");
-  if (sp.contains("kappa")) {
-    const json& v = sp.at("kappa");
-    const double k = v.is_number() ? v.get<double>() : kNaN;
-    if (!(k >= 1.0 && k <= 1.0e8)) {
-      throw InvalidParameter("scene.kappa", v.dump(),
-                             "[1, 1e8] (K / (M omegaB^2); at 1e8 a contact lasts 31 us)");
-    }
+  for (const char* key : {"solver_iterations", "facets", "kappa"}) {
+    if (sp.contains(key)) check_scene_setting(key, sp.at(key), std::string("scene.") + key);
   }
 }
 
 }  // namespace
+
+std::string case_name(const Case& c) {
+  return c.experiment + " " + c.engine.label() + " " + c.label;
+}
 
 Plan make_plan(const engines::Registry& registry, const RunOptions& o) {
   Plan plan;
@@ -430,7 +453,21 @@ Plan make_plan(const engines::Registry& registry, const RunOptions& o) {
     ExperimentPlan ep{
         e, resolve_parameters(e->name(), e->parameters(), cfg.value(e->name(), json()), suite),
         scene_params};
-    auto cs = e->cases(ep.params, scene_params, plan.engines);
+    check_parameter_limits(e->name(), ep.params);
+    std::vector<Case> cs;
+    if (case_count_bound(ep.params, plan.engines.size()) <= double(kMaxPlannedCases)) {
+      cs = e->cases(ep.params, scene_params, plan.engines);
+    } else {
+      // Possibly too large to hold: planned within a bounded address space.
+      try {
+        with_planning_memory_limit([&] { cs = e->cases(ep.params, scene_params, plan.engines); });
+      } catch (const std::bad_alloc&) {
+        throw InvalidParameter("plan", "more cases of " + e->name() + " than 1 GB holds",
+                               "at most " + std::to_string(kMaxPlannedCases) +
+                                   " cases (fewer experiments, engines or grid values)");
+      }
+    }
+    check_case_count(all.size() + cs.size());
     int order = 0;
     for (auto& c : cs) {
       validate(c.scene);
@@ -453,8 +490,18 @@ Plan make_plan(const engines::Registry& registry, const RunOptions& o) {
 
   std::set<std::string> wanted(o.only_cases.begin(), o.only_cases.end());
   std::set<std::string> found;
+  for (const auto& k : o.name_patterns) {
+    if (k.empty()) throw InvalidParameter("-k", "''", "a non-empty part of a case name");
+  }
+  std::size_t name_matches = 0;
   for (std::size_t i = 0; i < all.size(); ++i) {
     const std::string id = all[i].id();
+    const std::string name = case_name(all[i]);
+    if (!std::all_of(o.name_patterns.begin(), o.name_patterns.end(),
+                     [&](const std::string& k) { return name.find(k) != std::string::npos; })) {
+      continue;
+    }
+    ++name_matches;
     if (!wanted.empty()) {
       if (!wanted.count(id)) continue;
       found.insert(id);
@@ -467,6 +514,14 @@ Plan make_plan(const engines::Registry& registry, const RunOptions& o) {
     }
     plan.cases.push_back(all[i]);
     plan.commands.push_back(commands[i]);
+  }
+  if (!o.name_patterns.empty() && name_matches == 0) {
+    std::string ks;
+    for (const auto& k : o.name_patterns) ks += (ks.empty() ? "'" : " and '") + k + "'";
+    throw InvalidParameter("-k", ks,
+                           "a part of some planned case's name (EXPERIMENT ENGINE LABEL, as "
+                           "--list-cases prints); none of the " +
+                               std::to_string(all.size()) + " cases matches");
   }
   for (const auto& w : wanted) {
     if (!found.count(w)) {
@@ -700,9 +755,11 @@ int run_command(const RunOptions& o) {
                   c.engine.label().c_str(), c.label.c_str());
       per[c.experiment + " " + c.engine.label()]++;
     }
-    for (const auto& [k, n] : per) std::fprintf(stderr, "%5d  %s\n", n, k.c_str());
-    std::fprintf(stderr, "%zu cases (of %zu in the full plan)\n", plan.cases.size(),
-                 plan.total_before_filter);
+    if (!o.quiet) {
+      for (const auto& [k, n] : per) std::fprintf(stderr, "%5d  %s\n", n, k.c_str());
+      std::fprintf(stderr, "%zu cases (of %zu in the full plan)\n", plan.cases.size(),
+                   plan.total_before_filter);
+    }
     return 0;
   }
   // Every input has been checked: what fails from here on (an unwritable or full output folder,
@@ -771,8 +828,10 @@ int execute_plan(const RunOptions& o, const engines::Registry& registry, const P
   int jobs =
       o.jobs > 0 ? o.jobs : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   jobs = static_cast<int>(std::min<std::size_t>(static_cast<std::size_t>(jobs), pending.size()));
-  std::fprintf(stderr, "whirlbench: %zu cases (%zu already done), %d worker process%s, out %s\n",
-               plan.cases.size(), resumed, jobs, jobs == 1 ? "" : "es", o.out.string().c_str());
+  if (!o.quiet) {
+    std::fprintf(stderr, "whirlbench: %zu cases (%zu already done), %d worker process%s, out %s\n",
+                 plan.cases.size(), resumed, jobs, jobs == 1 ? "" : "es", o.out.string().c_str());
+  }
 
   struct sigaction sa {};
   sa.sa_handler = on_interrupt;
@@ -785,7 +844,7 @@ int execute_plan(const RunOptions& o, const engines::Registry& registry, const P
   ign.sa_handler = SIG_IGN;
   sigaction(SIGPIPE, &ign, &old_pipe);
 
-  Progress progress(pending.size());
+  Progress progress(pending.size(), o.quiet);
   const std::string exe = jobs > 0 ? self_executable() : std::string();
   std::vector<Worker> workers;
   std::size_t next = 0, finished = 0;
@@ -993,6 +1052,7 @@ int execute_plan(const RunOptions& o, const engines::Registry& registry, const P
     const auto s = r.at("status").get<std::string>();
     counts[s == "passed" ? 0 : s == "failed" ? 1 : s == "unhealthy" ? 2 : s == "error" ? 4 : 3]++;
   }
+  if (o.quiet) return status;
   std::fprintf(
       stderr,
       "whirlbench: %d passed, %d failed, %d unhealthy, %d skipped, %d error; results in %s "

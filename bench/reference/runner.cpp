@@ -26,25 +26,22 @@ bool Range::contains(double x) const {
 }
 
 std::string Range::text() const {
-  auto bound = [](double b, bool low) {
-    if (b <= -1.0e308) return std::string("-inf");
-    if (b >= 1.0e308) return std::string("inf");
-    (void)low;
+  auto bound = [](double b) {
+    if (std::isinf(b)) return std::string(b > 0 ? "inf" : "-inf");
     return fmt::format("{}", b);
   };
-  const bool open_lo = lo <= -1.0e308, open_hi = hi >= 1.0e308;
-  return std::string(lo_closed && !open_lo ? "[" : "(") + bound(lo, true) + ", " +
-         bound(hi, false) + (hi_closed && !open_hi ? "]" : ")") + ", finite";
+  return std::string(lo_closed && !std::isinf(lo) ? "[" : "(") + bound(lo) + ", " + bound(hi) +
+         (hi_closed && !std::isinf(hi) ? "]" : ")") + ", finite";
 }
 
 Range any_finite() {
   return Range{};
 }
 Range at_least(double lo) {
-  return Range{lo, 1.0e308, true, false};
+  return Range{lo, std::numeric_limits<double>::infinity(), true, false};
 }
 Range above(double lo) {
-  return Range{lo, 1.0e308, false, false};
+  return Range{lo, std::numeric_limits<double>::infinity(), false, false};
 }
 Range unit_interval_open() {
   return Range{0.0, 1.0, true, false};
@@ -98,7 +95,10 @@ Param text_option(std::string option, std::string help, std::vector<std::string>
 }
 
 Param mu_param() {
-  Param p = real_option("mu", "Coulomb friction coefficient mu (eqs 4-5)", at_least(0.0));
+  // At most 100: a Coulomb coefficient (steel on rock is below 1); beyond, mu times a contact
+  // force overflows long before it means anything.
+  Param p = real_option("mu", "Coulomb friction coefficient mu (eqs 4-5), at most 100",
+                        Range{0.0, 100.0, true, true});
   p.from_scene = [](const Scene& s) { return s.friction; };
   p.scene_field = "friction";
   return p;
@@ -116,14 +116,20 @@ Param xi_param() {
   return p;
 }
 Param omega_bar_param() {
+  // At most 1e4: the paper's spins are 1 to 10; beyond, the speeds (omega_bar squared) overflow
+  // the integrator's error control.
   Param p =
-      real_option("omega-bar", "scaled spin omega_bar = r |omega| / ((R - r) omegaB)", above(0.0));
+      real_option("omega-bar", "scaled spin omega_bar = r |omega| / ((R - r) omegaB), at most 1e4",
+                  Range{0.0, 1.0e4, false, true});
   p.from_scene = [](const Scene& s) { return s.omega_bar(); };
   p.scene_field = "disk_radius |spin| / ((bore_radius - disk_radius) bending_frequency)";
   return p;
 }
 Param kappa_param() {
-  Param p = real_option("kappa", "scaled contact stiffness kappa = K / (M omegaB^2)", above(0.0));
+  // At most 1e12: a contact a million times stiffer than the bending mode (the bench's [scene]
+  // allows 1e8).
+  Param p = real_option("kappa", "scaled contact stiffness kappa = K / (M omegaB^2), at most 1e12",
+                        Range{0.0, 1.0e12, false, true});
   p.from_scene = [](const Scene& s) { return s.kappa(); };
   p.scene_field = "contact_stiffness / (mass bending_frequency^2)";
   return p;
@@ -420,9 +426,9 @@ std::vector<GridAxis> parse_grid(const CommandState& state) {
       const double lo = number(body.substr(0, colon), "LO");
       const double hi = number(body.substr(colon + 1, colon2 - colon - 1), "HI");
       const double n = number(body.substr(colon2 + 1), "N");
-      if (!(n >= 1.0) || std::floor(n) != n || n > 1.0e7) {
+      if (!(n >= 1.0) || std::floor(n) != n || n > 1.0e6) {
         throw BadInput("--grid '" + spec + "': N = " + body.substr(colon2 + 1) +
-                       " must be an integer in [1, 1e7]");
+                       " must be an integer in [1, 1e6]");
       }
       const auto count = static_cast<long long>(n);
       for (long long i = 0; i < count; ++i) {
@@ -448,12 +454,37 @@ std::vector<GridAxis> parse_grid(const CommandState& state) {
   }
   double total = 1.0;
   for (const auto& a : axes) total *= static_cast<double>(a.values.size());
-  if (total > 1.0e7) {
-    throw BadInput(
-        fmt::format("--grid: {} points is more than the limit of 1e7; split the grid", total));
+  if (total > static_cast<double>(state.spec.max_points)) {
+    throw InvalidParameter(
+        "--grid", fmt::format("{:g} points", total),
+        fmt::format("at most {:g} points for reference {} (output under about "
+                    "1 GB); split the grid",
+                    static_cast<double>(state.spec.max_points), state.spec.name));
   }
   return axes;
 }
+
+// The summed work of the batch forms' points (CommandSpec::work), refused beyond work_limit.
+class WorkBudget {
+ public:
+  explicit WorkBudget(const CommandSpec& spec) : spec_(spec) {}
+  void add(const Point& point) {
+    if (!spec_.work) return;
+    total_ += spec_.work(point);
+  }
+  void check(const char* form) const {
+    if (spec_.work && total_ > spec_.work_limit) {
+      throw InvalidParameter(std::string(form) + ": " + spec_.work_name,
+                             fmt::format("{:g}", total_),
+                             fmt::format("at most {:g} (about an hour of work); split the {}",
+                                         spec_.work_limit, form + 2));
+    }
+  }
+
+ private:
+  const CommandSpec& spec_;
+  double total_ = 0.0;
+};
 
 int run_grid(const CommandState& state) {
   for (std::size_t i = 0; i < state.spec.params.size(); ++i) {
@@ -482,8 +513,10 @@ int run_grid(const CommandState& state) {
     }
   };
   // Pass 1: every point's parameters are checked before anything is printed.
+  WorkBudget budget(state.spec);
   for_each_point(
-      [&](long long, const Json& overrides) { (void)resolver.resolve(overrides, "grid"); });
+      [&](long long, const Json& overrides) { budget.add(resolver.resolve(overrides, "grid")); });
+  budget.check("--grid");
   // Pass 2: compute and print.
   long long failures = 0;
   std::string first_failure;
@@ -513,6 +546,44 @@ int run_grid(const CommandState& state) {
   return kExitOk;
 }
 
+}  // namespace
+
+std::vector<std::string> read_batch_input(std::istream& in, long long max_lines) {
+  std::string all;
+  char buf[65536];
+  while (in) {
+    in.read(buf, sizeof buf);
+    const auto got = static_cast<std::size_t>(in.gcount());
+    if (all.size() + got > kMaxBatchInputBytes) {
+      throw InvalidParameter("--batch input", "more than 64 MiB",
+                             "at most 64 MiB (67108864 bytes) on stdin; split the batch");
+    }
+    all.append(buf, got);
+  }
+  std::vector<std::string> lines;
+  std::size_t start = 0;
+  while (start < all.size()) {
+    auto nl = all.find('\n', start);
+    if (nl == std::string::npos) nl = all.size();
+    if (nl - start > kMaxBatchLineBytes) {
+      throw InvalidParameter(fmt::format("--batch line {}", lines.size() + 1),
+                             fmt::format("{} bytes", nl - start),
+                             "at most 65536 bytes a line (an object of option values)");
+    }
+    if (static_cast<long long>(lines.size()) >= max_lines) {
+      throw InvalidParameter("--batch input", fmt::format("more than {} lines", max_lines),
+                             fmt::format("at most {} lines (output under about 1 GB); split the "
+                                         "batch",
+                                         max_lines));
+    }
+    lines.push_back(all.substr(start, nl - start));
+    start = nl + 1;
+  }
+  return lines;
+}
+
+namespace {
+
 int run_batch(const CommandState& state) {
   for (std::size_t i = 0; i < state.spec.params.size(); ++i) {
     if (state.spec.params[i].output_file && state.given(i)) {
@@ -521,19 +592,27 @@ int run_batch(const CommandState& state) {
                      "\": \"FILE\")");
     }
   }
+  // The whole input is read (bounded) and every line resolved before the first is computed:
+  // a bound beyond its limit refuses the batch with nothing on stdout.
+  const std::vector<std::string> input_lines = read_batch_input(std::cin, state.spec.max_points);
   PointResolver resolver(state);
-  long long line_number = 0, lines = 0, failures = 0;
+  struct Line {
+    long long number = 0;
+    std::optional<Point> point;
+    std::optional<Json> error;
+  };
+  std::vector<Line> parsed;
+  long long lines = 0, failures = 0;
   std::string first_failure;
-  std::vector<Json> rows;
-  std::string line;
-  while (std::getline(std::cin, line)) {
-    ++line_number;
+  WorkBudget budget(state.spec);
+  for (std::size_t k = 0; k < input_lines.size(); ++k) {
+    const std::string& line = input_lines[k];
     if (line.find_first_not_of(" \t\r") == std::string::npos) continue;
     ++lines;
-    Json row = Json::object();
-    row["line"] = line_number;
-    Json input;
+    Line entry;
+    entry.number = static_cast<long long>(k) + 1;
     try {
+      Json input;
       try {
         input = Json::parse(line);
       } catch (const Json::parse_error& e) {
@@ -550,18 +629,36 @@ int run_batch(const CommandState& state) {
         }
         overrides[key] = parse_json_value(*p, *it);
       }
-      const Point point = resolver.resolve(overrides, "batch");
-      Json result = state.spec.compute(point);
-      result.erase("units");  // stated once in the single form's output, not on every line
-      for (auto it = result.begin(); it != result.end(); ++it) row[it.key()] = *it;
-      row["input"] = point.values();
+      entry.point = resolver.resolve(overrides, "batch");
+      budget.add(*entry.point);
     } catch (const std::exception& e) {
-      // Whatever goes wrong with one line (a number JSON cannot hold, a computation the library
-      // refuses, a math domain error) is that line's error record; the batch goes on.
-      Json err = error_object(e);
-      for (auto it = err.begin(); it != err.end(); ++it) row[it.key()] = *it;
+      entry.error = error_object(e);
       if (failures++ == 0)
-        first_failure = fmt::format("line {}: {}", line_number, one_line(e.what()));
+        first_failure = fmt::format("line {}: {}", entry.number, one_line(e.what()));
+    }
+    parsed.push_back(std::move(entry));
+  }
+  budget.check("--batch");
+  std::vector<Json> rows;
+  for (const Line& entry : parsed) {
+    Json row = Json::object();
+    row["line"] = entry.number;
+    if (entry.point) {
+      try {
+        Json result = state.spec.compute(*entry.point);
+        result.erase("units");  // stated once in the single form's output, not on every line
+        for (auto it = result.begin(); it != result.end(); ++it) row[it.key()] = *it;
+        row["input"] = entry.point->values();
+      } catch (const std::exception& e) {
+        // Whatever goes wrong with one line (a number JSON cannot hold, a computation the
+        // library refuses, a math domain error) is that line's error record; the batch goes on.
+        Json err = error_object(e);
+        for (auto it = err.begin(); it != err.end(); ++it) row[it.key()] = *it;
+        if (failures++ == 0)
+          first_failure = fmt::format("line {}: {}", entry.number, one_line(e.what()));
+      }
+    } else {
+      for (auto it = entry.error->begin(); it != entry.error->end(); ++it) row[it.key()] = *it;
     }
     emit(state, row, rows);
   }

@@ -17,6 +17,16 @@ namespace {
 
 constexpr const char* kTrajectoryColumns = "tau,x,y,vx,vy,phase,normal_force,friction_force";
 
+// Sizes the user controls, bounded so that one command's output stays under about 1 GB and its
+// work under about an hour. Measured with `reference simulate --mu 0 --eta 0 --xi 0 --omega-bar 2
+// --kappa 1e4 --Omega0 1.5 --tau-max 2000 --trajectory t.csv --trajectory-interval 0.01`: 2000
+// units of scaled time in 0.4 s without a trajectory (1e7 units: about 35 min), 200,001 rows of
+// 122 bytes (24 MB) and about 200 bytes of memory per sample (2e6 samples: 244 MB of CSV,
+// about 400 MB of memory).
+constexpr double kMaxTauMax = 1.0e7;
+constexpr double kMaxTrajectorySamples = 2.0e6;
+constexpr double kMaxContacts = 1.0e6;  // a contact event is about 100 bytes in memory
+
 Json state_json(const ModelState& s) {
   const double rho = std::hypot(s.x, s.y);
   Json j = Json::object();
@@ -61,9 +71,13 @@ CommandSpec simulate_command() {
   CommandSpec c;
   c.name = "simulate";
   c.summary = "the exact integrator of the full model (eqs 1-5) at finite stiffness, to an outcome";
+  // Speeds in units of r |omega| (rolling is v = 1): at most 1e3 in size, beyond which the
+  // contact forces (speed squared times kappa) leave the range of a double.
   Param u0 = optional_real_option(
-      "u0", "start at the wall moving outward with this normal speed, / (r |omega|)", above(0.0));
-  Param v0 = optional_real_option("v0", "with --u0: the tangential velocity, / (r |omega|)");
+      "u0", "start at the wall moving outward with this normal speed, / (r |omega|)",
+      Range{0.0, 1.0e3, false, true});
+  Param v0 = optional_real_option("v0", "with --u0: the tangential velocity, / (r |omega|)",
+                                  Range{-1.0e3, 1.0e3, true, true});
   Param Omega0 = optional_real_option(
       "Omega0", "start in sliding contact at the static penetration, orbital rate Omega_bar_0");
   c.params = {
@@ -76,25 +90,31 @@ CommandSpec simulate_command() {
       v0,
       Omega0,
       flag_option("rolling", "start rolling: sliding contact with Omega0 = omega_bar"),
-      real_option("rtol", "relative tolerance of the contact phases", Range{0.0, 1.0, false, false},
-                  defaults.rtol),
+      real_option("rtol", "relative tolerance of the contact phases",
+                  Range{1.0e-14, 1.0, true, false}, defaults.rtol),
       real_option("atol", "absolute tolerance (scaled units)", above(0.0), defaults.atol),
-      real_option("tau-max", "time limit (reaching it: outcome undecided)", above(0.0),
-                  defaults.tau_max),
+      real_option("tau-max",
+                  "time limit (reaching it: outcome undecided); at most 1e7 (about 35 min of work)",
+                  Range{0.0, kMaxTauMax, false, true}, defaults.tau_max),
       integer_option("max-contacts", "contact limit (reaching it: outcome undecided)",
-                     at_least(1.0), defaults.max_contacts),
+                     Range{1.0, kMaxContacts, true, true}, defaults.max_contacts),
       real_option("rolling-hold", "sticking this long with a friction margin: rolling precession",
                   above(0.0), defaults.rolling_hold),
       text_option("trajectory",
                   "write the trajectory to this CSV file (" + std::string(kTrajectoryColumns) + ")",
                   {}, ""),
-      real_option("trajectory-interval", "scaled time between trajectory samples", above(0.0),
-                  0.01),
+      real_option("trajectory-interval",
+                  "scaled time between trajectory samples; at least tau-max / 2e6 (at most 2e6 "
+                  "samples: 244 MB of CSV)",
+                  above(0.0), 0.01),
       integer_option("events", "how many contact events to list (the count is always given)",
-                     at_least(0.0), 1000),
+                     Range{0.0, kMaxContacts, true, true}, 1000),
   };
   c.params[14].required = false;
   c.params[14].output_file = true;
+  c.work = [](const Point& p) { return p.real("tau_max"); };
+  c.work_limit = kMaxTauMax;
+  c.work_name = "--tau-max summed over the points (scaled time simulated)";
   c.check = [](Point& p) {
     const bool before_impact = p.has("u0") || p.has("v0");
     const int starts = int(before_impact) + int(p.has("Omega0")) + int(p.flag("rolling"));
@@ -113,9 +133,28 @@ CommandSpec simulate_command() {
     }
     // Continuous contact needs the centrifugal force to beat the bending spring: |Omega| > 1
     // (eq 16; core/precession.hpp static_contact_radius).
-    if (p.has("Omega0") && !(std::abs(p.real("Omega0")) > 1.0)) {
-      throw InvalidParameter("--Omega0", p.real("Omega0"),
-                             "|Omega0| > 1 (contact needs Omega_bar^2 > 1, eq 16), finite");
+    // The static penetration delta solves (1 + kappa) delta^2 + (2 + kappa) delta = Omega0^2 - 1
+    // (core's state_in_contact); at most the gap R - r (delta <= 1): Omega0^2 <= 4 + 2 kappa.
+    if (p.has("Omega0")) {
+      const double W = std::abs(p.real("Omega0"));
+      const double hi = std::sqrt(4.0 + 2.0 * p.real("kappa"));
+      if (!(W > 1.0 && W <= hi)) {
+        throw InvalidParameter(
+            "--Omega0", fmt::format("{}", p.real("Omega0")),
+            fmt::format("1 < |Omega0| <= sqrt(4 + 2 kappa) = {:.6g} (contact needs Omega_bar^2 > "
+                        "1, eq 16; the static penetration at most the gap R - r), finite",
+                        hi));
+      }
+    }
+    // At most kMaxTrajectorySamples samples (checked before the run, like every bound).
+    if (p.has("trajectory")) {
+      const double lo = p.real("tau_max") / kMaxTrajectorySamples;
+      if (!(p.real("trajectory_interval") >= lo)) {
+        throw InvalidParameter(
+            "--trajectory-interval", fmt::format("{}", p.real("trajectory_interval")),
+            fmt::format("[{:g}, inf) with --tau-max {:g} (at most 2e6 samples, 244 MB of CSV)", lo,
+                        p.real("tau_max")));
+      }
     }
     if (p.flag("rolling") && !(p.real("omega_bar") > 1.0)) {
       throw InvalidParameter("--omega-bar", p.real("omega_bar"),
