@@ -11,6 +11,7 @@ add_library(whirlbench_engines STATIC
   ${CMAKE_CURRENT_LIST_DIR}/src/run.cpp
   ${CMAKE_CURRENT_LIST_DIR}/src/scenarios.cpp
   ${CMAKE_CURRENT_LIST_DIR}/src/bore_polygon.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/src/recipe.cpp
 )
 add_library(whirlbench::engines ALIAS whirlbench_engines)
 target_include_directories(whirlbench_engines PUBLIC
@@ -72,4 +73,28 @@ function(whirlbench_add_engine_plugin name)
   endif()
   add_dependencies(whirlbench_engine_plugins ${target})
   set_property(GLOBAL APPEND PROPERTY WHIRLBENCH_ENGINE_PLUGIN_TARGETS ${target})
+endfunction()
+
+# whirlbench_add_recipe_test(<engine> SOURCES ... [LIBS ...])
+# The engine's native recipe test (engines/<name>/recipe_test.cpp: a flat-wall scene of its own,
+# the engine's recipe applied, measured with whirlbench/engines/recipe_check.hpp), built as the
+# GoogleTest suite engines_test_recipe_<engine> (labels engines, recipe) when tests are on and
+# GoogleTest is found. SOURCES: the test and the adapter sources it needs (native types stay in
+# the engine's folder); LIBS: the engine's own libraries.
+function(whirlbench_add_recipe_test engine)
+  cmake_parse_arguments(ARG "" "" "SOURCES;LIBS" ${ARGN})
+  if(NOT WHIRLBENCH_BUILD_TESTS)
+    return()
+  endif()
+  find_package(GTest QUIET)
+  if(NOT GTest_FOUND)
+    message(STATUS "whirlbench: GoogleTest not found, ${engine} recipe test off")
+    return()
+  endif()
+  include(GoogleTest)
+  enable_testing()
+  # 60 s: the suite measured at about 1-3 s in Release on the busy 2-core machine, with room.
+  whirlbench_add_gtest(engines_test_recipe_${engine} SOURCES ${ARG_SOURCES}
+                       LIBS whirlbench::engines whirlbench::core ${ARG_LIBS}
+                       LABELS "engines;recipe" TIMEOUT 60)
 endfunction()

@@ -17,7 +17,7 @@ if(NOT WHIRLBENCH_BULLET64_CFLAGS_OTHER MATCHES "BT_USE_DOUBLE_PRECISION")
 endif()
 message(STATUS "whirlbench: Bullet ${WHIRLBENCH_BULLET64_VERSION} (float64), bullet plugin on")
 
-set(WHIRLBENCH_BULLET_SOURCES plugin.cpp engine_impl.cpp bore.cpp)
+set(WHIRLBENCH_BULLET_SOURCES plugin.cpp engine_impl.cpp recipe.cpp bore.cpp)
 
 whirlbench_add_engine_plugin(bullet
   SOURCES ${WHIRLBENCH_BULLET_SOURCES}
@@ -37,7 +37,7 @@ endif()
 if(WHIRLBENCH_BUILD_BENCH)
   find_package(benchmark QUIET)
   if(benchmark_FOUND)
-    add_executable(whirlbench_benchmark_bullet benchmark.cpp engine_impl.cpp bore.cpp)
+    add_executable(whirlbench_benchmark_bullet benchmark.cpp engine_impl.cpp recipe.cpp bore.cpp)
     target_link_libraries(whirlbench_benchmark_bullet PRIVATE whirlbench::engines whirlbench::core
                                                               PkgConfig::WHIRLBENCH_BULLET64
                                                               benchmark::benchmark)
@@ -46,3 +46,7 @@ if(WHIRLBENCH_BUILD_BENCH)
     message(STATUS "whirlbench: Google Benchmark not found, Bullet benchmark off")
   endif()
 endif()
+
+# The native recipe test: Bullet's recipe applied in a flat-wall scene of its own.
+whirlbench_add_recipe_test(bullet SOURCES recipe_test.cpp engine_impl.cpp recipe.cpp bore.cpp
+                           LIBS PkgConfig::WHIRLBENCH_BULLET64)

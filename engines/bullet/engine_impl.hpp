@@ -112,6 +112,8 @@ class BulletEngine final : public Engine {
   void step() override;
   Sample observe() const override;
   std::map<std::string, std::string> settings_used() const override;
+  // The native contact parameters for a Kelvin-Voigt wall (recipe.cpp).
+  Recipe recipe(const RecipeRequest& request) const override;
 
   // Native access for this folder's benchmark and trial programs (never leaves engines/bullet/).
   NativeScene& native() { return *native_; }

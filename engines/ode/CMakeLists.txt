@@ -30,7 +30,7 @@ endif()
 message(STATUS "whirlbench: ODE ${ODE_VERSION} (double precision), ode plugin on")
 
 whirlbench_add_engine_plugin(ode
-  SOURCES plugin.cpp engine_impl.cpp bore.cpp
+  SOURCES plugin.cpp engine_impl.cpp recipe.cpp bore.cpp
   LIBS PkgConfig::ODE)
 target_compile_definitions(whirlbench_engine_ode PRIVATE WHIRLBENCH_ODE_VERSION="${ODE_VERSION}")
 # The plugin hands ODE pointers into itself that outlive any one engine (the exact bore's geom
@@ -41,7 +41,7 @@ target_link_options(whirlbench_engine_ode PRIVATE "LINKER:-z,nodelete")
 if(WHIRLBENCH_BUILD_BENCH)
   find_package(benchmark QUIET)
   if(benchmark_FOUND)
-    add_executable(whirlbench_benchmark_ode benchmark.cpp engine_impl.cpp bore.cpp)
+    add_executable(whirlbench_benchmark_ode benchmark.cpp engine_impl.cpp recipe.cpp bore.cpp)
     target_link_libraries(whirlbench_benchmark_ode PRIVATE whirlbench::engines whirlbench::core
                                                            PkgConfig::ODE benchmark::benchmark)
     target_compile_definitions(whirlbench_benchmark_ode PRIVATE
@@ -50,4 +50,12 @@ if(WHIRLBENCH_BUILD_BENCH)
   else()
     message(STATUS "whirlbench: Google Benchmark not found, ODE benchmark off")
   endif()
+endif()
+
+# The native recipe test: ODE's recipe applied in a flat-wall scene of its own.
+whirlbench_add_recipe_test(ode SOURCES recipe_test.cpp engine_impl.cpp recipe.cpp bore.cpp
+                           LIBS PkgConfig::ODE)
+if(TARGET engines_test_recipe_ode)
+  target_compile_definitions(engines_test_recipe_ode PRIVATE
+                             WHIRLBENCH_ODE_VERSION="${ODE_VERSION}")
 endif()

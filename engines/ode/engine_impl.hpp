@@ -89,6 +89,8 @@ class OdeEngine final : public Engine {
   void step() override;
   Sample observe() const override { return sample_; }
   std::map<std::string, std::string> settings_used() const override;
+  // The native contact parameters for a Kelvin-Voigt wall (recipe.cpp).
+  Recipe recipe(const RecipeRequest& request) const override;
 
  private:
   void destroy_world();

@@ -34,6 +34,8 @@ class ReferenceEngine final : public Engine {
   void step() override;
   Sample observe() const override;
   std::map<std::string, std::string> settings_used() const override;
+  // The native contact parameters for a Kelvin-Voigt wall (recipe.cpp).
+  Recipe recipe(const RecipeRequest& request) const override;
 
  private:
   void require_reset() const;

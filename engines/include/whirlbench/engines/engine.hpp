@@ -142,12 +142,45 @@ struct RecipeParameter {
   std::string where;  // where it goes in the engine's own API (field, function, XML attribute)
 };
 
+// What the bench measured for a recipe (engines/recipe.hpp, measure_recipe): the engine run
+// through this interface on the bench's own impact scenarios at the request's K, eta, M_eff and h.
+// NaN where not measured.
+struct RecipeMeasurement {
+  bool measured = false;
+  std::string scene;                   // which scene and impacts the numbers come from, in words
+  double restitution = 0.0;            // the engine's u+/u-, mean over onset phases (-)
+  double restitution_reference = 0.0;  // the exact integrator's for the same scene (-)
+  double restitution_error = 0.0;      // restitution / restitution_reference - 1 (-)
+  double contact_steps = 0.0;          // the engine's contact duration in steps of h, mean (-)
+  // Friction (only when the request's mu > 0): an oblique impact whose exact answer sticks.
+  bool sticking_measured = false;
+  bool sticking_survives = false;  // the engine's v+ is within the sticking band of rolling
+  double v_plus = 0.0;             // the engine's tangential velocity after impact / (r|omega|)
+  double v_plus_reference = 0.0;   // the exact integrator's (1 when it sticks)
+  double sticking_band = 0.0;      // |v+ - 1| below this counts as sticking (-)
+  // The largest step of the bench's step grid (h/T) up to which the restitution error stays
+  // within usable_error (measured; 0 when none does; NaN when not searched).
+  double largest_usable_step = 0.0;  // s
+  double usable_error = 0.0;         // the error level of that search (-)
+};
+
 struct Recipe {
   std::string engine;
   std::string variant;
   ContactMapping mapping = ContactMapping::matched;
   std::vector<RecipeParameter> parameters;
   std::vector<std::string> notes;  // what else to set or disable, in words
+  // Added for `whirlbench recipe` (engines/recipe.hpp fills them from the request):
+  ContactLaw contact_law = ContactLaw::compliant;
+  bool mapping_applies = true;  // false: the engine ignores the mapping (rigid, exact, shipped)
+  double stiffness_effective = 0.0;  // K' (N/m) the engine is handed (K for textbook)
+  double damping_effective = 0.0;    // c' (N s/m) likewise; may be negative for matched
+  double restitution_target = 0.0;   // X(eta), eq 7 corrected: what the contact should give (-)
+  double restitution_classic = 0.0;  // exp(-pi eta / sqrt(1 - eta^2)), release at zero depth (-)
+  double contact_duration = 0.0;     // Kelvin-Voigt contact duration, eq 25 corrected (s)
+  double contact_steps = 0.0;        // contact_duration / h (-)
+  double largest_step = 0.0;         // s: the largest h for which this mapping exists (inf: none)
+  RecipeMeasurement measured;        // filled by measure_recipe, not by the engine
 };
 
 class Engine {

@@ -17,7 +17,8 @@ namespace whirlbench::engines {
 
 // Bump whenever Engine, EngineSettings, Sample, EngineInfo or Scene change layout.
 // 6: capabilities per variant (VariantInfo), ContactLaw, Engine::recipe.
-inline constexpr int kPluginAbiVersion = 6;
+// 7: Recipe gained its derived quantities and RecipeMeasurement (`whirlbench recipe`).
+inline constexpr int kPluginAbiVersion = 7;
 
 struct PluginDescriptor {
   int abi_version;

@@ -1,0 +1,99 @@
+// Bullet's contact recipe (`whirlbench recipe --engine bullet`): the numbers engine_impl.cpp hands
+// Bullet for the scene's wall, for any body pair of effective mass M_eff. Variant
+// "sequential_impulse": the contact-mapping's (K', c') through setContactStiffnessAndDamping, or
+// the same wall as per-contact ERP/CFM; variant "shipped": Bullet's rigid defaults, handed only
+// the restitution X(eta) and the friction.
+#include "whirlbench/engines/recipe.hpp"
+
+#include <cmath>
+#include <string>
+
+#include "engine_impl.hpp"
+#include "whirlbench/core/errors.hpp"
+#include "whirlbench/engines/contact_mapping.hpp"
+
+namespace whirlbench::engines::bullet {
+
+Recipe BulletEngine::recipe(const RecipeRequest& request) const {
+  Recipe r = begin_recipe(info(), request);
+  const double mu = request.friction;
+  if (r.variant == kShippedVariant) {
+    // Bullet's defaults: no contact spring, the solver's ERP2 and global CFM, split impulse and
+    // speculative contacts on. Only restitution and friction carry the wall.
+    r.parameters = {
+        {"restitution", r.restitution_target, "-",
+         "btCollisionObject::setRestitution on one body, 1 on the other (combined by product)"},
+        {"friction", mu, "-",
+         "btCollisionObject::setFriction on one body, 1 on the other (combined by product)"},
+    };
+    r.notes.push_back(
+        "variant shipped: Bullet as its users get it, a rigid contact (no stiffness or damping "
+        "set; btContactSolverInfo m_erp2, m_globalCfm, split impulse and speculative contacts at "
+        "Bullet's defaults). K and h do not enter: the contact lasts one step whatever K is");
+    for (const std::string& note : rigid_restitution_notes(request.damping_ratio)) {
+      r.notes.push_back(note);
+    }
+    r.notes.push_back(
+        "Bullet's threshold is btContactSolverInfo::m_restitutionVelocityThreshold (m/s)");
+    return r;
+  }
+  SpringDamper sd;
+  ErpCfm ec;
+  sd = effective_spring_damper(request.mapping, request.stiffness, request.damping_ratio,
+                               request.effective_mass, request.time_step);
+  try {
+    ec = erp_cfm(sd, request.time_step);
+  } catch (const InvalidParameter& e) {
+    throw InvalidParameter("damping_ratio", request.damping_ratio,
+                           "(0, 1) for the matched mapping on Bullet (" + e.valid_range() + ")");
+  }
+  require_resolvable_step(r, request,
+                          "the largest h is the contact duration (eq 25 corrected): a longer step "
+                          "begins and ends the contact inside one step");
+  r.stiffness_effective = sd.stiffness;
+  r.damping_effective = sd.damping;
+  r.parameters = {
+      {"contact_stiffness", sd.stiffness, "N/m",
+       "btCollisionObject::setContactStiffnessAndDamping(stiffness, damping) on one body (form "
+       "A); the other body setContactStiffnessAndDamping(BT_LARGE_FLOAT, 0)"},
+      {"contact_damping", sd.damping, "N s/m",
+       "the damping argument of setContactStiffnessAndDamping (form A)"},
+      {"contact_erp", ec.erp, "-",
+       "btManifoldPoint::m_contactERP with m_contactPointFlags |= BT_CONTACT_FLAG_HAS_CONTACT_ERP, "
+       "set in a contact callback (form B, instead of form A)"},
+      {"contact_cfm", ec.cfm, "m/(N s)",
+       "btManifoldPoint::m_contactCFM with BT_CONTACT_FLAG_HAS_CONTACT_CFM (form B; Bullet "
+       "multiplies it by 1/h itself)"},
+      {"friction", mu, "-",
+       "btCollisionObject::setFriction on one body, 1 on the other (combined by product)"},
+      {"restitution", 0.0, "-",
+       "btCollisionObject::setRestitution on both bodies: the damping gives the bounce"},
+      {"contact_processing_threshold", 0.0, "m",
+       "btCollisionObject::setContactProcessingThreshold on both bodies: no speculative rows"},
+  };
+  r.notes.push_back(
+      "form A and form B are the same wall: Bullet turns (K, c) into ERP = hK/(hK + c), CFM = "
+      "1/(hK + c) per point (btSequentialImpulseConstraintSolver::setupContactConstraint); "
+      "stiffness combines in series and damping adds over the two bodies, and a body that never "
+      "called setContactStiffnessAndDamping adds c = 0.1 N s/m, hence (BT_LARGE_FLOAT, 0) on the "
+      "other body");
+  r.notes.push_back(
+      "set btContactSolverInfo::m_splitImpulse = false (world->getSolverInfo()): with split "
+      "impulse the penetration error of shallow contacts goes to a separate position solve and "
+      "the spring term is lost");
+  r.notes.push_back(
+      "step with stepSimulation(h, 0, h) (exactly one internal step of h): the recipe is for h; "
+      "Bullet's default fixed substep 1/60 s would use another h");
+  r.notes.push_back(
+      "when n points of one manifold share the contact, give each K'/n and c'/n (form B: ERP "
+      "unchanged, CFM times n) for the wall of one (K', c'); the bench's faceted-bore trials did "
+      "better without the share (engines info)");
+  if (request.mapping == ContactMapping::matched) {
+    r.notes.push_back(
+        "matched: K', c' make Bullet's backward-Euler step reproduce the exact damped "
+        "oscillation over each step (c' < 0 is expected at small eta; ERP > 1 likewise)");
+  }
+  return r;
+}
+
+}  // namespace whirlbench::engines::bullet

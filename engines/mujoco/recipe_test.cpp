@@ -1,0 +1,155 @@
+// Purpose: MuJoCo's contact recipe works outside the disk-in-bore scene. A sphere (slide joints
+// only: no rotation) meets a plane in a MuJoCo model of its own, written here as a MuJoCo user
+// would write it with the solref / solimp the recipe of MujocoEngine returns (MuJoCo's own step,
+// its own diagApprox: nothing edited), and the restitution is measured (recipe_check.hpp) against
+// the flat wall's exact answer X(eta) (eq 7 corrected). MuJoCo 2.2's friction is not Coulomb's
+// (Capabilities::coulomb_friction false): its tangential result is skipped, loudly.
+#include "whirlbench/engines/recipe.hpp"
+
+#include <gtest/gtest.h>
+#include <mujoco/mujoco.h>
+
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <memory>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+
+#include "engine_impl.hpp"
+#include "whirlbench/engines/recipe_check.hpp"
+
+namespace whirlbench::engines::mujoco {
+namespace {
+
+double parameter(const Recipe& r, const std::string& name) {
+  for (const auto& p : r.parameters) {
+    if (p.name == name) return p.value;
+  }
+  throw std::runtime_error("the recipe has no parameter " + name);
+}
+
+std::string text(double x) {
+  char buffer[40];
+  std::snprintf(buffer, sizeof buffer, "%.17g", x);
+  return buffer;
+}
+
+// A sphere of radius 0.1 m and the request's mass above the plane z = 0, sliding along x, z.
+class WallScene {
+ public:
+  WallScene(const Recipe& r, const RecipeRequest& q) : q_(q) {
+    std::ostringstream attrs;
+    attrs << " solref=\"" << text(parameter(r, "solref[0]")) << " "
+          << text(parameter(r, "solref[1]")) << "\" solimp=\"" << text(parameter(r, "solimp[0]"))
+          << " " << text(parameter(r, "solimp[1]")) << " 0.001 0.5 2\" friction=\""
+          << text(parameter(r, "friction")) << " 0 0\" condim=\"1\" margin=\"0\" gap=\"0\"";
+    std::ostringstream xml;
+    xml << "<mujoco><option timestep=\"" << text(q.time_step)
+        << "\" gravity=\"0 0 0\" integrator=\"Euler\" cone=\"elliptic\"/>"
+        << "<worldbody><geom type=\"plane\" size=\"10 10 0.1\"" << attrs.str() << "/>"
+        << "<body pos=\"0 0 0\"><inertial pos=\"0 0 0\" mass=\"" << text(q.effective_mass)
+        << "\" diaginertia=\"1 1 1\"/>"
+        << "<joint name=\"x\" type=\"slide\" axis=\"1 0 0\"/>"
+        << "<joint name=\"z\" type=\"slide\" axis=\"0 0 1\"/>"
+        << "<geom type=\"sphere\" size=\"0.1\"" << attrs.str() << "/></body></worldbody></mujoco>";
+    const std::string s = xml.str();
+    mjVFS* vfs = new mjVFS;
+    mj_defaultVFS(vfs);
+    mj_makeEmptyFileVFS(vfs, "wall.xml", static_cast<int>(s.size()));
+    std::memcpy(vfs->filedata[mj_findFileVFS(vfs, "wall.xml")], s.data(), s.size());
+    char error[1000] = "";
+    model_ = mj_loadXML("wall.xml", vfs, error, sizeof error);
+    mj_deleteVFS(vfs);
+    delete vfs;
+    if (model_ == nullptr) throw std::runtime_error(std::string("mj_loadXML: ") + error);
+    data_ = mj_makeData(model_);
+  }
+  ~WallScene() {
+    mj_deleteData(data_);
+    mj_deleteModel(model_);
+  }
+  WallScene(const WallScene&) = delete;
+  WallScene& operator=(const WallScene&) = delete;
+
+  void reset(double gap0, double vn, double vt) {
+    mj_resetData(model_, data_);
+    data_->qpos[1] = kRadius + gap0;
+    data_->qvel[0] = vt;
+    data_->qvel[1] = -vn;
+  }
+
+  WallState step() {
+    mj_step(model_, data_);
+    WallState s;
+    s.normal_velocity = data_->qvel[1];
+    s.tangential_velocity = data_->qvel[0];
+    s.in_contact = data_->ncon > 0 && data_->efc_force[data_->contact[0].efc_address] > 0;
+    return s;
+  }
+
+ private:
+  static constexpr double kRadius = 0.1;  // m
+  RecipeRequest q_;
+  mjModel* model_ = nullptr;
+  mjData* data_ = nullptr;
+};
+
+RecipeRequest request(double steps_per_T, ContactMapping mapping) {
+  RecipeRequest q;
+  q.stiffness = 1.0e6;  // N/m
+  q.damping_ratio = 0.1;
+  q.effective_mass = 1.0;  // kg
+  q.time_step = contact_time_scale(q) / steps_per_T;
+  q.mapping = mapping;
+  return q;
+}
+
+WallDropResult drop(const RecipeRequest& q) {
+  MujocoEngine engine;
+  WallScene scene(engine.recipe(q), q);
+  return measure_wall_drop(
+      q, 0.5, 0.0, [&](double g, double n, double t) { scene.reset(g, n, t); },
+      [&] { return scene.step(); });
+}
+
+class MujocoRecipe : public ::testing::TestWithParam<double> {};
+
+// The matched recipe's flat-wall restitution error is within the error the bench reports for
+// MuJoCo at that h (measure_recipe, the bore scenario) plus 0.3 % (the spread between the two
+// scenes: the bore's curved wall and bending load, which MuJoCo's native variant weights by
+// 1 - d, against the flat wall's none; measured below).
+TEST_P(MujocoRecipe, MatchedRestitutionWithinTheBenchError) {
+  const double n = GetParam();
+  const RecipeRequest q = request(n, ContactMapping::matched);
+  const WallDropResult wall = drop(q);
+  MujocoEngine engine;
+  const RecipeMeasurement bench = measure_recipe(engine, q, false);
+  ASSERT_TRUE(bench.measured);
+  const WallDropResult textbook = drop(request(n, ContactMapping::textbook));
+  std::printf(
+      "mujoco flat wall, eta 0.1, h = T/%g: matched error %+.4f %% (bench %+.4f %%), "
+      "textbook %+.4f %%, contact %.1f steps\n",
+      n, 100.0 * wall.restitution_error, 100.0 * bench.restitution_error,
+      100.0 * textbook.restitution_error, wall.contact_steps);
+  EXPECT_LE(std::abs(wall.restitution_error), std::abs(bench.restitution_error) + 0.003)
+      << "flat wall " << wall.restitution << " against X(eta) "
+      << restitution_coefficient(q.damping_ratio);
+  EXPECT_LT(std::abs(wall.restitution_error), std::abs(textbook.restitution_error));
+}
+
+TEST_P(MujocoRecipe, Friction) {
+  MujocoEngine engine;
+  if (!engine.info().capabilities().coulomb_friction) {
+    GTEST_SKIP() << "MuJoCo 2.2's friction is not Coulomb's (gradual sticking): no exact "
+                    "tangential answer to compare the recipe with";
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Steps, MujocoRecipe, ::testing::Values(20.0, 50.0), [](const auto& info) {
+  return "h_T_over_" + std::to_string(static_cast<int>(info.param));
+});
+
+}  // namespace
+}  // namespace whirlbench::engines::mujoco
