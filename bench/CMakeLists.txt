@@ -10,9 +10,11 @@ file(GLOB WHIRLBENCH_COMMON_SOURCES CONFIGURE_DEPENDS common/*.cpp)
 file(GLOB WHIRLBENCH_REFERENCE_SOURCES CONFIGURE_DEPENDS reference/*.cpp)
 # `whirlbench run|list|report|merge|compare|engines`: experiments, runner, results, report.
 file(GLOB WHIRLBENCH_HARNESS_SOURCES CONFIGURE_DEPENDS harness/*.cpp harness/experiments/*.cpp)
+# `whirlbench recipe`: an engine's native contact parameters for a Kelvin-Voigt wall.
+file(GLOB WHIRLBENCH_RECIPE_SOURCES CONFIGURE_DEPENDS recipe/*.cpp)
 
 add_library(whirlbench_cli STATIC ${WHIRLBENCH_COMMON_SOURCES} ${WHIRLBENCH_REFERENCE_SOURCES}
-                                  ${WHIRLBENCH_HARNESS_SOURCES})
+                                  ${WHIRLBENCH_HARNESS_SOURCES} ${WHIRLBENCH_RECIPE_SOURCES})
 target_include_directories(whirlbench_cli PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}")
 target_link_libraries(whirlbench_cli PUBLIC whirlbench::core whirlbench_version_header CLI11::CLI11
                                             nlohmann_json::nlohmann_json fmt::fmt PkgConfig::TOMLPP)

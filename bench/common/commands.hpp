@@ -50,5 +50,8 @@ void register_reference_commands(CLI::App& app, Action& action);
 // `whirlbench list|run|report|merge|compare|engines` (bench/harness/). Defined as a weak no-op
 // until the harness exists.
 void register_harness_commands(CLI::App& app, Action& action);
+// `whirlbench recipe` (bench/recipe/): an engine's native contact parameters for a Kelvin-Voigt
+// wall.
+void register_recipe_commands(CLI::App& app, Action& action);
 
 }  // namespace whirlbench::cli

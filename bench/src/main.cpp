@@ -19,6 +19,7 @@ int main(int argc, char** argv) {
   Action action;
   register_reference_commands(app, action);
   register_harness_commands(app, action);
+  register_recipe_commands(app, action);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
