@@ -109,7 +109,7 @@ RecipeRequest request(double steps_per_T, ContactMapping mapping, double mu) {
   RecipeRequest q;
   q.stiffness = 1.0e6;  // N/m
   q.damping_ratio = 0.1;
-  q.effective_mass = 1.0;  // kg
+  q.effective_mass = 2.0;  // kg (not 1, so that a recipe that drops M_eff fails)
   q.time_step = contact_time_scale(q) / steps_per_T;
   q.mapping = mapping;
   q.friction = mu;
@@ -127,8 +127,12 @@ WallDropResult drop(const RecipeRequest& q, double vn, double vt) {
 class BulletRecipe : public ::testing::TestWithParam<double> {};
 
 // The matched recipe's flat-wall restitution error is within the error the bench reports for
-// Bullet at that h (measure_recipe, the bore scenario) plus 0.3 % (the spread between the two
-// scenes: the bore's curved wall and bending load against the flat wall's none; measured below).
+// Bullet at that h (measure_recipe, the bore scenario) plus kSceneSpread.
+// kSceneSpread = 5e-4: about 15 times the flat wall's own error, which onset phases and release on
+// the step grid leave (measured with this suite at eta 0.1, M_eff 1 kg: |error| 3.3e-5 at T/20 and
+// 9e-6 at T/50 for Bullet and ODE, 2.8e-5 and 4e-6 for MuJoCo), so that a recipe off by a tenth of
+// a percent in K' or c' fails where the bench's own error is small.
+constexpr double kSceneSpread = 5.0e-4;
 TEST_P(BulletRecipe, MatchedRestitutionWithinTheBenchError) {
   const double n = GetParam();
   const RecipeRequest q = request(n, ContactMapping::matched, 0.0);
@@ -142,7 +146,7 @@ TEST_P(BulletRecipe, MatchedRestitutionWithinTheBenchError) {
       "textbook %+.4f %%, contact %.1f steps\n",
       n, 100.0 * wall.restitution_error, 100.0 * bench.restitution_error,
       100.0 * textbook.restitution_error, wall.contact_steps);
-  EXPECT_LE(std::abs(wall.restitution_error), std::abs(bench.restitution_error) + 0.003)
+  EXPECT_LE(std::abs(wall.restitution_error), std::abs(bench.restitution_error) + kSceneSpread)
       << "flat wall " << wall.restitution << " against X(eta) "
       << restitution_coefficient(q.damping_ratio);
   // The textbook recipe loses energy in Bullet's backward-Euler step: the matched one must beat it.
@@ -160,8 +164,8 @@ TEST_P(BulletRecipe, FrictionIsCoulombs) {
   EXPECT_NEAR(sticking.tangential_after, 0.0, 1e-9) << "sticking did not survive";
 }
 
-INSTANTIATE_TEST_SUITE_P(Steps, BulletRecipe, ::testing::Values(20.0, 50.0), [](const auto& info) {
-  return "h_T_over_" + std::to_string(static_cast<int>(info.param));
+INSTANTIATE_TEST_SUITE_P(Steps, BulletRecipe, ::testing::Values(20.0, 50.0), [](const auto& tp) {
+  return "h_T_over_" + std::to_string(static_cast<int>(tp.param));
 });
 
 }  // namespace

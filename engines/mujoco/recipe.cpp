@@ -68,11 +68,11 @@ Recipe MujocoEngine::recipe(const RecipeRequest& request) const {
       "effective mass behind it is MuJoCo's diagApprox (body_invweight0): when it differs from "
       "the row's true 1/M_eff, the weight d moves by (1 - d) diagApprox/A, below 1e-4 times "
       "their ratio");
-  r.notes.push_back(
-      "integrator=\"Euler\" at timestep=\"" + g(request.time_step) +
-      "\": the matched k', b' are for MuJoCo's symplectic Euler step (implicit or RK4 step "
-      "otherwise); cone=\"elliptic\"; this is not the ODE/Bullet matched pair (their step is "
-      "backward Euler, MuJoCo's explicit)");
+  r.notes.push_back("integrator=\"Euler\" at timestep=\"" + g(request.time_step) +
+                    "\": the matched k', b' are for MuJoCo's symplectic Euler step, not "
+                    "for its implicit or RK4 integrators; cone=\"elliptic\"; this is not the "
+                    "ODE/Bullet matched pair (their step is "
+                    "backward Euler, MuJoCo's explicit)");
   r.notes.push_back(
       "friction is not Coulomb's in MuJoCo 2.2: the friction rows take the normal row's b as "
       "their velocity reference, so sticking is gradual (slip decays as exp(-b t))");

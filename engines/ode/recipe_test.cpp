@@ -116,7 +116,7 @@ RecipeRequest request(double steps_per_T, ContactMapping mapping, double mu,
   RecipeRequest q;
   q.stiffness = 1.0e6;  // N/m
   q.damping_ratio = 0.1;
-  q.effective_mass = 1.0;  // kg
+  q.effective_mass = 2.0;  // kg (not 1, so that a recipe that drops M_eff fails)
   q.time_step = contact_time_scale(q) / steps_per_T;
   q.mapping = mapping;
   q.friction = mu;
@@ -140,8 +140,12 @@ struct Case {
 class OdeRecipe : public ::testing::TestWithParam<Case> {};
 
 // The matched recipe's flat-wall restitution error is within the error the bench reports for ODE
-// at that h (measure_recipe, the bore scenario) plus 0.3 % (the spread between the two scenes:
-// the bore's curved wall and bending load against the flat wall's none; measured below).
+// at that h (measure_recipe, the bore scenario) plus kSceneSpread.
+// kSceneSpread = 5e-4: about 15 times the flat wall's own error, which onset phases and release on
+// the step grid leave (measured with this suite at eta 0.1, M_eff 1 kg: |error| 3.3e-5 at T/20 and
+// 9e-6 at T/50 for Bullet and ODE, 2.8e-5 and 4e-6 for MuJoCo), so that a recipe off by a tenth of
+// a percent in K' or c' fails where the bench's own error is small.
+constexpr double kSceneSpread = 5.0e-4;
 TEST_P(OdeRecipe, MatchedRestitutionWithinTheBenchError) {
   const Case c = GetParam();
   const RecipeRequest q = request(c.steps_per_T, ContactMapping::matched, 0.0, c.variant);
@@ -156,7 +160,7 @@ TEST_P(OdeRecipe, MatchedRestitutionWithinTheBenchError) {
       "textbook %+.4f %%, contact %.1f steps\n",
       c.variant.c_str(), c.steps_per_T, 100.0 * wall.restitution_error,
       100.0 * bench.restitution_error, 100.0 * textbook.restitution_error, wall.contact_steps);
-  EXPECT_LE(std::abs(wall.restitution_error), std::abs(bench.restitution_error) + 0.003)
+  EXPECT_LE(std::abs(wall.restitution_error), std::abs(bench.restitution_error) + kSceneSpread)
       << "flat wall " << wall.restitution << " against X(eta) "
       << restitution_coefficient(q.damping_ratio);
   EXPECT_LT(std::abs(wall.restitution_error), std::abs(textbook.restitution_error));
@@ -178,9 +182,9 @@ TEST_P(OdeRecipe, FrictionIsCoulombs) {
 INSTANTIATE_TEST_SUITE_P(Steps, OdeRecipe,
                          ::testing::Values(Case{20.0, "step"}, Case{50.0, "step"},
                                            Case{20.0, "quickstep"}, Case{50.0, "quickstep"}),
-                         [](const auto& info) {
-                           return info.param.variant + "_h_T_over_" +
-                                  std::to_string(static_cast<int>(info.param.steps_per_T));
+                         [](const auto& tp) {
+                           return tp.param.variant + "_h_T_over_" +
+                                  std::to_string(static_cast<int>(tp.param.steps_per_T));
                          });
 
 }  // namespace

@@ -9,6 +9,8 @@ endif()
 # results 2 s, reference_cli 1.2 s, reference_common 0.3 s.
 set(bench_timeout_test_report 200)
 set(bench_timeout_test_harness 100)
+# recipe: the docs table (about 1.2 s for every engine on the idle machine) with room.
+set(bench_timeout_test_recipe 60)
 file(GLOB bench_tests CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp")
 foreach(src ${bench_tests})
   get_filename_component(name ${src} NAME_WE)
