@@ -21,6 +21,7 @@ int main(int argc, char** argv) {
   Action action;
   register_reference_commands(app, action);
   register_harness_commands(app, action);
+  register_recipe_commands(app, action);
   // An unknown command word ("reference bogus") is named, with the valid ones (CLI11 would say
   // only that a subcommand is required).
   {

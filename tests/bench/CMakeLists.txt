@@ -19,6 +19,8 @@ set(bench_timeout_test_limits 40)
 # readme_examples: three quick reference runs and about twenty commands, 6 s on an idle machine
 # (the extended suite's plan alone 1.5 s).
 set(bench_timeout_test_readme_examples 60)
+# recipe: the docs table (about 1.2 s for every engine on the idle machine) with room.
+set(bench_timeout_test_recipe 60)
 file(GLOB bench_tests CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp")
 foreach(src ${bench_tests})
   get_filename_component(name ${src} NAME_WE)
