@@ -125,8 +125,9 @@ json engines_json(const engines::Registry& reg) {
     } else {
       j["version"] = p.info.version;
       j["precision"] = p.info.precision;
-      j["variants"] = p.info.variants;
+      j["variants"] = harness::variants_json(p.info);
       j["thread_safe"] = p.info.thread_safe;
+      if (!p.info.suite_exclusion.empty()) j["suite_exclusion"] = p.info.suite_exclusion;
       j["limitations"] = p.info.limitations;
     }
     plugins.push_back(j);

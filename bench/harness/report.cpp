@@ -598,6 +598,15 @@ void write_report(const fs::path& dir, const json& doc) {
         prov.value("whirlbench_commit", std::string("?")) + "), " +
         run.value("date", std::string()) + (quick ? ", QUICK suite" : "") + ".\n\n";
   html += "<h2 id=\"summary\">Summary</h2>\n";
+  // Engines found but not run by this suite (EngineInfo::suite_exclusion), with the reason.
+  for (const auto& l : run.value("engines_left_out", json::array())) {
+    const std::string line = "Not in this suite: " + l.value("engine", std::string()) + ", " +
+                             l.value("reason", std::string()) +
+                             " (run it with --suite extended or --engines " +
+                             l.value("engine", std::string()) + ").";
+    html += "<p class=\"note\">" + html_escape(line) + "</p>\n";
+    md += line + "\n\n";
+  }
   const std::string cheapest_intro =
       "Per engine and experiment, the cheapest setting that meets the experiment's tolerance "
       "(every case of that setting passed): the largest step h first, then the fewest solver "

@@ -75,6 +75,15 @@ std::string cpu_model() {
 
 }  // namespace
 
+std::string iso_date_utc() {
+  const std::time_t t = std::chrono::system_clock::to_time_t(std::chrono::system_clock::now());
+  std::tm tm{};
+  gmtime_r(&t, &tm);
+  char buf[32];
+  std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", &tm);
+  return buf;
+}
+
 // Every variant with its capabilities (engine.hpp, VariantInfo): the first is the default.
 json variants_json(const engines::EngineInfo& info) {
   json out = json::array();
@@ -89,15 +98,6 @@ json variants_json(const engines::EngineInfo& info) {
                        {"in_default_suite", c.in_default_suite}});
   }
   return out;
-}
-
-std::string iso_date_utc() {
-  const std::time_t t = std::chrono::system_clock::to_time_t(std::chrono::system_clock::now());
-  std::tm tm{};
-  gmtime_r(&t, &tm);
-  char buf[32];
-  std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", &tm);
-  return buf;
 }
 
 json provenance(const engines::Registry& registry, const std::vector<EngineChoice>& engines) {

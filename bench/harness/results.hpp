@@ -34,6 +34,9 @@ struct ExperimentPlan {
 json make_record(const Case& c, const CaseResult& r, const std::string& command);
 
 // Provenance of this build and machine, and of the engines used.
+// Every variant of an engine with its capabilities (engine.hpp VariantInfo), the first the
+// default: the provenance's and `whirlbench engines --format json`'s "variants".
+json variants_json(const engines::EngineInfo& info);
 json provenance(const engines::Registry& registry, const std::vector<EngineChoice>& engines);
 
 // The run document. Records are ordered by experiment (registry order) and case order, whatever

@@ -336,8 +336,9 @@ json load_config(const std::string& file, const std::vector<std::string>& sets) 
   return cfg;
 }
 
-std::vector<EngineChoice> resolve_engines(const engines::Registry& registry,
-                                          const std::vector<std::string>& specs_in) {
+std::vector<EngineChoice> resolve_engines(
+    const engines::Registry& registry, const std::vector<std::string>& specs_in, Suite suite,
+    std::vector<std::pair<std::string, std::string>>* left_out) {
   auto specs = split_commas(specs_in, "--engines");
   std::vector<EngineChoice> out;
   const auto names = registry.engine_names();
@@ -350,6 +351,11 @@ std::vector<EngineChoice> resolve_engines(const engines::Registry& registry,
     // Every engine found with its default variant, then the variants it declares for the default
     // suite (Capabilities::in_default_suite).
     for (const auto& n : names) {
+      const std::string& excluded = registry.info(n).suite_exclusion;
+      if (!excluded.empty() && suite != Suite::extended) {
+        if (left_out) left_out->push_back({n, excluded});
+        continue;
+      }
       const EngineChoice def = resolve_variant(registry, {n, ""});
       out.push_back(def);
       for (const auto& v : registry.info(n).variants) {
@@ -413,14 +419,21 @@ void check_scene_settings(const json& sp) {
 
 }  // namespace
 
+// Plan::engines_left_out as results.json's run.engines_left_out: [{engine, reason}].
+static json left_out_json(const std::vector<std::pair<std::string, std::string>>& left_out) {
+  json out = json::array();
+  for (const auto& [name, why] : left_out) out.push_back(json{{"engine", name}, {"reason", why}});
+  return out;
+}
+
 std::string case_name(const Case& c) {
   return c.experiment + " " + c.engine.label() + " " + c.label;
 }
 
 Plan make_plan(const engines::Registry& registry, const RunOptions& o) {
   Plan plan;
-  plan.engines = resolve_engines(registry, o.engines);
   const Suite suite = run_suite(o);
+  plan.engines = resolve_engines(registry, o.engines, suite, &plan.engines_left_out);
   const json cfg = load_config(o.config_file, o.sets);
   const json scene_params =
       resolve_parameters("scene", scene_parameters(), cfg.value("scene", json()), suite);
@@ -1017,6 +1030,7 @@ int execute_plan(const RunOptions& o, const engines::Registry& registry, const P
       {"quick", run_suite(o) == Suite::quick},
       {"suite", to_string(run_suite(o))},
       {"engines", engine_labels(plan.engines)},
+      {"engines_left_out", left_out_json(plan.engines_left_out)},
       {"config_file", o.config_file},
       {"sets", o.sets},
       {"cases_planned", plan.cases.size()},

@@ -47,6 +47,8 @@ struct Plan {
   std::vector<Case> cases;            // after --shard and --case filtering
   std::vector<std::string> commands;  // one per case
   std::vector<EngineChoice> engines;
+  // Engines found but left out of this suite (EngineInfo::suite_exclusion): name -> reason.
+  std::vector<std::pair<std::string, std::string>> engines_left_out;
   std::size_t total_before_filter = 0;
 };
 
@@ -59,8 +61,12 @@ json load_config(const std::string& file, const std::vector<std::string>& sets);
 
 // Resolves engines ("name", "name:variant", "name:*", "all") against the registry. Empty or
 // "all": every engine found with its default variant and its Capabilities::in_default_suite.
-std::vector<EngineChoice> resolve_engines(const engines::Registry& registry,
-                                          const std::vector<std::string>& specs);
+// The default and quick suites leave out engines with an EngineInfo::suite_exclusion (appended to
+// left_out, when given, with the reason); the extended suite and explicit names run them.
+std::vector<EngineChoice> resolve_engines(
+    const engines::Registry& registry, const std::vector<std::string>& specs,
+    Suite suite = Suite::standard,
+    std::vector<std::pair<std::string, std::string>>* left_out = nullptr);
 
 Plan make_plan(const engines::Registry& registry, const RunOptions& options);
 

@@ -102,6 +102,10 @@ EngineInfo SiconosEngine::info() const {
       "version reported)",
   };
   i.thread_safe = true;
+  // Its onset cases alone cost about 9 x 16 s of CPU in the default suite, even at T/5.
+  i.suite_exclusion =
+      "its onset cases alone take about 140 s of CPU (9 cases of about 16 s at h = T/5), beyond "
+      "the default suite's 5-minute budget";
   return i;
 }
 

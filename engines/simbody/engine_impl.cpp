@@ -269,6 +269,11 @@ EngineInfo SimbodyEngine::info() const {
       "spin imposed by Constraint::ConstantSpeed on the Planar mobiliser's rotation",
   };
   i.thread_safe = true;  // one system per instance; the tracker and generator hold no shared state
+  // whirlbench_benchmark_simbody: 181 us of CPU a step (RK-Merson at fixed h), 40 times ODE's;
+  // its quick-suite cases alone took over 10 minutes.
+  i.suite_exclusion =
+      "its steps cost about 181 us of CPU each (RK-Merson, whirlbench_benchmark_simbody), too "
+      "slow for the default suite's 5-minute budget";
   return i;
 }
 

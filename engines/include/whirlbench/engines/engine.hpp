@@ -117,6 +117,10 @@ struct EngineInfo {
   // At least one; the first is the default (what EngineSettings::variant "" selects). An engine
   // without named variants has exactly one, named "".
   std::vector<VariantInfo> variants;
+  // Why the default and quick suites leave this engine out ("" = they run it): its steps cost
+  // too much for their budget (the default suite within 5 minutes on 2 cores). The extended suite
+  // and an explicit --engines list run it; a run that leaves it out records this reason.
+  std::string suite_exclusion;
 
   // The variant a setting selects: "" the first, otherwise the one of that name. Throws
   // InvalidParameter("variant", name, <the accepted names>) for any other.
