@@ -60,7 +60,7 @@ TEST(Messages, UnknownCommandIsNamed) {
   expect_refused(
       run_wb("bogus", d),
       "unknown command 'whirlbench bogus' (valid: reference, list, engines, run, report, "
-      "merge, compare)");
+      "merge, compare, recipe)");
 }
 
 TEST(Messages, SceneMustBeARegularFileOfBoundedSize) {

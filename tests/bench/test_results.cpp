@@ -87,7 +87,7 @@ json schema() {
 TEST_F(Results, RunSucceeded) {
   ASSERT_EQ(status_, 0) << slurp(dir_.string() + ".log");
   ASSERT_TRUE(doc_.is_object());
-  EXPECT_EQ(doc_.at("experiments").size(), 6u);
+  EXPECT_EQ(doc_.at("experiments").size(), 7u);
 }
 
 TEST_F(Results, DocumentConformsToTheSchema) {
@@ -221,6 +221,7 @@ TEST_F(Results, OneCsvPerExperimentWithOneRowPerCase) {
   for (const auto& c : doc_.at("cases")) per[c.at("experiment").get<std::string>()]++;
   for (const auto& e : doc_.at("experiments")) {
     const std::string name = e.at("name").get<std::string>();
+    if (per[name] == 0) continue;  // an experiment with no case for these engines (rigid only)
     std::ifstream in(dir_ / "csv" / (name + ".csv"));
     ASSERT_TRUE(in) << name;
     std::string header, line;

@@ -39,8 +39,17 @@ TEST(RunMeasures, EveryExperimentRecordsContactPointsAndDeviations) {
   const json sp = resolve_parameters("scene", scene_parameters(), json(), true);
   for (const auto& e : experiments()) {
     const json params = resolve_parameters(e->name(), e->parameters(), json(), true);
-    const auto cases = e->cases(params, sp, {EngineChoice{"reference", ""}});
-    ASSERT_FALSE(cases.empty()) << e->name();
+    auto cases = e->cases(params, sp, {resolve_variant(registry(), {"reference", ""})});
+    // An experiment for one class of engine only (impact_sequence: rigid) runs on the first
+    // engine of this build it plans cases for.
+    for (const auto& n : registry().engine_names()) {
+      if (!cases.empty()) break;
+      cases = e->cases(params, sp, {resolve_variant(registry(), {n, ""})});
+    }
+    if (cases.empty()) {
+      std::cout << "[skipped] " << e->name() << ": no engine of this build it applies to\n";
+      continue;
+    }
     const CaseResult r = e->run(cases.front(), ctx);
     expect_measures(r, e->name() + " " + cases.front().label);
     // The reference reports one contact point whenever it is in contact; every first quick case

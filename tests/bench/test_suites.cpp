@@ -163,7 +163,9 @@ TEST(Suites, SceneSweepsVaryOneParameterAtATimeAndReachTheCases) {
   EXPECT_EQ(kappas, 3);
   EXPECT_EQ(iterations, 4);
   // The reference engine has no solver iterations: no iteration sweep for it.
-  EXPECT_EQ(rest.cases(p, sp, {{"reference", ""}}).size(), 4u);
+  whirlbench::harness::EngineChoice reference{"reference", ""};
+  reference.capabilities.exact_between_steps = true;  // what the reference plugin declares
+  EXPECT_EQ(rest.cases(p, sp, {reference}).size(), 4u);
 
   // Onset: the faceted-bore check, one case per facet count, on the faceted bore.
   const auto& onset = experiment("onset");
@@ -326,6 +328,7 @@ TEST(Suites, TheDefaultEnginesAddEachEnginesSuiteVariants) {
   std::vector<std::string> expected;
   for (const auto& n : reg.engine_names()) {
     const auto info = reg.info(n);
+    if (!info.suite_exclusion.empty()) continue;  // left out of the default suite, with a reason
     expected.push_back(info.variant().name.empty() ? n : n + ":" + info.variant().name);
     for (std::size_t k = 1; k < info.variants.size(); ++k) {  // the default always runs
       const auto& v = info.variants[k];

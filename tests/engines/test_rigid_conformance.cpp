@@ -196,10 +196,26 @@ TEST_P(RigidConformance, RestitutionHasNoSpeedThreshold) {
   auto e = make();
   const Scene scene = default_si_scene(base_parameters());
   const double X = restitution_coefficient(scene.contact_damping);
+  // An engine that states a bounce threshold in settings_used() ("bounce_threshold", m/s: DART's
+  // compile-time 0.1 m/s) has it measured as its finding below that speed, not asserted.
+  e->reset(scene, settings_at(scene, 1.0 / 50.0));
+  const auto used = e->settings_used();
+  const double threshold =
+      used.count("bounce_threshold") ? std::stod(used.at("bounce_threshold")) : 0.0;  // m/s
+  const double speed_unit = scene.disk_radius * std::abs(scene.spin);                  // m/s
   for (double u0 : {0.01, 0.1, 0.5, 1.5}) {
     SCOPED_TRACE("u0 = " + fmt(u0));
     const ImpactStatistics stats =
         measure_impact(*e, scene, settings_at(scene, 1.0 / 50.0), u0, 0.0, 4);
+    if (X * u0 * speed_unit < threshold) {
+      std::cout << "[expected finding] engine=" << key() << " u0=" << fmt(u0)
+                << ": below the stated bounce threshold " << threshold
+                << " m/s, restitution measured " << fmt(stats.restitution_mean) << " against X "
+                << fmt(X) << "\n";
+      RecordProperty("finding.below_bounce_threshold.u0=" + fmt(u0),
+                     fmt(stats.restitution_mean / X - 1.0));
+      continue;
+    }
     ASSERT_TRUE(stats.all_observed);
     report("rigid_restitution_error_vs_X.u0=" + fmt(u0), stats.restitution_mean / X - 1.0);
     // The free acceleration's share grows as 1/u0 (rigid_restitution_tolerance): at u0 = 0.01 it
@@ -376,6 +392,17 @@ TEST_P(RigidConformance, FacetedBoreRestitutionAndEnergyAreStated) {
 TEST_P(RigidConformance, UnbuildableFacetCountsAreRefused) {
   auto e = make();
   const Scene scene = default_si_scene(base_parameters());
+  {
+    // An engine without any faceted bore refuses it at every count: nothing to bound here.
+    EngineSettings st = settings_at(scene, 1.0 / 50.0);
+    st.bore = BoreKind::faceted;
+    st.facets = 64;
+    try {
+      e->reset(scene, st);
+    } catch (const UnsupportedFeature& u) {
+      GTEST_SKIP() << key() << " has no faceted bore: " << u.what();
+    }
+  }
   for (int N : {1024, 4096}) {
     EngineSettings st = settings_at(scene, 1.0 / 50.0);
     st.bore = BoreKind::faceted;
