@@ -5,6 +5,7 @@
 #include <map>
 #include <numbers>
 
+#include "harness/scenarios.hpp"
 #include "harness/stats.hpp"
 
 namespace whirlbench::harness {
@@ -37,10 +38,16 @@ void add(json& counts, const std::string& status) {
 json case_setting(const json& rec) {
   const auto& c = rec.at("case");
   const auto& s = c.at("settings");
-  const bool exact = c.at("engine") == "reference";
+  // The record's yardstick says what the setting is (never the engine's name): the exact
+  // integrator scored against itself, a rigid engine (no contact mapping), or a compliant one.
+  const Yardstick yardstick = record_yardstick(rec);
+  const bool exact = yardstick == Yardstick::self;
+  const bool rigid = yardstick == Yardstick::rigid_closed_forms;
   json out;
   out["variant"] = c.value("variant", std::string());
-  out["mapping"] = exact ? std::string("-") : s.at("mapping").get<std::string>();
+  out["mapping"] = exact   ? std::string("-")
+                   : rigid ? std::string("rigid")
+                           : s.at("mapping").get<std::string>();
   out["bore"] = exact ? std::string("-") : s.at("bore").get<std::string>();
   out["facets"] = s.value("facets", 0);
   const double h = h_over_T_of(c);

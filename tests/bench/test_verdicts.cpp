@@ -236,6 +236,25 @@ TEST(Summary, CheapestIsTheLargestPassingStepThenTheFewestIterations) {
       s.at("unhealthy")[0].at("command").get<std::string>().rfind("whirlbench run --case ", 0), 0u);
 }
 
+// The setting is named from the record's yardstick, never from the engine's name: a rigid engine
+// has no contact mapping, the exact integrator none either.
+TEST(Summary, SettingLabelFollowsTheYardstick) {
+  json rigid = record("sticking", "box2d", "", "matched", 0.05, 50, "passed");
+  rigid["reference"] = {{"scored_against", "rigid closed forms"}};
+  const json r = whirlbench::harness::case_setting(rigid);
+  EXPECT_EQ(r.at("mapping"), "rigid");
+  EXPECT_EQ(r.at("label").get<std::string>().rfind("rigid/exact, h = T/20", 0), 0u) << r.at("label");
+  json self = record("sticking", "anything", "", "matched", 0.05, 0, "passed");
+  self["reference"] = {{"scored_against", "reference integrator (itself)"}};
+  EXPECT_EQ(whirlbench::harness::case_setting(self).at("label"),
+            "exact integrator, samples every T/20");
+  // Without a yardstick the record is a compliant engine's: its mapping is shown.
+  EXPECT_EQ(whirlbench::harness::case_setting(
+                record("sticking", "reference", "", "matched", 0.05, 50, "passed"))
+                .at("mapping"),
+            "matched");
+}
+
 TEST(Summary, StressRuleEdges) {
   // T/20 itself is recommended; anything coarser is stress.
   EXPECT_FALSE(whirlbench::harness::case_setting(
