@@ -703,15 +703,7 @@ TEST_P(Conformance, TangentialMapOneCasePerRegime) {
     const std::string regime = k.regime;
     const ImpactStatistics st =
         measure_impact(*e, scene, settings_at(scene, 1.0 / 50.0), u0, k.v0, 8);
-    ContactEvent ref = reference_impact(scene, u0, k.v0);
-    if (rigid()) {
-      // A rigid engine's yardstick is the rigid impact law (eqs 7-10), not the finite-kappa
-      // integrator (whose curvature and bending offsets it does not share).
-      const auto law = apply_impact_law(p.mu, p.eta, u0, k.v0);
-      ref.u_minus = u0;
-      ref.u_plus = law.u_plus;
-      ref.v_plus = law.v_plus;
-    }
+    const ContactEvent ref = reference_impact(scene, u0, k.v0);
     EXPECT_TRUE(st.health.ok()) << st.health.reason;
     EXPECT_TRUE(st.all_observed);
     const double dv = st.v_plus_mean - ref.v_plus;
@@ -742,10 +734,8 @@ TEST_P(Conformance, TangentialMapOneCasePerRegime) {
       report("tangential_time_sticking_error.stick", st.time_sticking_mean / t_stick_ref - 1.0,
              "reference " + fmt(t_stick_ref) + " s");
       gate("tangential_time_sticking_s.stick", st.time_sticking_mean);
-      // A rigid engine's impact is instantaneous (one step's impulse): there is no time to stick
-      // (measured 0 s, reported above); its stick is judged by v+ = 1 (eq 9).
-      if (!rigid() && coulomb_check("tangential_time_sticking_s.stick", "time sticking (s)",
-                                    st.time_sticking_mean, "the bound > 0")) {
+      if (coulomb_check("tangential_time_sticking_s.stick", "time sticking (s)",
+                        st.time_sticking_mean, "the bound > 0")) {
         EXPECT_GT(st.time_sticking_mean, 0.0) << "the disk should stick during the impact";
       }
     }
