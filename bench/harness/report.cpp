@@ -761,7 +761,8 @@ void write_report(const fs::path& dir, const json& doc) {
       vars += (vars.empty() ? "" : ", ") + shown + " (" + v.value("contact_law", std::string()) +
               (v.value("engine_defaults", false)
                    ? ", the engine's own contact defaults, measured beside the matched settings"
-                   : "") + ")";
+                   : "") +
+              ")";
       coulomb += (coulomb.empty() ? "" : ", ") + (n.empty() ? std::string() : shown + ": ") +
                  (v.value("coulomb_friction", true) ? "yes" : "no");
     }

@@ -264,8 +264,7 @@ EngineInfo MujocoEngine::info() const {
   // limitations below).
   const Capabilities soft_friction{.coulomb_friction = false};
   i.variants = {
-      {"native", "MuJoCo's own constraint dynamics with the scene's solref/solimp",
-       soft_friction},
+      {"native", "MuJoCo's own constraint dynamics with the scene's solref/solimp", soft_friction},
       {"compensated",
        "adds J a0 to the normal reference acceleration so the bending load acts in full",
        soft_friction},

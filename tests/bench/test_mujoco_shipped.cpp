@@ -1,8 +1,9 @@
 // Purpose: MuJoCo as shipped (variant "shipped"): the engine declares it among its
-// Capabilities::engine_defaults, the run records that and the report's engine table says so, and the model
-// the adapter builds keeps MuJoCo's own contact and solver defaults, read back from the mjModel
-// MuJoCo loaded (solref (0.02, 1), solimp (0.9, 0.95, 0.001, 0.5, 2), pyramidal cone, Newton,
-// 100 iterations, tolerance 1e-8), where the default variant carries the scene's matched contact.
+// Capabilities::engine_defaults, the run records that and the report's engine table says so, and
+// the model the adapter builds keeps MuJoCo's own contact and solver defaults, read back from the
+// mjModel MuJoCo loaded (solref (0.02, 1), solimp (0.9, 0.95, 0.001, 0.5, 2), pyramidal cone,
+// Newton, 100 iterations, tolerance 1e-8), where the default variant carries the scene's matched
+// contact.
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 #include <unistd.h>

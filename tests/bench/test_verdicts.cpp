@@ -243,7 +243,8 @@ TEST(Summary, SettingLabelFollowsTheYardstick) {
   rigid["reference"] = {{"scored_against", "rigid closed forms"}};
   const json r = whirlbench::harness::case_setting(rigid);
   EXPECT_EQ(r.at("mapping"), "rigid");
-  EXPECT_EQ(r.at("label").get<std::string>().rfind("rigid/exact, h = T/20", 0), 0u) << r.at("label");
+  EXPECT_EQ(r.at("label").get<std::string>().rfind("rigid/exact, h = T/20", 0), 0u)
+      << r.at("label");
   json self = record("sticking", "anything", "", "matched", 0.05, 0, "passed");
   self["reference"] = {{"scored_against", "reference integrator (itself)"}};
   EXPECT_EQ(whirlbench::harness::case_setting(self).at("label"),

@@ -229,8 +229,7 @@ TEST(Registry, BadPluginsAreProbedInAChildAndNamed) {
   ::setenv("WHIRLBENCH_PLUGIN_TIMEOUT", "1", 1);
   const auto t0 = std::chrono::steady_clock::now();
   const Registry r = Registry::discover({WHIRLBENCH_FAKE_BAD_PLUGIN_DIR});
-  const double took =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const double took = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   ::unsetenv("WHIRLBENCH_PLUGIN_TIMEOUT");
   const std::string crashed = "failed to load: crashed (signal 11, Segmentation fault)";
   for (const char* name : {"fake_crash_entry", "fake_crash_load", "fake_malformed"}) {

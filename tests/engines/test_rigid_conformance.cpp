@@ -202,7 +202,7 @@ TEST_P(RigidConformance, RestitutionHasNoSpeedThreshold) {
   const auto used = e->settings_used();
   const double threshold =
       used.count("bounce_threshold") ? std::stod(used.at("bounce_threshold")) : 0.0;  // m/s
-  const double speed_unit = scene.disk_radius * std::abs(scene.spin);                  // m/s
+  const double speed_unit = scene.disk_radius * std::abs(scene.spin);                 // m/s
   for (double u0 : {0.01, 0.1, 0.5, 1.5}) {
     SCOPED_TRACE("u0 = " + fmt(u0));
     const ImpactStatistics stats =

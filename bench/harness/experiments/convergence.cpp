@@ -276,9 +276,10 @@ class Convergence final : public Experiment {
         // a compliant engine's mapping.
         const Yardstick y = record_yardstick(r);
         const std::string mapping =
-            y == Yardstick::self                 ? std::string("exact integrator")
-            : y == Yardstick::rigid_closed_forms ? std::string("rigid")
-                                                 : r.at("case").at("settings").at("mapping").get<std::string>();
+            y == Yardstick::self ? std::string("exact integrator")
+            : y == Yardstick::rigid_closed_forms
+                ? std::string("rigid")
+                : r.at("case").at("settings").at("mapping").get<std::string>();
         const std::string label =
             engine_label(r) + (y == Yardstick::self ? std::string() : std::string(" ") + mapping);
         auto& s = series[label];

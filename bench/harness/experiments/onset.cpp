@@ -546,8 +546,8 @@ class Onset final : public Experiment {
         // The integrator's bracket is the yardstick of compliant engines only (a rigid engine's is
         // eq 20 itself: no bisection is run for it).
         if (record_yardstick(r) != Yardstick::rigid_closed_forms) {
-          ref[a] = {number_at(rf, "reference_threshold") / lim,
-                    number_at(rf, "reference_lo") / lim, number_at(rf, "reference_hi") / lim};
+          ref[a] = {number_at(rf, "reference_threshold") / lim, number_at(rf, "reference_lo") / lim,
+                    number_at(rf, "reference_hi") / lim};
         }
         const bool is_ref = record_yardstick(r) == Yardstick::self;
         const std::string label =
