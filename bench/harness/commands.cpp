@@ -332,6 +332,19 @@ double change_scale(const json& rec) {
   return std::isfinite(e) && e != 0.0 ? std::abs(e) : 1.0;
 }
 
+// compare --exact: every field but the timings, bit for bit (harness::first_exact_difference).
+// Exit 0 when identical, 1 at the first difference, which it names.
+int compare_exact_command(const std::string& old_dir, const std::string& new_dir) {
+  const json a = load_checked(old_dir), b = load_checked(new_dir);
+  const std::string diff = harness::first_exact_difference(a, b);
+  if (!diff.empty()) {
+    std::printf("differ: first at %s\n", diff.c_str());
+    return 1;
+  }
+  std::printf("identical: %zu cases, every field but the timings\n", a.at("cases").size());
+  return kExitOk;
+}
+
 int compare_command(const std::string& old_dir, const std::string& new_dir, double threshold,
                     FailOn fail_on) {
   if (!(threshold >= 0.0)) throw InvalidParameter("--threshold", threshold, "[0, inf)");
@@ -506,9 +519,17 @@ void register_harness_commands(CLI::App& app, Action& action) {
       ->capture_default_str();
   auto cmp_fail_on = std::make_shared<std::vector<std::string>>();
   add_fail_on(cmp, cmp_fail_on);
-  cmp->callback([&action, cmp, cmp_old, cmp_new, threshold, cmp_fail_on] {
+  auto cmp_exact = std::make_shared<bool>(false);
+  cmp->add_flag("--exact", *cmp_exact,
+                "Compare every field but the timings bit for bit; exit 1 at the first "
+                "difference, naming its path");
+  cmp->callback([&action, cmp, cmp_old, cmp_new, threshold, cmp_fail_on, cmp_exact] {
     refuse_empty_values(*cmp);
-    action = [cmp_old, cmp_new, threshold, cmp_fail_on] {
+    if (*cmp_exact && (!cmp_fail_on->empty() || cmp->count("--threshold") > 0)) {
+      throw BadInput("compare --exact takes neither --fail-on nor --threshold");
+    }
+    action = [cmp_old, cmp_new, threshold, cmp_fail_on, cmp_exact] {
+      if (*cmp_exact) return compare_exact_command(*cmp_old, *cmp_new);
       return compare_command(*cmp_old, *cmp_new, *threshold, parse_fail_on(*cmp_fail_on));
     };
   });

@@ -4,9 +4,11 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <ctime>
 #include <fstream>
 #include <map>
+#include <set>
 #include <sstream>
 
 #include "whirlbench/core/errors.hpp"
@@ -318,6 +320,79 @@ json comparable(const json& doc) {
   if (d.contains("provenance")) d["provenance"].erase("date");
   strip_timing(d);
   return d;
+}
+
+namespace {
+
+// A measured time inside a "timing" object: every key naming wall or CPU time (wall_s,
+// engine_cpu_s, wall_s_per_simulated_s, ...); counts such as engine_steps and simulated_s stay.
+bool is_timing_path(const std::string& parent, const std::string& key) {
+  return parent.size() >= 7 && parent.compare(parent.size() - 7, 7, "/timing") == 0 &&
+         (key.find("wall") != std::string::npos || key.find("cpu") != std::string::npos);
+}
+
+bool is_where_and_when(const std::string& path, const std::string& key, const json& value) {
+  static const std::set<std::string> paths = {"/run/wall_time_s", "/run/date", "/run/command",
+                                              "/provenance/date", "/provenance/whirlbench_commit"};
+  if (paths.count(path) != 0) return true;
+  if (path.rfind("/provenance/engines/", 0) == 0) {
+    if (key == "plugin") return true;
+    // An engine built with whirlbench (the reference) reports whirlbench's version and commit.
+    if (key == "version" && value.is_string() &&
+        value.get<std::string>().rfind("whirlbench ", 0) == 0)
+      return true;
+  }
+  return false;
+}
+
+std::string first_difference(const json& a, const json& b, const std::string& path) {
+  if (a.type() != b.type() && !(a.is_number() && b.is_number())) {
+    return path + ": " + a.dump() + " -> " + b.dump();
+  }
+  if (a.is_object()) {
+    std::set<std::string> keys;
+    for (const auto& [k, v] : a.items()) keys.insert(k);
+    for (const auto& [k, v] : b.items()) keys.insert(k);
+    for (const auto& k : keys) {
+      const std::string p = path + "/" + k;
+      const json& probe = a.contains(k) ? a.at(k) : b.at(k);
+      if (is_timing_path(path, k) || is_where_and_when(p, k, probe)) continue;
+      if (!a.contains(k)) return p + ": absent -> " + b.at(k).dump();
+      if (!b.contains(k)) return p + ": " + a.at(k).dump() + " -> absent";
+      std::string d = first_difference(a.at(k), b.at(k), p);
+      if (!d.empty()) return d;
+    }
+    return {};
+  }
+  if (a.is_array()) {
+    for (std::size_t i = 0; i < a.size() && i < b.size(); ++i) {
+      std::string label = std::to_string(i);
+      if (a[i].is_object() && a[i].contains("id") && a[i].at("id").is_string()) {
+        label += "(" + a[i].at("id").get<std::string>() + ")";
+      }
+      std::string d = first_difference(a[i], b[i], path + "/" + label);
+      if (!d.empty()) return d;
+    }
+    if (a.size() != b.size()) {
+      return path + ": " + std::to_string(a.size()) + " -> " + std::to_string(b.size()) +
+             " elements";
+    }
+    return {};
+  }
+  if (a.is_number() && b.is_number()) {
+    // Bit for bit, whether stored as an integer or a double.
+    if (a.get<double>() == b.get<double>() &&
+        std::signbit(a.get<double>()) == std::signbit(b.get<double>()))
+      return {};
+    return path + ": " + a.dump() + " -> " + b.dump();
+  }
+  return a == b ? std::string() : path + ": " + a.dump() + " -> " + b.dump();
+}
+
+}  // namespace
+
+std::string first_exact_difference(const json& a, const json& b) {
+  return first_difference(a, b, "");
 }
 
 }  // namespace whirlbench::harness

@@ -53,6 +53,16 @@ json load_document(const std::filesystem::path& dir_or_file);
 // "run", provenance.date and every "timing" object (used by compare-style checks and tests).
 json comparable(const json& doc);
 
+// The first field in which two results documents differ, every field compared but the timings
+// and the run's where and when: numbers bit for bit, arrays element by element (cases named by
+// their id). Left out: the measured times (in each "timing" object, every key naming wall or CPU
+// time; engine_steps and simulated_s are compared), run.wall_time_s,
+// run.date, run.command (it names the output folder), provenance.date,
+// provenance.whirlbench_commit, and each engine's plugin path and, for the engines built with
+// whirlbench, the version that carries the commit. Empty when the documents agree; else "PATH: OLD
+// -> NEW".
+std::string first_exact_difference(const json& a, const json& b);
+
 std::string iso_date_utc();
 
 }  // namespace whirlbench::harness
