@@ -101,7 +101,7 @@ BENCHMARK(BM_PrecessionEvolution)->MinWarmUpTime(kWarmUp);
 // precession, declared as soon as the stick-phase certificate proves it); "contacts" counts them
 // per run (about 57) and the time per iteration is one whole run.
 void BM_Simulate(benchmark::State& state) {
-  ModelParameters p;
+  ScaledParameters p;
   p.mu = 0.2;
   p.eta = 0.015;
   p.xi = 0.01;

@@ -244,27 +244,4 @@ Scene scene_from_json(const Json& json) {
   return scene;
 }
 
-ModelParameters model_parameters(const Scene& scene) {
-  ModelParameters p;
-  p.mu = scene.friction;
-  p.eta = scene.contact_damping;
-  p.xi = scene.bending_damping;
-  p.omega_bar = scene.omega_bar();
-  p.kappa = scene.kappa();
-  return p;
-}
-
-ModelState scaled_initial_state(const Scene& scene) {
-  const double L = scene.gap();
-  const double wB = scene.bending_frequency;
-  const InitialState& s = scene.initial;
-  const double c = std::cos(s.theta), sn = std::sin(s.theta);
-  ModelState m;
-  m.x = s.rho * c / L;
-  m.y = s.rho * sn / L;
-  m.vx = (s.rho_dot * c - s.rho * s.theta_dot * sn) / (L * wB);
-  m.vy = (s.rho_dot * sn + s.rho * s.theta_dot * c) / (L * wB);
-  return m;
-}
-
 }  // namespace whirlbench::cli

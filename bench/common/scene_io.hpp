@@ -48,10 +48,4 @@ std::string scene_to_toml(const Scene& scene);
 Json scene_to_json(const Scene& scene);
 Scene scene_from_json(const Json& json);
 
-// The scaled model of a scene: mu, eta, xi, omega_bar, kappa (core/conventions.hpp).
-ModelParameters model_parameters(const Scene& scene);
-// The scene's initial state in the scaled Cartesian bore frame of core/full_model.hpp:
-// x + i y = rho e^{i theta} / (R - r), velocities divided by (R - r) omegaB.
-ModelState scaled_initial_state(const Scene& scene);
-
 }  // namespace whirlbench::cli

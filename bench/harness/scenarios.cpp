@@ -40,7 +40,7 @@ engines::EngineSettings make_settings(const json& sp, const Scene& s, double h_o
 }
 
 double Omega_bar_of(const Scene& s, const engines::Sample& x) {
-  const auto p = engines::polar(x);
+  const auto p = polar(x.x, x.y, x.vx, x.vy);
   return p.rho > 0.0 ? p.tangential_velocity / p.rho / s.bending_frequency : 0.0;
 }
 

@@ -17,8 +17,6 @@
 
 namespace whirlbench::harness {
 
-using engines::model_parameters;
-
 // The SI scene for scaled groups on the common scene parameters (mass, gap, omegaB, r/(R - r),
 // kappa from scene_params). Spin negative (core/conventions.hpp); initial state at rest.
 Scene make_scene(const json& scene_params, double mu, double eta, double xi, double omega_bar);

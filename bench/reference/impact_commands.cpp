@@ -36,8 +36,10 @@ CommandSpec restitution_command() {
     j["contact_duration"] = contact_duration(eta);
     j["restitution_zero_penetration"] = restitution_at_zero_penetration(eta);
     if (const Scene* s = p.scene()) {
-      // The scene's M and K give the duration in seconds: tau_I sqrt(M / K).
-      j["contact_duration_s"] = contact_duration(eta) * std::sqrt(s->mass / s->contact_stiffness);
+      // The scene's M and K give the duration in seconds, tau_I sqrt(M / K), at this point's eta.
+      Scene at_eta = *s;
+      at_eta.contact_damping = eta;
+      j["contact_duration_s"] = at_eta.contact_duration();
     }
     j["units"] = {
         {"restitution", "1 (u+ / u-, contact released at zero force)"},

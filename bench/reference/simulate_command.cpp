@@ -123,7 +123,7 @@ CommandSpec simulate_command() {
     }
   };
   c.compute = [](const Point& p) {
-    ModelParameters mp;
+    ScaledParameters mp;
     mp.mu = p.real("mu");
     mp.eta = p.real("eta");
     mp.xi = p.real("xi");
@@ -150,7 +150,7 @@ CommandSpec simulate_command() {
       initial = state_in_contact(mp, mp.omega_bar);
       start = "rolling";
     } else {
-      initial = scaled_initial_state(*p.scene());
+      initial = p.scene()->scaled_initial_state();
       start = "scene_initial";
     }
 

@@ -68,14 +68,6 @@ std::string to_string(ContactPhase phase) {
   return "unknown";
 }
 
-void validate(const ModelParameters& p) {
-  require_in_range("mu", p.mu, 0.0, std::numeric_limits<double>::infinity(), true, false);
-  require_in_range("eta", p.eta, 0.0, 1.0, true, false);
-  require_in_range("xi", p.xi, 0.0, 1.0, true, false);
-  require_positive("omega_bar", p.omega_bar);
-  require_positive("kappa", p.kappa);
-}
-
 void validate(const IntegratorOptions& o) {
   // Below ~1e-14 the tolerance asks for more than double precision can deliver.
   require_in_range("rtol", o.rtol, 1.0e-14, 1.0, true, false);
@@ -236,7 +228,7 @@ struct FullModel::Impl {
     detail::FreeOscillator osc;
   };
 
-  ModelParameters p;
+  ScaledParameters p;
   IntegratorOptions o;
   double tau_start = 0.0;
   std::int64_t rhs_count = 0;
@@ -275,7 +267,7 @@ struct FullModel::Impl {
   ContactPhase obs_phase = ContactPhase::flight;
   double obs_normal = 0.0, obs_friction = 0.0, obs_slip = 0.0;
 
-  Impl(const ModelParameters& p_, const ModelState& s, const IntegratorOptions& o_, double tau0)
+  Impl(const ScaledParameters& p_, const ModelState& s, const IntegratorOptions& o_, double tau0)
       : p(p_),
         o(o_),
         tau_start(tau0),
@@ -965,7 +957,7 @@ struct FullModel::Impl {
   }
 };
 
-FullModel::FullModel(const ModelParameters& p, const ModelState& initial,
+FullModel::FullModel(const ScaledParameters& p, const ModelState& initial,
                      const IntegratorOptions& options, double tau0) {
   validate(p);
   validate(options);
@@ -1033,14 +1025,14 @@ std::int64_t FullModel::steps() const {
   return impl_->step_count;
 }
 
-ModelState state_before_impact(const ModelParameters& p, double u0, double v0) {
+ModelState state_before_impact(const ScaledParameters& p, double u0, double v0) {
   validate(p);
   require_in_range("u0", u0, 0.0, std::numeric_limits<double>::infinity(), true, false);
   require_finite("v0", v0);
   return {1.0, 0.0, u0 * p.omega_bar, v0 * p.omega_bar};
 }
 
-ModelState state_in_contact(const ModelParameters& p, double Omega_bar_0) {
+ModelState state_in_contact(const ScaledParameters& p, double Omega_bar_0) {
   validate(p);
   require_finite("Omega_bar_0", Omega_bar_0);
   if (!(std::abs(Omega_bar_0) > 1.0)) {
@@ -1057,7 +1049,7 @@ ModelState state_in_contact(const ModelParameters& p, double Omega_bar_0) {
   return {1.0 + delta, 0.0, 0.0, Omega_bar_0};
 }
 
-ModelResult simulate(const ModelParameters& p, const ModelState& initial,
+ModelResult simulate(const ScaledParameters& p, const ModelState& initial,
                      const IntegratorOptions& options) {
   FullModel model(p, initial, options);
   return model.run();

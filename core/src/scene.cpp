@@ -4,6 +4,7 @@
 #include <limits>
 
 #include "whirlbench/core/errors.hpp"
+#include "whirlbench/core/impact_law.hpp"
 
 namespace whirlbench {
 
@@ -27,6 +28,56 @@ double Scene::contact_damping_coefficient() const {
 }
 double Scene::contact_time_scale() const {
   return kPi * std::sqrt(mass / contact_stiffness);
+}
+
+double Scene::contact_duration() const {
+  return whirlbench::contact_duration(contact_damping) * std::sqrt(mass / contact_stiffness);
+}
+
+PlanarForce Scene::bending_force(double x, double y, double vx, double vy) const {
+  const double k = mass * bending_frequency * bending_frequency;      // M omegaB^2 (N/m)
+  const double c = 2.0 * bending_damping * bending_frequency * mass;  // 2 xi omegaB M (N s/m)
+  return PlanarForce{-k * x - c * vx, -k * y - c * vy};
+}
+
+PolarKinematics polar(double x, double y, double vx, double vy) {
+  PolarKinematics p;
+  p.rho = std::hypot(x, y);
+  p.theta = std::atan2(y, x);
+  if (p.rho > 0.0) {
+    const double nx = x / p.rho, ny = y / p.rho;
+    p.radial_velocity = vx * nx + vy * ny;
+    p.tangential_velocity = -vx * ny + vy * nx;  // t = z x n, the rolling direction
+  } else {
+    p.radial_velocity = std::hypot(vx, vy);
+    p.tangential_velocity = 0.0;
+  }
+  return p;
+}
+
+ModelState Scene::scaled_state(const InitialState& s) const {
+  const double L = gap();
+  const double V = L * bending_frequency;
+  const double c = std::cos(s.theta), sn = std::sin(s.theta);
+  const double vt = s.rho * s.theta_dot;
+  ModelState m;
+  m.x = s.rho * c / L;
+  m.y = s.rho * sn / L;
+  m.vx = (s.rho_dot * c - vt * sn) / V;
+  m.vy = (s.rho_dot * sn + vt * c) / V;
+  return m;
+}
+
+InitialState Scene::si_state(const ModelState& m) const {
+  const double L = gap();
+  const double V = L * bending_frequency;
+  const PolarKinematics p = polar(m.x * L, m.y * L, m.vx * V, m.vy * V);
+  InitialState s;
+  s.rho = p.rho;
+  s.theta = p.theta;
+  s.rho_dot = p.radial_velocity;
+  s.theta_dot = p.rho > 0.0 ? p.tangential_velocity / p.rho : 0.0;
+  return s;
 }
 
 ScaledParameters Scene::scaled() const {

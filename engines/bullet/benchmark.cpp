@@ -50,13 +50,12 @@ void label(benchmark::State& state) {
 }
 
 // The same calls BulletEngine::step() makes, written out against the native world.
-void bare_step(btRigidBody& disk, btDiscreteDynamicsWorld& world, double k, double c, double spin,
-               btScalar h) {
+void bare_step(btRigidBody& disk, btDiscreteDynamicsWorld& world, const Scene& scene, btScalar h) {
   const btVector3& p = disk.getCenterOfMassPosition();
   const btVector3& v = disk.getLinearVelocity();
-  disk.applyCentralForce(btVector3(static_cast<btScalar>(-k * p.x() - c * v.x()),
-                                   static_cast<btScalar>(-k * p.y() - c * v.y()), 0));
-  disk.setAngularVelocity(btVector3(0, 0, static_cast<btScalar>(spin)));
+  const whirlbench::PlanarForce f = scene.bending_force(p.x(), p.y(), v.x(), v.y());
+  disk.applyCentralForce(btVector3(static_cast<btScalar>(f.x), static_cast<btScalar>(f.y), 0));
+  disk.setAngularVelocity(btVector3(0, 0, static_cast<btScalar>(scene.spin)));
   world.stepSimulation(h, 0, h);
 }
 
@@ -104,8 +103,6 @@ void BM_BareLoop(benchmark::State& state) {
   const Scene scene = rolling_scene();
   const EngineSettings settings = settings_for(state);
   BulletEngine bullet;  // builds the world; stepping below bypasses the adapter
-  const double M = scene.mass, wB = scene.bending_frequency, xi = scene.bending_damping;
-  const double k = M * wB * wB, c = 2.0 * xi * wB * M;
   long n = 0;
   btRigidBody* disk = nullptr;
   btDiscreteDynamicsWorld* world = nullptr;
@@ -117,10 +114,10 @@ void BM_BareLoop(benchmark::State& state) {
       disk = bullet.native().disk.get();
       world = bullet.native().world.get();
       h = static_cast<btScalar>(bullet.time_step());
-      for (long i = 0; i < kWarmupSteps; ++i) bare_step(*disk, *world, k, c, scene.spin, h);
+      for (long i = 0; i < kWarmupSteps; ++i) bare_step(*disk, *world, scene, h);
       state.ResumeTiming();
     }
-    bare_step(*disk, *world, k, c, scene.spin, h);
+    bare_step(*disk, *world, scene, h);
     benchmark::DoNotOptimize(disk->getCenterOfMassPosition());
     ++n;
   }
@@ -141,8 +138,6 @@ constexpr long kBlock = 500;
 void BM_AdapterOverhead(benchmark::State& state) {
   const Scene scene = rolling_scene();
   const EngineSettings settings = settings_for(state);
-  const double M = scene.mass, wB = scene.bending_frequency, xi = scene.bending_damping;
-  const double k = M * wB * wB, c = 2.0 * xi * wB * M;
   BulletEngine bare, adapter;
   Engine& engine = adapter;
   double t_bare = 0.0, t_interface = 0.0;
@@ -158,7 +153,7 @@ void BM_AdapterOverhead(benchmark::State& state) {
     btDiscreteDynamicsWorld& world = *bare.native().world;
     const auto h = static_cast<btScalar>(bare.time_step());
     const double t0 = thread_cpu_seconds();
-    for (long i = 0; i < kBlock; ++i) bare_step(disk, world, k, c, scene.spin, h);
+    for (long i = 0; i < kBlock; ++i) bare_step(disk, world, scene, h);
     benchmark::DoNotOptimize(disk.getCenterOfMassPosition());
     const double t1 = thread_cpu_seconds();
     for (long i = 0; i < kBlock; ++i) {

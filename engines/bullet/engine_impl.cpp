@@ -403,10 +403,8 @@ void BulletEngine::step() {
   btRigidBody& disk = *native_->disk;
   const btVector3& p = disk.getCenterOfMassPosition();
   const btVector3& v = disk.getLinearVelocity();
-  const double M = scene_.mass, wB = scene_.bending_frequency, xi = scene_.bending_damping;
-  const double k = M * wB * wB, c = 2.0 * xi * wB * M;  // paper eqs 1-2, SI
-  disk.applyCentralForce(
-      btVector3(to_bt(-k * p.x() - c * v.x()), to_bt(-k * p.y() - c * v.y()), 0));
+  const PlanarForce f = scene_.bending_force(p.x(), p.y(), v.x(), v.y());  // paper eqs 1-2, SI
+  disk.applyCentralForce(btVector3(to_bt(f.x), to_bt(f.y), 0));
   disk.setAngularVelocity(btVector3(0, 0, to_bt(scene_.spin)));
   native_->world->stepSimulation(to_bt(h_), 0, to_bt(h_));
   ++steps_;

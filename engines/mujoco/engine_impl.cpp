@@ -223,10 +223,10 @@ std::unique_ptr<NativeScene> build_native_scene(const Scene& scene, double time_
 
 // The bending load and the imposed spin, from the state at the start of the step.
 void apply_bending_and_spin(const Scene& scene, mjData* d) {
-  const double M = scene.mass, wB = scene.bending_frequency, xi = scene.bending_damping;
-  // Paper eqs 1-2 in Cartesian form: M omegaB^2 rho and 2 xi omegaB M rho_dot.
-  d->qfrc_applied[0] = -M * wB * wB * d->qpos[0] - 2.0 * xi * wB * M * d->qvel[0];
-  d->qfrc_applied[1] = -M * wB * wB * d->qpos[1] - 2.0 * xi * wB * M * d->qvel[1];
+  // Paper eqs 1-2 in Cartesian form (Scene::bending_force).
+  const PlanarForce f = scene.bending_force(d->qpos[0], d->qpos[1], d->qvel[0], d->qvel[1]);
+  d->qfrc_applied[0] = f.x;
+  d->qfrc_applied[1] = f.y;
   d->qfrc_applied[2] = 0.0;
   d->qvel[2] = scene.spin;
 }
@@ -250,8 +250,7 @@ EngineInfo MujocoEngine::info() const {
   // limitations below).
   const Capabilities soft_friction{.coulomb_friction = false};
   i.variants = {
-      {"native", "MuJoCo's own constraint dynamics with the scene's solref/solimp",
-       soft_friction},
+      {"native", "MuJoCo's own constraint dynamics with the scene's solref/solimp", soft_friction},
       {"compensated",
        "adds J a0 to the normal reference acceleration so the bending load acts in full",
        soft_friction},

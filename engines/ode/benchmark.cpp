@@ -102,9 +102,8 @@ class BareScene {
   double step() {
     const dReal* p = dBodyGetPosition(body_);
     const dReal* v = dBodyGetLinearVel(body_);
-    const double M = scene_.mass, wB = scene_.bending_frequency, xi = scene_.bending_damping;
-    dBodyAddForce(body_, -M * wB * wB * p[0] - 2.0 * xi * wB * M * v[0],
-                  -M * wB * wB * p[1] - 2.0 * xi * wB * M * v[1], 0.0);
+    const whirlbench::PlanarForce f = scene_.bending_force(p[0], p[1], v[0], v[1]);
+    dBodyAddForce(body_, f.x, f.y, 0.0);
     dBodySetAngularVel(body_, 0.0, 0.0, scene_.spin);
     const int n = dCollide(geom_, bore_->geom(), wode::kMaxContacts, contacts_.data(),
                            static_cast<int>(sizeof(dContactGeom)));

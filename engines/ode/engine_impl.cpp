@@ -255,10 +255,9 @@ void OdeEngine::step() {
     update_sample(0, 0.0, 0.0, 1.0, 0.0);
     return;
   }
-  const double M = scene_.mass, wB = scene_.bending_frequency, xi = scene_.bending_damping;
-  // Bending mode, paper eqs 1-2 in Cartesian form: M omegaB^2 rho and 2 xi omegaB M rho_dot.
-  dBodyAddForce(body_, -M * wB * wB * p[0] - 2.0 * xi * wB * M * v[0],
-                -M * wB * wB * p[1] - 2.0 * xi * wB * M * v[1], 0.0);
+  // Bending mode, paper eqs 1-2 in Cartesian form (Scene::bending_force).
+  const PlanarForce f = scene_.bending_force(p[0], p[1], v[0], v[1]);
+  dBodyAddForce(body_, f.x, f.y, 0.0);
   dBodySetAngularVel(body_, 0.0, 0.0, scene_.spin);
   // The radial direction at the start of the step, where the contact force acts.
   const double rho = std::sqrt(p[0] * p[0] + p[1] * p[1]);

@@ -55,7 +55,7 @@ void ReferenceEngine::reset(const Scene& scene, const EngineSettings& settings) 
   opt.rtol = settings.reference_rtol;
   opt.tau_max = std::numeric_limits<double>::max();  // stepped by advance_to: no limit
   opt.max_contacts = std::numeric_limits<int>::max();
-  model_.emplace(model_parameters(scene), model_state(scene, scene.initial), opt, 0.0);
+  model_.emplace(scene.scaled(), scene.scaled_initial_state(), opt, 0.0);
 }
 
 void ReferenceEngine::require_reset() const {

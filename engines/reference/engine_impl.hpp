@@ -1,7 +1,7 @@
 // The reference engine: whirlbench::FullModel (core/full_model.hpp), the exact event-driven
 // integrator of the paper's model at finite stiffness, seen through the Engine interface.
 //
-// - reset() turns the SI Scene into the scaled ModelParameters and ModelState (lengths by R - r,
+// - reset() turns the SI Scene into the scaled ScaledParameters and ModelState (lengths by R - r,
 //   time by omegaB; engines/scaling.hpp) and starts the integrator at tau = 0.
 // - step() integrates exactly to the next sample time: the n-th step ends at tau = n h omegaB
 //   (counted, not accumulated), through every contact event inside the step. The step size only

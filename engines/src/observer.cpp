@@ -102,7 +102,7 @@ struct Observer::Impl {
     xi = s.bending_damping;
     M = s.mass;
     K = s.contact_stiffness;
-    impact_duration = contact_duration(s.contact_damping) * std::sqrt(M / K);
+    impact_duration = s.contact_duration();  // eq 25 corrected, in s
     c_kv = 2.0 * s.contact_damping * std::sqrt(M * K);
   }
 
@@ -121,7 +121,7 @@ struct Observer::Impl {
     last_flight_check = s.time;
     // Overlapping the wall and moving outward: the wall force is due (an engine reports it from
     // its next solve, e.g. the sample taken at reset), not a flight.
-    const PolarKinematics p = polar(s);
+    const PolarKinematics p = polar(s.x, s.y, s.vx, s.vy);
     if (p.rho - L > 0.0 && p.radial_velocity >= 0.0) {
       never_returns = false;
       return;
@@ -148,7 +148,7 @@ void Observer::Impl::begin_contact(const Sample& s) {
   if (have_outside) {
     // The crossing of d = 0 after the last free sample outside the wall, carried by its velocity.
     const Sample& f = last_outside;
-    const PolarKinematics pf = polar(f);
+    const PolarKinematics pf = polar(f.x, f.y, f.vx, f.vy);
     const double d_f = pf.rho - L;  // < 0
     double ax = 0.0, ay = 0.0;
     free_acceleration(scene, f.x, f.y, f.vx, f.vy, ax, ay);
@@ -260,7 +260,7 @@ void Observer::Impl::add(const Sample& s) {
     have_last = true;
     return;
   }
-  const PolarKinematics p = polar(s);
+  const PolarKinematics p = polar(s.x, s.y, s.vx, s.vy);
   const double d = p.rho - L;
   // The step's slip: the end velocity's slip in the radial frames at the step's two ends (the
   // previous sample's azimuth and this one's; see the file comment). slip_near is the value of

@@ -4,60 +4,6 @@
 
 namespace whirlbench::engines {
 
-PolarKinematics polar(double x, double y, double vx, double vy) {
-  PolarKinematics p;
-  p.rho = std::hypot(x, y);
-  p.theta = std::atan2(y, x);
-  if (p.rho > 0.0) {
-    const double nx = x / p.rho, ny = y / p.rho;
-    p.radial_velocity = vx * nx + vy * ny;
-    p.tangential_velocity = -vx * ny + vy * nx;  // t = z x n, the rolling direction
-  } else {
-    p.radial_velocity = std::hypot(vx, vy);
-    p.tangential_velocity = 0.0;
-  }
-  return p;
-}
-
-PolarKinematics polar(const Sample& s) {
-  return polar(s.x, s.y, s.vx, s.vy);
-}
-
-ModelParameters model_parameters(const Scene& scene) {
-  ModelParameters p;
-  p.mu = scene.friction;
-  p.eta = scene.contact_damping;
-  p.xi = scene.bending_damping;
-  p.omega_bar = scene.omega_bar();
-  p.kappa = scene.kappa();
-  return p;
-}
-
-ModelState model_state(const Scene& scene, const InitialState& s) {
-  const double L = scene.gap();
-  const double V = L * scene.bending_frequency;
-  const double c = std::cos(s.theta), sn = std::sin(s.theta);
-  const double vt = s.rho * s.theta_dot;
-  ModelState m;
-  m.x = s.rho * c / L;
-  m.y = s.rho * sn / L;
-  m.vx = (s.rho_dot * c - vt * sn) / V;
-  m.vy = (s.rho_dot * sn + vt * c) / V;
-  return m;
-}
-
-InitialState initial_state(const Scene& scene, const ModelState& m) {
-  const double L = scene.gap();
-  const double V = L * scene.bending_frequency;
-  const PolarKinematics p = polar(m.x * L, m.y * L, m.vx * V, m.vy * V);
-  InitialState s;
-  s.rho = p.rho;
-  s.theta = p.theta;
-  s.rho_dot = p.radial_velocity;
-  s.theta_dot = p.rho > 0.0 ? p.tangential_velocity / p.rho : 0.0;
-  return s;
-}
-
 FreeFlightState free_flight_state(const Scene& scene, const Sample& s) {
   const double L = scene.gap();
   const double V = L * scene.bending_frequency;

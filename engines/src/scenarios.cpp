@@ -29,13 +29,6 @@ InitialState state_arriving_at_wall(const Scene& scene, double u0, double v0, do
   return propagate_free_si(scene, wall, -arrival_time);
 }
 
-namespace {
-double kelvin_voigt_duration(const Scene& scene) {
-  return contact_duration(scene.contact_damping) *
-         std::sqrt(scene.mass / scene.contact_stiffness);  // eq 25 corrected, in s
-}
-}  // namespace
-
 ImpactObservation run_impact(Engine& engine, const Scene& scene, const EngineSettings& settings,
                              double u0, double v0, double phase, int steps_before,
                              const ObserverOptions& observer) {
@@ -47,7 +40,7 @@ ImpactObservation run_impact(Engine& engine, const Scene& scene, const EngineSet
   Scene s = scene;
   s.initial = state_arriving_at_wall(scene, u0, v0, out.arrival_time);
 
-  const double window = observer.impact_duration_factor * kelvin_voigt_duration(scene);
+  const double window = observer.impact_duration_factor * scene.contact_duration();
   RunOptions opt;
   opt.observer = observer;
   opt.stop_on_outcome = false;
@@ -112,12 +105,12 @@ ImpactStatistics measure_impact(Engine& engine, const Scene& scene, const Engine
 }
 
 ContactEvent reference_impact(const Scene& scene, double u0, double v0, double rtol) {
-  const ModelParameters p = model_parameters(scene);
+  const ScaledParameters p = scene.scaled();
   IntegratorOptions opt;
   opt.rtol = rtol;
   FullModel model(p, state_before_impact(p, u0, v0), opt);
   // Advance in tenths of the contact duration until the first contact has ended.
-  const double dtau = 0.1 * kelvin_voigt_duration(scene) * scene.bending_frequency;
+  const double dtau = 0.1 * scene.contact_duration() * scene.bending_frequency;
   for (int i = 1; i <= 100000; ++i) {
     model.advance_to(i * dtau);
     const auto& c = model.contacts();
@@ -127,7 +120,7 @@ ContactEvent reference_impact(const Scene& scene, double u0, double v0, double r
 }
 
 InitialState state_in_contact_si(const Scene& scene, double Omega_bar_0) {
-  return initial_state(scene, state_in_contact(model_parameters(scene), Omega_bar_0));
+  return scene.si_state(state_in_contact(scene.scaled(), Omega_bar_0));
 }
 
 InitialState state_in_contact_si(const Scene& scene, double Omega_bar_0,
@@ -157,7 +150,7 @@ ContactRunResult run_from_contact(Engine& engine, const Scene& scene,
   opt.stop_on_outcome = true;
   opt.on_sample = [&](const Sample& smp) {
     if (smp.time < average_after || !(smp.normal_force > 0.0)) return;
-    const PolarKinematics p = polar(smp);
+    const PolarKinematics p = polar(smp.x, smp.y, smp.vx, smp.vy);
     const double vt = p.tangential_velocity;
     st.samples += 1;
     st.normal_force_mean += smp.normal_force;
@@ -178,7 +171,7 @@ ContactRunResult run_from_contact(Engine& engine, const Scene& scene,
 
 ModelResult reference_from_contact(const Scene& scene, double Omega_bar_0, double duration,
                                    double hold, double rtol) {
-  const ModelParameters p = model_parameters(scene);
+  const ScaledParameters p = scene.scaled();
   IntegratorOptions opt;
   opt.rtol = rtol;
   opt.tau_max = duration * scene.bending_frequency;

@@ -32,15 +32,8 @@ struct TrajectoryRow {
   double normal_force, friction_force, slip;
 };
 
-// SI -> scaled: the engines' conversions (engines/scaling.hpp), the same the command line and the
-// reference engine use.
-ModelState scaled_initial_state(const Scene& scene) {
-  return engines::model_state(scene, scene.initial);
-}
-using engines::model_parameters;
-
 struct Params {
-  ModelParameters model;
+  ScaledParameters model;
   std::optional<Scene> scene;
 };
 
@@ -49,12 +42,12 @@ Params resolve_params(const py::object& obj) {
   if (py::isinstance<Scene>(obj)) {
     p.scene = obj.cast<Scene>();
     validate(*p.scene);
-    p.model = model_parameters(*p.scene);
-  } else if (py::isinstance<ModelParameters>(obj)) {
-    p.model = obj.cast<ModelParameters>();
+    p.model = p.scene->scaled();
+  } else if (py::isinstance<ScaledParameters>(obj)) {
+    p.model = obj.cast<ScaledParameters>();
   } else if (py::isinstance<py::dict>(obj)) {
     py::module_ core = py::module_::import("whirlbench._core");
-    p.model = core.attr("Parameters")(**obj.cast<py::dict>()).cast<ModelParameters>();
+    p.model = core.attr("Parameters")(**obj.cast<py::dict>()).cast<ScaledParameters>();
   } else {
     throw py::type_error(
         "simulate: params must be a Scene, a Parameters or a dict of mu, eta, "
@@ -93,7 +86,7 @@ std::pair<ModelState, std::string> initial_state(const Params& p, std::optional<
   if (u0) return {state_before_impact(p.model, *u0, *v0), "before_impact"};
   if (Omega0) return {state_in_contact(p.model, *Omega0), "sliding_contact"};
   if (rolling) return {state_in_contact(p.model, p.model.omega_bar), "rolling"};
-  if (p.scene) return {scaled_initial_state(*p.scene), "scene_initial"};
+  if (p.scene) return {p.scene->scaled_initial_state(), "scene_initial"};
   throw std::invalid_argument(
       "simulate: give a start (u0 and v0, Omega0, rolling=True) or a Scene "
       "whose initial state is used");
@@ -316,23 +309,23 @@ Omega_bar_0 (at the hand-over, or None), v_inf (xi = 0 limit, or None), precessi
                        stick_slip_transitions, ended);
   PYBIND11_NUMPY_DTYPE(TrajectoryRow, tau, x, y, vx, vy, phase, normal_force, friction_force, slip);
 
-  py::class_<ModelParameters>(m, "Parameters",
-                              "The scaled model of the exact integrator (core/full_model.hpp): mu "
-                              "(>= 0), eta and xi (in [0, 1)), omega_bar (> 0), kappa = "
-                              "K/(M omegaB^2) (> 0). Validated on construction.")
+  py::class_<ScaledParameters>(m, "Parameters",
+                               "The scaled model of the exact integrator (core/full_model.hpp): mu "
+                               "(>= 0), eta and xi (in [0, 1)), omega_bar (> 0), kappa = "
+                               "K/(M omegaB^2) (> 0). Validated on construction.")
       .def(py::init([](double mu, double eta, double xi, double omega_bar, double kappa) {
-             ModelParameters p{mu, eta, xi, omega_bar, kappa};
+             ScaledParameters p{mu, eta, xi, omega_bar, kappa};
              validate(p);
              return p;
            }),
            py::kw_only(), py::arg("mu") = 0.2, py::arg("eta") = 0.1, py::arg("xi") = 0.1,
            py::arg("omega_bar") = 2.0, py::arg("kappa") = 1.0e4)
-      .def_readwrite("mu", &ModelParameters::mu)
-      .def_readwrite("eta", &ModelParameters::eta)
-      .def_readwrite("xi", &ModelParameters::xi)
-      .def_readwrite("omega_bar", &ModelParameters::omega_bar)
-      .def_readwrite("kappa", &ModelParameters::kappa)
-      .def("__repr__", [](const ModelParameters& p) {
+      .def_readwrite("mu", &ScaledParameters::mu)
+      .def_readwrite("eta", &ScaledParameters::eta)
+      .def_readwrite("xi", &ScaledParameters::xi)
+      .def_readwrite("omega_bar", &ScaledParameters::omega_bar)
+      .def_readwrite("kappa", &ScaledParameters::kappa)
+      .def("__repr__", [](const ScaledParameters& p) {
         return py::str("Parameters(mu={!r}, eta={!r}, xi={!r}, omega_bar={!r}, kappa={!r})")
             .format(p.mu, p.eta, p.xi, p.omega_bar, p.kappa);
       });

@@ -254,8 +254,8 @@ const std::vector<std::string> kSimulate{
     "reference", "simulate", "--mu", "0.3",  "--eta", "0.3",  "--xi", "0.05",      "--omega-bar",
     "3",         "--kappa",  "1000", "--u0", "0.5",   "--v0", "0.2",  "--tau-max", "20"};
 
-ModelParameters simulate_parameters() {
-  ModelParameters p;
+ScaledParameters simulate_parameters() {
+  ScaledParameters p;
   p.mu = 0.3;
   p.eta = 0.3;
   p.xi = 0.05;
@@ -273,7 +273,7 @@ TEST_F(ReferenceCli, SimulateMatchesTheLibraryAndWritesTheTrajectory) {
   IntegratorOptions o;
   o.tau_max = 20.0;
   o.trajectory_interval = 0.05;
-  const ModelParameters p = simulate_parameters();
+  const ScaledParameters p = simulate_parameters();
   const ModelResult r = simulate(p, state_before_impact(p, 0.5, 0.2), o);
   EXPECT_EQ(j.at("outcome").get<std::string>(), std::string(to_string(r.outcome)));
   EXPECT_EQ(j.at("contacts").get<std::size_t>(), r.contacts.size());
@@ -369,7 +369,7 @@ TEST_F(ReferenceCli, SimulateStartsFromTheScenesInitialState) {
   EXPECT_EQ(j.at("start"), "scene_initial");
   IntegratorOptions o;
   o.tau_max = 5.0;
-  const ModelResult r = simulate(cli::model_parameters(s), cli::scaled_initial_state(s), o);
+  const ModelResult r = simulate(s.scaled(), s.scaled_initial_state(), o);
   EXPECT_EQ(j.at("outcome").get<std::string>(), std::string(to_string(r.outcome)));
   EXPECT_EQ(j.at("contacts").get<std::size_t>(), r.contacts.size());
   EXPECT_EQ(j.at("tau_end").get<double>(), r.tau_end);

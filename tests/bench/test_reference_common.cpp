@@ -162,7 +162,7 @@ TEST(ScaledInitialState, PolarToCartesianInGapUnits) {
   Scene s = distinct_scene();
   const double L = s.bore_radius - s.disk_radius;
   s.initial = InitialState{L, kPi / 2, 0.0, 2.0};  // at the wall on +y, moving in -x at rho theta'
-  const ModelState m = scaled_initial_state(s);
+  const ModelState m = s.scaled_initial_state();
   // cos(pi/2) is 6e-17, not 0.
   EXPECT_NEAR(m.x, 0.0, 1e-15);
   EXPECT_NEAR(m.y, 1.0, 1e-15);

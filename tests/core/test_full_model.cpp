@@ -22,8 +22,8 @@
 namespace whirlbench {
 namespace {
 
-ModelParameters params(double mu, double eta, double xi, double omega_bar, double kappa) {
-  ModelParameters p;
+ScaledParameters params(double mu, double eta, double xi, double omega_bar, double kappa) {
+  ScaledParameters p;
   p.mu = mu;
   p.eta = eta;
   p.xi = xi;
@@ -33,12 +33,12 @@ ModelParameters params(double mu, double eta, double xi, double omega_bar, doubl
 }
 
 // A sequence of impacts with stick-slip in several of them, ending in rolling precession.
-ModelParameters impacting() {
+ScaledParameters impacting() {
   return params(0.2, 0.1, 0.1, 2.0, 1.0e4);
 }
 
 TEST(FullModel, ErrorAgainstTighterToleranceIsBoundedByTheTolerance) {
-  const ModelParameters p = impacting();
+  const ScaledParameters p = impacting();
   const ModelState s0 = state_before_impact(p, 1.0, 0.5);
   auto run_at = [&](double rtol) {
     IntegratorOptions o;
@@ -87,7 +87,7 @@ TEST(FullModel, ErrorAgainstTighterToleranceIsBoundedByTheTolerance) {
 
 TEST(FullModel, TrueStickHasZeroSlipAndFrictionInsideTheCone) {
   // Rolling start well above the threshold (eq 20 gives 1.618 for mu = 0.2, xi = 0.1).
-  const ModelParameters p = params(0.2, 0.1, 0.1, 2.0, 1.0e4);
+  const ScaledParameters p = params(0.2, 0.1, 0.1, 2.0, 1.0e4);
   FullModel m(p, state_in_contact(p, p.omega_bar), IntegratorOptions{});
   for (int i = 1; i <= 200; ++i) {
     m.advance_to(0.1 * i);
@@ -112,7 +112,7 @@ TEST(FullModel, TrueStickHasZeroSlipAndFrictionInsideTheCone) {
 TEST(FullModel, StickingDuringAnImpact) {
   // v- inside the plateau of eq 9: the slip reaches zero during the impact, sticks, and slips
   // again as N falls to zero before the exit.
-  const ModelParameters p = params(0.3, 0.1, 0.1, 2.0, 1.0e4);
+  const ScaledParameters p = params(0.3, 0.1, 0.1, 2.0, 1.0e4);
   IntegratorOptions o;
   o.trajectory_interval = 2.0e-5;  // ~1500 samples in the contact (duration ~0.03)
   FullModel m(p, state_before_impact(p, 1.0, 0.9), o);
@@ -134,7 +134,7 @@ TEST(FullModel, StickingDuringAnImpact) {
 }
 
 TEST(FullModel, InvariantsAlongTheTrajectory) {
-  const ModelParameters p = impacting();
+  const ScaledParameters p = impacting();
   IntegratorOptions o;
   o.trajectory_interval = 1.0e-3;
   o.rolling_hold = 1.0;
@@ -176,7 +176,7 @@ TEST(FullModel, InvariantsAlongTheTrajectory) {
 TEST(FullModel, ConservativeContactKeepsEnergyAndAngularMomentum) {
   // mu = eta = xi = 0: |z'|^2 + |z|^2 + kappa delta^2 is conserved and so is the angular
   // momentum rho v_t; with the exit at rho = 1 every impact returns (u, v) unchanged.
-  const ModelParameters p = params(0.0, 0.0, 0.0, 1.5, 1.0e4);
+  const ScaledParameters p = params(0.0, 0.0, 0.0, 1.5, 1.0e4);
   IntegratorOptions o;
   o.tau_max = 20.0;
   const ModelResult r = simulate(p, state_before_impact(p, 0.7, 0.4), o);
@@ -195,7 +195,7 @@ TEST(FullModel, ConservativeContactKeepsEnergyAndAngularMomentum) {
 // The Kelvin-Voigt force turns compressive again during a flight that started outside the wall:
 // an independent Odeint solution of the free oscillator locates the same time.
 TEST(FullModel, ReentryOutsideTheWallMatchesOdeint) {
-  const ModelParameters p = params(0.2, 0.1, 0.1, 3.0, 1.0e4);
+  const ScaledParameters p = params(0.2, 0.1, 0.1, 3.0, 1.0e4);
   const double damping = 2.0 * p.eta * std::sqrt(p.kappa);
   // rho = 1 + 3e-5 moving inward at 0.02 with v_t = 3: H = kappa delta + damping rho' = -0.1 < 0
   // (tensile: a flight), and the centrifugal acceleration ~8 turns it outward after ~2.5e-5.
@@ -244,7 +244,7 @@ TEST(FullModel, ReentryOutsideTheWallMatchesOdeint) {
 }
 
 TEST(FullModel, AdvancingInStepsGivesTheRunsEventsExactly) {
-  const ModelParameters p = impacting();
+  const ScaledParameters p = impacting();
   const ModelState s0 = state_before_impact(p, 1.0, 0.5);
   IntegratorOptions o;
   o.rolling_hold = 2.0;
@@ -277,7 +277,7 @@ TEST(FullModel, AdvancingInStepsGivesTheRunsEventsExactly) {
 TEST(FullModel, EveryOutcome) {
   {
     // Loss of contact: no friction, so nothing drives the orbit; the bending mode wins.
-    const ModelParameters p = params(0.0, 0.1, 0.1, 2.0, 1.0e4);
+    const ScaledParameters p = params(0.0, 0.1, 0.1, 2.0, 1.0e4);
     const ModelResult r = simulate(p, state_before_impact(p, 1.0, 0.5));
     EXPECT_EQ(r.outcome, Outcome::loss_of_contact) << r.reason;
     EXPECT_EQ(r.final_phase, ContactPhase::flight);
@@ -286,7 +286,7 @@ TEST(FullModel, EveryOutcome) {
     EXPECT_EQ(r.tau_end, r.contacts.back().tau_exit);
   }
   {
-    const ModelParameters p = impacting();
+    const ScaledParameters p = impacting();
     const ModelResult r = simulate(p, state_before_impact(p, 1.0, 0.5));
     EXPECT_EQ(r.outcome, Outcome::rolling_precession) << r.reason;
     EXPECT_EQ(r.final_phase, ContactPhase::stick);
@@ -294,7 +294,7 @@ TEST(FullModel, EveryOutcome) {
   }
   {
     // eta = 0, xi = 0: nothing takes normal energy away; the impacts go on for ever.
-    const ModelParameters p = params(0.2, 0.0, 0.0, 1.5, 1.0e4);
+    const ScaledParameters p = params(0.2, 0.0, 0.0, 1.5, 1.0e4);
     IntegratorOptions o;
     o.tau_max = 100.0;
     const ModelResult r = simulate(p, state_before_impact(p, 1.0, 0.2), o);
@@ -303,13 +303,13 @@ TEST(FullModel, EveryOutcome) {
   }
   {
     // xi = 0, omega_bar <= 1: friction cannot raise v_t above 1, the impacts decay (eta > 0).
-    const ModelParameters p = params(0.2, 0.1, 0.0, 0.8, 1.0e4);
+    const ScaledParameters p = params(0.2, 0.1, 0.0, 0.8, 1.0e4);
     const ModelResult r = simulate(p, state_before_impact(p, 1.0, 0.5));
     EXPECT_EQ(r.outcome, Outcome::grazing_orbit) << r.reason;
   }
   {
     // A long sliding contact (case c of Section 4) stopped early by tau_max: undecided.
-    const ModelParameters p = params(0.2, 0.1, 0.05, 2.0, 1.0e4);
+    const ScaledParameters p = params(0.2, 0.1, 0.05, 2.0, 1.0e4);
     IntegratorOptions o;
     o.tau_max = 0.5;
     const ModelResult r = simulate(p, state_in_contact(p, 1.5), o);
@@ -318,7 +318,7 @@ TEST(FullModel, EveryOutcome) {
   }
   {
     // The contact limit.
-    const ModelParameters p = params(0.2, 0.0, 0.0, 1.5, 1.0e4);
+    const ScaledParameters p = params(0.2, 0.0, 0.0, 1.5, 1.0e4);
     IntegratorOptions o;
     o.max_contacts = 3;
     const ModelResult r = simulate(p, state_before_impact(p, 1.0, 0.2), o);
@@ -342,7 +342,7 @@ TEST(FullModel, RollingIsDeclaredOnlyWhenCertainAndItLasts) {
           for (const double v0 : {0.5, 1.0}) {
             const double ratio = xi / mu;
             const double omega_bar = factor * (ratio + std::sqrt(1.0 + ratio * ratio));  // eq 20
-            const ModelParameters p = params(mu, eta, xi, omega_bar, 1.0e4);
+            const ScaledParameters p = params(mu, eta, xi, omega_bar, 1.0e4);
             FullModel model(p, state_before_impact(p, 0.5, v0), IntegratorOptions{});
             const ModelResult r = model.run();
             SCOPED_TRACE(::testing::Message() << "mu " << mu << " xi " << xi << " eta " << eta
@@ -372,7 +372,7 @@ TEST(FullModel, RollingIsDeclaredOnlyWhenCertainAndItLasts) {
 // A copy is an independent model: advancing the copy leaves the original where it was, and both
 // continue exactly (bit for bit) as an uncopied model does, rhs evaluations included.
 TEST(FullModel, CopiesAreIndependentAndContinueExactly) {
-  const ModelParameters p = impacting();
+  const ScaledParameters p = impacting();
   const ModelState s0 = state_before_impact(p, 1.0, 0.5);
   FullModel straight(p, s0, IntegratorOptions{});
   FullModel original(p, s0, IntegratorOptions{});
@@ -401,7 +401,7 @@ TEST(FullModel, CopiesAreIndependentAndContinueExactly) {
 }
 
 TEST(FullModel, InitialStates) {
-  const ModelParameters p = impacting();
+  const ScaledParameters p = impacting();
   const ModelState b = state_before_impact(p, 0.5, -0.25);
   EXPECT_EQ(b.x, 1.0);
   EXPECT_EQ(b.y, 0.0);
@@ -420,22 +420,22 @@ TEST(FullModel, InitialStates) {
 }
 
 TEST(FullModel, BadInputThrows) {
-  const ModelParameters good = impacting();
+  const ScaledParameters good = impacting();
   const ModelState s = state_before_impact(good, 1.0, 0.5);
   const double nan = std::numeric_limits<double>::quiet_NaN();
   auto with = [&](auto field, double value) {
-    ModelParameters p = good;
+    ScaledParameters p = good;
     p.*field = value;
     return p;
   };
-  EXPECT_THROW(simulate(with(&ModelParameters::mu, -0.1), s), InvalidParameter);
-  EXPECT_THROW(simulate(with(&ModelParameters::mu, nan), s), InvalidParameter);
-  EXPECT_THROW(simulate(with(&ModelParameters::eta, 1.0), s), InvalidParameter);
-  EXPECT_THROW(simulate(with(&ModelParameters::eta, -0.01), s), InvalidParameter);
-  EXPECT_THROW(simulate(with(&ModelParameters::xi, 1.0), s), InvalidParameter);
-  EXPECT_THROW(simulate(with(&ModelParameters::omega_bar, 0.0), s), InvalidParameter);
-  EXPECT_THROW(simulate(with(&ModelParameters::kappa, 0.0), s), InvalidParameter);
-  EXPECT_THROW(simulate(with(&ModelParameters::kappa, std::numeric_limits<double>::infinity()), s),
+  EXPECT_THROW(simulate(with(&ScaledParameters::mu, -0.1), s), InvalidParameter);
+  EXPECT_THROW(simulate(with(&ScaledParameters::mu, nan), s), InvalidParameter);
+  EXPECT_THROW(simulate(with(&ScaledParameters::eta, 1.0), s), InvalidParameter);
+  EXPECT_THROW(simulate(with(&ScaledParameters::eta, -0.01), s), InvalidParameter);
+  EXPECT_THROW(simulate(with(&ScaledParameters::xi, 1.0), s), InvalidParameter);
+  EXPECT_THROW(simulate(with(&ScaledParameters::omega_bar, 0.0), s), InvalidParameter);
+  EXPECT_THROW(simulate(with(&ScaledParameters::kappa, 0.0), s), InvalidParameter);
+  EXPECT_THROW(simulate(with(&ScaledParameters::kappa, std::numeric_limits<double>::infinity()), s),
                InvalidParameter);
   EXPECT_THROW(simulate(good, ModelState{nan, 0.0, 0.0, 0.0}), InvalidParameter);
   auto with_option = [&](auto field, auto value) {
@@ -458,7 +458,7 @@ TEST(FullModel, BadInputThrows) {
   EXPECT_THROW(m.advance_to(0.25), InvalidParameter);
   EXPECT_THROW(m.advance_to(nan), InvalidParameter);
   try {
-    simulate(with(&ModelParameters::eta, 1.5), s);
+    simulate(with(&ScaledParameters::eta, 1.5), s);
     FAIL() << "no exception";
   } catch (const InvalidParameter& e) {
     EXPECT_EQ(e.parameter(), "eta");

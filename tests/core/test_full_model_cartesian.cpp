@@ -191,8 +191,8 @@ RefRun reference_run(const Params& p, S4 s, double tau_end) {
   return run;
 }
 
-ModelParameters model_params(const Params& p) {
-  ModelParameters m;
+ScaledParameters model_params(const Params& p) {
+  ScaledParameters m;
   m.mu = p.mu;
   m.eta = p.eta;
   m.xi = p.xi;
@@ -222,7 +222,7 @@ struct Compared {
 Compared compare(const Params& pr, const ModelState& s0, double tau_end, int min_contacts) {
   Compared out;
   const RefRun ref = reference_run(pr, to_s4(s0), tau_end);
-  const ModelParameters p = model_params(pr);
+  const ScaledParameters p = model_params(pr);
   IntegratorOptions o;  // the integrator's defaults (rtol 1e-10, atol 1e-13)
   o.tau_max = 2.0 * tau_end;
   FullModel m(p, s0, o);

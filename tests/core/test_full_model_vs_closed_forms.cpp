@@ -23,8 +23,8 @@
 namespace whirlbench {
 namespace {
 
-ModelParameters params(double mu, double eta, double xi, double omega_bar, double kappa) {
-  ModelParameters p;
+ScaledParameters params(double mu, double eta, double xi, double omega_bar, double kappa) {
+  ScaledParameters p;
   p.mu = mu;
   p.eta = eta;
   p.xi = xi;
@@ -34,7 +34,7 @@ ModelParameters params(double mu, double eta, double xi, double omega_bar, doubl
 }
 
 // The first contact of a disk arriving at the wall with (u0, v0), run until it has ended.
-ContactEvent first_impact(const ModelParameters& p, double u0, double v0) {
+ContactEvent first_impact(const ScaledParameters& p, double u0, double v0) {
   FullModel m(p, state_before_impact(p, u0, v0), IntegratorOptions{});
   const double dt = 1.0 / std::sqrt(p.kappa);  // a third of the contact duration
   for (int i = 1; i < 1000; ++i) {
@@ -168,7 +168,7 @@ TEST(FullModelVsClosedForms, TangentialMapPerRegime) {
     ASSERT_EQ(law.regime, k.regime);
     std::vector<double> ev;
     for (double kappa : kImpactKappas) {
-      const ModelParameters p = params(mu, eta, xi, omega_bar, kappa);
+      const ScaledParameters p = params(mu, eta, xi, omega_bar, kappa);
       const ContactEvent c = first_impact(p, u0, k.v0);
       ev.push_back(c.v_plus - law.v_plus);
       // The integrator sticks exactly in the stick regime and never in the others.
@@ -203,7 +203,7 @@ TEST(FullModelVsClosedForms, TangentialMapPerRegime) {
 TEST(FullModelVsClosedForms, ExactFlightMapMatchesTheIntegratorsFlights) {
   for (double xi : {0.05, 0.2}) {
     SCOPED_TRACE(testing::Message() << "xi = " << xi);
-    const ModelParameters p = params(0.2, 0.0, xi, 2.0, 1.0e4);
+    const ScaledParameters p = params(0.2, 0.0, xi, 2.0, 1.0e4);
     IntegratorOptions o;
     o.tau_max = 30.0;
     const ModelResult r = simulate(p, state_before_impact(p, 1.0, 0.5), o);
@@ -230,7 +230,7 @@ TEST(FullModelVsClosedForms, ExactFlightMapMatchesTheIntegratorsFlights) {
   }
   // Without friction the orbit is lost: the flight map says "no impact" exactly after the last
   // contact, and "impact" after every earlier one.
-  const ModelParameters p = params(0.0, 0.0, 0.1, 1.2, 1.0e4);
+  const ScaledParameters p = params(0.0, 0.0, 0.1, 1.2, 1.0e4);
   const ModelResult r = simulate(p, state_before_impact(p, 1.0, 0.5));
   ASSERT_EQ(r.outcome, Outcome::loss_of_contact) << r.reason;
   for (std::size_t i = 0; i < r.contacts.size(); ++i) {
@@ -241,7 +241,7 @@ TEST(FullModelVsClosedForms, ExactFlightMapMatchesTheIntegratorsFlights) {
 }
 
 TEST(FullModelVsClosedForms, Eq11UndampedFlightsKeepTheImpactVelocities) {
-  const ModelParameters p = params(0.2, 0.0, 0.0, 1.5, 1.0e4);
+  const ScaledParameters p = params(0.2, 0.0, 0.0, 1.5, 1.0e4);
   IntegratorOptions o;
   o.tau_max = 30.0;
   const ModelResult r = simulate(p, state_before_impact(p, 1.0, 0.2), o);
@@ -269,7 +269,7 @@ TEST(FullModelVsClosedForms, ImpactSequenceConvergesAsInverseSqrtKappa) {
   const std::vector<double> kappas{1.0e5, 1.0e6, 1.0e7};
   std::vector<double> err;
   for (double kappa : kappas) {
-    const ModelParameters p = params(mu, eta, xi, omega_bar, kappa);
+    const ScaledParameters p = params(mu, eta, xi, omega_bar, kappa);
     FullModel m(p, state_before_impact(p, u0, v0), IntegratorOptions{});
     m.advance_to(seq.first[4].tau + 0.1);
     ASSERT_GE(m.contacts().size(), 5u);
@@ -300,7 +300,7 @@ TEST(FullModelVsClosedForms, UndampedImpactsTendToTheClosedFormLimit) {
   const std::vector<double> kappas{1.0e4, 1.0e5, 1.0e6};
   std::vector<double> err;
   for (double kappa : kappas) {
-    const ModelParameters p = params(mu, eta, 0.0, omega_bar, kappa);
+    const ScaledParameters p = params(mu, eta, 0.0, omega_bar, kappa);
     IntegratorOptions o;
     o.tau_max = 600.0;  // ~200 impacts: v has settled to ~2e-5 (it moves by <1e-7 per impact)
     const ModelResult r = simulate(p, state_before_impact(p, u0, v0), o);
@@ -337,7 +337,7 @@ TEST(FullModelVsClosedForms, PrecessionRatesConvergeToCorrectedEqs22To24) {
     std::vector<double> e_rate, e_end;
     double printed_gap = 0.0;
     for (double kappa : kappas) {
-      const ModelParameters p = params(mu, 0.1, xi, omega_bar, kappa);
+      const ScaledParameters p = params(mu, 0.1, xi, omega_bar, kappa);
       FullModel m(p, state_in_contact(p, k.Omega0), IntegratorOptions{});
       double worst = 0.0;
       // Up to just before the end (at the end Omega_bar has a kink (rolling) or contact is lost).
@@ -392,7 +392,7 @@ TEST(FullModelVsClosedForms, RollingThresholdAtFiniteStiffness) {
     // above eq 20, so the rigid theory predicts rolling for both; the integrator keeps rolling
     // only above the finite-stiffness threshold.
     for (double side : {+1.0, -1.0}) {
-      ModelParameters p = params(mu, 0.1, xi, *threshold + side * 0.1 * shift.back(), kappa);
+      ScaledParameters p = params(mu, 0.1, xi, *threshold + side * 0.1 * shift.back(), kappa);
       IntegratorOptions o;
       o.rolling_hold = 10.0;
       const ModelResult r = simulate(p, state_in_contact(p, p.omega_bar), o);

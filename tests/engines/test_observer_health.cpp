@@ -97,7 +97,8 @@ TEST(ObserverFrictionFrame, StuckInTheStartFrameIsNotSlippingAtAHardExit) {
   ASSERT_EQ(o.contacts().size(), 1u);
   EXPECT_NEAR(o.contacts()[0].time_sticking, 20 * h, 1e-12);  // every step after the first
   // The end-frame slip the check no longer trusts is there, far above the threshold.
-  const PolarKinematics p = polar(stream.back());
+  const PolarKinematics p =
+      polar(stream.back().x, stream.back().y, stream.back().vx, stream.back().vy);
   EXPECT_GT(std::abs(p.tangential_velocity - ss), 20.0 * 1.0e-4 * ss);
 }
 
@@ -328,14 +329,15 @@ TEST_P(ObserverHealthRegression, HardImpactExitsStayHealthyAndMatchTheReference)
     IntegratorOptions io;
     io.tau_max = tau_max;
     io.rolling_hold = hold;
-    const ModelResult ref = simulate(model_parameters(s), model_state(s, s.initial), io);
+    const ModelResult ref = simulate(s.scaled(), s.scaled_initial_state(), io);
     std::cout << "[measured] " << GetParam() << " v0=" << v0 << ": " << to_string(run.outcome)
               << " after " << run.contacts.size() << " contacts (reference "
               << to_string(ref.outcome) << ", " << ref.contacts.size()
               << "); friction power ratio max " << run.deviations.friction_power_ratio_max
               << ", slip in cone max " << run.deviations.slip_in_cone_max << ", normal-force error "
               << run.deviations.normal_force_error() << "\n";
-    if (!info.capabilities().coulomb_friction) continue;  // its friction is its own: outcome measured only
+    if (!info.capabilities().coulomb_friction)
+      continue;  // its friction is its own: outcome measured only
     EXPECT_EQ(run.outcome, ref.outcome);
     EXPECT_EQ(run.contacts.size(), ref.contacts.size());
     // A Coulomb engine never pushes along the slip (the measured ratio is <= 0 up to the

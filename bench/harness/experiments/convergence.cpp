@@ -105,7 +105,7 @@ class Convergence final : public Experiment {
     return guarded([&] {
       CaseResult r;
       const auto& pr = c.params;
-      const ModelParameters p = model_parameters(c.scene);
+      const ScaledParameters p = c.scene.scaled();
       const double wB = c.scene.bending_frequency;
       r.health = healthy_json();
       double err = kNaN;
@@ -145,7 +145,7 @@ class Convergence final : public Experiment {
         const double W0 = pr.at("Omega_bar_0").get<double>(), tau = pr.at("tau").get<double>();
         const ModelState z0 = state_in_contact(p, W0);
         Scene s = c.scene;
-        s.initial = engines::initial_state(s, z0);
+        s.initial = s.si_state(z0);
         // The step that brackets tau: Omega_bar interpolated linearly between its two samples.
         double prev_t = -1.0, prev_W = kNaN, W = kNaN;
         engines::RunOptions o;

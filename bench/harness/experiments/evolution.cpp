@@ -213,12 +213,12 @@ class Evolution final : public Experiment {
       const double tau_max = pr.at("tau_max").get<double>(), hold = pr.at("hold").get<double>();
       const bool orbit = pr.at("orbit").get<bool>();
       const double dtau = pr.at("orbit_sample_tau").get<double>();
-      const ModelParameters p = model_parameters(c.scene);
+      const ScaledParameters p = c.scene.scaled();
       const double wB = c.scene.bending_frequency, h = c.settings.time_step;
       // Start 2.5 steps before the first impact, in free flight (exact closed form backwards).
       Scene s = c.scene;
       s.initial = engines::state_arriving_at_wall(s, u0, v0, 2.5 * h);
-      const ModelState z0 = engines::model_state(s, s.initial);
+      const ModelState z0 = s.scaled_initial_state();
       json ox = json::array(), oy = json::array();
       double next = 0.0;
       engines::RunOptions opts;

@@ -314,7 +314,7 @@ class Onset final : public Experiment {
   static Trial reference_trial(const Case& c, double omega_bar, double Omega0, double hold_tau) {
     Trial t;
     const Scene s = with_omega_bar(c.scene, omega_bar);
-    const ModelParameters p = model_parameters(s);
+    const ScaledParameters p = s.scaled();
     IntegratorOptions o;
     o.tau_max = hold_tau + 1.0;
     FullModel m(p, state_in_contact(p, Omega0), o);

@@ -118,11 +118,11 @@ class Transients final : public Experiment {
       const double dtau = c.params.at("sample_tau").get<double>();
       const double after = c.params.at("tau_after").get<double>();
       const double tau_max = c.params.at("tau_max").get<double>();
-      const ModelParameters p = model_parameters(c.scene);
+      const ScaledParameters p = c.scene.scaled();
       const double wB = c.scene.bending_frequency;
       const ModelState z0 = state_in_contact(p, W0);
       Scene s = c.scene;
-      s.initial = engines::initial_state(s, z0);
+      s.initial = s.si_state(z0);
       std::vector<double> taus, W_eng;
       std::vector<bool> eng_contact;
       Event ev;

@@ -45,24 +45,12 @@
 #include <vector>
 
 #include "whirlbench/core/outcome.hpp"
+#include "whirlbench/core/scene.hpp"
 
 namespace whirlbench {
 
-struct ModelParameters {
-  double mu = 0.2;         // Coulomb friction, >= 0
-  double eta = 0.1;        // contact damping ratio, [0, 1)
-  double xi = 0.1;         // bending damping ratio, [0, 1)
-  double omega_bar = 2.0;  // scaled spin r |omega| / ((R - r) omegaB), > 0
-  double kappa = 1.0e4;    // scaled contact stiffness K / (M omegaB^2), > 0
-};
-// Throws InvalidParameter naming the field, its value and the valid range.
-void validate(const ModelParameters& p);
-
-// Scaled state of the disk centre (Cartesian, bore frame).
-struct ModelState {
-  double x = 0.0, y = 0.0;    // position / (R - r)
-  double vx = 0.0, vy = 0.0;  // velocity / ((R - r) omegaB)
-};
+// The integrator's parameters are the scene's scaled groups (ScaledParameters, core/scene.hpp: mu,
+// eta, xi, omega_bar, kappa; radius_ratio is not read) and its state is ModelState (scene.hpp).
 
 enum class ContactPhase { flight, slip, stick };
 std::string to_string(ContactPhase phase);
@@ -123,7 +111,7 @@ struct ModelResult {
 // A resumable integrator: the reference engine steps it, simulate() runs it to an outcome.
 class FullModel {
  public:
-  FullModel(const ModelParameters& p, const ModelState& initial, const IntegratorOptions& options,
+  FullModel(const ScaledParameters& p, const ModelState& initial, const IntegratorOptions& options,
             double tau0 = 0.0);
   // Value semantics: a copy is an independent model at the same point of the same integration
   // (advancing one never moves the other), and continues exactly as the original would.
@@ -160,14 +148,14 @@ class FullModel {
 // At the wall (rho = 1, theta = 0) moving outward with normal speed u0 and tangential velocity
 // v0 (units of r |omega|), zero contact force: the state just before a first impact.
 // Requires u0 >= 0 and v0 finite.
-ModelState state_before_impact(const ModelParameters& p, double u0, double v0);
+ModelState state_before_impact(const ScaledParameters& p, double u0, double v0);
 // Sliding contact at the static penetration for tangential speed rho theta' = Omega_bar_0
 // (Omega_bar_0 = omega_bar is rolling): rho' = 0, theta = 0, and rho the root > 1 of the radial
 // balance v_t^2 / rho = rho + kappa (rho - 1), i.e. (1 + kappa) rho^2 - kappa rho - v_t^2 = 0.
 // Requires |Omega_bar_0| > 1 (otherwise no contact force can balance it).
-ModelState state_in_contact(const ModelParameters& p, double Omega_bar_0);
+ModelState state_in_contact(const ScaledParameters& p, double Omega_bar_0);
 
-ModelResult simulate(const ModelParameters& p, const ModelState& initial,
+ModelResult simulate(const ScaledParameters& p, const ModelState& initial,
                      const IntegratorOptions& options = {});
 
 }  // namespace whirlbench

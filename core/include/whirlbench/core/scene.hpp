@@ -1,5 +1,7 @@
-// The disk-in-bore scene: a plain struct in SI units with its dimensionless groups.
-// Conventions (scales, signs, the contact point): core/conventions.hpp.
+// The disk-in-bore scene: a plain struct in SI units with its dimensionless groups, and the one
+// place where SI and scaled quantities are converted into each other (Scene::scaled,
+// Scene::from_scaled, Scene::scaled_state, Scene::si_state). Conventions (scales, signs, the
+// contact point): core/conventions.hpp.
 #pragma once
 
 #include <string>
@@ -16,8 +18,32 @@ struct InitialState {
   double theta_dot = 0.0;  // rad/s, positive in the rolling direction
 };
 
+// Scaled state of the disk centre (Cartesian, bore frame): x + i y = rho e^{i theta} / (R - r),
+// velocities divided by (R - r) omegaB. The state of the exact integrator (core/full_model.hpp).
+struct ModelState {
+  double x = 0.0, y = 0.0;    // position / (R - r)
+  double vx = 0.0, vy = 0.0;  // velocity / ((R - r) omegaB)
+};
+
+// A point's position and velocity in polar form about the bore centre, in the units of its
+// Cartesian input (SI in, SI out).
+struct PolarKinematics {
+  double rho = 0.0;                  // distance from the bore centre
+  double theta = 0.0;                // rad, in (-pi, pi]
+  double radial_velocity = 0.0;      // positive outward
+  double tangential_velocity = 0.0;  // rho theta_dot, positive in the rolling direction
+};
+PolarKinematics polar(double x, double y, double vx, double vy);
+
+// A planar force (N) in the bore frame.
+struct PlanarForce {
+  double x = 0.0, y = 0.0;
+};
+
 // Dimensionless description of a scene (the paper's groups). Lengths by L = R - r, time by
-// omegaB, so a scaled scene maps onto many SI scenes; Scene::from_scaled picks one.
+// omegaB, so a scaled scene maps onto many SI scenes; Scene::from_scaled picks one. The exact
+// integrator (core/full_model.hpp) reads mu, eta, xi, omega_bar and kappa; radius_ratio only
+// matters to engines (their disk has a size).
 struct ScaledParameters {
   double mu = 0.2;            // Coulomb friction coefficient (eqs 4-5)
   double eta = 0.1;           // contact damping ratio, c = 2 eta sqrt(M K) (eq 3), in [0, 1)
@@ -56,7 +82,19 @@ struct Scene {
   double radius_ratio() const;                 // r / L
   double contact_damping_coefficient() const;  // c = 2 eta sqrt(M K) (N s/m)
   double contact_time_scale() const;           // T = pi sqrt(M / K) (s)
-  ScaledParameters scaled() const;
+  // The Kelvin-Voigt contact's duration tau_I(eta) sqrt(M / K) (s), eq 25 corrected
+  // (core/impact_law.hpp contact_duration).
+  double contact_duration() const;
+  // The bending mode's restoring and damping force on the disk centre at SI position (x, y) (m)
+  // and velocity (vx, vy) (m/s): -M omegaB^2 p - 2 xi omegaB M v (N), paper eqs 1-2 in
+  // Cartesian form.
+  PlanarForce bending_force(double x, double y, double vx, double vy) const;
+
+  // SI <-> scaled.
+  ScaledParameters scaled() const;                       // mu, eta, xi, omega_bar, kappa, r / L
+  ModelState scaled_state(const InitialState& s) const;  // SI polar -> scaled Cartesian
+  ModelState scaled_initial_state() const { return scaled_state(initial); }
+  InitialState si_state(const ModelState& m) const;  // scaled Cartesian -> SI polar
 
   // A scene from scaled quantities and an SI reference (default: the documented SI scene).
   // The spin is negative (conventions); the initial state is left at rest at the centre.

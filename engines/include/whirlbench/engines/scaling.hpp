@@ -1,6 +1,7 @@
-// Conversions between the SI world of engines (Scene, Sample, InitialState) and the scaled model
-// of core/full_model.hpp. Scales and signs: core/conventions.hpp (lengths by L = R - r, time by
-// omegaB, velocities by L omegaB; theta positive in the rolling direction).
+// Conversions of engine samples (SI) for the observer and the scenarios. The scene's own SI <->
+// scaled conversions (Scene::scaled, scaled_state, si_state) and polar() live in core/scene.hpp.
+// Scales and signs: core/conventions.hpp (lengths by L = R - r, time by omegaB, velocities by
+// L omegaB; theta positive in the rolling direction).
 #pragma once
 
 #include "whirlbench/core/flight_law.hpp"
@@ -10,21 +11,6 @@
 
 namespace whirlbench::engines {
 
-// The disk centre in polar form about the bore centre (SI).
-struct PolarKinematics {
-  double rho = 0.0;                  // m
-  double theta = 0.0;                // rad, in (-pi, pi]
-  double radial_velocity = 0.0;      // m/s, positive outward
-  double tangential_velocity = 0.0;  // m/s, rho theta_dot, positive in the rolling direction
-};
-PolarKinematics polar(double x, double y, double vx, double vy);
-PolarKinematics polar(const Sample& s);
-
-// Scene -> the integrator's scaled parameters (mu, eta, xi, omega_bar, kappa).
-ModelParameters model_parameters(const Scene& scene);
-// SI polar state <-> scaled Cartesian state.
-ModelState model_state(const Scene& scene, const InitialState& s);
-InitialState initial_state(const Scene& scene, const ModelState& s);
 // A sample's position and velocity, scaled, for the closed-form free flight.
 FreeFlightState free_flight_state(const Scene& scene, const Sample& s);
 
