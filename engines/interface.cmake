@@ -4,6 +4,7 @@
 
 add_library(whirlbench_engines STATIC
   ${CMAKE_CURRENT_LIST_DIR}/src/engine.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/src/adapter_support.cpp
   ${CMAKE_CURRENT_LIST_DIR}/src/contact_mapping.cpp
   ${CMAKE_CURRENT_LIST_DIR}/src/registry.cpp
   ${CMAKE_CURRENT_LIST_DIR}/src/observer.cpp

@@ -55,9 +55,7 @@ btScalar to_bt(double x) {
 }
 
 std::string format(double x) {
-  char buffer[40];
-  std::snprintf(buffer, sizeof buffer, "%.17g", x);
-  return buffer;
+  return exact_text(x);
 }
 
 std::string format(int x) {
@@ -157,19 +155,15 @@ EngineInfo BulletEngine::info() const {
 
 void BulletEngine::reset(const Scene& scene, const EngineSettings& settings) {
   validate(scene);
-  const double h = settings.resolved_time_step(scene);  // throws InvalidParameter
-  if (settings.solver_iterations < 1) {
-    throw InvalidParameter("solver_iterations", settings.solver_iterations, "[1, inf)");
-  }
+  const double h = checked_time_step(scene, settings);
+  require_solver_iterations(settings);
   if (!settings.variant.empty() && settings.variant != kVariant &&
       settings.variant != kShippedVariant) {
     throw InvalidParameter(
         "variant", settings.variant,
         "\"\", \"" + std::string(kVariant) + "\" or \"" + std::string(kShippedVariant) + "\"");
   }
-  if (settings.bore == BoreKind::faceted && settings.facets < 3) {
-    throw InvalidParameter("facets", settings.facets, "[3, inf)");
-  }
+  require_facets(settings);
   const double M = scene.mass;
   const SpringDamper sd =
       effective_spring_damper(settings.mapping, scene.contact_stiffness, scene.contact_damping,

@@ -34,6 +34,7 @@
 #include <string_view>
 
 #include "bore.hpp"
+#include "whirlbench/engines/adapter_support.hpp"
 #include "whirlbench/engines/contact_mapping.hpp"
 #include "whirlbench/engines/engine.hpp"
 

@@ -18,16 +18,9 @@ namespace whirlbench::engines::mujoco {
 
 namespace {
 
-constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 constexpr const char* kXmlName = "whirlbench_scene.xml";
 
 static_assert(sizeof(mjtNum) == sizeof(double), "the adapter needs MuJoCo's double mjtNum");
-
-std::string text(double value) {
-  char buffer[40];
-  std::snprintf(buffer, sizeof buffer, "%.17g", value);
-  return buffer;
-}
 
 Variant parse_variant(const std::string& name) {
   if (name.empty() || name == "native") return Variant::native;
@@ -103,30 +96,6 @@ std::string mujoco_version() {
   return mj_versionString();
 }
 
-UnitSpringDamper unit_spring_damper(ContactMapping mapping, double stiffness, double eta,
-                                    double effective_mass, double time_step) {
-  require_positive("contact_stiffness", stiffness);
-  require_in_range("contact_damping", eta, 0.0, 1.0, true, false);
-  require_positive("effective_mass", effective_mass);
-  require_positive("time_step", time_step);
-  const double w = std::sqrt(stiffness / effective_mass);  // rad/s
-  const double h = time_step;
-  if (mapping == ContactMapping::textbook) {
-    return {w * w, 2.0 * eta * w};  // K/M and c/M with c = 2 eta sqrt(M K) (paper eq 3)
-  }
-  // Matched to MuJoCo's explicit (symplectic Euler) step: det = 1 - h b = q^2 and
-  // trace = 2 - h b - h^2 k = 2 q cos(wd h), q = exp(-eta w h) (engine_impl.hpp). Written without
-  // cancellation at small h: 1 - q^2 = -expm1(-2 eta w h) and
-  // 1 + q^2 - 2 q cos(wd h) = (1 - q)^2 + 4 q sin^2(wd h / 2).
-  const double wd = w * std::sqrt(1.0 - eta * eta);
-  const double q = std::exp(-eta * w * h);
-  const double one_minus_q = -std::expm1(-eta * w * h);
-  const double half = std::sin(0.5 * wd * h);
-  const double k = (one_minus_q * one_minus_q + 4.0 * q * half * half) / (h * h);
-  const double b = -std::expm1(-2.0 * eta * w * h) / h;
-  return {k, b};
-}
-
 NativeScene::~NativeScene() {
   if (data != nullptr) mj_deleteData(data);
   if (model != nullptr) mj_deleteModel(model);
@@ -143,9 +112,9 @@ std::unique_ptr<NativeScene> build_native_scene(const Scene& scene, double time_
   const double disk_inertia = 0.5 * M * r * r;  // about z; the hinge's armature dominates
   const double d = kImpedance;
   std::ostringstream solref, solimp, friction;
-  solref << text(-contact.stiffness) << " " << text(-contact.damping);
-  solimp << text(d) << " " << text(d) << " " << text(kImpedanceWidth) << " 0.5 2";
-  friction << text(std::max(mu, mjMINMU)) << " 0 0";
+  solref << exact_text(-contact.stiffness) << " " << exact_text(-contact.damping);
+  solimp << exact_text(d) << " " << exact_text(d) << " " << exact_text(kImpedanceWidth) << " 0.5 2";
+  friction << exact_text(std::max(mu, mjMINMU)) << " 0 0";
   std::ostringstream contact_attributes;
   contact_attributes << " condim=\"" << condim << "\" friction=\"" << friction.str()
                      << "\" solref=\"" << solref.str() << "\" solimp=\"" << solimp.str()
@@ -153,25 +122,25 @@ std::unique_ptr<NativeScene> build_native_scene(const Scene& scene, double time_
   std::ostringstream xml;
   xml << "<mujoco model=\"whirlbench_disk_in_bore\">\n"
       << "  <compiler angle=\"radian\" inertiafromgeom=\"false\"/>\n"
-      << "  <option timestep=\"" << text(time_step)
+      << "  <option timestep=\"" << exact_text(time_step)
       << "\" gravity=\"0 0 0\" integrator=\"Euler\" cone=\"elliptic\" solver=\"Newton\""
       << " jacobian=\"dense\" impratio=\"1\" iterations=\"" << solver_iterations
-      << "\" tolerance=\"" << text(kSolverTolerance) << "\">\n"
+      << "\" tolerance=\"" << exact_text(kSolverTolerance) << "\">\n"
       << "    <flag energy=\"disable\"/>\n"
       << "  </option>\n"
       << "  <size nconmax=\"8\" njmax=\"24\"/>\n"
       << "  <worldbody>\n"
-      << "    <geom name=\"" << kBoreGeomName << "\" type=\"cylinder\" size=\"" << text(R) << " "
-      << text(0.2 * r) << "\"" << contact_attributes.str() << "/>\n"
+      << "    <geom name=\"" << kBoreGeomName << "\" type=\"cylinder\" size=\"" << exact_text(R)
+      << " " << exact_text(0.2 * r) << "\"" << contact_attributes.str() << "/>\n"
       << "    <body name=\"disk\" pos=\"0 0 0\">\n"
-      << "      <inertial pos=\"0 0 0\" mass=\"" << text(M) << "\" diaginertia=\""
-      << text(0.5 * disk_inertia) << " " << text(0.5 * disk_inertia) << " " << text(disk_inertia)
-      << "\"/>\n"
+      << "      <inertial pos=\"0 0 0\" mass=\"" << exact_text(M) << "\" diaginertia=\""
+      << exact_text(0.5 * disk_inertia) << " " << exact_text(0.5 * disk_inertia) << " "
+      << exact_text(disk_inertia) << "\"/>\n"
       << "      <joint name=\"x\" type=\"slide\" axis=\"1 0 0\" damping=\"0\"/>\n"
       << "      <joint name=\"y\" type=\"slide\" axis=\"0 1 0\" damping=\"0\"/>\n"
       << "      <joint name=\"spin\" type=\"hinge\" axis=\"0 0 1\" damping=\"0\" armature=\""
-      << text(armature) << "\"/>\n"
-      << "      <geom name=\"disk\" type=\"sphere\" size=\"" << text(r) << "\""
+      << exact_text(armature) << "\"/>\n"
+      << "      <geom name=\"disk\" type=\"sphere\" size=\"" << exact_text(r) << "\""
       << contact_attributes.str() << "/>\n"
       << "    </body>\n"
       << "  </worldbody>\n"
@@ -283,12 +252,8 @@ EngineInfo MujocoEngine::info() const {
 void MujocoEngine::reset(const Scene& scene, const EngineSettings& settings) {
   validate(scene);
   const Variant variant = parse_variant(settings.variant);
-  const double h = settings.resolved_time_step(scene);
-  require_positive("time_step", h);
-  if (settings.solver_iterations < 1) {
-    throw InvalidParameter("solver_iterations", static_cast<double>(settings.solver_iterations),
-                           "[1, inf)");
-  }
+  const double h = checked_time_step(scene, settings);
+  require_solver_iterations(settings);
   if (settings.bore == BoreKind::faceted) {
     throw UnsupportedFeature(
         "mujoco: no faceted bore. MuJoCo collides a mesh as its convex hull, so a hollow mesh of "
@@ -306,9 +271,7 @@ void MujocoEngine::reset(const Scene& scene, const EngineSettings& settings) {
   variant_ = variant;
   time_step_ = h;
   contact_ = contact;
-  speed_scale_ = std::max(
-      {scene.disk_radius * std::abs(scene.spin), scene.bore_radius * scene.bending_frequency,
-       std::hypot(scene.initial.rho_dot, scene.initial.rho * scene.initial.theta_dot)});
+  guard_ = BlowUpGuard(scene);
   finite_ = true;
   steps_ = 0;
   // The sample at reset: MuJoCo's own solve at the initial state (contacts, forces), exactly what
@@ -331,10 +294,7 @@ void MujocoEngine::step() {
     return;
   }
   mjData* d = native_->data;
-  // Squared norms: no sqrt, and NaN or overflow fail the test too.
-  const double p_bound = kBlowUpFactor * scene_.bore_radius, v_bound = kBlowUpFactor * speed_scale_;
-  if (!(d->qpos[0] * d->qpos[0] + d->qpos[1] * d->qpos[1] < p_bound * p_bound &&
-        d->qvel[0] * d->qvel[0] + d->qvel[1] * d->qvel[1] < v_bound * v_bound)) {
+  if (!guard_.within(d->qpos[0], d->qpos[1], 0.0, d->qvel[0], d->qvel[1], 0.0)) {
     finite_ = false;
     update_sample();
     return;
@@ -356,9 +316,7 @@ void MujocoEngine::update_sample() {
   const mjData* d = native_->data;
   if (finite_ && !(finite3(d->qpos) && finite3(d->qvel))) finite_ = false;
   if (!finite_) {
-    s.x = s.y = s.z = s.vx = s.vy = s.vz = s.spin = s.tilt_rate = kNaN;
-    s.penetration = s.normal_force = s.friction_force = s.slip_velocity = kNaN;
-    sample_ = s;
+    sample_ = not_finite_sample(s.time);
     return;
   }
   s.x = d->qpos[0];
@@ -404,26 +362,27 @@ std::map<std::string, std::string> MujocoEngine::settings_used() const {
   u["header_version"] = std::to_string(mjVERSION_HEADER);
   u["precision"] = sizeof(mjtNum) == sizeof(double) ? "float64" : "float32";
   u["variant"] = to_text(variant_);
-  u["time_step"] = text(time_step_);
-  u["time_step_over_T"] = text(time_step_ / scene_.contact_time_scale());
+  u["time_step"] = exact_text(time_step_);
+  u["time_step_over_T"] = exact_text(time_step_ / scene_.contact_time_scale());
   u["mapping"] = to_string(settings_.mapping);
   u["bore"] = to_string(settings_.bore);
-  u["effective_mass"] = text(scene_.mass);
-  u["contact_stiffness_scene"] = text(scene_.contact_stiffness);
-  u["contact_damping_scene"] = text(scene_.contact_damping_coefficient());
-  u["contact_stiffness_per_mass"] = text(contact_.stiffness);
-  u["contact_damping_per_mass"] = text(contact_.damping);
-  u["contact_stiffness_effective"] = text(contact_.stiffness * scene_.mass);
-  u["contact_damping_effective"] = text(contact_.damping * scene_.mass);
-  u["solref"] = text(-contact_.stiffness) + " " + text(-contact_.damping) + " (direct)";
-  u["solimp"] = text(kImpedance) + " " + text(kImpedance) + " " + text(kImpedanceWidth) + " 0.5 2";
-  u["friction_mu"] = text(scene_.friction);
+  u["effective_mass"] = exact_text(scene_.mass);
+  u["contact_stiffness_scene"] = exact_text(scene_.contact_stiffness);
+  u["contact_damping_scene"] = exact_text(scene_.contact_damping_coefficient());
+  u["contact_stiffness_per_mass"] = exact_text(contact_.stiffness);
+  u["contact_damping_per_mass"] = exact_text(contact_.damping);
+  u["contact_stiffness_effective"] = exact_text(contact_.stiffness * scene_.mass);
+  u["contact_damping_effective"] = exact_text(contact_.damping * scene_.mass);
+  u["solref"] = exact_text(-contact_.stiffness) + " " + exact_text(-contact_.damping) + " (direct)";
+  u["solimp"] = exact_text(kImpedance) + " " + exact_text(kImpedance) + " " +
+                exact_text(kImpedanceWidth) + " 0.5 2";
+  u["friction_mu"] = exact_text(scene_.friction);
   u["bending_force"] = "explicit, -M omegaB^2 p - 2 xi omegaB M v at the start of each step";
-  u["spin_imposed"] = text(scene_.spin);
+  u["spin_imposed"] = exact_text(scene_.spin);
   u["spin_armature"] =
-      text(kSpinInertiaFactor * scene_.mass * scene_.disk_radius * scene_.disk_radius);
+      exact_text(kSpinInertiaFactor * scene_.mass * scene_.disk_radius * scene_.disk_radius);
   u["degrees_of_freedom"] = "slide x, slide y, hinge z";
-  u["disk_geom"] = "sphere, radius " + text(scene_.disk_radius);
+  u["disk_geom"] = "sphere, radius " + exact_text(scene_.disk_radius);
   u["bore_collider"] =
       "mjCOLLISIONFUNC[sphere][cylinder] replaced: one point on the disk surface, radial normal";
   u["normal_load_compensation"] = variant_ == Variant::compensated
@@ -433,24 +392,23 @@ std::map<std::string, std::string> MujocoEngine::settings_used() const {
   if (native_) {
     const mjModel* m = native_->model;
     const mjData* d = native_->data;
-    u["timestep_model"] = text(m->opt.timestep);
+    u["timestep_model"] = exact_text(m->opt.timestep);
     u["integrator"] =
         m->opt.integrator == mjINT_EULER ? "Euler" : std::to_string(m->opt.integrator);
     u["cone"] = m->opt.cone == mjCONE_ELLIPTIC ? "elliptic" : "pyramidal";
     u["solver"] = m->opt.solver == mjSOL_NEWTON ? "Newton" : std::to_string(m->opt.solver);
     u["solver_iterations"] = std::to_string(m->opt.iterations);
-    u["solver_tolerance"] = text(m->opt.tolerance);
-    u["impratio"] = text(m->opt.impratio);
+    u["solver_tolerance"] = exact_text(m->opt.tolerance);
+    u["impratio"] = exact_text(m->opt.impratio);
     u["condim"] = std::to_string(m->geom_condim[native_->disk_geom]);
-    u["gravity"] =
-        text(m->opt.gravity[0]) + " " + text(m->opt.gravity[1]) + " " + text(m->opt.gravity[2]);
-    u["disk_body_invweight0"] = text(m->body_invweight0[2 * native_->disk_body]);
-    u["margin"] = text(m->geom_margin[native_->disk_geom]);
+    u["gravity"] = exact_text(m->opt.gravity[0]) + " " + exact_text(m->opt.gravity[1]) + " " +
+                   exact_text(m->opt.gravity[2]);
+    u["disk_body_invweight0"] = exact_text(m->body_invweight0[2 * native_->disk_body]);
+    u["margin"] = exact_text(m->geom_margin[native_->disk_geom]);
     u["warnings_contactfull"] = std::to_string(d->warning[mjWARN_CONTACTFULL].number);
     u["warnings_cnstrfull"] = std::to_string(d->warning[mjWARN_CNSTRFULL].number);
   }
-  u["blow_up_bound"] = "|p| < " + text(kBlowUpFactor * scene_.bore_radius) + " m, |v| < " +
-                       text(kBlowUpFactor * speed_scale_) + " m/s";
+  u["blow_up_bound"] = guard_.exact_text();
   return u;
 }
 

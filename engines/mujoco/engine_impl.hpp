@@ -87,6 +87,7 @@
 #include <string>
 
 #include "bore.hpp"
+#include "whirlbench/engines/adapter_support.hpp"
 #include "whirlbench/engines/contact_mapping.hpp"
 #include "whirlbench/engines/engine.hpp"
 
@@ -106,24 +107,11 @@ inline constexpr double kImpedanceWidth = 1.0e-3;
 // accelerations (measured: normal forces of 470 N reported in a rolling contact whose balance is
 // 13.7 N, and a precession that neither decays nor holds).
 inline constexpr double kSolverTolerance = 0.0;
-// A state this far out (positions beyond kBlowUpFactor R, speeds beyond kBlowUpFactor times the
-// scene's speed scale) has blown up: it is reported as NaN and MuJoCo is no longer stepped.
-inline constexpr double kBlowUpFactor = 1.0e6;
 
 enum class Variant { compensated, native };
 
 // "2.2.2" from mj_versionString() at run time; the header's mjVERSION_HEADER for the build.
 std::string mujoco_version();
-
-// Contact stiffness and damping per unit effective mass for MuJoCo's solref (-k, -b).
-struct UnitSpringDamper {
-  double stiffness = 0.0;  // k (1/s^2)
-  double damping = 0.0;    // b (1/s)
-};
-// textbook: k = K/Meff, b = 2 eta sqrt(K/Meff); matched: k', b' above. Throws InvalidParameter for
-// non-finite or non-positive K, Meff, h, or eta outside [0, 1).
-UnitSpringDamper unit_spring_damper(ContactMapping mapping, double stiffness, double eta,
-                                    double effective_mass, double time_step);
 
 // The MuJoCo model and data of one scene, owned together.
 struct NativeScene {
@@ -178,8 +166,8 @@ class MujocoEngine final : public Engine {
   Variant variant_ = Variant::native;
   double time_step_ = 0.0;  // h (s)
   UnitSpringDamper contact_{};
-  double speed_scale_ = 0.0;  // max(r |omega|, R omegaB, initial speed) (m/s)
-  bool finite_ = true;        // false once the state has blown up: MuJoCo is no longer called
+  BlowUpGuard guard_;   // the blow-up bounds of the scene (adapter_support.hpp)
+  bool finite_ = true;  // false once the state has blown up: MuJoCo is no longer called
   long long steps_ = 0;
   Sample sample_{};
 };

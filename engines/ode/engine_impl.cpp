@@ -21,15 +21,6 @@ namespace whirlbench::engines::ode {
 
 namespace {
 
-constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
-
-std::string text(double value) {
-  std::ostringstream out;
-  out.precision(17);
-  out << value;
-  return out.str();
-}
-
 Variant parse_variant(const std::string& name) {
   if (name.empty() || name == "step") return Variant::step;
   if (name == "quickstep") return Variant::quickstep;
@@ -138,15 +129,9 @@ EngineInfo OdeEngine::info() const {
 void OdeEngine::reset(const Scene& scene, const EngineSettings& settings) {
   validate(scene);
   const Variant variant = parse_variant(settings.variant);
-  const double h = settings.resolved_time_step(scene);
-  require_positive("time_step", h);
-  if (variant == Variant::quickstep && settings.solver_iterations < 1) {
-    throw InvalidParameter("solver_iterations", static_cast<double>(settings.solver_iterations),
-                           "[1, inf) for quickstep");
-  }
-  if (settings.bore == BoreKind::faceted && (settings.facets < 3 || settings.facets > 1000000)) {
-    throw InvalidParameter("facets", static_cast<double>(settings.facets), "[3, 1000000]");
-  }
+  const double h = checked_time_step(scene, settings);
+  if (variant == Variant::quickstep) require_solver_iterations(settings, " for quickstep");
+  require_facets(settings);
   if (!ode_is_double_precision()) {
     throw UnsupportedFeature("ode: the ODE library is not double precision (" +
                              ode_configuration() + ")");
@@ -164,9 +149,7 @@ void OdeEngine::reset(const Scene& scene, const EngineSettings& settings) {
   spring_damper_ = sd;
   erp_cfm_ = ec;
   disk_thickness_ = kDiskThicknessFactor * scene.disk_radius;
-  speed_scale_ = std::max(
-      {scene.disk_radius * std::abs(scene.spin), scene.bore_radius * scene.bending_frequency,
-       std::hypot(scene.initial.rho_dot, scene.initial.rho * scene.initial.theta_dot)});
+  guard_ = BlowUpGuard(scene);
   finite_ = true;
   steps_ = 0;
   saturated_steps_ = 0;
@@ -247,10 +230,7 @@ void OdeEngine::step() {
   }
   const dReal* p = dBodyGetPosition(body_);
   const dReal* v = dBodyGetLinearVel(body_);
-  // Squared norms: no sqrt, and NaN or overflow fail the test too.
-  const double p_bound = kBlowUpFactor * scene_.bore_radius, v_bound = kBlowUpFactor * speed_scale_;
-  if (!(p[0] * p[0] + p[1] * p[1] + p[2] * p[2] < p_bound * p_bound &&
-        v[0] * v[0] + v[1] * v[1] + v[2] * v[2] < v_bound * v_bound)) {
+  if (!guard_.within(p[0], p[1], p[2], v[0], v[1], v[2])) {
     finite_ = false;
     update_sample(0, 0.0, 0.0, 1.0, 0.0);
     return;
@@ -322,10 +302,7 @@ void OdeEngine::update_sample(int contacts, double fx, double fy, double nx, dou
     finite_ = false;
   }
   if (!finite_) {
-    // A blown-up run: every observed quantity is NaN, for the observer to flag.
-    s.x = s.y = s.z = s.vx = s.vy = s.vz = s.spin = s.tilt_rate = kNaN;
-    s.penetration = s.normal_force = s.friction_force = s.slip_velocity = kNaN;
-    sample_ = s;
+    sample_ = not_finite_sample(s.time);  // a blown-up run, for the observer to flag
     return;
   }
   s.x = p[0];
@@ -360,25 +337,24 @@ std::map<std::string, std::string> OdeEngine::settings_used() const {
   m["precision"] = ode_is_double_precision() ? "float64" : "float32";
   m["variant"] = to_text(variant_);
   m["stepper"] = variant_ == Variant::step ? "dWorldStep" : "dWorldQuickStep";
-  m["time_step"] = text(time_step_);
+  m["time_step"] = exact_text(time_step_);
   m["mapping"] = to_string(settings_.mapping);
   m["bore"] = to_string(settings_.bore);
-  m["effective_mass"] = text(scene_.mass);
-  m["contact_stiffness_effective"] = text(spring_damper_.stiffness);
-  m["contact_damping_effective"] = text(spring_damper_.damping);
-  m["soft_erp"] = text(erp_cfm_.erp);
-  m["soft_cfm"] = text(erp_cfm_.cfm);
+  m["effective_mass"] = exact_text(scene_.mass);
+  m["contact_stiffness_effective"] = exact_text(spring_damper_.stiffness);
+  m["contact_damping_effective"] = exact_text(spring_damper_.damping);
+  m["soft_erp"] = exact_text(erp_cfm_.erp);
+  m["soft_cfm"] = exact_text(erp_cfm_.cfm);
   m["contact_mode"] = "SoftERP|SoftCFM|Approx1|FDir1(z x n)|Mu2(mu2=0)";
-  m["friction_mu"] = text(scene_.friction);
+  m["friction_mu"] = exact_text(scene_.friction);
   m["bounce"] = "off";
   m["max_contacts"] = std::to_string(kMaxContacts);
   m["spin_inertia"] =
-      text(kSpinInertiaFactor * scene_.mass * scene_.disk_radius * scene_.disk_radius);
-  m["disk_thickness"] = text(disk_thickness_);
+      exact_text(kSpinInertiaFactor * scene_.mass * scene_.disk_radius * scene_.disk_radius);
+  m["disk_thickness"] = exact_text(disk_thickness_);
   m["planar_constraint"] = "dJointCreatePlane2D";
   m["random_seed"] = std::to_string(kRandomSeed);
-  m["blow_up_bound"] = "|p| < " + text(kBlowUpFactor * scene_.bore_radius) + " m, |v| < " +
-                       text(kBlowUpFactor * speed_scale_) + " m/s";
+  m["blow_up_bound"] = guard_.exact_text();
   m["steps"] = std::to_string(steps_);
   m["contact_slots_filled_steps"] = std::to_string(saturated_steps_);
   m["ode_messages"] = std::to_string(ode_message_count() - messages_at_reset_);
@@ -386,26 +362,26 @@ std::map<std::string, std::string> OdeEngine::settings_used() const {
   if (world_ != nullptr) {
     dVector3 g;
     dWorldGetGravity(world_, g);
-    m["gravity"] = text(g[0]) + " " + text(g[1]) + " " + text(g[2]);
-    m["world_erp"] = text(dWorldGetERP(world_));
-    m["world_cfm"] = text(dWorldGetCFM(world_));
-    m["contact_max_correcting_vel"] = text(dWorldGetContactMaxCorrectingVel(world_));
-    m["contact_surface_layer"] = text(dWorldGetContactSurfaceLayer(world_));
+    m["gravity"] = exact_text(g[0]) + " " + exact_text(g[1]) + " " + exact_text(g[2]);
+    m["world_erp"] = exact_text(dWorldGetERP(world_));
+    m["world_cfm"] = exact_text(dWorldGetCFM(world_));
+    m["contact_max_correcting_vel"] = exact_text(dWorldGetContactMaxCorrectingVel(world_));
+    m["contact_surface_layer"] = exact_text(dWorldGetContactSurfaceLayer(world_));
     m["auto_disable"] = std::to_string(dWorldGetAutoDisableFlag(world_));
-    m["linear_damping"] = text(dWorldGetLinearDamping(world_));
-    m["angular_damping"] = text(dWorldGetAngularDamping(world_));
-    m["max_angular_speed"] = text(dWorldGetMaxAngularSpeed(world_));
+    m["linear_damping"] = exact_text(dWorldGetLinearDamping(world_));
+    m["angular_damping"] = exact_text(dWorldGetAngularDamping(world_));
+    m["max_angular_speed"] = exact_text(dWorldGetMaxAngularSpeed(world_));
     m["gyroscopic"] = std::to_string(dBodyGetGyroscopicMode(body_));
     if (variant_ == Variant::quickstep) {
       m["solver_iterations"] = std::to_string(dWorldGetQuickStepNumIterations(world_));
-      m["quickstep_w"] = text(dWorldGetQuickStepW(world_));
+      m["quickstep_w"] = exact_text(dWorldGetQuickStepW(world_));
     }
   }
   if (settings_.bore == BoreKind::faceted) {
     m["facets"] = std::to_string(settings_.facets);
-    m["wall_height"] = text(kWallHeightFactor * disk_thickness_);
+    m["wall_height"] = exact_text(kWallHeightFactor * disk_thickness_);
     if (const auto* f = dynamic_cast<const FacetedBore*>(bore_.get())) {
-      m["facet_sagitta"] = text(f->sagitta());
+      m["facet_sagitta"] = exact_text(f->sagitta());
     }
   }
   if (bore_) m["bore_geometry"] = bore_->description();

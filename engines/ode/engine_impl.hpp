@@ -40,6 +40,7 @@
 #include <string>
 
 #include "bore.hpp"
+#include "whirlbench/engines/adapter_support.hpp"
 #include "whirlbench/engines/contact_mapping.hpp"
 #include "whirlbench/engines/engine.hpp"
 
@@ -55,10 +56,8 @@ inline constexpr double kWallHeightFactor = 2.0;
 // cylinder-trimesh collider reports about 2 points per triangle touched (86 for a 2 mm deep
 // impact on 360 facets). Steps that fill every slot are counted in settings_used().
 inline constexpr int kMaxContacts = 256;
-// A state this far out (positions beyond kBlowUpFactor R, speeds beyond kBlowUpFactor times the
-// scene's speed scale) has blown up: it is reported as NaN and ODE is no longer stepped, because
-// ODE aborts the process when its numbers overflow (dxNormalize4's assertion).
-inline constexpr double kBlowUpFactor = 1.0e6;
+// A blown-up state (BlowUpGuard, adapter_support.hpp) is reported as NaN and ODE is no longer
+// stepped, because ODE aborts the process when its numbers overflow (dxNormalize4's assertion).
 // dRandSetSeed's value at every reset: dWorldQuickStep reorders rows with ODE's global generator.
 inline constexpr unsigned long kRandomSeed = 0;
 
@@ -113,8 +112,8 @@ class OdeEngine final : public Engine {
   std::array<dContactGeom, kMaxContacts> contact_geoms_{};
   std::array<dJointFeedback, kMaxContacts> feedback_{};  // ODE writes here during the step
 
-  double speed_scale_ = 0.0;  // max(r |omega|, R omegaB, initial speed) (m/s)
-  bool finite_ = true;        // false once the state has blown up: ODE is no longer called
+  BlowUpGuard guard_;   // the blow-up bounds of the scene (adapter_support.hpp)
+  bool finite_ = true;  // false once the state has blown up: ODE is no longer called
   long long steps_ = 0;
   long long saturated_steps_ = 0;    // steps whose contacts filled every slot
   long long messages_at_reset_ = 0;  // ode_message_count() at reset

@@ -6,19 +6,11 @@
 #include <stdexcept>
 
 #include "whirlbench/core/errors.hpp"
+#include "whirlbench/engines/adapter_support.hpp"
 #include "whirlbench/engines/scaling.hpp"
 #include "whirlbench/version.hpp"
 
 namespace whirlbench::engines::reference {
-
-namespace {
-std::string text(double x) {
-  std::ostringstream os;
-  os.precision(17);
-  os << x;
-  return os.str();
-}
-}  // namespace
 
 EngineInfo ReferenceEngine::info() const {
   EngineInfo i;
@@ -46,7 +38,7 @@ void ReferenceEngine::reset(const Scene& scene, const EngineSettings& settings) 
         "reference: the exact integrator models the circular bore only (no faceted bore)");
   }
   require_in_range("reference_rtol", settings.reference_rtol, 0.0, 1.0, false, false);
-  const double h = settings.resolved_time_step(scene);
+  const double h = checked_time_step(scene, settings);
   scene_ = scene;
   settings_ = settings;
   time_step_ = h;
@@ -95,13 +87,13 @@ Sample ReferenceEngine::observe() const {
 std::map<std::string, std::string> ReferenceEngine::settings_used() const {
   std::map<std::string, std::string> m;
   m["engine"] = "reference";
-  m["time_step"] = text(time_step_);
-  m["time_step_over_T"] = text(time_step_ / scene_.contact_time_scale());
+  m["time_step"] = exact_text(time_step_);
+  m["time_step_over_T"] = exact_text(time_step_ / scene_.contact_time_scale());
   m["mapping"] = "not applicable (exact Kelvin-Voigt contact)";
   m["bore"] = "exact";
   m["variant"] = "";
-  m["rtol"] = text(settings_.reference_rtol);
-  m["atol"] = text(IntegratorOptions{}.atol);
+  m["rtol"] = exact_text(settings_.reference_rtol);
+  m["atol"] = exact_text(IntegratorOptions{}.atol);
   m["contact_point"] = "disk surface";
   m["friction"] = "Coulomb, true stick phase";
   return m;

@@ -56,4 +56,28 @@ ErpCfm erp_cfm(const SpringDamper& sd, double time_step) {
   return {time_step * sd.stiffness / denominator, 1.0 / denominator};
 }
 
+UnitSpringDamper unit_spring_damper(ContactMapping mapping, double stiffness, double eta,
+                                    double effective_mass, double time_step) {
+  require_positive("contact_stiffness", stiffness);
+  require_in_range("contact_damping", eta, 0.0, 1.0, true, false);
+  require_positive("effective_mass", effective_mass);
+  require_positive("time_step", time_step);
+  const double w = std::sqrt(stiffness / effective_mass);  // rad/s
+  const double h = time_step;
+  if (mapping == ContactMapping::textbook) {
+    return {w * w, 2.0 * eta * w};  // K/M and c/M with c = 2 eta sqrt(M K) (paper eq 3)
+  }
+  // Matched to MuJoCo's explicit (symplectic Euler) step: det = 1 - h b = q^2 and
+  // trace = 2 - h b - h^2 k = 2 q cos(wd h), q = exp(-eta w h) (contact_mapping.hpp). Written
+  // without cancellation at small h: 1 - q^2 = -expm1(-2 eta w h) and 1 + q^2 - 2 q cos(wd h) = (1
+  // - q)^2 + 4 q sin^2(wd h / 2).
+  const double wd = w * std::sqrt(1.0 - eta * eta);
+  const double q = std::exp(-eta * w * h);
+  const double one_minus_q = -std::expm1(-eta * w * h);
+  const double half = std::sin(0.5 * wd * h);
+  const double k = (one_minus_q * one_minus_q + 4.0 * q * half * half) / (h * h);
+  const double b = -std::expm1(-2.0 * eta * w * h) / h;
+  return {k, b};
+}
+
 }  // namespace whirlbench::engines

@@ -39,4 +39,19 @@ SpringDamper effective_spring_damper(ContactMapping mapping, double stiffness, d
 // one-step map is then an explicit spring, which has no ERP/CFM form; use eta > 0.
 ErpCfm erp_cfm(const SpringDamper& sd, double time_step);
 
+// Contact stiffness and damping per unit effective mass, for an engine whose explicit
+// (symplectic Euler) step takes an acceleration-level spring-damper a = -k depth - b rate
+// (MuJoCo's solref (-k, -b)).
+struct UnitSpringDamper {
+  double stiffness = 0.0;  // k (1/s^2)
+  double damping = 0.0;    // b (1/s)
+};
+// textbook: k = K/Meff, b = 2 eta sqrt(K/Meff) (paper eq 3). matched to the symplectic Euler
+// step: with w = sqrt(K/Meff), wd = w sqrt(1 - eta^2), q = exp(-eta w h), the step's det
+// 1 - h b = q^2 and trace 2 - h b - h^2 k = 2 q cos(wd h), so that its eigenvalues are the
+// continuous oscillator's exp((-eta w +- i wd) h). Throws InvalidParameter for non-finite or
+// non-positive K, Meff, h, or eta outside [0, 1).
+UnitSpringDamper unit_spring_damper(ContactMapping mapping, double stiffness, double eta,
+                                    double effective_mass, double time_step);
+
 }  // namespace whirlbench::engines

@@ -1,0 +1,64 @@
+#include "whirlbench/engines/adapter_support.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+
+#include "whirlbench/core/errors.hpp"
+
+namespace whirlbench::engines {
+
+std::string exact_text(double x) {
+  char buffer[40];
+  std::snprintf(buffer, sizeof buffer, "%.17g", x);
+  return buffer;
+}
+
+double checked_time_step(const Scene& scene, const EngineSettings& settings) {
+  const double h = settings.resolved_time_step(scene);
+  require_positive("time_step", h);
+  return h;
+}
+
+void require_solver_iterations(const EngineSettings& settings, const std::string& where) {
+  if (settings.solver_iterations < 1) {
+    throw InvalidParameter("solver_iterations", static_cast<double>(settings.solver_iterations),
+                           "[1, inf)" + where);
+  }
+}
+
+void require_facets(const EngineSettings& settings) {
+  if (settings.bore == BoreKind::faceted && (settings.facets < 3 || settings.facets > kMaxFacets)) {
+    throw InvalidParameter("facets", static_cast<double>(settings.facets),
+                           "[3, " + std::to_string(kMaxFacets) + "]");
+  }
+}
+
+BlowUpGuard::BlowUpGuard(const Scene& scene)
+    : position_bound_(kBlowUpFactor * scene.bore_radius),
+      speed_bound_(kBlowUpFactor *
+                   std::max({scene.disk_radius * std::abs(scene.spin),
+                             scene.bore_radius * scene.bending_frequency,
+                             std::hypot(scene.initial.rho_dot,
+                                        scene.initial.rho * scene.initial.theta_dot)})) {}
+
+bool BlowUpGuard::within(double px, double py, double pz, double vx, double vy, double vz) const {
+  return px * px + py * py + pz * pz < position_bound_ * position_bound_ &&
+         vx * vx + vy * vy + vz * vz < speed_bound_ * speed_bound_;
+}
+
+std::string BlowUpGuard::text() const {
+  return "|p| < " + exact_text(position_bound_) + " m, |v| < " + exact_text(speed_bound_) + " m/s";
+}
+
+Sample not_finite_sample(double time) {
+  constexpr double nan = std::numeric_limits<double>::quiet_NaN();
+  Sample s;
+  s.time = time;
+  s.x = s.y = s.z = s.vx = s.vy = s.vz = s.spin = s.tilt_rate = nan;
+  s.penetration = s.normal_force = s.friction_force = s.slip_velocity = nan;
+  return s;
+}
+
+}  // namespace whirlbench::engines
