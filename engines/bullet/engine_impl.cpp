@@ -445,24 +445,13 @@ Sample BulletEngine::observe() const {
   });
   if (steps_ == 0) {  // the sample at reset (see reset())
     s.contact_points = initial_points_;
-    s.in_contact = initial_points_ > 0;
     s.normal_force = initial_normal_force_;
     s.friction_force = 0.0;
   } else {
     s.contact_points = points;
-    s.in_contact = points > 0;
     s.normal_force = impulse_normal / h_;
     s.friction_force = impulse_theta / h_;
   }
-
-  // Slip of the disk's material point at its surface, facing the wall (core/conventions.hpp):
-  // v . e_theta + omega r, which is rho theta_dot - r |omega| for omega < 0. Rolling without slip
-  // on the inside of the bore, a disk spinning clockwise (omega < 0 about +z) has its centre moving
-  // counter-clockwise (+theta) at r |omega|: the contact point's velocity v + omega z x (r e_rho) =
-  // v + omega r e_theta vanishes for v = -omega r e_theta = r |omega| e_theta.
-  const double rho = std::hypot(s.x, s.y);
-  const double v_theta = rho > 0.0 ? (s.x * s.vy - s.y * s.vx) / rho : 0.0;
-  s.slip_velocity = v_theta + s.spin * r;
   return s;
 }
 

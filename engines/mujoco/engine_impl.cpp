@@ -342,16 +342,10 @@ void MujocoEngine::update_sample() {
     update_sample();
     return;
   }
-  s.in_contact = points > 0;
   s.contact_points = points;
   s.normal_force = normal;
   s.friction_force = friction;
   s.penetration = exact_penetration(s.x, s.y, scene_.disk_radius, scene_.bore_radius);
-  // Slip of the disk's surface point facing the wall (core/conventions.hpp): v . e_theta + omega r,
-  // which is rho theta_dot - r |omega| for omega < 0.
-  const double rho = std::hypot(s.x, s.y);
-  const double v_theta = rho > 0.0 ? (s.x * s.vy - s.y * s.vx) / rho : 0.0;
-  s.slip_velocity = v_theta + s.spin * scene_.disk_radius;
   sample_ = s;
 }
 

@@ -313,19 +313,10 @@ void OdeEngine::update_sample(int contacts, double fx, double fy, double nx, dou
   s.vz = v[2];
   s.spin = w[2];
   s.tilt_rate = std::sqrt(w[0] * w[0] + w[1] * w[1]);
-  s.in_contact = contacts > 0;
   s.contact_points = contacts;
   s.penetration = bore_->penetration(s.x, s.y, scene_.disk_radius);
   s.normal_force = -(fx * nx + fy * ny);
   s.friction_force = -fx * ny + fy * nx;
-  // Rolling direction (conventions.hpp): the disk spins clockwise (omega < 0). Its surface point at
-  // the wall, p + r e_rho, moves at v + omega z x (r e_rho) = v + omega r e_theta, so its velocity
-  // along e_theta is rho theta_dot + omega r = rho theta_dot - r |omega|: zero when the centre
-  // orbits counter-clockwise (+theta) at rho theta_dot = r |omega|. That is rolling, and this
-  // velocity is the slip. rho theta_dot = v.e_theta at the end of the step.
-  const double rho = std::sqrt(s.x * s.x + s.y * s.y);
-  const double v_theta = rho > 0.0 ? (s.x * s.vy - s.y * s.vx) / rho : 0.0;
-  s.slip_velocity = v_theta - scene_.disk_radius * std::abs(s.spin);
   sample_ = s;
 }
 

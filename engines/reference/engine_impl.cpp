@@ -75,12 +75,10 @@ Sample ReferenceEngine::observe() const {
   s.spin = scene_.spin;
   const double rho = std::hypot(s.x, s.y);
   const double overlap = rho - L;
-  s.in_contact = overlap > 0.0;
-  s.contact_points = s.in_contact ? 1 : 0;
-  s.penetration = s.in_contact ? overlap : 0.0;
+  s.contact_points = overlap > 0.0 ? 1 : 0;
+  s.penetration = overlap > 0.0 ? overlap : 0.0;
   s.normal_force = model_->normal_force() * F;
   s.friction_force = model_->friction_force() * F;
-  s.slip_velocity = model_->slip() * V;
   return s;
 }
 

@@ -57,7 +57,7 @@ Sample not_finite_sample(double time) {
   Sample s;
   s.time = time;
   s.x = s.y = s.z = s.vx = s.vy = s.vz = s.spin = s.tilt_rate = nan;
-  s.penetration = s.normal_force = s.friction_force = s.slip_velocity = nan;
+  s.penetration = s.normal_force = s.friction_force = nan;
   return s;
 }
 

@@ -39,10 +39,8 @@ std::string to_string(HealthIssue h) {
 namespace {
 
 bool all_finite(const Sample& s) {
-  const double v[] = {
-      s.time,         s.x,    s.y,         s.z,           s.vx,           s.vy,
-      s.vz,           s.spin, s.tilt_rate, s.penetration, s.normal_force, s.friction_force,
-      s.slip_velocity};
+  const double v[] = {s.time, s.x,    s.y,         s.z,           s.vx,           s.vy,
+                      s.vz,   s.spin, s.tilt_rate, s.penetration, s.normal_force, s.friction_force};
   return std::all_of(std::begin(v), std::end(v), [](double x) { return std::isfinite(x); });
 }
 

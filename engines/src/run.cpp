@@ -41,11 +41,10 @@ void RunCollector::add(const RunSummary& run) {
 
 std::uint64_t hash_sample(std::uint64_t h, const Sample& s) {
   for (double x : {s.time, s.x, s.y, s.z, s.vx, s.vy, s.vz, s.spin, s.tilt_rate, s.penetration,
-                   s.normal_force, s.friction_force, s.slip_velocity}) {
+                   s.normal_force, s.friction_force}) {
     h = mix(h, x);
   }
-  const int flags[] = {s.in_contact ? 1 : 0, s.contact_points};
-  return mix_bytes(h, flags, sizeof flags);
+  return mix_bytes(h, &s.contact_points, sizeof s.contact_points);
 }
 
 RunSummary run_engine(Engine& engine, const Scene& scene, const EngineSettings& settings,
@@ -58,8 +57,7 @@ RunSummary run_engine(Engine& engine, const Scene& scene, const EngineSettings& 
   // Health gates what the engine declares it models (observer.hpp): a declared non-Coulomb
   // friction is measured, not failed.
   ObserverOptions observer_options = options.observer;
-  observer_options.coulomb_friction =
-      out.info.capabilities(settings.variant).coulomb_friction;
+  observer_options.coulomb_friction = out.info.capabilities(settings.variant).coulomb_friction;
   Observer observer(scene, observer_options);
   // hold <= 0: rolling never decides the outcome.
   const double hold = options.hold > 0.0 ? options.hold : std::numeric_limits<double>::infinity();

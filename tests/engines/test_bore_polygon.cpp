@@ -190,7 +190,7 @@ TEST_P(EngineBorePolygon, FacetedMeshIsTheSharedPolygon) {
   EXPECT_NEAR(s0.penetration, 0.5 * poly.sagitta(), 1e-8) << "at reset";
   e->step();
   const Sample s1 = e->observe();
-  EXPECT_TRUE(s1.in_contact);
+  EXPECT_GT(s1.contact_points, 0);
   EXPECT_GT(s1.normal_force, 0.0);
   EXPECT_NEAR(s1.penetration, 0.5 * poly.sagitta(), 0.02 * 0.5 * poly.sagitta());
 }

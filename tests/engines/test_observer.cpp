@@ -49,7 +49,6 @@ Sample sample_from_state(const Scene& sc, const InitialState& st, double t) {
   s.vx = st.rho_dot * c - vt * sn;
   s.vy = st.rho_dot * sn + vt * c;
   s.spin = sc.spin;
-  s.slip_velocity = vt - spin_speed(sc);
   return s;
 }
 
@@ -94,7 +93,6 @@ std::vector<Sample> synthesize(const Scene& sc, const SyntheticImpact& im, doubl
       st.rho_dot = im.peak_penetration * kPi / D * std::cos(kPi * f);
       st.theta_dot = in.theta_dot * L / st.rho;
       s = sample_from_state(sc, st, t);
-      s.in_contact = true;
       s.contact_points = 1;
       s.penetration = st.rho - L;
       s.normal_force = im.parabolic_force ? 4.0 * im.peak_force * f * (1.0 - f)
@@ -313,7 +311,6 @@ std::vector<Sample> steady_orbit(const Scene& sc, double h, double t_end, double
   for (int n = 0; n * h <= t_end; ++n) {
     InitialState st{rho, std::remainder(Omega * n * h, 2.0 * kPi), 0.0, Omega};
     Sample s = sample_from_state(sc, st, n * h);
-    s.in_contact = true;
     s.contact_points = 1;
     s.penetration = delta;
     s.normal_force = sc.mass * rho * (Omega * Omega - sc.bending_frequency * sc.bending_frequency);

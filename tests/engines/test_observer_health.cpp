@@ -67,7 +67,6 @@ std::vector<Sample> velocity_level_contact(const Scene& sc, double h, int steps,
     smp.vx = vx;
     smp.vy = vy;
     smp.spin = sc.spin;
-    smp.in_contact = true;
     smp.contact_points = 1;
     smp.penetration = 1.0e-5;
     smp.normal_force = normal;
@@ -160,7 +159,6 @@ std::vector<Sample> impact(const Scene& sc, double h, double u0, double u_plus) 
     } else if (t < t_e) {
       const double f = (t - t_c) / (t_e - t_c);
       st = InitialState{L + 1.0e-4 * std::sin(kPi * f), 0.0, 0.0, 0.0};
-      s.in_contact = true;
       s.contact_points = 1;
       s.penetration = st.rho - L;
       s.normal_force = 300.0 * std::sin(kPi * f) + 1.0;

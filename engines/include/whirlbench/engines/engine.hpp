@@ -54,13 +54,13 @@ struct Sample {
   double vx = 0.0, vy = 0.0, vz = 0.0;  // disk centre velocity (m/s)
   double spin = 0.0;                    // angular velocity about +z (rad/s)
   double tilt_rate = 0.0;               // |angular velocity about x, y| (rad/s): 0 if planar
-  bool in_contact = false;              // the engine reports at least one wall contact
   int contact_points = 0;               // how many contact points the engine reports
   double penetration = 0.0;             // max wall penetration (m), >= 0
   double normal_force = 0.0;            // total wall normal force magnitude (N), >= 0
   double friction_force = 0.0;          // total wall friction along +theta (N)
-  double slip_velocity = 0.0;           // rho theta_dot - r |omega| at the disk surface (m/s)
 };
+// The slip and whether the disk is in contact are the observer's, from the state and the forces
+// (observer.hpp), the same for every engine: an adapter does not report them.
 
 // How an engine's contact law relates to the paper's Kelvin-Voigt wall, which decides the
 // reference it is scored against.

@@ -17,7 +17,7 @@ namespace whirlbench::engines {
 
 // Bump whenever Engine, EngineSettings, Sample, EngineInfo or Scene change layout.
 // 6: capabilities per variant (VariantInfo), ContactLaw, Engine::recipe.
-inline constexpr int kPluginAbiVersion = 6;
+inline constexpr int kPluginAbiVersion = 7;
 
 struct PluginDescriptor {
   int abi_version;
