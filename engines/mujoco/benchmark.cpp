@@ -50,8 +50,8 @@ class BareScene {
  public:
   BareScene(const Scene& s, const EngineSettings& es) : scene_(s), native_(es.variant == "native") {
     const double h = es.resolved_time_step(s);
-    const auto contact =
-        wmj::unit_spring_damper(es.mapping, s.contact_stiffness, s.contact_damping, s.mass, h);
+    const auto contact = whirlbench::engines::unit_spring_damper(es.mapping, s.contact_stiffness,
+                                                                 s.contact_damping, s.mass, h);
     ns_ = wmj::build_native_scene(s, h, contact, es.solver_iterations);
   }
 

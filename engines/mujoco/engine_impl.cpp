@@ -402,7 +402,7 @@ std::map<std::string, std::string> MujocoEngine::settings_used() const {
     u["warnings_contactfull"] = std::to_string(d->warning[mjWARN_CONTACTFULL].number);
     u["warnings_cnstrfull"] = std::to_string(d->warning[mjWARN_CNSTRFULL].number);
   }
-  u["blow_up_bound"] = guard_.exact_text();
+  u["blow_up_bound"] = guard_.text();
   return u;
 }
 

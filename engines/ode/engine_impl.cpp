@@ -345,7 +345,7 @@ std::map<std::string, std::string> OdeEngine::settings_used() const {
   m["disk_thickness"] = exact_text(disk_thickness_);
   m["planar_constraint"] = "dJointCreatePlane2D";
   m["random_seed"] = std::to_string(kRandomSeed);
-  m["blow_up_bound"] = guard_.exact_text();
+  m["blow_up_bound"] = guard_.text();
   m["steps"] = std::to_string(steps_);
   m["contact_slots_filled_steps"] = std::to_string(saturated_steps_);
   m["ode_messages"] = std::to_string(ode_message_count() - messages_at_reset_);
