@@ -4,6 +4,10 @@
 // 4 an internal error (here: an output folder that cannot be created).
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <fstream>
+#include <limits>
+
 #include "cli_support.hpp"
 #include "common/commands.hpp"
 
@@ -81,6 +85,29 @@ TEST(ExitStatus, RunMergeAndCompareFollowTheTable) {
       0);  // nothing changed
   EXPECT_EQ(run_wb("run restitution --fail-on sometimes --out " + quote(d / "x"), d).status, 2);
   EXPECT_FALSE(fs::exists(d / "x"));
+}
+
+TEST(ExitStatus, CompareExactNamesTheFirstDifference) {
+  const auto d = fresh_dir("exit_exact");
+  ASSERT_EQ(run_wb(kFailing + " --out " + quote(d / "a"), d).status, 0);
+  ASSERT_EQ(run_wb(kFailing + " --jobs 1 --out " + quote(d / "b"), d).status, 0);
+  // The same cases run again: only timings, the date and the command differ.
+  const auto same = run_wb("compare --exact " + quote(d / "a") + " " + quote(d / "b"), d);
+  EXPECT_EQ(same.status, 0) << same.out << same.err;
+  // One number moved by one unit in the last place.
+  json doc = load(d / "a");
+  json& value = doc.at("cases").at(0).at("errors").at("primary");
+  value = std::nextafter(value.get<double>(), std::numeric_limits<double>::infinity());
+  fs::create_directories(d / "ulp");
+  std::ofstream(d / "ulp" / "results.json") << doc.dump();
+  const auto moved = run_wb("compare --exact " + quote(d / "a") + " " + quote(d / "ulp"), d);
+  EXPECT_EQ(moved.status, 1) << moved.out << moved.err;
+  EXPECT_NE(moved.out.find("differ: first at /cases/0("), std::string::npos) << moved.out;
+  EXPECT_NE(moved.out.find("/errors/primary"), std::string::npos) << moved.out;
+  EXPECT_EQ(
+      run_wb("compare --exact " + quote(d / "a") + " " + quote(d / "b") + " --threshold 0.2", d)
+          .status,
+      2);
 }
 
 TEST(ExitStatus, InternalErrorsAreFour) {
