@@ -29,6 +29,8 @@ function(whirlbench_add_gtest name)
   math(EXPR timeout "${ARG_TIMEOUT} * ${WHIRLBENCH_TEST_TIMEOUT_SCALE}")
   add_executable(${name} ${ARG_SOURCES})
   target_link_libraries(${name} PRIVATE ${ARG_LIBS} GTest::gtest GTest::gtest_main)
+  # tests/support/: the set-up the suites share.
+  target_include_directories(${name} PRIVATE "${PROJECT_SOURCE_DIR}/tests")
   whirlbench_set_warnings(${name})
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60
                        PROPERTIES LABELS "${ARG_LABELS}" TIMEOUT ${timeout})

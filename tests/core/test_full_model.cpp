@@ -15,6 +15,7 @@
 #include <string>
 #include <vector>
 
+#include "support/scenes.hpp"
 #include "whirlbench/core/errors.hpp"
 #include "whirlbench/core/full_model.hpp"
 #include "whirlbench/core/outcome.hpp"
@@ -22,15 +23,7 @@
 namespace whirlbench {
 namespace {
 
-ScaledParameters params(double mu, double eta, double xi, double omega_bar, double kappa) {
-  ScaledParameters p;
-  p.mu = mu;
-  p.eta = eta;
-  p.xi = xi;
-  p.omega_bar = omega_bar;
-  p.kappa = kappa;
-  return p;
-}
+using test::params;
 
 // A sequence of impacts with stick-slip in several of them, ending in rolling precession.
 ScaledParameters impacting() {

@@ -13,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include "support/scenes.hpp"
 #include "whirlbench/core/flight_law.hpp"
 #include "whirlbench/core/full_model.hpp"
 #include "whirlbench/core/impact_law.hpp"
@@ -23,15 +24,7 @@
 namespace whirlbench {
 namespace {
 
-ScaledParameters params(double mu, double eta, double xi, double omega_bar, double kappa) {
-  ScaledParameters p;
-  p.mu = mu;
-  p.eta = eta;
-  p.xi = xi;
-  p.omega_bar = omega_bar;
-  p.kappa = kappa;
-  return p;
-}
+using test::params;
 
 // The first contact of a disk arriving at the wall with (u0, v0), run until it has ended.
 ContactEvent first_impact(const ScaledParameters& p, double u0, double v0) {

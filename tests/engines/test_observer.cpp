@@ -13,6 +13,7 @@
 #include <stdexcept>
 #include <vector>
 
+#include "support/scenes.hpp"
 #include "whirlbench/core/impact_law.hpp"
 #include "whirlbench/engines/observer.hpp"
 #include "whirlbench/engines/run.hpp"
@@ -24,20 +25,7 @@ namespace {
 using namespace whirlbench;
 using namespace whirlbench::engines;
 
-Scene test_scene(double mu = 0.0) {
-  ScaledParameters p;
-  p.mu = mu;
-  p.eta = 0.1;
-  p.xi = 0.1;
-  p.omega_bar = 2.0;
-  p.kappa = 1.0e4;
-  p.radius_ratio = 5.0;
-  return default_si_scene(p);
-}
-
-double spin_speed(const Scene& s) {
-  return s.disk_radius * std::abs(s.spin);
-}  // r |omega|
+using test::spin_speed;
 
 Sample sample_from_state(const Scene& sc, const InitialState& st, double t) {
   Sample s;
@@ -117,7 +105,7 @@ Observer observe_all(const Scene& sc, const std::vector<Sample>& samples,
 class SyntheticImpactTest : public ::testing::TestWithParam<int> {};
 
 TEST_P(SyntheticImpactTest, RecoversOnsetAndExit) {
-  const Scene sc = test_scene();
+  const Scene sc = test::documented_scene();
   const double h = sc.contact_time_scale() / 50.0;
   SyntheticImpact im;
   im.lag_steps = GetParam();
@@ -160,7 +148,7 @@ TEST_P(SyntheticImpactTest, RecoversOnsetAndExit) {
 // free sample, and a force 4 P f (1 - f) that returns to zero with curvature, t_e half a step
 // after the last contact sample.
 TEST(ObserverCurvedStreams, OnsetAndExitAreSecondOrder) {
-  const Scene sc = test_scene();
+  const Scene sc = test::documented_scene();
   const double h = sc.contact_time_scale() / 16.0;
   SyntheticImpact im;
   im.u0 = 0.05;
@@ -214,7 +202,7 @@ INSTANTIATE_TEST_SUITE_P(Lag, SyntheticImpactTest, ::testing::Values(0, 1),
                          });
 
 TEST(ObserverHealth, GoodImpactIsHealthy) {
-  const Scene sc = test_scene();
+  const Scene sc = test::documented_scene();
   const double h = sc.contact_time_scale() / 50.0;
   SyntheticImpact im;
   im.t_c = 5.5 * h;
@@ -226,7 +214,7 @@ TEST(ObserverHealth, GoodImpactIsHealthy) {
 }
 
 TEST(ObserverHealth, EnergyGainAcrossAnImpactTrips) {
-  const Scene sc = test_scene();
+  const Scene sc = test::documented_scene();
   const double h = sc.contact_time_scale() / 50.0;
   SyntheticImpact im;
   im.t_c = 5.5 * h;
@@ -240,7 +228,7 @@ TEST(ObserverHealth, EnergyGainAcrossAnImpactTrips) {
 }
 
 TEST(ObserverHealth, NotFiniteTrips) {
-  const Scene sc = test_scene();
+  const Scene sc = test::documented_scene();
   Observer o(sc);
   Sample s = sample_from_state(sc, InitialState{0.05, 0.0, 0.1, 0.0}, 0.0);
   o.add(s);
@@ -251,7 +239,7 @@ TEST(ObserverHealth, NotFiniteTrips) {
 }
 
 TEST(ObserverHealth, SpinDriftTripsAndRoundingDoesNot) {
-  const Scene sc = test_scene();
+  const Scene sc = test::documented_scene();
   Sample s = sample_from_state(sc, InitialState{0.05, 0.0, 0.1, 0.0}, 0.0);
   Observer ok(sc);
   s.spin = sc.spin * (1.0 + 1.0e-9);  // below the 1e-6 relative tolerance
@@ -264,7 +252,7 @@ TEST(ObserverHealth, SpinDriftTripsAndRoundingDoesNot) {
 }
 
 TEST(ObserverHealth, OutOfPlaneTrips) {
-  const Scene sc = test_scene();
+  const Scene sc = test::documented_scene();
   Sample s = sample_from_state(sc, InitialState{0.05, 0.0, 0.1, 0.0}, 0.0);
   for (int which = 0; which < 3; ++which) {
     Sample b = s;
@@ -278,7 +266,7 @@ TEST(ObserverHealth, OutOfPlaneTrips) {
 }
 
 TEST(ObserverHealth, TunnellingTripsBeyondThePhysicalBound) {
-  const Scene sc = test_scene();
+  const Scene sc = test::documented_scene();
   const double h = sc.contact_time_scale() / 50.0;
   // Fastest speed 1 m/s: bound = 5 (1 m/s sqrt(M/K) + M (1 m/s)^2 / (L K)) = 5 (1e-3 + 1e-5) m.
   const double bound = 5.0 * (1.0e-3 + 1.0e-5);
@@ -321,7 +309,7 @@ std::vector<Sample> steady_orbit(const Scene& sc, double h, double t_end, double
 }
 
 TEST(ObserverHealth, FrictionAlongTheSlipTrips) {
-  const Scene sc = test_scene(0.2);
+  const Scene sc = test::documented_scene(0.2);
   const double h = sc.contact_time_scale() / 50.0;
   // Forward slip (v_t > r |omega|): friction must act against it (negative along +theta).
   const Observer good = observe_all(sc, steady_orbit(sc, h, 0.01, 1.1, -10.0));
@@ -332,7 +320,7 @@ TEST(ObserverHealth, FrictionAlongTheSlipTrips) {
 }
 
 TEST(ObserverOutcome, RollingPrecessionAfterTheHold) {
-  const Scene sc = test_scene(0.2);
+  const Scene sc = test::documented_scene(0.2);
   const double h = sc.contact_time_scale() / 50.0;
   const auto samples = steady_orbit(sc, h, 1.5, 1.0, 1.0);
   Observer o(sc);
@@ -360,7 +348,7 @@ TEST(ObserverOutcome, RollingPrecessionAfterTheHold) {
 }
 
 TEST(ObserverOutcome, SlidingIsNotRolling) {
-  const Scene sc = test_scene(0.2);
+  const Scene sc = test::documented_scene(0.2);
   const double h = sc.contact_time_scale() / 50.0;
   const Observer o = observe_all(sc, steady_orbit(sc, h, 1.5, 0.9, 10.0));
   EXPECT_TRUE(o.health().ok()) << o.health().reason;
@@ -369,7 +357,7 @@ TEST(ObserverOutcome, SlidingIsNotRolling) {
 }
 
 TEST(ObserverOutcome, LossOfContactWhenTheFreeFlightNeverReturns) {
-  const Scene sc = test_scene(0.2);
+  const Scene sc = test::documented_scene(0.2);
   const double h = 1.0e-4;
   // Leaving the wall inward slowly: the damped free oscillator spirals in and never returns.
   const InitialState away{sc.gap(), 0.0, -0.05, 0.5 / sc.gap()};
@@ -421,7 +409,7 @@ std::vector<Sample> explicit_flight(const Scene& sc, double h, int steps, bool s
 }
 
 TEST(ObserverHealth, UnstableBendingSpringTrips) {
-  const Scene sc = test_scene();
+  const Scene sc = test::documented_scene();
   struct Case {
     double wh;  // omegaB h
     bool symplectic;
@@ -487,7 +475,7 @@ class FaultyEngine final : public Engine {
 };
 
 TEST(RunEngine, ExceptionBecomesAnUnhealthyResult) {
-  Scene sc = test_scene();
+  Scene sc = test::documented_scene();
   sc.initial = InitialState{0.05, 0.0, 0.0, 0.0};
   FaultyEngine e(true);
   RunOptions opt;
@@ -500,7 +488,7 @@ TEST(RunEngine, ExceptionBecomesAnUnhealthyResult) {
 }
 
 TEST(RunEngine, StopsEarlyWhenUnhealthy) {
-  Scene sc = test_scene();
+  Scene sc = test::documented_scene();
   sc.initial = InitialState{0.05, 0.0, 0.0, 0.0};
   FaultyEngine e(false);
   RunOptions opt;

@@ -17,6 +17,7 @@
 #include <string>
 #include <vector>
 
+#include "support/scenes.hpp"
 #include "whirlbench/core/full_model.hpp"
 #include "whirlbench/engines/observer.hpp"
 #include "whirlbench/engines/registry.hpp"
@@ -29,20 +30,7 @@ namespace {
 using namespace whirlbench;
 using namespace whirlbench::engines;
 
-Scene scene_with_friction(double mu) {
-  ScaledParameters p;
-  p.mu = mu;
-  p.eta = 0.1;
-  p.xi = 0.1;
-  p.omega_bar = 2.0;
-  p.kappa = 1.0e4;
-  p.radius_ratio = 5.0;
-  return default_si_scene(p);  // r |omega| = 2 m/s, L = 0.1 m, T = 3.14 ms
-}
-
-double spin_speed(const Scene& s) {
-  return s.disk_radius * std::abs(s.spin);
-}
+using test::spin_speed;
 
 // A contact driven by a velocity-level solver: at every step the velocity is set in the radial
 // frame of the step's start position x_k, v = v_r e_rho(x_k) + v_t e_theta(x_k), then
@@ -83,7 +71,7 @@ Observer observe(const Scene& sc, const std::vector<Sample>& v, const ObserverOp
 }
 
 TEST(ObserverFrictionFrame, StuckInTheStartFrameIsNotSlippingAtAHardExit) {
-  const Scene sc = scene_with_friction(0.5);
+  const Scene sc = test::documented_scene(0.5);
   const double h = sc.contact_time_scale() / 20.0, ss = spin_speed(sc);
   // Stuck in the start frame (v_t = r |omega|), leaving at 2 m/s with friction 0.5 mu N along
   // +theta (inside the cone). In the end frame the slip is -v_r dtheta = 2 * 3.1e-3 = 6.3e-3 m/s,
@@ -102,7 +90,7 @@ TEST(ObserverFrictionFrame, StuckInTheStartFrameIsNotSlippingAtAHardExit) {
 }
 
 TEST(ObserverFrictionFrame, FrictionAlongTheSlipInEveryFrameStillTrips) {
-  const Scene sc = scene_with_friction(0.5);
+  const Scene sc = test::documented_scene(0.5);
   const double h = sc.contact_time_scale() / 20.0, ss = spin_speed(sc);
   const double N = 500.0, F = 0.5 * N;  // sliding at mu N
   // Forward slip of 0.1 r |omega| in the start frame, more in the end frame (v_r < 0 adds to it):
@@ -125,7 +113,7 @@ TEST(ObserverFrictionFrame, FrictionAlongTheSlipInEveryFrameStillTrips) {
 }
 
 TEST(ObserverModelDeviations, NonCoulombFrictionPowerIsMeasuredNotFailed) {
-  const Scene sc = scene_with_friction(0.5);
+  const Scene sc = test::documented_scene(0.5);
   const double h = sc.contact_time_scale() / 20.0, ss = spin_speed(sc);
   const auto stream = velocity_level_contact(sc, h, 20, -2.0, 1.1 * ss, 500.0, +250.0);
   ObserverOptions opt;
@@ -177,12 +165,12 @@ std::vector<Sample> impact(const Scene& sc, double h, double u0, double u_plus) 
 }
 
 TEST(ObserverModelDeviations, EnergyGainWithFrictionIsMeasuredForANonCoulombEngine) {
-  const double h = scene_with_friction(0.0).contact_time_scale() / 50.0;
+  const double h = test::documented_scene(0.0).contact_time_scale() / 50.0;
   ObserverOptions non_coulomb;
   non_coulomb.coulomb_friction = false;
   // Restitution 1.3: 30 % beyond the onset speed, far above sqrt(1.05) = 1.025.
   {
-    const Scene sc = scene_with_friction(0.2);
+    const Scene sc = test::documented_scene(0.2);
     const auto stream = impact(sc, h, 0.5, 0.65);
     const Observer coulomb = observe(sc, stream);
     EXPECT_EQ(coulomb.health().issue, HealthIssue::energy_gain) << coulomb.health().reason;
@@ -194,12 +182,12 @@ TEST(ObserverModelDeviations, EnergyGainWithFrictionIsMeasuredForANonCoulombEngi
     EXPECT_LT(o.deviations().restitution_excess_max, 1.3 - std::sqrt(1.05));
   }
   {
-    const Scene sc = scene_with_friction(0.0);  // frictionless: a gain is a numerical failure
+    const Scene sc = test::documented_scene(0.0);  // frictionless: a gain is a numerical failure
     const Observer o = observe(sc, impact(sc, h, 0.5, 0.65), non_coulomb);
     EXPECT_EQ(o.health().issue, HealthIssue::energy_gain) << o.health().reason;
   }
   {
-    const Scene sc = scene_with_friction(0.2);  // a plain impact: no gain, nothing flagged
+    const Scene sc = test::documented_scene(0.2);  // a plain impact: no gain, nothing flagged
     const Observer o = observe(sc, impact(sc, h, 0.5, 0.45));
     EXPECT_TRUE(o.health().ok()) << o.health().reason;
     EXPECT_LT(o.deviations().restitution_excess_max, 0.0);
@@ -207,7 +195,7 @@ TEST(ObserverModelDeviations, EnergyGainWithFrictionIsMeasuredForANonCoulombEngi
 }
 
 TEST(ObserverContactPoints, CountedOverTheSamplesInContact) {
-  const Scene sc = scene_with_friction(0.0);
+  const Scene sc = test::documented_scene(0.0);
   const double h = sc.contact_time_scale() / 50.0;
   auto stream = impact(sc, h, 0.5, 0.45);
   int k = 0;
@@ -254,7 +242,7 @@ class ReplayEngine final : public Engine {
 };
 
 TEST(RunEngine, ObserverFollowsTheEngineCapabilityAndCollectorsSeeEveryRun) {
-  const Scene sc = scene_with_friction(0.5);
+  const Scene sc = test::documented_scene(0.5);
   const double h = sc.contact_time_scale() / 20.0, ss = spin_speed(sc);
   const auto stream = velocity_level_contact(sc, h, 20, -2.0, 1.1 * ss, 500.0, +250.0);
   EngineSettings st;

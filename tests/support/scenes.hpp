@@ -1,0 +1,37 @@
+// Test set-up shared by the suites: the scaled parameters and the documented SI scene they
+// build their cases from, written once.
+#pragma once
+
+#include <cmath>
+
+#include "whirlbench/core/scene.hpp"
+
+namespace whirlbench::test {
+
+// The integrator's scaled parameters (radius_ratio left at its default; the integrator does not
+// read it).
+inline ScaledParameters params(double mu, double eta, double xi, double omega_bar, double kappa) {
+  ScaledParameters p;
+  p.mu = mu;
+  p.eta = eta;
+  p.xi = xi;
+  p.omega_bar = omega_bar;
+  p.kappa = kappa;
+  return p;
+}
+
+// The documented SI scene (SiReference: M = 1 kg, R - r = 0.1 m, omegaB = 10 rad/s) at friction
+// mu, eta = xi = 0.1, omega_bar = 2, kappa = 1e4, r / (R - r) = 5: r |omega| = 2 m/s,
+// T = pi sqrt(M / K) = 3.14 ms.
+inline Scene documented_scene(double mu = 0.0) {
+  ScaledParameters p = params(mu, 0.1, 0.1, 2.0, 1.0e4);
+  p.radius_ratio = 5.0;
+  return Scene::from_scaled(p);
+}
+
+// r |omega| (m/s), the velocity scale of the impact law.
+inline double spin_speed(const Scene& s) {
+  return s.disk_radius * std::abs(s.spin);
+}
+
+}  // namespace whirlbench::test
