@@ -1,6 +1,8 @@
 // whirlbench: the exact reference for the disk-in-bore whirl model and a validation bench for
 // physics engines. Exit status: the table in common/commands.hpp (0 the work completed, 1 / 3 a
 // failed / unhealthy case under --fail-on, 2 bad input, 4 an internal error).
+#include <cstdio>
+#include <cstring>
 #include <exception>
 #include <iostream>
 
@@ -11,10 +13,17 @@
 
 int main(int argc, char** argv) {
   using namespace whirlbench::cli;
+  const std::string version = std::string("whirlbench ") + whirlbench::kVersion + " (commit " +
+                              whirlbench::kGitCommit + ")";
+  // `whirlbench --version` alone answers before any command is registered: start-up is then the
+  // process's own (registering every command's options costs more than the answer).
+  if (argc == 2 && std::strcmp(argv[1], "--version") == 0) {
+    std::printf("%s\n", version.c_str());
+    return kExitOk;
+  }
   CLI::App app{
       "whirlbench: exact reference and physics-engine validation bench for drillstring whirl"};
-  app.set_version_flag("--version", std::string("whirlbench ") + whirlbench::kVersion +
-                                        " (commit " + whirlbench::kGitCommit + ")");
+  app.set_version_flag("--version", version);
   app.require_subcommand(1);
   Action action;
   register_reference_commands(app, action);
