@@ -56,11 +56,8 @@ class BareScene {
   double step() {
     const b2Vec2 p = w_.disk->GetPosition();
     const b2Vec2 v = w_.disk->GetLinearVelocity();
-    const double M = scene_.mass, wB = scene_.bending_frequency, xi = scene_.bending_damping;
-    w_.disk->ApplyForceToCenter(
-        b2Vec2(static_cast<float>(-M * wB * wB * p.x - 2.0 * xi * wB * M * v.x),
-               static_cast<float>(-M * wB * wB * p.y - 2.0 * xi * wB * M * v.y)),
-        true);
+    const auto f = scene_.bending_force(p.x, p.y, v.x, v.y);
+    w_.disk->ApplyForceToCenter(b2Vec2(static_cast<float>(f.x), static_cast<float>(f.y)), true);
     w_.disk->SetAngularVelocity(static_cast<float>(scene_.spin));
     w_.contacts.begin_step();
     w_.world->Step(static_cast<float>(h_), iterations_, wb2::kPositionIterations);

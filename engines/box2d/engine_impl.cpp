@@ -18,14 +18,7 @@ namespace whirlbench::engines::box2d {
 
 namespace {
 
-constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
-std::string text(double value) {
-  std::ostringstream out;
-  out.precision(17);
-  out << value;
-  return out.str();
-}
 
 // b2Contact fills its shape-pair registry on the first contact it creates, unguarded: do that
 // once per process before any engine steps, so that two engines in two threads never race on it.
@@ -153,12 +146,8 @@ EngineInfo Box2dEngine::info() const {
 void Box2dEngine::reset(const Scene& scene, const EngineSettings& settings) {
   validate(scene);
   (void)info().variant(settings.variant);  // InvalidParameter for an unknown variant
-  const double h = settings.resolved_time_step(scene);
-  require_positive("time_step", h);
-  if (settings.solver_iterations < 1) {
-    throw InvalidParameter("solver_iterations", static_cast<double>(settings.solver_iterations),
-                           "[1, inf): Box2D's velocity iterations");
-  }
+  const double h = checked_time_step(scene, settings);
+  require_solver_iterations(settings, ": Box2D's velocity iterations");
   if (settings.mapping != ContactMapping::matched) {
     throw UnsupportedFeature("box2d: rigid contact (restitution X(eta)): the " +
                              to_string(settings.mapping) + " mapping of K and c does not apply");
@@ -172,9 +161,7 @@ void Box2dEngine::reset(const Scene& scene, const EngineSettings& settings) {
   settings_ = settings;
   time_step_ = h;
   restitution_ = X;
-  speed_scale_ = std::max(
-      {scene.disk_radius * std::abs(scene.spin), scene.bore_radius * scene.bending_frequency,
-       std::hypot(scene.initial.rho_dot, scene.initial.rho * scene.initial.theta_dot)});
+  guard_ = BlowUpGuard(scene);
   finite_ = true;
   steps_ = 0;
   build_world(w_, scene, settings, X);
@@ -202,18 +189,14 @@ void Box2dEngine::step() {
   const b2Vec2 pf = w_.disk->GetPosition();
   const b2Vec2 vf = w_.disk->GetLinearVelocity();
   const double px = pf.x, py = pf.y, vx = vf.x, vy = vf.y;
-  const double p_bound = kBlowUpFactor * scene_.bore_radius, v_bound = kBlowUpFactor * speed_scale_;
-  if (!(px * px + py * py < p_bound * p_bound && vx * vx + vy * vy < v_bound * v_bound)) {
+  if (!guard_.within(px, py, 0.0, vx, vy, 0.0)) {
     finite_ = false;
     update_sample(0.0, 0.0, 0, 1.0, 0.0);
     return;
   }
-  const double M = scene_.mass, wB = scene_.bending_frequency, xi = scene_.bending_damping;
-  // Bending mode, paper eqs 1-2 in Cartesian form: M omegaB^2 rho and 2 xi omegaB M rho_dot.
-  w_.disk->ApplyForceToCenter(
-      b2Vec2(static_cast<float>(-M * wB * wB * px - 2.0 * xi * wB * M * vx),
-             static_cast<float>(-M * wB * wB * py - 2.0 * xi * wB * M * vy)),
-      true);
+  // Bending mode, paper eqs 1-2 in Cartesian form (Scene::bending_force).
+  const PlanarForce f = scene_.bending_force(px, py, vx, vy);
+  w_.disk->ApplyForceToCenter(b2Vec2(static_cast<float>(f.x), static_cast<float>(f.y)), true);
   w_.disk->SetAngularVelocity(static_cast<float>(scene_.spin));
   const double rho = std::hypot(px, py);
   const double nx = rho > 0.0 ? px / rho : 1.0, ny = rho > 0.0 ? py / rho : 0.0;
@@ -238,9 +221,7 @@ void Box2dEngine::update_sample(double fx, double fy, int points, double nx, dou
     finite_ = false;
   }
   if (!finite_) {
-    s.x = s.y = s.z = s.vx = s.vy = s.vz = s.spin = s.tilt_rate = kNaN;
-    s.penetration = s.normal_force = s.friction_force = s.slip_velocity = kNaN;
-    sample_ = s;
+    sample_ = not_finite_sample(s.time);  // a blown-up run, for the observer to flag
     return;
   }
   s.x = p.x;
@@ -249,16 +230,11 @@ void Box2dEngine::update_sample(double fx, double fy, int points, double nx, dou
   s.vy = v.y;
   s.spin = w;
   const double normal = -(fx * nx + fy * ny);
-  s.in_contact = points > 0 && normal > 0.0;
-  s.contact_points = s.in_contact ? points : 0;
-  s.normal_force = s.in_contact ? normal : 0.0;
-  s.friction_force = s.in_contact ? -fx * ny + fy * nx : 0.0;
+  const bool touching = points > 0 && normal > 0.0;
+  s.contact_points = touching ? points : 0;
+  s.normal_force = touching ? normal : 0.0;
+  s.friction_force = touching ? -fx * ny + fy * nx : 0.0;
   s.penetration = penetration(s.x, s.y);
-  // The slip at the disk's surface point facing the wall (see the ODE adapter for the sign):
-  // rho theta_dot - r |omega|.
-  const double rho = std::hypot(s.x, s.y);
-  const double v_theta = rho > 0.0 ? (s.x * s.vy - s.y * s.vx) / rho : 0.0;
-  s.slip_velocity = v_theta - scene_.disk_radius * std::abs(s.spin);
   sample_ = s;
 }
 
@@ -269,14 +245,14 @@ std::map<std::string, std::string> Box2dEngine::settings_used() const {
   m["box2d_b2_version"] = box2d_version();
   m["precision"] = "float32";
   m["contact_law"] = "rigid";
-  m["time_step"] = text(time_step_);
+  m["time_step"] = exact_text(time_step_);
   m["mapping"] = "not applicable (rigid contact)";
   m["bore"] = to_string(settings_.bore);
-  m["restitution"] = text(restitution_);
+  m["restitution"] = exact_text(restitution_);
   m["restitution_source"] = "restitution_coefficient(eta), eq 7 corrected";
   m["restitution_mix"] = "max(disk X, wall 0)";
   m["restitution_threshold"] = "0 (disk and wall; Box2D default 1 m/s)";
-  m["friction_mu"] = text(scene_.friction);
+  m["friction_mu"] = exact_text(scene_.friction);
   m["friction_mix"] = "sqrt(disk mu^2 * wall 1)";
   m["velocity_iterations"] = std::to_string(settings_.solver_iterations);
   m["position_iterations"] = std::to_string(kPositionIterations);
@@ -284,16 +260,15 @@ std::map<std::string, std::string> Box2dEngine::settings_used() const {
   m["sleeping"] = "off";
   m["warm_starting"] = "off";
   m["continuous_collision"] = "off";
-  m["spin_inertia"] = text(static_cast<float>(kSpinInertiaFactor * scene_.mass *
+  m["spin_inertia"] = exact_text(static_cast<float>(kSpinInertiaFactor * scene_.mass *
                                               scene_.disk_radius * scene_.disk_radius));
-  m["linear_slop"] = text(b2_linearSlop);
-  m["polygon_radius_skin"] = text(b2_polygonRadius);
-  m["blow_up_bound"] = "|p| < " + text(kBlowUpFactor * scene_.bore_radius) + " m, |v| < " +
-                       text(kBlowUpFactor * speed_scale_) + " m/s";
+  m["linear_slop"] = exact_text(b2_linearSlop);
+  m["polygon_radius_skin"] = exact_text(b2_polygonRadius);
+  m["blow_up_bound"] = guard_.text();
   m["steps"] = std::to_string(steps_);
   if (settings_.bore == BoreKind::exact) {
     m["bore_geometry"] = "static proxy circle of radius " +
-                         text(kExactProxyRadiusFactor * scene_.bore_radius) +
+                         exact_text(kExactProxyRadiusFactor * scene_.bore_radius) +
                          " m, manifold rewritten in PreSolve to the exact bore";
     m["exact_bore_manifolds_rewritten"] = std::to_string(w_.contacts.rewritten());
     m["exact_bore_steps_disabled"] = std::to_string(w_.contacts.disabled());

@@ -35,6 +35,7 @@
 #include <string>
 
 #include "bore.hpp"
+#include "whirlbench/engines/adapter_support.hpp"
 #include "whirlbench/engines/engine.hpp"
 
 namespace whirlbench::engines::box2d {
@@ -43,9 +44,6 @@ namespace whirlbench::engines::box2d {
 inline constexpr double kSpinInertiaFactor = 1.0e12;
 // Box2D's default position iterations (b2World::Step's positionIterations).
 inline constexpr int kPositionIterations = 3;
-// A state this far out (positions beyond kBlowUpFactor R, speeds beyond kBlowUpFactor times the
-// scene's speed scale) has blown up: reported as NaN, and Box2D is no longer stepped.
-inline constexpr double kBlowUpFactor = 1.0e6;
 
 // b2_version at run time: "2.4.0" in the 2.4.1 release (its b2_version was not bumped); the
 // package version (CMake's box2d_VERSION, WHIRLBENCH_BOX2D_VERSION) is the one reported.
@@ -86,7 +84,7 @@ class Box2dEngine final : public Engine {
   EngineSettings settings_{};
   double time_step_ = 0.0;    // h (s)
   double restitution_ = 0.0;  // X (-)
-  double speed_scale_ = 0.0;  // m/s
+  BlowUpGuard guard_;  // the blow-up bounds of the scene (adapter_support.hpp)
   bool finite_ = true;
   long long steps_ = 0;
   Box2dWorld w_;

@@ -55,9 +55,7 @@ btScalar to_bt(double x) {
 }
 
 std::string format(double x) {
-  char buffer[40];
-  std::snprintf(buffer, sizeof buffer, "%.17g", x);
-  return buffer;
+  return exact_text(x);
 }
 
 std::string format(int x) {
@@ -157,19 +155,15 @@ EngineInfo BulletEngine::info() const {
 
 void BulletEngine::reset(const Scene& scene, const EngineSettings& settings) {
   validate(scene);
-  const double h = settings.resolved_time_step(scene);  // throws InvalidParameter
-  if (settings.solver_iterations < 1) {
-    throw InvalidParameter("solver_iterations", settings.solver_iterations, "[1, inf)");
-  }
+  const double h = checked_time_step(scene, settings);
+  require_solver_iterations(settings);
   if (!settings.variant.empty() && settings.variant != kVariant &&
       settings.variant != kShippedVariant) {
     throw InvalidParameter(
         "variant", settings.variant,
         "\"\", \"" + std::string(kVariant) + "\" or \"" + std::string(kShippedVariant) + "\"");
   }
-  if (settings.bore == BoreKind::faceted && settings.facets < 3) {
-    throw InvalidParameter("facets", settings.facets, "[3, inf)");
-  }
+  require_facets(settings);
   const double M = scene.mass;
   const SpringDamper sd =
       effective_spring_damper(settings.mapping, scene.contact_stiffness, scene.contact_damping,
@@ -403,10 +397,8 @@ void BulletEngine::step() {
   btRigidBody& disk = *native_->disk;
   const btVector3& p = disk.getCenterOfMassPosition();
   const btVector3& v = disk.getLinearVelocity();
-  const double M = scene_.mass, wB = scene_.bending_frequency, xi = scene_.bending_damping;
-  const double k = M * wB * wB, c = 2.0 * xi * wB * M;  // paper eqs 1-2, SI
-  disk.applyCentralForce(
-      btVector3(to_bt(-k * p.x() - c * v.x()), to_bt(-k * p.y() - c * v.y()), 0));
+  const PlanarForce f = scene_.bending_force(p.x(), p.y(), v.x(), v.y());  // paper eqs 1-2, SI
+  disk.applyCentralForce(btVector3(to_bt(f.x), to_bt(f.y), 0));
   disk.setAngularVelocity(btVector3(0, 0, to_bt(scene_.spin)));
   native_->world->stepSimulation(to_bt(h_), 0, to_bt(h_));
   ++steps_;
@@ -453,24 +445,13 @@ Sample BulletEngine::observe() const {
   });
   if (steps_ == 0) {  // the sample at reset (see reset())
     s.contact_points = initial_points_;
-    s.in_contact = initial_points_ > 0;
     s.normal_force = initial_normal_force_;
     s.friction_force = 0.0;
   } else {
     s.contact_points = points;
-    s.in_contact = points > 0;
     s.normal_force = impulse_normal / h_;
     s.friction_force = impulse_theta / h_;
   }
-
-  // Slip of the disk's material point at its surface, facing the wall (core/conventions.hpp):
-  // v . e_theta + omega r, which is rho theta_dot - r |omega| for omega < 0. Rolling without slip
-  // on the inside of the bore, a disk spinning clockwise (omega < 0 about +z) has its centre moving
-  // counter-clockwise (+theta) at r |omega|: the contact point's velocity v + omega z x (r e_rho) =
-  // v + omega r e_theta vanishes for v = -omega r e_theta = r |omega| e_theta.
-  const double rho = std::hypot(s.x, s.y);
-  const double v_theta = rho > 0.0 ? (s.x * s.vy - s.y * s.vx) / rho : 0.0;
-  s.slip_velocity = v_theta + s.spin * r;
   return s;
 }
 

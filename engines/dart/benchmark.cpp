@@ -116,9 +116,8 @@ class BareScene {
   double step() {
     const Eigen::Vector3d p = body_->getWorldTransform().translation();
     const Eigen::Vector3d v = body_->getLinearVelocity();
-    const double M = scene_.mass, wB = scene_.bending_frequency, xi = scene_.bending_damping;
-    body_->addExtForce(Eigen::Vector3d(-M * wB * wB * p.x() - 2.0 * xi * wB * M * v.x(),
-                                       -M * wB * wB * p.y() - 2.0 * xi * wB * M * v.y(), 0.0));
+    const auto f = scene_.bending_force(p.x(), p.y(), v.x(), v.y());
+    body_->addExtForce(Eigen::Vector3d(f.x, f.y, 0.0));
     disk_->setVelocity(2, scene_.spin);
     bore_->contacts(p.x(), p.y(), scene_.disk_radius, contacts_);
     const double n = static_cast<double>(contacts_.empty() ? 1 : contacts_.size());

@@ -21,15 +21,8 @@ namespace {
 namespace dd = ::dart::dynamics;
 using ::dart::constraint::ContactConstraint;
 
-constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 constexpr double kInfinity = std::numeric_limits<double>::infinity();
 
-std::string text(double value) {
-  std::ostringstream out;
-  out.precision(17);
-  out << value;
-  return out.str();
-}
 
 // The default is "soft", DART's own soft contact through ContactConstraint's ERP and CFM: it is
 // what a DART user who wants a compliant wall of given K and c sets up with DART's public API
@@ -139,11 +132,8 @@ EngineInfo DartEngine::info() const {
 void DartEngine::reset(const Scene& scene, const EngineSettings& settings) {
   validate(scene);
   const Variant variant = parse_variant(settings.variant);
-  const double h = settings.resolved_time_step(scene);
-  require_positive("time_step", h);
-  if (settings.bore == BoreKind::faceted && (settings.facets < 3 || settings.facets > 1000000)) {
-    throw InvalidParameter("facets", static_cast<double>(settings.facets), "[3, 1000000]");
-  }
+  const double h = checked_time_step(scene, settings);
+  require_facets(settings);
   SpringDamper sd{};
   ErpCfm ec{};
   double X = 0.0;
@@ -167,9 +157,7 @@ void DartEngine::reset(const Scene& scene, const EngineSettings& settings) {
   spring_damper_ = sd;
   erp_cfm_ = ec;
   restitution_ = X;
-  speed_scale_ = std::max(
-      {scene.disk_radius * std::abs(scene.spin), scene.bore_radius * scene.bending_frequency,
-       std::hypot(scene.initial.rho_dot, scene.initial.rho * scene.initial.theta_dot)});
+  guard_ = BlowUpGuard(scene);
   finite_ = true;
   steps_ = 0;
   max_contacts_ = 0;
@@ -292,10 +280,9 @@ void DartEngine::observe_initial_contacts() {
 void DartEngine::step_native() {
   const Eigen::Vector3d p = disk_body_->getWorldTransform().translation();
   const Eigen::Vector3d v = disk_body_->getLinearVelocity();
-  const double M = scene_.mass, wB = scene_.bending_frequency, xi = scene_.bending_damping;
-  // Bending mode, paper eqs 1-2 in Cartesian form: M omegaB^2 rho and 2 xi omegaB M rho_dot.
-  disk_body_->addExtForce(Eigen::Vector3d(-M * wB * wB * p.x() - 2.0 * xi * wB * M * v.x(),
-                                          -M * wB * wB * p.y() - 2.0 * xi * wB * M * v.y(), 0.0));
+  // Bending mode, paper eqs 1-2 in Cartesian form (Scene::bending_force).
+  const PlanarForce f = scene_.bending_force(p.x(), p.y(), v.x(), v.y());
+  disk_body_->addExtForce(Eigen::Vector3d(f.x, f.y, 0.0));
   disk_->setVelocity(2, scene_.spin);
   bore_->contacts(p.x(), p.y(), scene_.disk_radius, contacts_);
   apply_globals(contacts_.size());
@@ -326,8 +313,7 @@ void DartEngine::step() {
   }
   const Eigen::Vector3d p = disk_body_->getWorldTransform().translation();
   const Eigen::Vector3d v = disk_body_->getLinearVelocity();
-  const double p_bound = kBlowUpFactor * scene_.bore_radius, v_bound = kBlowUpFactor * speed_scale_;
-  if (!(p.squaredNorm() < p_bound * p_bound && v.squaredNorm() < v_bound * v_bound)) {
+  if (!guard_.within(p.x(), p.y(), p.z(), v.x(), v.y(), v.z())) {
     finite_ = false;
     update_sample(0, 0.0, 0.0, 1.0, 0.0);
     return;
@@ -361,9 +347,7 @@ void DartEngine::update_sample(std::size_t contacts, double fx, double fy, doubl
     finite_ = false;
   }
   if (!finite_) {
-    s.x = s.y = s.z = s.vx = s.vy = s.vz = s.spin = s.tilt_rate = kNaN;
-    s.penetration = s.normal_force = s.friction_force = s.slip_velocity = kNaN;
-    sample_ = s;
+    sample_ = not_finite_sample(s.time);  // a blown-up run, for the observer to flag
     return;
   }
   s.x = p.x();
@@ -374,15 +358,10 @@ void DartEngine::update_sample(std::size_t contacts, double fx, double fy, doubl
   s.vz = v.z();
   s.spin = w.z();
   s.tilt_rate = std::hypot(w.x(), w.y());
-  s.in_contact = contacts > 0;
   s.contact_points = static_cast<int>(contacts);
   s.penetration = bore_->penetration(s.x, s.y, scene_.disk_radius);
   s.normal_force = -(fx * nx + fy * ny);
   s.friction_force = -fx * ny + fy * nx;
-  // The slip at the wall (conventions.hpp): rho theta_dot - r |omega|.
-  const double rho = std::hypot(s.x, s.y);
-  const double v_theta = rho > 0.0 ? (s.x * s.vy - s.y * s.vx) / rho : 0.0;
-  s.slip_velocity = v_theta - scene_.disk_radius * std::abs(s.spin);
   sample_ = s;
 }
 
@@ -392,13 +371,13 @@ std::map<std::string, std::string> DartEngine::settings_used() const {
   m["dart_version"] = dart_version();
   m["precision"] = "float64";
   m["variant"] = to_text(variant_);
-  m["time_step"] = text(time_step_);
+  m["time_step"] = exact_text(time_step_);
   m["bore"] = to_string(settings_.bore);
-  m["effective_mass"] = text(scene_.mass);
-  m["friction_mu"] = text(scene_.friction);
+  m["effective_mass"] = exact_text(scene_.mass);
+  m["friction_mu"] = exact_text(scene_.friction);
   m["friction_rows"] = "primary (-z) mu 0, secondary (n x z) mu: Coulomb box";
   m["spin_inertia"] =
-      text(kSpinInertiaFactor * scene_.mass * scene_.disk_radius * scene_.disk_radius);
+      exact_text(kSpinInertiaFactor * scene_.mass * scene_.disk_radius * scene_.disk_radius);
   m["disk_shape"] = "SphereShape r";
   m["planar_constraint"] = "PlanarJoint (xy plane)";
   m["stepper"] = "World::step (semi-implicit Euler, boxed LCP (Dantzig) constraint solver)";
@@ -408,26 +387,26 @@ std::map<std::string, std::string> DartEngine::settings_used() const {
   m["max_contact_points"] = std::to_string(max_contacts_);
   if (variant_ == Variant::rigid) {
     m["mapping"] = "none (rigid: restitution X(eta))";
-    m["restitution"] = text(restitution_);
+    m["restitution"] = exact_text(restitution_);
     m["erp"] = "0";
-    m["cfm"] = text(kTinyCfm);
-    m["bounce_threshold"] = text(kDartBounceThreshold) + " m/s (compile-time)";
+    m["cfm"] = exact_text(kTinyCfm);
+    m["bounce_threshold"] = exact_text(kDartBounceThreshold) + " m/s (compile-time)";
   } else {
     m["mapping"] = to_string(settings_.mapping);
-    m["contact_stiffness_effective"] = text(spring_damper_.stiffness);
-    m["contact_damping_effective"] = text(spring_damper_.damping);
-    m["erp"] = text(erp_cfm_.erp);
-    m["cfm_ode_form"] = text(erp_cfm_.cfm);
-    m["cfm_relative_one_point"] = text(scene_.mass * erp_cfm_.cfm / time_step_);
+    m["contact_stiffness_effective"] = exact_text(spring_damper_.stiffness);
+    m["contact_damping_effective"] = exact_text(spring_damper_.damping);
+    m["erp"] = exact_text(erp_cfm_.erp);
+    m["cfm_ode_form"] = exact_text(erp_cfm_.cfm);
+    m["cfm_relative_one_point"] = exact_text(scene_.mass * erp_cfm_.cfm / time_step_);
     m["restitution"] = "0";
     m["cfm_rows"] = variant_ == Variant::soft ? "global: normal and friction rows"
                                               : "normal row only (friction rows 1e-9)";
   }
   if (settings_.bore == BoreKind::faceted) {
     m["facets"] = std::to_string(settings_.facets);
-    m["wall_height"] = text(kWallHeightFactor * scene_.disk_radius);
+    m["wall_height"] = exact_text(kWallHeightFactor * scene_.disk_radius);
     if (const auto* f = dynamic_cast<const FacetedBore*>(bore_.get())) {
-      m["facet_sagitta"] = text(f->sagitta());
+      m["facet_sagitta"] = exact_text(f->sagitta());
     }
   }
   if (bore_) m["bore_geometry"] = bore_->description();
@@ -487,7 +466,7 @@ Recipe DartEngine::recipe(const RecipeRequest& q) const {
   r.parameters.push_back({"error_allowance", 0.0, "m", cc + "setErrorAllowance"});
   r.parameters.push_back(
       {"restitution_coeff", 0.0, "-", "DynamicsAspect::setRestitutionCoeff (no bounce)"});
-  r.notes.push_back("K' = " + text(sd.stiffness) + " N/m, c' = " + text(sd.damping) + " N s/m (" +
+  r.notes.push_back("K' = " + exact_text(sd.stiffness) + " N/m, c' = " + exact_text(sd.damping) + " N s/m (" +
                     to_string(q.mapping) + " mapping)");
   return r;
 }

@@ -62,6 +62,7 @@
 
 #include "bore.hpp"
 #include "whirlbench/engines/contact_mapping.hpp"
+#include "whirlbench/engines/adapter_support.hpp"
 #include "whirlbench/engines/engine.hpp"
 
 namespace whirlbench::engines::dart_engine {
@@ -75,9 +76,6 @@ inline constexpr double kTinyCfm = 1.0e-9;
 // DART_BOUNCING_VELOCITY_THRESHOLD in constraint/ContactConstraint.cpp (m/s), a compile-time
 // constant of the library: no bounce while restitution x approach speed is at or below it.
 inline constexpr double kDartBounceThreshold = 0.1;
-// A state this far out (positions beyond kBlowUpFactor R, speeds beyond kBlowUpFactor times the
-// scene's speed scale) has blown up: it is reported as NaN and DART is no longer stepped.
-inline constexpr double kBlowUpFactor = 1.0e6;
 
 enum class Variant { soft, kv, rigid };
 
@@ -132,7 +130,7 @@ class DartEngine final : public Engine {
   SpringDamper spring_damper_{};
   ErpCfm erp_cfm_{};          // the compliant variants' ERP and CFM (ODE's form), 0 for rigid
   double restitution_ = 0.0;  // the rigid variant's X(eta), 0 for the compliant ones
-  double speed_scale_ = 0.0;  // max(r |omega|, R omegaB, initial speed) (m/s)
+  BlowUpGuard guard_;  // the blow-up bounds of the scene (adapter_support.hpp)
 
   std::shared_ptr<::dart::simulation::World> world_;
   std::shared_ptr<::dart::dynamics::Skeleton> disk_, wall_;

@@ -116,7 +116,7 @@ void BM_SiconosInterface(benchmark::State& state) {
     benchmark::DoNotOptimize(engine.observe());
   }
   state.SetItemsProcessed(state.iterations());
-  state.counters["in_contact"] = engine.observe().in_contact ? 1 : 0;
+  state.counters["in_contact"] = engine.observe().contact_points > 0 ? 1 : 0;
 }
 
 void BM_SiconosBare(benchmark::State& state) {

@@ -21,14 +21,7 @@ namespace whirlbench::engines::siconos {
 
 namespace {
 
-constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
-std::string text(double value) {
-  std::ostringstream out;
-  out.precision(17);
-  out << value;
-  return out.str();
-}
 
 Variant parse_variant(const std::string& name) {
   if (name.empty() || name == "lemke") return Variant::lemke;
@@ -112,17 +105,13 @@ EngineInfo SiconosEngine::info() const {
 void SiconosEngine::reset(const Scene& scene, const EngineSettings& settings) {
   validate(scene);
   const Variant variant = parse_variant(settings.variant);
-  const double h = settings.resolved_time_step(scene);
-  require_positive("time_step", h);
+  const double h = checked_time_step(scene, settings);
   if (settings.bore != BoreKind::exact) {
     throw UnsupportedFeature(
         "siconos: only the exact bore (a faceted bore would need one relation per facet with "
         "its own active set; not built)");
   }
-  if (variant == Variant::nsgs && settings.solver_iterations < 1) {
-    throw InvalidParameter("solver_iterations", static_cast<double>(settings.solver_iterations),
-                           "[1, inf) for nsgs");
-  }
+  if (variant == Variant::nsgs) require_solver_iterations(settings, " for nsgs");
   const double X = restitution_coefficient(scene.contact_damping);  // eq 7, corrected
 
   scene_ = scene;
@@ -130,9 +119,7 @@ void SiconosEngine::reset(const Scene& scene, const EngineSettings& settings) {
   variant_ = variant;
   time_step_ = h;
   restitution_ = X;
-  speed_scale_ = std::max(
-      {scene.disk_radius * std::abs(scene.spin), scene.bore_radius * scene.bending_frequency,
-       std::hypot(scene.initial.rho_dot, scene.initial.rho * scene.initial.theta_dot)});
+  guard_ = BlowUpGuard(scene);
   finite_ = true;
   steps_ = 0;
   contact_steps_ = 0;
@@ -202,10 +189,8 @@ void SiconosEngine::step() {
   }
   const SiconosVector& q = *native_->position;
   const SiconosVector& v = *native_->velocity;
-  // Squared norms: no sqrt, and NaN or overflow fail the test too.
-  const double p_bound = kBlowUpFactor * scene_.bore_radius, v_bound = kBlowUpFactor * speed_scale_;
   const double x = q.getValue(0), y = q.getValue(1), vx = v.getValue(0), vy = v.getValue(1);
-  if (!(x * x + y * y < p_bound * p_bound && vx * vx + vy * vy < v_bound * v_bound)) {
+  if (!guard_.within(x, y, 0.0, vx, vy, 0.0)) {
     finite_ = false;
     update_sample(false, 0.0, 0.0, 1.0, 0.0);
     return;
@@ -255,19 +240,13 @@ void SiconosEngine::update_sample(bool in_contact, double lambda_n, double lambd
     }
   }
   if (!finite_) {
-    // A blown-up run: every observed quantity is NaN, for the observer to flag.
-    s.x = s.y = s.z = s.vx = s.vy = s.vz = s.spin = s.tilt_rate = kNaN;
-    s.penetration = s.normal_force = s.friction_force = s.slip_velocity = kNaN;
-    sample_ = s;
+    sample_ = not_finite_sample(s.time);  // a blown-up run, for the observer to flag
     return;
   }
   // An active interaction with a zero impulse exerts no force: not a wall contact.
-  s.in_contact = s.normal_force > 0.0;
-  s.contact_points = s.in_contact ? 1 : 0;
+  s.contact_points = s.normal_force > 0.0 ? 1 : 0;
   const double rho = std::hypot(s.x, s.y);
   s.penetration = std::max(0.0, rho - scene_.gap());
-  const double v_theta = rho > 0.0 ? (s.x * s.vy - s.y * s.vx) / rho : 0.0;
-  s.slip_velocity = v_theta - scene_.disk_radius * std::abs(s.spin);
   sample_ = s;
 }
 
@@ -277,14 +256,14 @@ std::map<std::string, std::string> SiconosEngine::settings_used() const {
   m["siconos_version"] = siconos_version();
   m["precision"] = "float64";
   m["variant"] = to_text(variant_);
-  m["time_step"] = text(time_step_);
+  m["time_step"] = exact_text(time_step_);
   m["mapping"] = "not applicable (rigid contact)";
   m["bore"] = to_string(settings_.bore);
   m["contact_law"] = "rigid";
   m["nonsmooth_law"] = "NewtonImpactFrictionNSL(en, et = 0, mu, 2)";
-  m["restitution_en"] = text(restitution_);
-  m["restitution_source"] = "X(eta) of eq 7 (corrected), eta = " + text(scene_.contact_damping);
-  m["friction_mu"] = text(scene_.friction);
+  m["restitution_en"] = exact_text(restitution_);
+  m["restitution_source"] = "X(eta) of eq 7 (corrected), eta = " + exact_text(scene_.contact_damping);
+  m["friction_mu"] = exact_text(scene_.friction);
   m["integrator"] = "MoreauJeanOSI(theta = 0.5)";
   m["one_step_problem"] = variant_ == Variant::lemke
                               ? "FrictionContact(2, SICONOS_FRICTION_2D_LEMKE)"
@@ -294,9 +273,8 @@ std::map<std::string, std::string> SiconosEngine::settings_used() const {
   m["simulation"] = "TimeStepping";
   m["bending"] = "LagrangianLinearTIDS K = M omegaB^2, C = 2 xi omegaB M (implicit)";
   m["spin_inertia"] =
-      text(kSpinInertiaFactor * scene_.mass * scene_.disk_radius * scene_.disk_radius);
-  m["blow_up_bound"] = "|p| < " + text(kBlowUpFactor * scene_.bore_radius) + " m, |v| < " +
-                       text(kBlowUpFactor * speed_scale_) + " m/s";
+      exact_text(kSpinInertiaFactor * scene_.mass * scene_.disk_radius * scene_.disk_radius);
+  m["blow_up_bound"] = guard_.text();
   m["steps"] = std::to_string(steps_);
   m["contact_steps"] = std::to_string(contact_steps_);
   m["solver_failures"] = std::to_string(solver_failures_);

@@ -25,15 +25,13 @@
 #include <memory>
 #include <string>
 
+#include "whirlbench/engines/adapter_support.hpp"
 #include "whirlbench/engines/engine.hpp"
 
 namespace whirlbench::engines::siconos {
 
 // The disk's moment of inertia about z, in units of M r^2 (dimensionless): the spin is imposed.
 inline constexpr double kSpinInertiaFactor = 1.0e12;
-// A state this far out (positions beyond kBlowUpFactor R, speeds beyond kBlowUpFactor times the
-// scene's speed scale) has blown up: it is reported as NaN and Siconos is no longer stepped.
-inline constexpr double kBlowUpFactor = 1.0e6;
 // The end of the nonsmooth system's time interval (s): far beyond any run; TimeStepping needs one.
 inline constexpr double kHorizon = 1.0e12;
 
@@ -64,7 +62,7 @@ class SiconosEngine final : public Engine {
   Variant variant_ = Variant::lemke;
   double time_step_ = 0.0;    // h (s)
   double restitution_ = 0.0;  // X(eta) (-)
-  double speed_scale_ = 0.0;  // max(r |omega|, R omegaB, initial speed) (m/s)
+  BlowUpGuard guard_;  // the blow-up bounds of the scene (adapter_support.hpp)
   bool finite_ = true;        // false once the state has blown up: Siconos is no longer called
   long long steps_ = 0;
   long long contact_steps_ = 0;    // steps with the wall interaction active

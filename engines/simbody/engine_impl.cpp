@@ -16,12 +16,6 @@ namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
-std::string text(double value) {
-  std::ostringstream out;
-  out.precision(17);
-  out << value;
-  return out.str();
-}
 
 constexpr const char* kVariantNames =
     "\"rk_merson\" (the default), \"semi_explicit_euler\", \"error_controlled\" or \"hertz\"";
@@ -280,8 +274,7 @@ EngineInfo SimbodyEngine::info() const {
 void SimbodyEngine::reset(const Scene& scene, const EngineSettings& settings) {
   validate(scene);
   const Variant variant = parse_variant(settings.variant);
-  const double h = settings.resolved_time_step(scene);
-  require_positive("time_step", h);
+  const double h = checked_time_step(scene, settings);
   const double vt = settings.friction_transition_speed == 0.0 ? kDefaultTransitionSpeed
                                                               : settings.friction_transition_speed;
   if (!std::isfinite(vt) || vt <= 0.0) {
@@ -318,9 +311,7 @@ void SimbodyEngine::reset(const Scene& scene, const EngineSettings& settings) {
   scene_ = scene;
   settings_ = settings;
   options_ = o;
-  speed_scale_ = std::max(
-      {scene.disk_radius * std::abs(scene.spin), scene.bore_radius * scene.bending_frequency,
-       std::hypot(scene.initial.rho_dot, scene.initial.rho * scene.initial.theta_dot)});
+  guard_ = BlowUpGuard(scene);
   finite_ = true;
   failure_.clear();
   steps_ = 0;
@@ -332,9 +323,7 @@ void SimbodyEngine::step() {
   ++steps_;
   if (finite_) {
     const double x = sample_.x, y = sample_.y, vx = sample_.vx, vy = sample_.vy;
-    const double p_bound = kBlowUpFactor * scene_.bore_radius,
-                 v_bound = kBlowUpFactor * speed_scale_;
-    if (!(x * x + y * y < p_bound * p_bound && vx * vx + vy * vy < v_bound * v_bound)) {
+    if (!guard_.within(x, y, 0.0, vx, vy, 0.0)) {
       finite_ = false;
     }
   }
@@ -357,9 +346,7 @@ void SimbodyEngine::update_sample() {
   Sample s;
   s.time = static_cast<double>(steps_) * options_.time_step;
   if (!finite_) {
-    s.x = s.y = s.z = s.vx = s.vy = s.vz = s.spin = s.tilt_rate = kNaN;
-    s.penetration = s.normal_force = s.friction_force = s.slip_velocity = kNaN;
-    sample_ = s;
+    sample_ = not_finite_sample(s.time);  // a blown-up run, for the observer to flag
     return;
   }
   const SimTK::State& st = native_->state();
@@ -393,13 +380,9 @@ void SimbodyEngine::update_sample() {
     update_sample();
     return;
   }
-  s.in_contact = s.contact_points > 0;
   s.penetration = exact_penetration(s.x, s.y, scene_.disk_radius, scene_.bore_radius);
   s.normal_force = -(fx * nx + fy * ny);
   s.friction_force = -fx * ny + fy * nx;
-  // The slip at the disk's surface (conventions.hpp): rho theta_dot - r |omega|.
-  const double v_theta = rho > 0.0 ? (s.x * s.vy - s.y * s.vx) / rho : 0.0;
-  s.slip_velocity = v_theta - scene_.disk_radius * std::abs(s.spin);
   sample_ = s;
 }
 
@@ -410,9 +393,9 @@ std::map<std::string, std::string> SimbodyEngine::settings_used() const {
   m["precision"] = sizeof(SimTK::Real) == sizeof(double) ? "float64" : "float32";
   m["variant"] = to_text(options_.variant);
   m["integrator"] = integrator_name(options_.variant);
-  m["time_step"] = text(options_.time_step);
+  m["time_step"] = exact_text(options_.time_step);
   if (options_.variant == Variant::error_controlled) {
-    m["integrator_accuracy"] = text(options_.accuracy);
+    m["integrator_accuracy"] = exact_text(options_.accuracy);
     m["step_control"] = "error-controlled (h is the sampling interval)";
   } else {
     m["step_control"] = "fixed step h (Integrator::setFixedStepSize)";
@@ -420,38 +403,37 @@ std::map<std::string, std::string> SimbodyEngine::settings_used() const {
   m["mapping"] = to_string(settings_.mapping) + " (continuous law: K and c unchanged)";
   m["bore"] = to_string(settings_.bore);
   m["bore_geometry"] =
-      "ContactGeometry::Cylinder(R = " + text(scene_.bore_radius) +
+      "ContactGeometry::Cylinder(R = " + exact_text(scene_.bore_radius) +
       " m) on Ground, exact-bore ContactTracker for (Sphere, Cylinder): depth rho + r - R";
-  m["disk_geometry"] = "ContactGeometry::Sphere(r = " + text(scene_.disk_radius) + " m)";
-  m["friction_mu"] = text(scene_.friction);
-  m["friction_transition_speed"] = text(options_.transition_speed);
+  m["disk_geometry"] = "ContactGeometry::Sphere(r = " + exact_text(scene_.disk_radius) + " m)";
+  m["friction_mu"] = exact_text(scene_.friction);
+  m["friction_transition_speed"] = exact_text(options_.transition_speed);
   if (options_.variant == Variant::hertz) {
     m["contact_law"] = "HertzCircular (Hunt-Crossley): F = k_H x^1.5 (1 + 1.5 c xdot)";
     m["friction_law"] = "Simbody Stribeck, us = ud = mu, uv = 0, transition speed vt";
-    m["hertz_stiffness"] = text(options_.hertz.stiffness);
-    m["hertz_dissipation"] = text(options_.hertz.dissipation);
-    m["hertz_youngs_modulus"] = text(options_.hertz.youngs_modulus);
-    m["restitution_fit_speed"] = text(options_.hertz.fit_speed);
-    m["hertz_restitution_at_fit_speed"] = text(options_.hertz.restitution_fit);
-    m["hertz_restitution_target"] = text(options_.hertz.restitution_target);
+    m["hertz_stiffness"] = exact_text(options_.hertz.stiffness);
+    m["hertz_dissipation"] = exact_text(options_.hertz.dissipation);
+    m["hertz_youngs_modulus"] = exact_text(options_.hertz.youngs_modulus);
+    m["restitution_fit_speed"] = exact_text(options_.hertz.fit_speed);
+    m["hertz_restitution_at_fit_speed"] = exact_text(options_.hertz.restitution_fit);
+    m["hertz_restitution_target"] = exact_text(options_.hertz.restitution_target);
     m["hertz_fit"] = "free one-dimensional impact (no load) at restitution_fit_speed";
-    m["hertz_effective_radius"] = text(effective_radius(scene_));
+    m["hertz_effective_radius"] = exact_text(effective_radius(scene_));
   } else {
     m["contact_law"] = "Kelvin-Voigt ContactForceGenerator: N = K x + c xdot, released at N <= 0";
     m["friction_law"] = "regularised Coulomb: mu N v_t / max(|v_t|, vt)";
-    m["contact_stiffness"] = text(scene_.contact_stiffness);
+    m["contact_stiffness"] = exact_text(scene_.contact_stiffness);
     m["contact_damping"] =
-        text(2.0 * scene_.contact_damping * std::sqrt(scene_.mass * scene_.contact_stiffness));
+        exact_text(2.0 * scene_.contact_damping * std::sqrt(scene_.mass * scene_.contact_stiffness));
   }
   m["spin_constraint"] = "Constraint::ConstantSpeed on MobilizedBody::Planar u0";
   m["bending"] = "Force::MobilityLinearSpring k = " +
-                 text(scene_.mass * scene_.bending_frequency * scene_.bending_frequency) +
+                 exact_text(scene_.mass * scene_.bending_frequency * scene_.bending_frequency) +
                  " N/m, Force::MobilityLinearDamper c = " +
-                 text(2.0 * scene_.bending_damping * scene_.bending_frequency * scene_.mass) +
+                 exact_text(2.0 * scene_.bending_damping * scene_.bending_frequency * scene_.mass) +
                  " N s/m, on x and y";
   m["gravity"] = "none";
-  m["blow_up_bound"] = "|p| < " + text(kBlowUpFactor * scene_.bore_radius) + " m, |v| < " +
-                       text(kBlowUpFactor * speed_scale_) + " m/s";
+  m["blow_up_bound"] = guard_.text();
   m["steps"] = std::to_string(steps_);
   if (native_) {
     m["integrator_steps_taken"] = std::to_string(native_->integrator->getNumStepsTaken());

@@ -59,6 +59,7 @@
 #include <string>
 
 #include "bore.hpp"
+#include "whirlbench/engines/adapter_support.hpp"
 #include "whirlbench/engines/engine.hpp"
 
 namespace whirlbench::engines::simbody {
@@ -79,9 +80,6 @@ inline constexpr double kDefaultAccuracy = 1.0e-3;
 // dissipation reproduce the linear wall's maximum penetration and restitution X(eta). 0.5 is the
 // normal impact speed u- of the restitution experiment and of the conformance suite.
 inline constexpr double kHertzFitSpeed = 0.5;
-// A state this far out (positions beyond kBlowUpFactor R, speeds beyond kBlowUpFactor times the
-// scene's speed scale) has blown up: it is reported as NaN and Simbody is no longer stepped.
-inline constexpr double kBlowUpFactor = 1.0e6;
 
 enum class Variant { rk_merson, semi_explicit_euler, error_controlled, hertz };
 
@@ -166,7 +164,7 @@ class SimbodyEngine final : public Engine {
   Scene scene_{};
   EngineSettings settings_{};
   NativeOptions options_{};
-  double speed_scale_ = 0.0;  // max(r |omega|, R omegaB, initial speed) (m/s)
+  BlowUpGuard guard_;  // the blow-up bounds of the scene (adapter_support.hpp)
   bool finite_ = true;        // false once the state has blown up: Simbody is no longer called
   std::string failure_;       // Simbody's exception text when a step failed
   long long steps_ = 0;

@@ -41,11 +41,10 @@ void RunCollector::add(const RunSummary& run) {
 
 std::uint64_t hash_sample(std::uint64_t h, const Sample& s) {
   for (double x : {s.time, s.x, s.y, s.z, s.vx, s.vy, s.vz, s.spin, s.tilt_rate, s.penetration,
-                   s.normal_force, s.friction_force, s.slip_velocity}) {
+                   s.normal_force, s.friction_force}) {
     h = mix(h, x);
   }
-  const int flags[] = {s.in_contact ? 1 : 0, s.contact_points};
-  return mix_bytes(h, flags, sizeof flags);
+  return mix_bytes(h, &s.contact_points, sizeof s.contact_points);
 }
 
 RunSummary run_engine(Engine& engine, const Scene& scene, const EngineSettings& settings,

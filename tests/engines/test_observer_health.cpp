@@ -17,6 +17,7 @@
 #include <string>
 #include <vector>
 
+#include "support/scenes.hpp"
 #include "whirlbench/core/full_model.hpp"
 #include "whirlbench/engines/observer.hpp"
 #include "whirlbench/engines/registry.hpp"
@@ -29,20 +30,7 @@ namespace {
 using namespace whirlbench;
 using namespace whirlbench::engines;
 
-Scene scene_with_friction(double mu) {
-  ScaledParameters p;
-  p.mu = mu;
-  p.eta = 0.1;
-  p.xi = 0.1;
-  p.omega_bar = 2.0;
-  p.kappa = 1.0e4;
-  p.radius_ratio = 5.0;
-  return default_si_scene(p);  // r |omega| = 2 m/s, L = 0.1 m, T = 3.14 ms
-}
-
-double spin_speed(const Scene& s) {
-  return s.disk_radius * std::abs(s.spin);
-}
+using test::spin_speed;
 
 // A contact driven by a velocity-level solver: at every step the velocity is set in the radial
 // frame of the step's start position x_k, v = v_r e_rho(x_k) + v_t e_theta(x_k), then
@@ -67,7 +55,6 @@ std::vector<Sample> velocity_level_contact(const Scene& sc, double h, int steps,
     smp.vx = vx;
     smp.vy = vy;
     smp.spin = sc.spin;
-    smp.in_contact = true;
     smp.contact_points = 1;
     smp.penetration = 1.0e-5;
     smp.normal_force = normal;
@@ -84,7 +71,7 @@ Observer observe(const Scene& sc, const std::vector<Sample>& v, const ObserverOp
 }
 
 TEST(ObserverFrictionFrame, StuckInTheStartFrameIsNotSlippingAtAHardExit) {
-  const Scene sc = scene_with_friction(0.5);
+  const Scene sc = test::documented_scene(0.5);
   const double h = sc.contact_time_scale() / 20.0, ss = spin_speed(sc);
   // Stuck in the start frame (v_t = r |omega|), leaving at 2 m/s with friction 0.5 mu N along
   // +theta (inside the cone). In the end frame the slip is -v_r dtheta = 2 * 3.1e-3 = 6.3e-3 m/s,
@@ -97,12 +84,13 @@ TEST(ObserverFrictionFrame, StuckInTheStartFrameIsNotSlippingAtAHardExit) {
   ASSERT_EQ(o.contacts().size(), 1u);
   EXPECT_NEAR(o.contacts()[0].time_sticking, 20 * h, 1e-12);  // every step after the first
   // The end-frame slip the check no longer trusts is there, far above the threshold.
-  const PolarKinematics p = polar(stream.back());
+  const PolarKinematics p =
+      polar(stream.back().x, stream.back().y, stream.back().vx, stream.back().vy);
   EXPECT_GT(std::abs(p.tangential_velocity - ss), 20.0 * 1.0e-4 * ss);
 }
 
 TEST(ObserverFrictionFrame, FrictionAlongTheSlipInEveryFrameStillTrips) {
-  const Scene sc = scene_with_friction(0.5);
+  const Scene sc = test::documented_scene(0.5);
   const double h = sc.contact_time_scale() / 20.0, ss = spin_speed(sc);
   const double N = 500.0, F = 0.5 * N;  // sliding at mu N
   // Forward slip of 0.1 r |omega| in the start frame, more in the end frame (v_r < 0 adds to it):
@@ -125,7 +113,7 @@ TEST(ObserverFrictionFrame, FrictionAlongTheSlipInEveryFrameStillTrips) {
 }
 
 TEST(ObserverModelDeviations, NonCoulombFrictionPowerIsMeasuredNotFailed) {
-  const Scene sc = scene_with_friction(0.5);
+  const Scene sc = test::documented_scene(0.5);
   const double h = sc.contact_time_scale() / 20.0, ss = spin_speed(sc);
   const auto stream = velocity_level_contact(sc, h, 20, -2.0, 1.1 * ss, 500.0, +250.0);
   ObserverOptions opt;
@@ -160,7 +148,6 @@ std::vector<Sample> impact(const Scene& sc, double h, double u0, double u_plus,
     } else if (t < t_e) {
       const double f = (t - t_c) / (t_e - t_c);
       st = InitialState{L + depth * std::sin(kPi * f), 0.0, 0.0, 0.0};
-      s.in_contact = true;
       s.contact_points = 1;
       s.penetration = st.rho - L;
       s.normal_force = 300.0 * std::sin(kPi * f) + 1.0;
@@ -183,7 +170,7 @@ std::vector<Sample> impact(const Scene& sc, double h, double u0, double u_plus,
 // (5 (v sqrt(M/K) + M v^2 / (L K)) = 5.05 mm here) and is no tunnelling for it; a penetration
 // beyond the disk radius (0.5 m) is tunnelling for every engine.
 TEST(ObserverTunnelling, TheBoundFollowsTheEnginesContactLaw) {
-  const Scene sc = scene_with_friction(0.0);
+  const Scene sc = whirlbench::test::documented_scene(0.0);
   const double h = sc.contact_time_scale() / 20.0;
   ObserverOptions own;
   own.engine_contact_law = true;
@@ -195,12 +182,12 @@ TEST(ObserverTunnelling, TheBoundFollowsTheEnginesContactLaw) {
 }
 
 TEST(ObserverModelDeviations, EnergyGainWithFrictionIsMeasuredForANonCoulombEngine) {
-  const double h = scene_with_friction(0.0).contact_time_scale() / 50.0;
+  const double h = test::documented_scene(0.0).contact_time_scale() / 50.0;
   ObserverOptions non_coulomb;
   non_coulomb.coulomb_friction = false;
   // Restitution 1.3: 30 % beyond the onset speed, far above sqrt(1.05) = 1.025.
   {
-    const Scene sc = scene_with_friction(0.2);
+    const Scene sc = test::documented_scene(0.2);
     const auto stream = impact(sc, h, 0.5, 0.65);
     const Observer coulomb = observe(sc, stream);
     EXPECT_EQ(coulomb.health().issue, HealthIssue::energy_gain) << coulomb.health().reason;
@@ -212,12 +199,12 @@ TEST(ObserverModelDeviations, EnergyGainWithFrictionIsMeasuredForANonCoulombEngi
     EXPECT_LT(o.deviations().restitution_excess_max, 1.3 - std::sqrt(1.05));
   }
   {
-    const Scene sc = scene_with_friction(0.0);  // frictionless: a gain is a numerical failure
+    const Scene sc = test::documented_scene(0.0);  // frictionless: a gain is a numerical failure
     const Observer o = observe(sc, impact(sc, h, 0.5, 0.65), non_coulomb);
     EXPECT_EQ(o.health().issue, HealthIssue::energy_gain) << o.health().reason;
   }
   {
-    const Scene sc = scene_with_friction(0.2);  // a plain impact: no gain, nothing flagged
+    const Scene sc = test::documented_scene(0.2);  // a plain impact: no gain, nothing flagged
     const Observer o = observe(sc, impact(sc, h, 0.5, 0.45));
     EXPECT_TRUE(o.health().ok()) << o.health().reason;
     EXPECT_LT(o.deviations().restitution_excess_max, 0.0);
@@ -225,7 +212,7 @@ TEST(ObserverModelDeviations, EnergyGainWithFrictionIsMeasuredForANonCoulombEngi
 }
 
 TEST(ObserverContactPoints, CountedOverTheSamplesInContact) {
-  const Scene sc = scene_with_friction(0.0);
+  const Scene sc = test::documented_scene(0.0);
   const double h = sc.contact_time_scale() / 50.0;
   auto stream = impact(sc, h, 0.5, 0.45);
   int k = 0;
@@ -272,7 +259,7 @@ class ReplayEngine final : public Engine {
 };
 
 TEST(RunEngine, ObserverFollowsTheEngineCapabilityAndCollectorsSeeEveryRun) {
-  const Scene sc = scene_with_friction(0.5);
+  const Scene sc = test::documented_scene(0.5);
   const double h = sc.contact_time_scale() / 20.0, ss = spin_speed(sc);
   const auto stream = velocity_level_contact(sc, h, 20, -2.0, 1.1 * ss, 500.0, +250.0);
   EngineSettings st;
@@ -345,7 +332,7 @@ TEST_P(ObserverHealthRegression, HardImpactExitsStayHealthyAndMatchTheReference)
     IntegratorOptions io;
     io.tau_max = tau_max;
     io.rolling_hold = hold;
-    const ModelResult ref = simulate(model_parameters(s), model_state(s, s.initial), io);
+    const ModelResult ref = simulate(s.scaled(), s.scaled_initial_state(), io);
     std::cout << "[measured] " << GetParam() << " v0=" << v0 << ": " << to_string(run.outcome)
               << " after " << run.contacts.size() << " contacts (reference "
               << to_string(ref.outcome) << ", " << ref.contacts.size()

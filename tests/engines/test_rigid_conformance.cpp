@@ -305,12 +305,12 @@ TEST_P(RigidConformance, FirstContactIsAtTheWall) {
     }
     const double h = st.resolved_time_step(scene);
     Sample before = e->observe();
-    EXPECT_FALSE(before.in_contact) << "in contact " << clearance << " m from the wall";
+    EXPECT_EQ(before.contact_points, 0) << "in contact " << clearance << " m from the wall";
     bool found = false;
     for (int i = 0; i < 100000 && !found; ++i) {
       e->step();
       const Sample s = e->observe();
-      if (s.in_contact) {
+      if (s.contact_points > 0) {
         found = true;
         // Signed: the disk's surface beyond the wall at the start of the contact step (its
         // collision sees the start-of-step state), for the disk near theta = 0.

@@ -134,7 +134,7 @@ class ImpactSequence final : public Experiment {
         return r;
       }
       // The map from the engine's own first impact.
-      const auto& p = model_parameters(c.scene);
+      const ScaledParameters p = c.scene.scaled();
       SequenceOptions so;
       so.keep_first = 100000;
       const SequenceResult map = impact_sequence(p.mu, p.eta, p.xi, p.omega_bar, cs.front().u_minus,

@@ -18,7 +18,8 @@ namespace whirlbench::engines {
 // Bump whenever Engine, EngineSettings, Sample, EngineInfo or Scene change layout.
 // 6: capabilities per variant (VariantInfo), ContactLaw, Engine::recipe.
 // 7: Recipe gained its derived quantities and RecipeMeasurement (`whirlbench recipe`).
-inline constexpr int kPluginAbiVersion = 7;
+// 8: Sample::slip_velocity and Sample::in_contact dropped (the observer derives both).
+inline constexpr int kPluginAbiVersion = 8;
 
 struct PluginDescriptor {
   int abi_version;
