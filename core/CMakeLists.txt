@@ -11,6 +11,10 @@ add_library(whirlbench_core
   src/precession.cpp
   src/free_flight.cpp
   src/full_model.cpp
+  src/full_model/flight.cpp
+  src/full_model/contact.cpp
+  src/full_model/stick.cpp
+  src/full_model/events.cpp
 )
 add_library(whirlbench::core ALIAS whirlbench_core)
 target_include_directories(whirlbench_core PUBLIC

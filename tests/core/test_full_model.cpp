@@ -322,9 +322,9 @@ TEST(FullModel, EveryOutcome) {
 }
 
 // Rolling precession is declared as soon as it is certain (the stick phase's energy certificate
-// in full_model.cpp): whenever run() declares it, continuing the same model for 100 (twice the
-// fixed hold the integrator used before the certificate) must keep the disk sticking with no new
-// contact event. The grid straddles eq 20 (0.9 to 1.5 times the limit), where sticking is
+// in full_model/stick.cpp): whenever run() declares it, continuing the same model for 100 (twice
+// the fixed hold the integrator used before the certificate) must keep the disk sticking with no
+// new contact event. The grid straddles eq 20 (0.9 to 1.5 times the limit), where sticking is
 // temporary and the certificate must not fire, and covers impacts that end in stick-slip chatter.
 TEST(FullModel, RollingIsDeclaredOnlyWhenCertainAndItLasts) {
   int certified = 0, not_rolling = 0;

@@ -1,4 +1,4 @@
-// Purpose: an independent check of the full-model integrator (core/src/full_model.cpp) at finite
+// Purpose: an independent check of the full-model integrator (core/src/full_model/) at finite
 // contact stiffness: eqs 1-5 integrated here in Cartesian coordinates by a different method
 // (Boost.Odeint's Bulirsch-Stoer extrapolation with dense output; the integrator uses polar
 // contact variables, Dormand-Prince 5(4) and closed-form flights), with the Kelvin-Voigt force as a

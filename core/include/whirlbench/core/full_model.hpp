@@ -22,7 +22,7 @@
 //   loss_of_contact     in flight, and the closed-form flight never reaches the wall again (exact);
 //   rolling_precession  sticking, and certain to stick for ever: over the energy sublevel set of
 //                       the stick phase (its radial energy can only fall) the contact stays
-//                       pressed and the needed friction inside the cone (full_model.cpp,
+//                       pressed and the needed friction inside the cone (full_model/stick.cpp,
 //                       certain_rolling_margin); or, as a fallback, sticking with a positive
 //                       friction margin mu N - |F*| and |rho'| below rolling_speed_tol, held for
 //                       rolling_hold;
