@@ -23,23 +23,14 @@ namespace full_model_detail {
 // whole box, no stick-to-slip or exit event can ever occur: the disk rolls for ever and converges
 // to steady rolling precession (Section 4). Returns the friction margin guaranteed over the box
 // (> 0: certified), or a value <= 0.
-double certain_rolling_margin(const ContactRhs& r, const Vec& y, double rtol, double atol) {
-  const double w = r.omega_bar, k = r.kappa;
-  const double rho = 1.0 + y[0];
-  const double rho_eq = (k + std::sqrt(k * k + 4.0 * (1.0 + k) * w * w)) / (2.0 * (1.0 + k));
-  if (rho_eq <= 1.0) return -1.0;
-  // D = E - V(rho_eq), formed from differences so that no O(1) terms cancel.
-  const double dr = rho - rho_eq;
-  const double dV = dr * (rho + rho_eq) / 2.0 - w * w * std::log1p(dr / rho_eq) +
-                    k * dr * (rho + rho_eq - 2.0) / 2.0;
-  // Margins on D (kCertificateEnergyFactor, kCertificateSlackFactor): the change of D that an
-  // error of the state within the integration tolerance (rtol |y| + atol per component) could
-  // make, times ten, and a factor 2 on D itself.
-  const double dV_drho = rho - w * w / rho + k * y[0];
-  const double state_slack =
-      std::abs(y[1]) * (rtol * std::abs(y[1]) + atol) + std::abs(dV_drho) * (rtol * rho + atol);
-  const double D = kCertificateEnergyFactor * std::max(0.0, y[1] * y[1] / 2.0 + dV) +
-                   kCertificateSlackFactor * state_slack;
+namespace {
+
+// The friction margin guaranteed over the box of energy excess D (the certificate's last part).
+// Every operation is monotone in D (rounded sums, products, quotients and square roots of
+// monotone terms are monotone), so in floating point too a smaller D never gives a smaller
+// margin.
+double margin_for_excess(const ContactRhs& r, double rho_eq, double D) {
+  const double k = r.kappa, w = r.omega_bar;
   const double rho_span = std::sqrt(2.0 * D / (1.0 + k)), speed_span = std::sqrt(2.0 * D);
   const double rho_low = rho_eq - rho_span;
   if (rho_low <= 1.0) return -1.0;
@@ -47,6 +38,47 @@ double certain_rolling_margin(const ContactRhs& r, const Vec& y, double rtol, do
   const double F_max = w * (2.0 * r.xi + speed_span / rho_low);
   if (N_min <= 0.0) return -1.0;
   return r.mu * N_min - F_max;
+}
+
+}  // namespace
+
+double certain_rolling_margin(const ContactRhs& r, const Vec& y, double rtol, double atol) {
+  const double w = r.omega_bar, k = r.kappa;
+  const double rho = 1.0 + y[0];
+  const double rho_eq = (k + std::sqrt(k * k + 4.0 * (1.0 + k) * w * w)) / (2.0 * (1.0 + k));
+  if (rho_eq <= 1.0) return -1.0;
+  const double dr = rho - rho_eq;  // exact (Sterbenz: rho and rho_eq are within a factor 2)
+  // Margins on D (kCertificateEnergyFactor, kCertificateSlackFactor): the change of D that an
+  // error of the state within the integration tolerance (rtol |y| + atol per component) could
+  // make, times ten, and a factor 2 on D itself.
+  const double dV_drho = rho - w * w / rho + k * y[0];
+  const double state_slack =
+      std::abs(y[1]) * (rtol * std::abs(y[1]) + atol) + std::abs(dV_drho) * (rtol * rho + atol);
+  const double slack = kCertificateSlackFactor * state_slack;
+  // First a cheaper lower bound on D, without the logarithm: V'' >= 1 + kappa gives
+  // V(rho) - V(rho_eq) >= (1 + kappa) dr^2 / 2 - |V'(rho_eq)| |dr|, and the rounding of dV below
+  // is under 8 ulps of its terms (log1p within 2 ulps; |log1p(x)| <= 2 |x| for |x| <= 1/2);
+  // bound_error takes four times both. Since the margin only falls as D grows, a lower bound
+  // whose margin is <= 0 proves that the full D's is too: most steps of a stick phase that is
+  // not yet certain stop here. The result is the same as without this test.
+  if (std::abs(dr) <= 0.5 * rho_eq) {
+    const double t1 = std::abs(dr) * (rho + rho_eq) / 2.0;
+    const double t2 = 2.0 * w * w * std::abs(dr) / rho_eq;
+    const double t3 = k * std::abs(dr) * std::abs(rho + rho_eq - 2.0) / 2.0;
+    const double residual = 8.0 * kEps * (1.0 + k + w * w) * rho_eq * std::abs(dr);
+    const double bound_error = 4.0 * (residual + 8.0 * kEps * (t1 + t2 + t3));
+    const double x_low =
+        kCertificateEnergyFactor *
+        std::max(0.0, (y[1] * y[1] / 2.0 + (1.0 + k) * dr * dr / 2.0 - bound_error) *
+                          (1.0 - 32.0 * kEps));
+    const double low_margin = margin_for_excess(r, rho_eq, x_low + slack);
+    if (low_margin <= 0.0) return low_margin;
+  }
+  // D = E - V(rho_eq), formed from differences so that no O(1) terms cancel.
+  const double dV = dr * (rho + rho_eq) / 2.0 - w * w * std::log1p(dr / rho_eq) +
+                    k * dr * (rho + rho_eq - 2.0) / 2.0;
+  const double D = kCertificateEnergyFactor * std::max(0.0, y[1] * y[1] / 2.0 + dV) + slack;
+  return margin_for_excess(r, rho_eq, D);
 }
 
 }  // namespace full_model_detail
