@@ -59,6 +59,7 @@ FullModel::Impl::Impl(const ScaledParameters& p, const ModelState& s, const Inte
   rhs.kappa = params.kappa;
   rhs.damping = 2.0 * params.eta * std::sqrt(params.kappa);
   rhs.mu = params.mu;
+  certificate = rolling_certificate(rhs);
   bind_counters();
   contact.dt_hint = kFirstStepFraction / std::sqrt(1.0 + params.kappa);
   next_sample = tau0;

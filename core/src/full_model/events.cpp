@@ -37,16 +37,6 @@ std::pair<double, double> maximum_on(F f, double a, double b) {
 
 using namespace full_model_detail;
 
-std::array<Event, 3> FullModel::Impl::active_events(int& count) const {
-  if (contact.rhs.stick) {
-    count = 3;
-    return {Event::exit, Event::cone_plus, Event::cone_minus};
-  }
-  // Without friction the slip direction does not matter: no slip-zero event.
-  count = params.mu > 0.0 ? 2 : 1;
-  return {Event::exit, Event::slip_zero, Event::none};
-}
-
 // An unarmed function (zero to rounding at the samples so far) seen negative at tb: either it
 // rose and came back within (ta, tb) -- e.g. the slip that starts from zero against a normal
 // force growing fast enough to stop it again -- and the event is its return to zero, or it

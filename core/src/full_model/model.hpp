@@ -90,6 +90,9 @@ constexpr double kReentryMaxSamples = 1.0e4;
 // D that an error of the state within the integration tolerance could make.
 constexpr double kCertificateEnergyFactor = 2.0;
 constexpr double kCertificateSlackFactor = 10.0;
+// Bisections that bring the certificate's threshold excess to the last bit (from an upper bound
+// within 2^64 of it: 64 halvings, plus room; the loop stops when the interval cannot shrink).
+constexpr int kCertificateBisections = 200;
 // At a limit, impacts go on (persistent_impacts) when at least kRecentContacts contacts began in
 // the last quarter (kRecentWindow) of the run: a run that stopped impacting long ago has settled
 // into something else.
@@ -184,9 +187,18 @@ inline EventValue event_value(Event e, const Vec& y, const ContactRhs& r) {
   return {};
 }
 
+// The run's constants of the stick certificate (stick.cpp): the static penetration of rolling,
+// whether the certificate can hold at all, and an energy excess at which its margin is <= 0.
+struct RollingCertificate {
+  double rho_eq = 1.0;
+  bool possible = false;
+  double excess_limit = 0.0;
+};
+RollingCertificate rolling_certificate(const ContactRhs& r);
 // Whether sticking is certain to last for ever: the friction margin guaranteed over the stick
 // phase's energy sublevel set (> 0: certified), or a value <= 0 (stick.cpp).
-double certain_rolling_margin(const ContactRhs& r, const Vec& y, double rtol, double atol);
+double certain_rolling_margin(const ContactRhs& r, const RollingCertificate& c, const Vec& y,
+                              double rtol, double atol);
 
 }  // namespace whirlbench::full_model_detail
 
@@ -207,6 +219,8 @@ struct FullModel::Impl {
   double tau_start = 0.0;
 
   // ---- the current phase (flight.cpp; contact.cpp, stick.cpp, events.cpp) ----
+  full_model_detail::RollingCertificate certificate;
+
   ContactPhase phase = ContactPhase::flight;
   struct Flight {
     double t0 = 0.0;
@@ -299,10 +313,21 @@ struct FullModel::Impl {
   void check_rolling(double t, const Vec& y);
 
   // events.cpp
-  std::array<Event, 3> active_events(int& count) const;
+  std::array<Event, 3> active_events(int& count) const;  // (inline, below)
   void handle_event(Event e, double t, Vec y);
   double unarmed_event_time(Event e, double ta, double tb, double fb, double scale) const;
   double locate(Event e, double a, double b, double fa, double fb) const;
 };
+
+// The event functions of the current contact phase (events.cpp), in the order of contact.armed.
+inline std::array<FullModel::Impl::Event, 3> FullModel::Impl::active_events(int& count) const {
+  if (contact.rhs.stick) {
+    count = 3;
+    return {Event::exit, Event::cone_plus, Event::cone_minus};
+  }
+  // Without friction the slip direction does not matter: no slip-zero event.
+  count = params.mu > 0.0 ? 2 : 1;
+  return {Event::exit, Event::slip_zero, Event::none};
+}
 
 }  // namespace whirlbench

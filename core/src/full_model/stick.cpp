@@ -42,28 +42,44 @@ double margin_for_excess(const ContactRhs& r, double rho_eq, double D) {
 
 }  // namespace
 
-double certain_rolling_margin(const ContactRhs& r, const Vec& y, double rtol, double atol) {
+RollingCertificate rolling_certificate(const ContactRhs& r) {
+  RollingCertificate c;
+  const double w = r.omega_bar, k = r.kappa;
+  c.rho_eq = (k + std::sqrt(k * k + 4.0 * (1.0 + k) * w * w)) / (2.0 * (1.0 + k));
+  if (!(c.rho_eq > 1.0) || !(margin_for_excess(r, c.rho_eq, 0.0) > 0.0)) return c;
+  c.possible = true;
+  // An excess with margin <= 0: there rho_span = 2 (rho_eq - 1), so rho_low < 1. Bisection then
+  // brings it down to the threshold (the margin is monotone in D, to the last bit).
+  double lo = 0.0, hi = 2.0 * (1.0 + k) * (c.rho_eq - 1.0) * (c.rho_eq - 1.0);
+  if (margin_for_excess(r, c.rho_eq, hi) > 0.0) {  // (not expected: then never skip)
+    c.excess_limit = std::numeric_limits<double>::infinity();
+    return c;
+  }
+  for (int i = 0; i < kCertificateBisections && lo < hi; ++i) {
+    const double mid = 0.5 * (lo + hi);
+    if (!(mid > lo && mid < hi)) break;
+    (margin_for_excess(r, c.rho_eq, mid) > 0.0 ? lo : hi) = mid;
+  }
+  c.excess_limit = hi;
+  return c;
+}
+
+double certain_rolling_margin(const ContactRhs& r, const RollingCertificate& c, const Vec& y,
+                              double rtol, double atol) {
+  if (!c.possible) return -1.0;  // not even the equilibrium itself has a margin
   const double w = r.omega_bar, k = r.kappa;
   const double rho = 1.0 + y[0];
-  const double rho_eq = (k + std::sqrt(k * k + 4.0 * (1.0 + k) * w * w)) / (2.0 * (1.0 + k));
-  if (rho_eq <= 1.0) return -1.0;
+  const double rho_eq = c.rho_eq;
   const double dr = rho - rho_eq;  // exact (Sterbenz: rho and rho_eq are within a factor 2)
-  // Margins on D (kCertificateEnergyFactor, kCertificateSlackFactor): the change of D that an
-  // error of the state within the integration tolerance (rtol |y| + atol per component) could
-  // make, times ten, and a factor 2 on D itself.
-  const double dV_drho = rho - w * w / rho + k * y[0];
-  const double state_slack =
-      std::abs(y[1]) * (rtol * std::abs(y[1]) + atol) + std::abs(dV_drho) * (rtol * rho + atol);
-  const double slack = kCertificateSlackFactor * state_slack;
-  // First a cheaper lower bound on D, without the logarithm: V'' >= 1 + kappa gives
-  // V(rho) - V(rho_eq) >= (1 + kappa) dr^2 / 2 - |V'(rho_eq)| |dr|, and the rounding of dV below
-  // is under 8 ulps of its terms (log1p within 2 ulps; |log1p(x)| <= 2 |x| for |x| <= 1/2);
-  // bound_error takes four times both. Since the margin only falls as D grows, a lower bound
-  // whose margin is <= 0 proves that the full D's is too: most steps of a stick phase that is
-  // not yet certain stop here. The result is the same as without this test.
+  // First a cheap lower bound on D, without the logarithm, a quotient or the slack: V'' >=
+  // 1 + kappa gives V(rho) - V(rho_eq) >= (1 + kappa) dr^2 / 2 - |V'(rho_eq)| |dr|, and the
+  // rounding of dV below is under 8 ulps of its terms (log1p within 2 ulps; |log1p(x)| <= 2 |x|
+  // for |x| <= 1/2); bound_error takes four times both. If that bound already reaches the excess
+  // whose margin is <= 0, so does the full D's (the margin only falls as D grows): most steps of
+  // a stick phase that is not yet certain stop here. The result is the same as without this test.
   if (std::abs(dr) <= 0.5 * rho_eq) {
     const double t1 = std::abs(dr) * (rho + rho_eq) / 2.0;
-    const double t2 = 2.0 * w * w * std::abs(dr) / rho_eq;
+    const double t2 = 2.0 * w * w * std::abs(dr);  // >= 2 w^2 |dr| / rho_eq: rho_eq > 1
     const double t3 = k * std::abs(dr) * std::abs(rho + rho_eq - 2.0) / 2.0;
     const double residual = 8.0 * kEps * (1.0 + k + w * w) * rho_eq * std::abs(dr);
     const double bound_error = 4.0 * (residual + 8.0 * kEps * (t1 + t2 + t3));
@@ -71,13 +87,19 @@ double certain_rolling_margin(const ContactRhs& r, const Vec& y, double rtol, do
         kCertificateEnergyFactor *
         std::max(0.0, (y[1] * y[1] / 2.0 + (1.0 + k) * dr * dr / 2.0 - bound_error) *
                           (1.0 - 32.0 * kEps));
-    const double low_margin = margin_for_excess(r, rho_eq, x_low + slack);
-    if (low_margin <= 0.0) return low_margin;
+    if (x_low >= c.excess_limit) return -1.0;
   }
   // D = E - V(rho_eq), formed from differences so that no O(1) terms cancel.
   const double dV = dr * (rho + rho_eq) / 2.0 - w * w * std::log1p(dr / rho_eq) +
                     k * dr * (rho + rho_eq - 2.0) / 2.0;
-  const double D = kCertificateEnergyFactor * std::max(0.0, y[1] * y[1] / 2.0 + dV) + slack;
+  // Margins on D (kCertificateEnergyFactor, kCertificateSlackFactor): the change of D that an
+  // error of the state within the integration tolerance (rtol |y| + atol per component) could
+  // make, times ten, and a factor 2 on D itself.
+  const double dV_drho = rho - w * w / rho + k * y[0];
+  const double state_slack =
+      std::abs(y[1]) * (rtol * std::abs(y[1]) + atol) + std::abs(dV_drho) * (rtol * rho + atol);
+  const double D = kCertificateEnergyFactor * std::max(0.0, y[1] * y[1] / 2.0 + dV) +
+                   kCertificateSlackFactor * state_slack;
   return margin_for_excess(r, rho_eq, D);
 }
 
@@ -112,7 +134,7 @@ bool FullModel::Impl::choose_at_zero_slip(Vec& y) {
 void FullModel::Impl::check_rolling(double t, const Vec& y) {
   const ContactRhs& rhs = contact.rhs;
   if (rhs.stick && !outcome) {
-    const double margin = certain_rolling_margin(rhs, y, options.rtol, options.atol);
+    const double margin = certain_rolling_margin(rhs, certificate, y, options.rtol, options.atol);
     if (margin > 0.0) {
       std::ostringstream os;
       os << "sticking at tau = " << t
