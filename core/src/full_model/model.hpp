@@ -199,6 +199,10 @@ RollingCertificate rolling_certificate(const ContactRhs& r);
 // phase's energy sublevel set (> 0: certified), or a value <= 0 (stick.cpp).
 double certain_rolling_margin(const ContactRhs& r, const RollingCertificate& c, const Vec& y,
                               double rtol, double atol);
+// The same without the cheap lower bound that certain_rolling_margin tries first (the two agree
+// in sign, and in value when > 0).
+double full_rolling_margin(const ContactRhs& r, const RollingCertificate& c, const Vec& y,
+                           double rtol, double atol);
 
 }  // namespace whirlbench::full_model_detail
 

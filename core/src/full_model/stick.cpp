@@ -89,6 +89,16 @@ double certain_rolling_margin(const ContactRhs& r, const RollingCertificate& c, 
                           (1.0 - 32.0 * kEps));
     if (x_low >= c.excess_limit) return -1.0;
   }
+  return full_rolling_margin(r, c, y, rtol, atol);
+}
+
+double full_rolling_margin(const ContactRhs& r, const RollingCertificate& c, const Vec& y,
+                           double rtol, double atol) {
+  if (!c.possible) return -1.0;
+  const double w = r.omega_bar, k = r.kappa;
+  const double rho = 1.0 + y[0];
+  const double rho_eq = c.rho_eq;
+  const double dr = rho - rho_eq;
   // D = E - V(rho_eq), formed from differences so that no O(1) terms cancel.
   const double dV = dr * (rho + rho_eq) / 2.0 - w * w * std::log1p(dr / rho_eq) +
                     k * dr * (rho + rho_eq - 2.0) / 2.0;
