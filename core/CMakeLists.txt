@@ -1,5 +1,5 @@
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
-find_package(Boost 1.74 REQUIRED)  # header-only: Odeint, Math (TOMS 748)
+find_package(Boost 1.74 REQUIRED)  # header-only: Math (TOMS 748, Brent)
 
 add_library(whirlbench_core
   src/errors.cpp
