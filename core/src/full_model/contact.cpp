@@ -77,8 +77,8 @@ void FullModel::Impl::start_contact_phase(double t, const Vec& y) {
 namespace {
 
 // The sample times of a step [t0, t1]: t0 + (t1 - t0) k / kSamplesPerStep, the last exactly t1.
-std::array<double, kSamplesPerStep + 1> sample_times(double t0, double t1) {
-  std::array<double, kSamplesPerStep + 1> ts{};
+SampleTimes sample_times(double t0, double t1) {
+  SampleTimes ts{};
   for (int k = 0; k <= kSamplesPerStep; ++k) {
     ts[k] = k == kSamplesPerStep ? t1 : t0 + (t1 - t0) * k / kSamplesPerStep;
   }
@@ -95,17 +95,28 @@ void FullModel::Impl::contact_step() {
   ++step_count;
   contact.dt_hint = dense.current_time_step();
   const double t0 = span.first, t1 = span.second;
-  const auto ts = sample_times(t0, t1);
+  const SampleTimes ts = sample_times(t0, t1);
   StepSamples ys{};
   ys[0] = dense.previous_state();
   for (int k = 1; k < kSamples; ++k) dense.calc_state(ts[k], ys[k]);
   ys[kSamples] = dense.current_state();
+  const auto [which, t_event] = earliest_event(ts, ys);
+  if (which == Event::none) {
+    bookkeeping(t0, t1, ys);
+    check_rolling(t1, ys[kSamples]);
+    return;
+  }
+  cut_step_at_event(which, t_event, ys[0]);
+}
 
-  // The earliest event: armed functions that reach zero, unarmed ones seen negative.
+// The earliest event over a step's samples: an armed function that reaches zero, or an unarmed
+// one seen negative; a function seen positive is armed. (Event::none, t_end) when none occurs.
+std::pair<FullModel::Impl::Event, double> FullModel::Impl::earliest_event(const SampleTimes& ts,
+                                                                          const StepSamples& ys) {
   int n = 0;
   const auto ev = active_events(n);
   Event which = Event::none;
-  double t_event = t1;
+  double t_event = ts[kSamples];
   for (int k = 1; k <= kSamples && which == Event::none; ++k) {
     for (int i = 0; i < n; ++i) {
       const EventValue v = event_value(ev[i], ys[k], contact.rhs);
@@ -126,19 +137,21 @@ void FullModel::Impl::contact_step() {
       }
     }
   }
-  if (which == Event::none) {
-    bookkeeping(t0, t1, ys);
-    check_rolling(t1, ys[kSamples]);
-    return;
-  }
-  // The state at the event, by controlled steps from the last accepted one.
-  Vec y = ys[0];
+  return {which, t_event};
+}
+
+// The step that just ended, cut at an event at t_event: the exact state there by controlled steps
+// from the step's start y0, the bookkeeping up to it, and the event.
+void FullModel::Impl::cut_step_at_event(Event which, double t_event, const Vec& y0) {
+  const Dense& dense = contact.dense;
+  const double t0 = dense.previous_time();
+  Vec y = y0;
   if (t_event > t0) {
     integrate_controlled(dense.tolerance(), contact.rhs, y, t0, t_event,
                          std::min(t_event - t0, dense.current_time_step()));
   }
   StepSamples upto{};
-  upto[0] = ys[0];
+  upto[0] = y0;
   for (int k = 1; k < kSamples; ++k) {
     dense.calc_state(t0 + (t_event - t0) * k / kSamples, upto[k]);
   }
@@ -147,7 +160,7 @@ void FullModel::Impl::contact_step() {
   previous.valid = true;
   previous.contact = true;
   previous.t_begin = t0;
-  previous.y_begin = ys[0];
+  previous.y_begin = y0;
   previous.rhs = contact.rhs;
   previous.theta0 = contact.theta0;
   handle_event(which, t_event, y);

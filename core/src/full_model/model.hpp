@@ -34,6 +34,7 @@
 #include <limits>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "../free_flight_detail.hpp"
@@ -103,6 +104,9 @@ constexpr int kRecentContacts = 3;
 constexpr std::size_t kDecayingContacts = 4;
 
 enum class Event { none, exit, slip_zero, cone_plus, cone_minus };
+
+// A step's sample times: its start, kSamplesPerStep - 1 points between, its end.
+using SampleTimes = std::array<double, kSamplesPerStep + 1>;
 
 struct Polar {
   double rho = 1.0, theta = 0.0, rho_dot = 0.0, v_t = 0.0;
@@ -215,7 +219,8 @@ struct FullModel::Impl {
   using ContactRhs = full_model_detail::ContactRhs;
   using EventValue = full_model_detail::EventValue;
   static constexpr int kSamples = full_model_detail::kSamplesPerStep;
-  using StepSamples = std::array<Vec, kSamples + 1>;
+  using StepSamples = std::array<Vec, kSamples + 1>;  // states at a step's sample times
+  using SampleTimes = full_model_detail::SampleTimes;
 
   // ---- fixed for the run ----
   ScaledParameters params;
@@ -306,6 +311,8 @@ struct FullModel::Impl {
   void begin_contact(double t, const Polar& q);
   void start_contact_phase(double t, const Vec& y);
   void contact_step();
+  std::pair<Event, double> earliest_event(const SampleTimes& ts, const StepSamples& ys);
+  void cut_step_at_event(Event which, double t_event, const Vec& y0);
   void bookkeeping(double ta, double tb, const StepSamples& samples);
   void integrate_contact(const ContactRhs& r, Vec& y, double ta, double tb);
   Polar polar_of(const Vec& y, double th0, const ContactRhs& r) const;
