@@ -190,7 +190,7 @@ void FullModel::Impl::bookkeeping(double ta, double tb, const StepSamples& sampl
   auto peaks = [&](auto derivative, auto value, double& peak) {
     for (int k = 1; k <= kSamples; ++k) {
       const double da = derivative(samples[k - 1]), db = derivative(samples[k]);
-      const double g = rate * std::max(std::abs(value(samples[k - 1])), 1.0e-300);
+      const double g = rate * std::max(std::abs(value(samples[k - 1])), kTinyPeakScale);
       if (!(da > g && db < -g)) continue;
       auto f = [&](double t) {
         Vec y;

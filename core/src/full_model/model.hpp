@@ -73,6 +73,9 @@ constexpr std::uintmax_t kPeakIterations = 100;
 // maximum to that accuracy (the derivative's rounding is ~1e-16 of its terms; 1e-9 leaves room
 // for the integration error of the state, rtol >= 1e-14, times the terms' size).
 constexpr double kPlateauRate = 1.0e-9;
+// A positive floor for the quantity's size in that test, so that its threshold stays > 0 where
+// the quantity is zero; far below any penetration or force, it changes nothing else.
+constexpr double kTinyPeakScale = 1.0e-300;
 // The smallest first trial step (scaled time) when an observation integrates from the last
 // accepted step: the controller grows it at once; it only keeps a zero step hint from stalling.
 constexpr double kMinObservationStep = 1.0e-6;
