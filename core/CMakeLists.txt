@@ -1,5 +1,5 @@
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
-find_package(Boost 1.74 REQUIRED)  # header-only: Odeint, Math (TOMS 748)
+find_package(Boost 1.74 REQUIRED)  # header-only: Math (TOMS 748, Brent)
 
 add_library(whirlbench_core
   src/errors.cpp
@@ -11,6 +11,10 @@ add_library(whirlbench_core
   src/precession.cpp
   src/free_flight.cpp
   src/full_model.cpp
+  src/full_model/flight.cpp
+  src/full_model/contact.cpp
+  src/full_model/stick.cpp
+  src/full_model/events.cpp
 )
 add_library(whirlbench::core ALIAS whirlbench_core)
 target_include_directories(whirlbench_core PUBLIC
