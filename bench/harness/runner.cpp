@@ -1,10 +1,8 @@
 #include "harness/runner.hpp"
 
 #include <fcntl.h>
-#include <poll.h>
 #include <signal.h>
 #include <sys/file.h>
-#include <sys/wait.h>
 #include <toml++/toml.h>
 #include <unistd.h>
 
@@ -15,7 +13,6 @@
 #include <csignal>
 #include <cstdio>
 #include <cstring>
-#include <deque>
 #include <fstream>
 #include <iostream>
 #include <map>
@@ -26,6 +23,7 @@
 #include "common/scene_io.hpp"
 #include "harness/limits.hpp"
 #include "harness/report.hpp"
+#include "harness/worker_pool.hpp"
 #include "whirlbench/core/errors.hpp"
 
 namespace whirlbench::harness {
@@ -194,59 +192,6 @@ class Progress {
   Clock::time_point start_ = Clock::now(), last_draw_{};
   std::string last_;
 };
-
-// --- worker pool -----------------------------------------------------------------------------
-
-struct Worker {
-  pid_t pid = -1;
-  int to = -1, from = -1;
-  std::string buffer;
-  int current = -1;  // index into the pending list, -1 when idle
-  Clock::time_point started{};
-};
-
-Worker spawn_worker(const std::string& exe) {
-  int in[2], out[2];
-  if (::pipe2(in, O_CLOEXEC) != 0 || ::pipe2(out, O_CLOEXEC) != 0) {
-    throw std::runtime_error(std::string("pipe: ") + std::strerror(errno));
-  }
-  const pid_t pid = ::fork();
-  if (pid < 0) throw std::runtime_error(std::string("fork: ") + std::strerror(errno));
-  if (pid == 0) {
-    ::dup2(in[0], 0);
-    ::dup2(out[1], 1);
-    ::signal(SIGINT, SIG_DFL);
-    ::execl(exe.c_str(), exe.c_str(), "worker", static_cast<char*>(nullptr));
-    ::_exit(127);
-  }
-  ::close(in[0]);
-  ::close(out[1]);
-  Worker w;
-  w.pid = pid;
-  w.to = in[1];
-  w.from = out[0];
-  return w;
-}
-
-bool send_line(int fd, const std::string& line) {
-  std::size_t done = 0;
-  while (done < line.size()) {
-    const ssize_t n = ::write(fd, line.data() + done, line.size() - done);
-    if (n < 0 && errno == EINTR) continue;
-    if (n <= 0) return false;
-    done += static_cast<std::size_t>(n);
-  }
-  return true;
-}
-
-std::string describe_exit(int status) {
-  if (WIFSIGNALED(status)) {
-    return std::string("killed by signal ") + std::to_string(WTERMSIG(status)) + " (" +
-           strsignal(WTERMSIG(status)) + ")";
-  }
-  if (WIFEXITED(status)) return "exited with status " + std::to_string(WEXITSTATUS(status));
-  return "stopped";
-}
 
 }  // namespace
 
@@ -645,11 +590,6 @@ std::string record_problem(const json& rec) {
 }
 
 namespace {
-int execute_plan(const RunOptions& o, const engines::Registry& registry, const Plan& plan,
-                 Clock::time_point t_start);
-}  // namespace
-
-namespace {
 // Fault injection for the tests of worker deaths: WHIRLBENCH_FAULT_KILL_WORKER=ID kills the
 // worker (SIGKILL) whenever it receives case ID; ID@FILE only while FILE does not exist (it is
 // created first, so the retry succeeds).
@@ -749,8 +689,12 @@ int worker_main() {
   return 0;
 }
 
-int run_command(const RunOptions& o) {
-  const auto t_start = Clock::now();
+// --- the steps of `whirlbench run` -----------------------------------------------------------
+
+namespace {
+
+// The options that need no plan (bad input, exit 2).
+void check_run_options(const RunOptions& o) {
   if (o.jobs < 0) throw InvalidParameter("--jobs", o.jobs, "[0, inf) (0: the number of cores)");
   if (!(o.case_timeout_s > 0.0))
     throw InvalidParameter("--case-timeout", o.case_timeout_s, "(0, inf) s");
@@ -758,57 +702,57 @@ int run_command(const RunOptions& o) {
   if (fs::exists(o.out) && !fs::is_directory(o.out)) {
     throw InvalidParameter("--out", o.out.string(), "a directory (it exists as a file)");
   }
-  auto registry = engines::Registry::discover();
-  const Plan plan = make_plan(registry, o);  // every bad input is found before any output
-  if (o.list_cases) {
-    std::map<std::string, int> per;
-    for (std::size_t i = 0; i < plan.cases.size(); ++i) {
-      const Case& c = plan.cases[i];
-      std::printf("%s  %-12s %-16s %s\n", c.id().c_str(), c.experiment.c_str(),
-                  c.engine.label().c_str(), c.label.c_str());
-      per[c.experiment + " " + c.engine.label()]++;
-    }
-    if (!o.quiet) {
-      for (const auto& [k, n] : per) std::fprintf(stderr, "%5d  %s\n", n, k.c_str());
-      std::fprintf(stderr, "%zu cases (of %zu in the full plan)\n", plan.cases.size(),
-                   plan.total_before_filter);
-    }
-    return 0;
-  }
-  // Every input has been checked: what fails from here on (an unwritable or full output folder,
-  // a worker that cannot be started) is an internal error (exit 4), never bad input.
-  try {
-    return execute_plan(o, registry, plan, t_start);
-  } catch (const cli::BadInput& e) {
-    throw std::runtime_error(e.what());
-  } catch (const InvalidParameter& e) {
-    throw std::runtime_error(e.what());
-  }
 }
 
-namespace {
-int execute_plan(const RunOptions& o, const engines::Registry& registry, const Plan& plan,
-                 Clock::time_point t_start) {
+// --list-cases: the plan on stdout, one case per line, and the count per engine on stderr.
+int list_cases(const RunOptions& o, const Plan& plan) {
+  std::map<std::string, int> per;
+  for (std::size_t i = 0; i < plan.cases.size(); ++i) {
+    const Case& c = plan.cases[i];
+    std::printf("%s  %-12s %-16s %s\n", c.id().c_str(), c.experiment.c_str(),
+                c.engine.label().c_str(), c.label.c_str());
+    per[c.experiment + " " + c.engine.label()]++;
+  }
+  if (!o.quiet) {
+    for (const auto& [k, n] : per) std::fprintf(stderr, "%5d  %s\n", n, k.c_str());
+    std::fprintf(stderr, "%zu cases (of %zu in the full plan)\n", plan.cases.size(),
+                 plan.total_before_filter);
+  }
+  return 0;
+}
+
+void warn_unloaded_plugins(const engines::Registry& registry) {
   for (const auto& p : registry.plugins()) {
     if (!p.loaded)
       std::fprintf(stderr, "whirlbench: plugin %s not loaded: %s\n", p.path.c_str(),
                    p.error.c_str());
   }
+}
 
-  const OutputLock lock(o.out);  // one run per folder (exit 4 if another holds it)
-  fs::create_directories(o.out / "cases");
-  // The run document and its report are written only when every planned case has finished: old
-  // ones would otherwise describe this directory after an interruption. The CSV files and plots
-  // are derived from the run document: an older run's (other experiments) must not stay.
-  for (const char* f : {"results.json", "report.html", "summary.md"}) fs::remove(o.out / f);
-  for (const char* f : {"csv", "plots"}) fs::remove_all(o.out / f);
-  std::vector<json> records(plan.cases.size());
-  std::vector<std::size_t> pending;
+// The run document and its report are written only when every planned case has finished: old
+// ones would otherwise describe this directory after an interruption. The CSV files and plots
+// are derived from the run document: an older run's (other experiments) must not stay.
+void clear_derived_outputs(const fs::path& out) {
+  fs::create_directories(out / "cases");
+  for (const char* f : {"results.json", "report.html", "summary.md"}) fs::remove(out / f);
+  for (const char* f : {"csv", "plots"}) fs::remove_all(out / f);
+}
+
+// The records of a run: one per planned case, those still to run listed in `pending`.
+struct RunRecords {
+  std::vector<json> records;         // one per plan.cases entry (null until it has run)
+  std::vector<std::size_t> pending;  // indices of the cases to run
   std::size_t resumed = 0, rerun_invalid = 0;
+};
+
+// The cases to run: all of them, or with --resume those without a valid record in OUT/cases
+// (each record is checked before it is trusted; a bad one is run again, naming the file).
+RunRecords resume_records(const RunOptions& o, const Plan& plan) {
+  RunRecords r;
+  r.records.resize(plan.cases.size());
   for (std::size_t i = 0; i < plan.cases.size(); ++i) {
     const auto file = o.out / "cases" / (plan.cases[i].id() + ".json");
     if (o.resume && fs::exists(file)) {
-      // Each record is checked before it is trusted; a bad one is run again, naming the file.
       std::string problem;
       json rec;
       try {
@@ -826,203 +770,116 @@ int execute_plan(const RunOptions& o, const engines::Registry& registry, const P
         rec["order"] = plan.cases[i].order;
         rec["command"] = plan.commands[i];
         rec["label"] = plan.cases[i].label;
-        records[i] = std::move(rec);
-        ++resumed;
+        r.records[i] = std::move(rec);
+        ++r.resumed;
         continue;
       } else {
         std::fprintf(stderr, "whirlbench: %s is not a valid case record (%s); running it again\n",
                      file.string().c_str(), one_line_text(problem).c_str());
-        ++rerun_invalid;
+        ++r.rerun_invalid;
       }
     }
-    pending.push_back(i);
+    r.pending.push_back(i);
   }
+  return r;
+}
 
-  int jobs =
-      o.jobs > 0 ? o.jobs : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-  jobs = static_cast<int>(std::min<std::size_t>(static_cast<std::size_t>(jobs), pending.size()));
-  if (!o.quiet) {
-    std::fprintf(stderr, "whirlbench: %zu cases (%zu already done), %d worker process%s, out %s\n",
-                 plan.cases.size(), resumed, jobs, jobs == 1 ? "" : "es", o.out.string().c_str());
+// SIGINT and SIGTERM set g_interrupted while the cases run (the pool then stops its workers).
+class InterruptHandlers {
+ public:
+  InterruptHandlers() {
+    struct sigaction sa {};
+    sa.sa_handler = on_interrupt;
+    sigemptyset(&sa.sa_mask);
+    sigaction(SIGINT, &sa, &old_int_);
+    sigaction(SIGTERM, &sa, &old_term_);
   }
+  ~InterruptHandlers() {
+    sigaction(SIGINT, &old_int_, nullptr);
+    sigaction(SIGTERM, &old_term_, nullptr);
+  }
+  InterruptHandlers(const InterruptHandlers&) = delete;
+  InterruptHandlers& operator=(const InterruptHandlers&) = delete;
 
-  struct sigaction sa {};
-  sa.sa_handler = on_interrupt;
-  sigemptyset(&sa.sa_mask);
-  struct sigaction old_int {
-  }, old_term{}, old_pipe{};
-  sigaction(SIGINT, &sa, &old_int);
-  sigaction(SIGTERM, &sa, &old_term);
-  struct sigaction ign {};
-  ign.sa_handler = SIG_IGN;
-  sigaction(SIGPIPE, &ign, &old_pipe);
+ private:
+  struct sigaction old_int_ {
+  }, old_term_{};
+};
 
-  Progress progress(pending.size(), o.quiet);
-  const std::string exe = jobs > 0 ? self_executable() : std::string();
-  std::vector<Worker> workers;
-  std::size_t next = 0, finished = 0;
+// A case whose worker ended without a verdict: unhealthy (it ran past --case-timeout, or wrote
+// an unreadable answer) or, when two workers died running it, status "error" (a harness fault,
+// exit 4), which --resume runs again.
+json no_verdict_result(const std::string& status, const std::string& reason) {
+  CaseResult r;
+  r.status = status;
+  r.reason = reason;
+  r.health = json{{"issue", "worker_died"}, {"reason", r.reason}, {"time_s", nullptr}};
+  return r.to_json();
+}
 
-  auto finish_case = [&](std::size_t pi, const json& result) {
-    const std::size_t i = pending[pi];
+json case_result(const TaskOutcome& outcome, double case_timeout_s) {
+  switch (outcome.end) {
+    case TaskEnd::timed_out:
+      return no_verdict_result("unhealthy", "the worker process was stopped after --case-timeout " +
+                                                fmt_g(case_timeout_s) +
+                                                " s while running the case");
+    case TaskEnd::died_twice:
+      return no_verdict_result("error", "the worker process died twice while running the case (" +
+                                            outcome.why +
+                                            "): a harness fault, not an engine verdict; --resume "
+                                            "runs it again");
+    case TaskEnd::answered:
+      break;
+  }
+  try {
+    return json::parse(outcome.answer).at("result");
+  } catch (const std::exception&) {
+    return no_verdict_result("unhealthy",
+                             "the worker process wrote an unreadable reply while running the case");
+  }
+}
+
+// Runs the pending cases in `jobs` worker processes (harness/worker_pool.hpp), writing each
+// record to OUT/cases as it finishes; returns how many finished (fewer when interrupted).
+std::size_t run_cases(const RunOptions& o, const Plan& plan, RunRecords& run, int jobs) {
+  std::vector<std::string> requests;
+  for (const std::size_t i : run.pending) {
+    requests.push_back(
+        json{{"id", plan.cases[i].id()}, {"case", plan.cases[i].canonical_json()}}.dump());
+  }
+  PoolOptions pool;
+  if (jobs > 0) pool.command = {self_executable(), "worker"};
+  pool.jobs = jobs;
+  pool.timeout_s = o.case_timeout_s;
+
+  Progress progress(run.pending.size(), o.quiet);
+  PoolEvents events;
+  events.finished = [&](std::size_t k, const TaskOutcome& outcome) {
+    const std::size_t i = run.pending[k];
     const Case& c = plan.cases[i];
     CaseResult dummy;
     json rec = make_record(c, dummy, plan.commands[i]);
-    for (const auto& [k, v] : result.items()) rec[k] = v;
+    for (const auto& [key, v] : case_result(outcome, o.case_timeout_s).items()) rec[key] = v;
     write_file_atomic(o.out / "cases" / (c.id() + ".json"), rec.dump(1) + "\n");
-    progress.done(c.experiment + " " + c.engine.label() + " " + c.label,
-                  rec.at("status").get<std::string>(), rec.at("timing").value("wall_s", 0.0));
-    records[i] = std::move(rec);
-    ++finished;
+    progress.done(case_name(c), rec.at("status").get<std::string>(),
+                  rec.at("timing").value("wall_s", 0.0));
+    run.records[i] = std::move(rec);
   };
-  // A worker process that dies (a signal, an exit) is an infrastructure failure, not the engine's
-  // verdict: the case is run once more in a fresh worker; a second death records it in status
-  // "error" (exit 4), which --resume runs again.
-  std::deque<std::size_t> retry;
-  std::vector<int> deaths(pending.size(), 0);
-  auto died_twice_result = [](const std::string& why) {
-    CaseResult r;
-    r.status = "error";
-    r.reason = "the worker process died twice while running the case (" + why +
-               "): a harness fault, not an engine verdict; --resume runs it again";
-    r.health = json{{"issue", "worker_died"}, {"reason", r.reason}, {"time_s", nullptr}};
-    return r.to_json();
+  events.retrying = [&](std::size_t k, const std::string& why) {
+    std::fprintf(stderr, "whirlbench: the worker running case %s %s; running it again\n",
+                 plan.cases[run.pending[k]].id().c_str(), why.c_str());
   };
-  auto crashed_result = [](const std::string& why) {
-    CaseResult r;
-    r.status = "unhealthy";
-    r.reason = "the worker process " + why + " while running the case";
-    r.health = json{{"issue", "worker_died"}, {"reason", r.reason}, {"time_s", nullptr}};
-    return r.to_json();
-  };
-  auto assign = [&](Worker& w) {
-    if (!retry.empty()) {
-      const std::size_t pi = retry.front();
-      retry.pop_front();
-      const std::size_t i = pending[pi];
-      const json msg = {{"id", plan.cases[i].id()}, {"case", plan.cases[i].canonical_json()}};
-      w.current = static_cast<int>(pi);
-      w.started = Clock::now();
-      send_line(w.to, msg.dump() + "\n");
-      return;
-    }
-    if (next >= pending.size()) {
-      if (w.to >= 0) ::close(w.to);
-      w.to = -1;
-      w.current = -1;
-      return;
-    }
-    const std::size_t i = pending[next];
-    const json msg = {{"id", plan.cases[i].id()}, {"case", plan.cases[i].canonical_json()}};
-    w.current = static_cast<int>(next++);
-    w.started = Clock::now();
-    if (!send_line(w.to, msg.dump() + "\n")) {
-      // The worker is gone; its EOF is handled by the poll loop.
-    }
-  };
+  events.tick = [&] { progress.tick(); };
 
-  for (int j = 0; j < jobs; ++j) {
-    workers.push_back(spawn_worker(exe));
-    assign(workers.back());
-  }
-
-  while (finished < pending.size() && !g_interrupted) {
-    std::vector<pollfd> fds;
-    for (auto& w : workers) fds.push_back({w.from, POLLIN, 0});
-    // Wake at least every 200 ms (progress), and at the nearest case deadline.
-    double wait_ms = 200.0;
-    for (const auto& w : workers) {
-      if (w.current < 0) continue;
-      const double left =
-          o.case_timeout_s - std::chrono::duration<double>(Clock::now() - w.started).count();
-      wait_ms = std::min(wait_ms, std::max(0.0, 1000.0 * left));
-    }
-    const int n = ::poll(fds.data(), fds.size(), static_cast<int>(std::ceil(wait_ms)));
-    progress.tick();
-    if (n < 0 && errno != EINTR)
-      throw std::runtime_error(std::string("poll: ") + std::strerror(errno));
-    for (std::size_t k = 0; k < workers.size(); ++k) {
-      Worker& w = workers[k];
-      bool dead = false;
-      if (n > 0 && (fds[k].revents & (POLLIN | POLLHUP | POLLERR))) {
-        char buf[65536];
-        const ssize_t got = ::read(w.from, buf, sizeof buf);
-        if (got > 0) {
-          w.buffer.append(buf, static_cast<std::size_t>(got));
-          std::size_t nl;
-          while ((nl = w.buffer.find('\n')) != std::string::npos) {
-            const std::string line = w.buffer.substr(0, nl);
-            w.buffer.erase(0, nl + 1);
-            if (w.current < 0) continue;
-            json reply;
-            try {
-              reply = json::parse(line);
-            } catch (const std::exception&) {
-              reply = json{{"id", ""}, {"result", crashed_result("wrote an unreadable reply")}};
-            }
-            const std::size_t pi = static_cast<std::size_t>(w.current);
-            finish_case(pi, reply.at("result"));
-            assign(w);
-          }
-        } else if (got == 0 || (got < 0 && errno != EINTR && errno != EAGAIN)) {
-          dead = true;
-        }
-      }
-      const bool timed_out =
-          w.current >= 0 &&
-          std::chrono::duration<double>(Clock::now() - w.started).count() > o.case_timeout_s;
-      if (timed_out) ::kill(w.pid, SIGKILL);
-      if (dead || timed_out) {
-        int status = 0;
-        ::waitpid(w.pid, &status, 0);
-        ::close(w.from);
-        if (w.to >= 0) ::close(w.to);
-        const int current = w.current;
-        w = Worker{};
-        if (current >= 0) {
-          const std::string why =
-              timed_out ? "was stopped after --case-timeout " + fmt_g(o.case_timeout_s) + " s"
-                        : describe_exit(status);
-          const auto pi = static_cast<std::size_t>(current);
-          if (timed_out) {
-            finish_case(pi, crashed_result(why));
-          } else if (++deaths[pi] < 2) {
-            std::fprintf(stderr, "whirlbench: the worker running case %s %s; running it again\n",
-                         plan.cases[pending[pi]].id().c_str(), why.c_str());
-            retry.push_back(pi);
-          } else {
-            finish_case(pi, died_twice_result(why));
-          }
-        }
-        if (next < pending.size() || !retry.empty()) {
-          w = spawn_worker(exe);
-          assign(w);
-        }
-      }
-    }
-    // Drop workers that have finished (stdin closed and exited).
-    workers.erase(
-        std::remove_if(workers.begin(), workers.end(), [](const Worker& w) { return w.pid < 0; }),
-        workers.end());
-  }
-  for (auto& w : workers) {
-    if (w.to >= 0) ::close(w.to);
-    if (g_interrupted) ::kill(w.pid, SIGTERM);
-    int status = 0;
-    ::waitpid(w.pid, &status, 0);
-    ::close(w.from);
-  }
+  const InterruptHandlers interrupts;
+  const std::size_t finished = run_worker_pool(requests, pool, events, g_interrupted);
   progress.finish();
-  sigaction(SIGINT, &old_int, nullptr);
-  sigaction(SIGTERM, &old_term, nullptr);
-  sigaction(SIGPIPE, &old_pipe, nullptr);
-  if (g_interrupted) {
-    std::fprintf(stderr,
-                 "whirlbench: interrupted; %zu of %zu cases are in %s; rerun with --resume\n",
-                 finished + resumed, plan.cases.size(), (o.out / "cases").string().c_str());
-    return 130;
-  }
+  return finished;
+}
 
-  json run_info = {
+json run_info(const RunOptions& o, const Plan& plan, const RunRecords& run, int jobs,
+              Clock::time_point t_start) {
+  return json{
       {"date", iso_date_utc()},
       {"command", o.command_line},
       {"jobs", jobs},
@@ -1035,23 +892,69 @@ int execute_plan(const RunOptions& o, const engines::Registry& registry, const P
       {"sets", o.sets},
       {"cases_planned", plan.cases.size()},
       {"cases_in_full_plan", plan.total_before_filter},
-      {"cases_resumed", resumed},
-      {"invalid_records_rerun", rerun_invalid},
+      {"cases_resumed", run.resumed},
+      {"invalid_records_rerun", run.rerun_invalid},
       {"wall_time_s", std::chrono::duration<double>(Clock::now() - t_start).count()},
   };
-  const json doc =
-      build_document(provenance(registry, plan.engines), run_info, plan.experiments, records);
-  write_document(o.out, doc);
-  // Case records of other plans (an earlier run into this folder) are not this run's results.
+}
+
+// Case records of other plans (an earlier run into this folder) are not this run's results.
+void remove_unplanned_records(const fs::path& out, const Plan& plan) {
   std::set<std::string> planned_ids;
   for (const auto& c : plan.cases) planned_ids.insert(c.id() + ".json");
-  for (const auto& entry : fs::directory_iterator(o.out / "cases")) {
+  for (const auto& entry : fs::directory_iterator(out / "cases")) {
     const std::string name = entry.path().filename().string();
     if (entry.is_regular_file() && entry.path().extension() == ".json" &&
         !planned_ids.count(name)) {
       fs::remove(entry.path());
     }
   }
+}
+
+void print_summary(const RunOptions& o, const json& doc, Clock::time_point t_start) {
+  int counts[5] = {0, 0, 0, 0, 0};
+  for (const auto& r : doc.at("cases")) {
+    const auto s = r.at("status").get<std::string>();
+    counts[s == "passed" ? 0 : s == "failed" ? 1 : s == "unhealthy" ? 2 : s == "error" ? 4 : 3]++;
+  }
+  std::fprintf(
+      stderr,
+      "whirlbench: %d passed, %d failed, %d unhealthy, %d skipped, %d error; results in %s "
+      "(%.1f s)\n",
+      counts[0], counts[1], counts[2], counts[3], counts[4], o.out.string().c_str(),
+      std::chrono::duration<double>(Clock::now() - t_start).count());
+}
+
+// Everything after the plan: what fails here is an internal error (exit 4), never bad input.
+int execute_plan(const RunOptions& o, const engines::Registry& registry, const Plan& plan,
+                 Clock::time_point t_start) {
+  warn_unloaded_plugins(registry);
+  const OutputLock lock(o.out);  // one run per folder (exit 4 if another holds it)
+  clear_derived_outputs(o.out);
+  RunRecords run = resume_records(o, plan);
+
+  int jobs =
+      o.jobs > 0 ? o.jobs : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  jobs =
+      static_cast<int>(std::min<std::size_t>(static_cast<std::size_t>(jobs), run.pending.size()));
+  if (!o.quiet) {
+    std::fprintf(stderr, "whirlbench: %zu cases (%zu already done), %d worker process%s, out %s\n",
+                 plan.cases.size(), run.resumed, jobs, jobs == 1 ? "" : "es",
+                 o.out.string().c_str());
+  }
+  const std::size_t finished = run_cases(o, plan, run, jobs);
+  if (g_interrupted) {
+    std::fprintf(stderr,
+                 "whirlbench: interrupted; %zu of %zu cases are in %s; rerun with --resume\n",
+                 finished + run.resumed, plan.cases.size(), (o.out / "cases").string().c_str());
+    return 130;
+  }
+
+  const json doc =
+      build_document(provenance(registry, plan.engines), run_info(o, plan, run, jobs, t_start),
+                     plan.experiments, run.records);
+  write_document(o.out, doc);
+  remove_unplanned_records(o.out, plan);
   const int status = exit_status(doc.at("cases"), o.fail_on);
   if (o.report) {
     try {
@@ -1060,22 +963,27 @@ int execute_plan(const RunOptions& o, const engines::Registry& registry, const P
       std::fprintf(stderr, "whirlbench: the report could not be written: %s\n", e.what());
     }
   }
-  const auto& cases = doc.at("cases");
-  int counts[5] = {0, 0, 0, 0, 0};
-  for (const auto& r : cases) {
-    const auto s = r.at("status").get<std::string>();
-    counts[s == "passed" ? 0 : s == "failed" ? 1 : s == "unhealthy" ? 2 : s == "error" ? 4 : 3]++;
-  }
-  if (o.quiet) return status;
-  std::fprintf(
-      stderr,
-      "whirlbench: %d passed, %d failed, %d unhealthy, %d skipped, %d error; results in %s "
-      "(%.1f s)\n",
-      counts[0], counts[1], counts[2], counts[3], counts[4], o.out.string().c_str(),
-      std::chrono::duration<double>(Clock::now() - t_start).count());
+  if (!o.quiet) print_summary(o, doc, t_start);
   return status;
 }
 
 }  // namespace
+
+int run_command(const RunOptions& o) {
+  const auto t_start = Clock::now();
+  check_run_options(o);
+  auto registry = engines::Registry::discover();
+  const Plan plan = make_plan(registry, o);  // every bad input is found before any output
+  if (o.list_cases) return list_cases(o, plan);
+  // Every input has been checked: what fails from here on (an unwritable or full output folder,
+  // a worker that cannot be started) is an internal error (exit 4), never bad input.
+  try {
+    return execute_plan(o, registry, plan, t_start);
+  } catch (const cli::BadInput& e) {
+    throw std::runtime_error(e.what());
+  } catch (const InvalidParameter& e) {
+    throw std::runtime_error(e.what());
+  }
+}
 
 }  // namespace whirlbench::harness
