@@ -859,7 +859,8 @@ std::size_t run_cases(const RunOptions& o, const Plan& plan, RunRecords& run, in
     const Case& c = plan.cases[i];
     CaseResult dummy;
     json rec = make_record(c, dummy, plan.commands[i]);
-    for (const auto& [key, v] : case_result(outcome, o.case_timeout_s).items()) rec[key] = v;
+    const json result = case_result(outcome, o.case_timeout_s);
+    for (const auto& [key, v] : result.items()) rec[key] = v;
     write_file_atomic(o.out / "cases" / (c.id() + ".json"), rec.dump(1) + "\n");
     progress.done(case_name(c), rec.at("status").get<std::string>(),
                   rec.at("timing").value("wall_s", 0.0));
