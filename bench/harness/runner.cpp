@@ -18,6 +18,7 @@
 #include <map>
 #include <set>
 #include <thread>
+#include <utility>
 
 #include "common/bad_input.hpp"
 #include "common/scene_io.hpp"
@@ -648,17 +649,49 @@ int exit_status(const json& records, cli::FailOn fail_on) {
   return cli::findings_exit_status(failed, unhealthy, error, fail_on);
 }
 
+namespace {
+// The plugins a run has probed and loaded, as its workers' greeting carries them.
+json accepted_json(const std::vector<engines::AcceptedPlugin>& plugins) {
+  json a = json::array();
+  for (const auto& p : plugins)
+    a.push_back({{"name", p.name}, {"path", p.path}, {"stamp", p.stamp}});
+  return a;
+}
+
+std::vector<engines::AcceptedPlugin> accepted_plugins(const json& a) {
+  std::vector<engines::AcceptedPlugin> out;
+  for (const auto& p : a) {
+    out.push_back({p.at("name").get<std::string>(), p.at("path").get<std::string>(),
+                   p.at("stamp").get<std::string>()});
+  }
+  return out;
+}
+}  // namespace
+
 int worker_main() {
   // The protocol owns the original stdout; anything an engine prints goes to stderr.
   const int proto = ::dup(1);
   ::dup2(2, 1);
   FILE* out = ::fdopen(proto, "w");
   if (!out) return 2;
-  auto registry = engines::Registry::discover();
+  // The first line is the run's greeting with the plugins it has probed; a worker started by
+  // hand, without one, discovers (and probes) them itself.
+  std::string line;
+  std::string first;
+  engines::Registry registry;
+  if (std::getline(std::cin, line)) {
+    const json greeting = json::parse(line, nullptr, false);
+    if (greeting.is_object() && greeting.contains("plugins")) {
+      registry = engines::Registry::from_accepted(accepted_plugins(greeting.at("plugins")));
+    } else {
+      registry = engines::Registry::discover();
+      first = line;
+    }
+  }
   RunContext ctx;
   ctx.registry = &registry;
-  std::string line;
-  while (std::getline(std::cin, line)) {
+  while (!first.empty() || std::getline(std::cin, line)) {
+    if (!first.empty()) line = std::exchange(first, std::string());
     if (line.empty()) continue;
     json reply;
     const auto t0 = Clock::now();
@@ -840,8 +873,10 @@ json case_result(const TaskOutcome& outcome, double case_timeout_s) {
 }
 
 // Runs the pending cases in `jobs` worker processes (harness/worker_pool.hpp), writing each
-// record to OUT/cases as it finishes; returns how many finished (fewer when interrupted).
-std::size_t run_cases(const RunOptions& o, const Plan& plan, RunRecords& run, int jobs) {
+// record to OUT/cases as it finishes; returns how many finished (fewer when interrupted). The
+// workers are greeted with the plugins `registry` has probed and loaded.
+std::size_t run_cases(const RunOptions& o, const engines::Registry& registry, const Plan& plan,
+                      RunRecords& run, int jobs) {
   std::vector<std::string> requests;
   for (const std::size_t i : run.pending) {
     requests.push_back(
@@ -849,6 +884,8 @@ std::size_t run_cases(const RunOptions& o, const Plan& plan, RunRecords& run, in
   }
   PoolOptions pool;
   if (jobs > 0) pool.command = {self_executable(), "worker"};
+  // The workers load the plugins this process has probed, without probing them again.
+  pool.greeting = json{{"plugins", accepted_json(registry.accepted())}}.dump();
   pool.jobs = jobs;
   pool.timeout_s = o.case_timeout_s;
 
@@ -943,7 +980,7 @@ int execute_plan(const RunOptions& o, const engines::Registry& registry, const P
                  plan.cases.size(), run.resumed, jobs, jobs == 1 ? "" : "es",
                  o.out.string().c_str());
   }
-  const std::size_t finished = run_cases(o, plan, run, jobs);
+  const std::size_t finished = run_cases(o, registry, plan, run, jobs);
   if (g_interrupted) {
     std::fprintf(stderr,
                  "whirlbench: interrupted; %zu of %zu cases are in %s; rerun with --resume\n",

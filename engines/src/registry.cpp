@@ -92,14 +92,16 @@ double probe_timeout_s() {
 // NAME)", "timed out after T s" or "exited with status N". A plugin that crashes or hangs while
 // loaded is thereby named, and never loaded into this process. Results are cached per process by
 // path, size and modification time (every Registry of a process probes a file once).
-std::string probe_in_child(const fs::path& file) {
+// A file's size and modification time ("" if it cannot be read): a probe holds for one stamp.
+std::string file_stamp(const std::string& path) {
   struct stat st {};
+  if (::stat(path.c_str(), &st) != 0) return "";
+  return std::to_string(st.st_size) + ":" + std::to_string(st.st_mtim.tv_sec) + "." +
+         std::to_string(st.st_mtim.tv_nsec);
+}
+
+std::string probe_in_child(const fs::path& file, const std::string& stamp) {
   const std::string key = file.string();
-  std::string stamp;
-  if (::stat(key.c_str(), &st) == 0) {
-    stamp = std::to_string(st.st_size) + ":" + std::to_string(st.st_mtim.tv_sec) + "." +
-            std::to_string(st.st_mtim.tv_nsec);
-  }
   static std::mutex mutex;
   static std::map<std::string, std::pair<std::string, std::string>> cache;
   const std::lock_guard<std::mutex> lock(mutex);
@@ -182,14 +184,22 @@ struct Registry::Impl {
   struct Loaded {
     const PluginDescriptor* descriptor = nullptr;
     std::size_t record = 0;  // index into records
+    std::string stamp;       // the file's when it was probed
   };
   std::vector<PluginRecord> records;
   std::map<std::string, Loaded> engines;
-  std::vector<std::string> order;  // loaded engine names in discovery order
+  // from_accepted: engines whose files are loaded when first asked for (name -> file).
+  std::map<std::string, AcceptedPlugin> deferred;
+  std::vector<std::string> order;  // engine names in discovery order (loaded or deferred)
   std::vector<std::string> directories;
+  std::mutex mutex;  // guards the loading of deferred engines
 
   void scan(const std::vector<std::string>& dirs);
-  void load(const fs::path& file);
+  // Probes `file` in a child unless its stamp is `probed_stamp`, then loads it here.
+  void load(const fs::path& file, const std::string& probed_stamp = "");
+  // The loaded engine `name`, loading a deferred one first; throws InvalidParameter if unknown
+  // or if its file fails to load.
+  const Loaded& find(const std::string& name);
 };
 
 void Registry::Impl::scan(const std::vector<std::string>& dirs) {
@@ -214,15 +224,19 @@ void Registry::Impl::scan(const std::vector<std::string>& dirs) {
   }
 }
 
-void Registry::Impl::load(const fs::path& file) {
+void Registry::Impl::load(const fs::path& file, const std::string& probed_stamp) {
   PluginRecord rec;
   rec.path = file.string();
-  // Probed in a child first: a plugin that crashes or hangs there is never loaded here.
-  const std::string probe = probe_in_child(file);
-  if (!probe.empty()) {
-    rec.error = "failed to load: " + probe;
-    records.push_back(std::move(rec));
-    return;
+  const std::string stamp = file_stamp(rec.path);
+  // Probed in a child first (unless another process probed this very file): a plugin that
+  // crashes or hangs there is never loaded here.
+  if (probed_stamp.empty() || stamp != probed_stamp) {
+    const std::string probe = probe_in_child(file, stamp);
+    if (!probe.empty()) {
+      rec.error = "failed to load: " + probe;
+      records.push_back(std::move(rec));
+      return;
+    }
   }
   // Handles are never closed: engines created from a plugin may outlive any Registry, and the
   // modules hold code that a live engine's vtable points into.
@@ -302,8 +316,8 @@ void Registry::Impl::load(const fs::path& file) {
       rec.error = "shadowed by " + records[found->second.record].path + " (same engine name)";
     } else {
       rec.loaded = true;
-      engines[rec.name] = Loaded{descriptor, records.size()};
-      order.push_back(rec.name);
+      engines[rec.name] = Loaded{descriptor, records.size(), stamp};
+      if (std::find(order.begin(), order.end(), rec.name) == order.end()) order.push_back(rec.name);
     }
   }
   records.push_back(std::move(rec));
@@ -350,7 +364,32 @@ std::vector<std::string> Registry::engine_names() const {
 }
 
 bool Registry::has(const std::string& name) const {
-  return impl_->engines.find(name) != impl_->engines.end();
+  const std::lock_guard<std::mutex> lock(impl_->mutex);
+  return impl_->engines.count(name) != 0 || impl_->deferred.count(name) != 0;
+}
+
+std::vector<AcceptedPlugin> Registry::accepted() const {
+  const std::lock_guard<std::mutex> lock(impl_->mutex);
+  std::vector<AcceptedPlugin> out;
+  for (const auto& n : impl_->order) {
+    const auto loaded = impl_->engines.find(n);
+    if (loaded != impl_->engines.end()) {
+      out.push_back({n, impl_->records[loaded->second.record].path, loaded->second.stamp});
+    } else if (const auto d = impl_->deferred.find(n); d != impl_->deferred.end()) {
+      out.push_back(d->second);
+    }
+  }
+  return out;
+}
+
+Registry Registry::from_accepted(const std::vector<AcceptedPlugin>& plugins) {
+  Registry r;
+  for (const auto& p : plugins) {
+    if (p.name.empty() || r.impl_->deferred.count(p.name)) continue;
+    r.impl_->deferred[p.name] = p;
+    r.impl_->order.push_back(p.name);
+  }
+  return r;
 }
 
 namespace {
@@ -361,12 +400,36 @@ std::string loaded_list(const std::vector<std::string>& names) {
 }
 }  // namespace
 
-EnginePtr Registry::create(const std::string& name) const {
-  const auto found = impl_->engines.find(name);
-  if (found == impl_->engines.end()) {
-    throw InvalidParameter("engine", name, loaded_list(engine_names()));
+const Registry::Impl::Loaded& Registry::Impl::find(const std::string& name) {
+  const std::lock_guard<std::mutex> lock(mutex);
+  auto found = engines.find(name);
+  if (found != engines.end()) return found->second;
+  const auto d = deferred.find(name);
+  if (d == deferred.end()) {
+    std::vector<std::string> names;
+    if (std::find(order.begin(), order.end(), "reference") != order.end())
+      names.emplace_back("reference");
+    for (const auto& n : order) {
+      if (n != "reference") names.push_back(n);
+    }
+    throw InvalidParameter("engine", name, loaded_list(names));
   }
-  const PluginDescriptor* d = found->second.descriptor;
+  const AcceptedPlugin plugin = d->second;
+  deferred.erase(d);
+  load(plugin.path, plugin.stamp);
+  found = engines.find(name);
+  if (found == engines.end()) {
+    const PluginRecord& rec = records.back();
+    throw InvalidParameter(
+        "engine", name,
+        "a plugin that loads (" + plugin.path + ": " +
+            (rec.error.empty() ? "it holds engine '" + rec.name + "'" : rec.error) + ")");
+  }
+  return found->second;
+}
+
+EnginePtr Registry::create(const std::string& name) const {
+  const PluginDescriptor* d = impl_->find(name).descriptor;
   Engine* engine = d->create();
   if (engine == nullptr) {
     throw InvalidParameter("engine", name, "a plugin whose create() succeeds (it returned null)");
@@ -375,11 +438,9 @@ EnginePtr Registry::create(const std::string& name) const {
 }
 
 EngineInfo Registry::info(const std::string& name) const {
-  const auto found = impl_->engines.find(name);
-  if (found == impl_->engines.end()) {
-    throw InvalidParameter("engine", name, loaded_list(engine_names()));
-  }
-  return impl_->records[found->second.record].info;
+  const std::size_t record = impl_->find(name).record;
+  const std::lock_guard<std::mutex> lock(impl_->mutex);
+  return impl_->records[record].info;
 }
 
 std::vector<std::string> Registry::search_path() const {

@@ -252,3 +252,58 @@ TEST(Registry, BadPluginsAreProbedInAChildAndNamed) {
   EXPECT_EQ(find_record(again, "whirlbench_engine_fake_hang.so")->error,
             "failed to load: timed out after 1 s");
 }
+
+// A registry of plugins another process has probed (a run's worker): nothing is loaded until an
+// engine is asked for, then only that engine's file, without a second probe; the engines are
+// listed in the given order.
+TEST(Registry, AcceptedPluginsLoadOnlyWhenAskedFor) {
+  const Registry probed = Registry::discover({kFakeDir});
+  ASSERT_TRUE(probed.has("fake"));
+  const auto accepted = probed.accepted();
+  ASSERT_FALSE(accepted.empty());
+  EXPECT_EQ(accepted.front().name, "fake");
+  EXPECT_FALSE(accepted.front().stamp.empty());
+  // The hanging plugin, as if another process had accepted it: never touched unless asked for.
+  const fs::path hang =
+      fs::path(WHIRLBENCH_FAKE_BAD_PLUGIN_DIR) / "libwhirlbench_engine_fake_hang.so";
+  auto list = accepted;
+  list.push_back({"fake_hang", hang.string(), "not its stamp"});
+  const Registry r = Registry::from_accepted(list);
+  EXPECT_TRUE(r.plugins().empty());  // nothing loaded yet
+  EXPECT_TRUE(r.has("fake"));
+  EXPECT_TRUE(r.has("fake_hang"));
+  EXPECT_EQ(r.engine_names().front(), "fake");
+  EXPECT_EQ(r.info("fake").version, "fake 1.0");
+  ASSERT_EQ(r.plugins().size(), 1u);  // the one asked for
+  EXPECT_TRUE(r.plugins().front().loaded);
+  EnginePtr e = r.create("fake");
+  EXPECT_NE(e, nullptr);
+  EXPECT_EQ(r.plugins().size(), 1u);
+  EXPECT_THROW(r.info("bogus"), InvalidParameter);
+}
+
+// A file that changed since it was probed (another size or time) is probed again before it is
+// loaded: the crashing plugin is refused with the probe's verdict, and this process lives.
+TEST(Registry, AnAcceptedFileThatChangedIsProbedAgain) {
+  ::setenv("WHIRLBENCH_PLUGIN_TIMEOUT", "1", 1);
+  const fs::path crash =
+      fs::path(WHIRLBENCH_FAKE_BAD_PLUGIN_DIR) / "libwhirlbench_engine_fake_crash_load.so";
+  const fs::path hang =
+      fs::path(WHIRLBENCH_FAKE_BAD_PLUGIN_DIR) / "libwhirlbench_engine_fake_hang.so";
+  const Registry r = Registry::from_accepted(
+      {{"fake_crash_load", crash.string(), "0:0.0"}, {"fake_hang", hang.string(), ""}});
+  ::unsetenv("WHIRLBENCH_PLUGIN_TIMEOUT");
+  try {
+    r.create("fake_crash_load");
+    ADD_FAILURE() << "a crashing plugin was accepted";
+  } catch (const InvalidParameter& e) {
+    EXPECT_NE(std::string(e.what()).find("failed to load: crashed (signal 11"), std::string::npos)
+        << e.what();
+    EXPECT_NE(std::string(e.what()).find(crash.string()), std::string::npos) << e.what();
+  }
+  ::setenv("WHIRLBENCH_PLUGIN_TIMEOUT", "1", 1);
+  EXPECT_THROW(r.info("fake_hang"), InvalidParameter);  // no stamp: probed, timed out
+  ::unsetenv("WHIRLBENCH_PLUGIN_TIMEOUT");
+  ASSERT_EQ(r.plugins().size(), 2u);
+  EXPECT_EQ(r.plugins().back().error, "failed to load: timed out after 1 s");
+}

@@ -10,6 +10,10 @@
 // plugin that crashes there is recorded as "failed to load: crashed (signal 11, Segmentation
 // fault)", one that hangs as "failed to load: timed out after 10 s", and the others still load.
 // Probe results are cached per process (path, size, modification time).
+// A process given the plugins another one has already probed and accepted (Registry::accepted,
+// Registry::from_accepted: the run's worker processes) skips the probes and loads each file only
+// when its engine is first asked for; a file that changed since (size, modification time) is
+// probed again first.
 #pragma once
 
 #include <memory>
@@ -28,6 +32,14 @@ struct PluginRecord {
   EngineInfo info;    // valid when loaded
 };
 
+// A plugin file this process has probed and loaded: its engine's name, its path and its stamp
+// (size and modification time when probed).
+struct AcceptedPlugin {
+  std::string name;
+  std::string path;
+  std::string stamp;
+};
+
 using EnginePtr = std::unique_ptr<Engine, void (*)(Engine*)>;
 
 class Registry {
@@ -36,11 +48,17 @@ class Registry {
   static Registry discover();
   // Scans the given directories only, in order (tests, tools).
   static Registry discover(const std::vector<std::string>& directories);
+  // The plugins another process has probed and loaded (its accepted()), in its order: no file is
+  // probed again unless its stamp changed, and none is loaded before its engine is asked for
+  // (create, info). A file that then fails to load makes create and info throw InvalidParameter
+  // with the reason.
+  static Registry from_accepted(const std::vector<AcceptedPlugin>& plugins);
   // The default search path, read from the environment now.
   static std::vector<std::string> default_search_path();
 
   const std::vector<PluginRecord>& plugins() const;  // every file tried, loaded or not
   std::vector<std::string> engine_names() const;     // loaded engines, "reference" first
+  std::vector<AcceptedPlugin> accepted() const;      // the loaded plugins, in discovery order
   bool has(const std::string& name) const;
   // A new engine instance; throws InvalidParameter naming the engine and the loaded ones.
   EnginePtr create(const std::string& name) const;
