@@ -4,7 +4,10 @@
 //
 // Worker processes rather than threads: an engine that is not thread safe (ODE's Debian build,
 // EngineInfo::thread_safe == false) never has two worlds stepping at once in one process, and a
-// crashing engine takes down one worker (the case is recorded as unhealthy), not the run.
+// crashing engine takes down one worker, not the run (the case runs once more in a new worker; a
+// second death records it in status "error"). The pool itself is harness/worker_pool.hpp. The
+// run probes every plugin once (in child processes, engines/registry.hpp) and greets each worker
+// with the plugins it accepted; a worker loads only those its cases use, without probing again.
 // Results do not depend on --jobs: each case runs in isolation from its canonical description and
 // the records are ordered by experiment and case order.
 #pragma once

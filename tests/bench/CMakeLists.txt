@@ -17,10 +17,12 @@ set(bench_timeout_test_harness 100)
 # limits: the plan refused at its bounded planning memory takes 4.3 s on an idle machine.
 set(bench_timeout_test_limits 40)
 # merge_plan and exit_status: runs, shards and merges of quick reference runs, 4.8 s and 3.9 s on
-# an idle machine (every worker probes the nine plugins in child processes); 40 s for a CI
-# machine running two suites at once.
+# an idle machine when every worker still probed the nine plugins in child processes (workers now
+# load only the plugins the run has probed); 40 s for a CI machine running two suites at once.
+# worker_pool: shell workers, 2.6 s (a 2 s time limit waited out once); 40 s likewise.
 set(bench_timeout_test_merge_plan 40)
 set(bench_timeout_test_exit_status 40)
+set(bench_timeout_test_worker_pool 40)
 # readme_examples: three quick reference runs and about twenty commands, 6 s on an idle machine
 # (the extended suite's plan alone 1.5 s).
 set(bench_timeout_test_readme_examples 60)
