@@ -65,6 +65,20 @@ AtomicFileWriter::AtomicFileWriter(std::filesystem::path path) : path_(std::move
   if (std::filesystem::is_directory(path_)) {
     throw BadInput("output file '" + path_.string() + "' is a directory");
   }
+  // The temporary file is renamed over the destination: an existing device, pipe or socket
+  // (/dev/full, /dev/stdout) would be replaced by a regular file, so it is refused.
+  std::error_code ec;
+  const std::filesystem::file_status st = std::filesystem::status(path_, ec);  // follows links
+  if (!ec && std::filesystem::exists(st) && !std::filesystem::is_regular_file(st)) {
+    const char* kind = std::filesystem::is_character_file(st) ? "a character device"
+                       : std::filesystem::is_block_file(st)   ? "a block device"
+                       : std::filesystem::is_fifo(st)         ? "a pipe"
+                       : std::filesystem::is_socket(st)       ? "a socket"
+                                                              : "not a file";
+    throw BadInput("output file '" + path_.string() + "' is " + kind +
+                   ", not a regular file (outputs are written whole: a temporary file renamed "
+                   "over the destination)");
+  }
   std::filesystem::path dir = path_.parent_path();
   if (dir.empty()) dir = ".";
   // mkstemp wants a mutable template; the temporary file lives in the destination's directory so

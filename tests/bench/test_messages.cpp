@@ -4,6 +4,7 @@
 // for an unknown one, "missing key 'mass'" for a directory, a hang on /dev/zero, an all-null
 // output without a note).
 #include <gtest/gtest.h>
+#include <sys/stat.h>
 
 #include "cli_support.hpp"
 
@@ -109,4 +110,21 @@ TEST(Messages, SceneFileGivenToConfigSaysWhatToWrite) {
   EXPECT_FALSE(fs::exists(d / "o"));
   expect_refused(run_wb("run --config /dev/zero", d),
                  "--config file '/dev/zero' is a character device, not a regular file");
+}
+
+// An output file is written to a temporary file renamed over the destination: an existing pipe
+// (or device: /dev/full once became a regular file this way when run as root) is refused, and
+// stays what it was.
+TEST(Messages, OutputMustBeARegularFile) {
+  const auto d = fresh_dir("msg_output_fifo");
+  const auto pipe = d / "pipe";
+  ASSERT_EQ(::mkfifo(pipe.c_str(), 0644), 0);
+  expect_refused(run_wb("reference simulate --mu 0 --eta 0 --xi 0 --omega-bar 2 --kappa 1e4 "
+                        "--Omega0 1.5 --tau-max 1 --trajectory " +
+                            quote(pipe),
+                        d),
+                 "output file '" + pipe.string() +
+                     "' is a pipe, not a regular file (outputs are written whole: a temporary "
+                     "file renamed over the destination)");
+  EXPECT_TRUE(fs::is_fifo(fs::symlink_status(pipe)));
 }
