@@ -118,3 +118,21 @@ TEST(ExitStatus, ReferenceCommands) {
   EXPECT_EQ(n, 3) << b.out;
   EXPECT_EQ(errors, 1) << b.out;
 }
+
+// A full disk, as a file-size limit makes it (ulimit -f: writes past 8 KiB fail with EFBIG, the
+// SIGXFSZ signal ignored): an internal error naming the file, exit 4, no results.json and no
+// temporary file left.
+TEST(ExitStatus, AWriteFailureIsFour) {
+  const auto d = fresh_dir("exit_full_disk");
+  const auto r = run_wb(kFailing + " --out " + quote(d / "o"), d,
+                        "trap '' XFSZ; ulimit -f 16; WHIRLBENCH_ENGINE_PATH=");
+  EXPECT_EQ(r.status, 4) << r.err;
+  EXPECT_NE(r.err.find("internal error: writing"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("File too large"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(d / "o" / "results.json"));
+  for (const auto& dir : {d / "o", d / "o" / "cases"}) {
+    for (const auto& e : fs::directory_iterator(dir)) {
+      EXPECT_EQ(e.path().filename().string().find(".tmp."), std::string::npos) << e.path();
+    }
+  }
+}
