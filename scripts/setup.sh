@@ -14,6 +14,7 @@ packages=(
   gnuplot-nox libpng-dev
   pybind11-dev python3-pybind11 python3-numpy python3-matplotlib python3-pytest python3-dev
   chromium
+  clang libclang-rt-14-dev
 )
 
 missing=()

@@ -9,3 +9,10 @@ foreach(part ${WHIRLBENCH_TEST_PARTS})
     add_subdirectory(${part})
   endif()
 endforeach()
+
+# The fuzz targets' corpus replays (tests/fuzz) run with the bench part; the fuzz preset
+# (WHIRLBENCH_FUZZ) builds only them.
+option(WHIRLBENCH_FUZZ "Build the libFuzzer targets of tests/fuzz (clang, the fuzz preset)" OFF)
+if("bench" IN_LIST WHIRLBENCH_TEST_PARTS OR WHIRLBENCH_FUZZ)
+  add_subdirectory(fuzz)
+endif()

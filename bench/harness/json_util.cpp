@@ -53,12 +53,17 @@ std::string read_text_file(const std::filesystem::path& path) {
   return ss.str();
 }
 
-json read_json_file(const std::filesystem::path& path) {
+json parse_json_text(const std::string& text, const std::string& source) {
   try {
-    return json::parse(read_text_file(path));
-  } catch (const json::parse_error& e) {
-    throw InvalidParameter("file", path.string(), std::string("valid JSON (") + e.what() + ")");
+    return json::parse(text);
+  } catch (const json::exception& e) {
+    // parse_error, and out_of_range for a number no double holds (1e400): both bad input.
+    throw InvalidParameter("file", source, std::string("valid JSON (") + e.what() + ")");
   }
+}
+
+json read_json_file(const std::filesystem::path& path) {
+  return parse_json_text(read_text_file(path), path.string());
 }
 
 json to_json(const Scene& s) {

@@ -32,6 +32,9 @@ double number_at(const json& j, const std::string& key);
 // file in the same directory, fsync, rename), so a reader never sees a half-written file.
 void write_file_atomic(const std::filesystem::path& path, const std::string& content);
 std::string read_text_file(const std::filesystem::path& path);
+// JSON text (`source` names it in messages), or a file's; text that is not JSON, or holds a
+// number no double holds (1e400), throws InvalidParameter naming the source.
+json parse_json_text(const std::string& text, const std::string& source);
 json read_json_file(const std::filesystem::path& path);
 
 // The core Scene in SI units (keys name the field; units in core/scene.hpp). This is the
