@@ -261,7 +261,8 @@ class Sticking final : public Experiment {
           .push_back(&r);
     }
     json rows = json::array();
-    for (auto& [k, recs] : groups) {
+    for (auto& [k, group] : groups) {
+      auto& recs = group;  // a plain reference: clang 14 cannot capture a structured binding
       std::sort(recs.begin(), recs.end(), [](const json* a, const json* b) {
         return a->at("case").at("params").at("v0").get<double>() <
                b->at("case").at("params").at("v0").get<double>();
