@@ -262,6 +262,8 @@ json resolve_parameters(const std::string& table, const std::vector<ParamSpec>& 
     if (def.is_number_integer() && !(v.is_number_integer() || v.is_number_unsigned())) {
       const double d = v.get<double>();
       if (d != std::floor(d)) throw InvalidParameter(where, d, "an integer");
+      // Beyond long long (or infinite) the conversion is undefined: refused (found by fuzzing).
+      if (!(std::fabs(d) < 9.2e18)) throw InvalidParameter(where, d, "an integer, |n| < 9.2e18");
       v = static_cast<long long>(d);
     }
     out[key] = v;
