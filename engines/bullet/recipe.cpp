@@ -34,7 +34,22 @@ Recipe BulletEngine::recipe(const RecipeRequest& request) const {
       r.notes.push_back(note);
     }
     r.notes.push_back(
-        "Bullet's threshold is btContactSolverInfo::m_restitutionVelocityThreshold (m/s)");
+        "Bullet's threshold is btContactSolverInfo::m_restitutionVelocityThreshold, 0.2 m/s by "
+        "default: the bench measures this variant at Bullet's defaults, so at the impact of "
+        "docs/recipes.md's rows of K 1e4 (u- = 0.1 m/s) the restitution is dropped and the bounce "
+        "left is m_erp2's push-out alone, 0.1 u- (-86.6 % at eta 0.1)");
+    r.notes.push_back(
+        "btContactSolverInfo::m_erp2 (0.2 by default) pushes the impact step's penetration d out "
+        "at m_erp2 d/h in the velocity itself (split impulse takes only penetrations deeper than "
+        "m_splitImpulsePenetrationThreshold, -0.04 m): about 0.1 u- on top of X u- for an onset "
+        "uniform within the step (+13.4 % at eta 0.1 above the threshold, the rows of K 1e6)");
+    r.notes.push_back(
+        "speculative rows (the default contact processing threshold) stop a body at the surface "
+        "before it touches: on a sphere and a plane the bounce is lost altogether");
+    r.notes.push_back(
+        "for X(eta) from Bullet's rigid contact set m_restitutionVelocityThreshold = 0, m_erp2 = 0 "
+        "(a penetration is then never corrected) and setContactProcessingThreshold(0) on both "
+        "bodies: the flat-wall test (engines/bullet/recipe_test.cpp) measures X to 1e-9 then");
     return r;
   }
   SpringDamper sd;
@@ -79,8 +94,9 @@ Recipe BulletEngine::recipe(const RecipeRequest& request) const {
       "other body");
   r.notes.push_back(
       "set btContactSolverInfo::m_splitImpulse = false (world->getSolverInfo()): with split "
-      "impulse the penetration error of shallow contacts goes to a separate position solve and "
-      "the spring term is lost");
+      "impulse the position error of a penetration deeper than "
+      "m_splitImpulsePenetrationThreshold (-0.04 m by default) goes to a separate position solve "
+      "and the spring term is lost for it");
   r.notes.push_back(
       "step with stepSimulation(h, 0, h) (exactly one internal step of h): the recipe is for h; "
       "Bullet's default fixed substep 1/60 s would use another h");

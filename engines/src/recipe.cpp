@@ -138,6 +138,29 @@ Recipe begin_recipe(const EngineInfo& info, const RecipeRequest& request) {
   return r;
 }
 
+void complete_recipe(const EngineInfo& info, const RecipeRequest& request, Recipe& r) {
+  const VariantInfo& v = info.variant(request.variant);  // throws InvalidParameter
+  if (r.engine.empty()) r.engine = info.name;
+  if (r.variant.empty()) r.variant = v.name;
+  r.contact_law = v.capabilities.contact_law;
+  r.mapping_applies = v.capabilities.contact_law == ContactLaw::compliant &&
+                      !v.capabilities.exact_between_steps && !v.capabilities.engine_defaults;
+  r.restitution_target = restitution_coefficient(request.damping_ratio);
+  r.restitution_classic = restitution_at_zero_penetration(request.damping_ratio);
+  r.contact_duration = contact_duration(request);
+  r.contact_steps = r.contact_duration / request.time_step;
+  if (r.largest_step == 0.0) r.largest_step = r.mapping_applies ? r.contact_duration : kInf;
+  if (r.stiffness_effective == 0.0) r.stiffness_effective = request.stiffness;
+  if (r.damping_effective == 0.0) {
+    r.damping_effective =
+        2.0 * request.damping_ratio * std::sqrt(request.effective_mass * request.stiffness);
+  }
+  const std::string note = effective_mass_note();
+  if (std::find(r.notes.begin(), r.notes.end(), note) == r.notes.end()) {
+    r.notes.insert(r.notes.begin(), note);
+  }
+}
+
 void require_resolvable_step(const Recipe& recipe, const RecipeRequest& request,
                              const std::string& why) {
   if (request.time_step < recipe.largest_step) return;

@@ -5,7 +5,10 @@
 // and docs/recipes.md equal to what `whirlbench recipe --table-for-docs` prints now.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <set>
+#include <sstream>
 #include <string>
 
 #include "cli_support.hpp"
@@ -155,12 +158,28 @@ TEST_F(RecipeCli, ReferenceIsTheKelvinVoigtLawItself) {
 
 TEST_F(RecipeCli, DocsTableIsCurrent) {
   const auto r = run_wb("recipe --table-for-docs", dir);
-  if (r.status != 0 && r.err.find("is not built") != std::string::npos) {
-    GTEST_SKIP() << "docs/recipes.md needs every engine of its table: " << r.err;
-  }
   ASSERT_EQ(r.status, 0) << r.err;
   const std::string docs =
       wbtest::slurp(std::filesystem::path(WHIRLBENCH_SOURCE_DIR) / "docs" / "recipes.md");
+  // The table has a section per engine plugin found: a build without some of the plugins the
+  // committed table was generated with cannot reproduce it (and says which are missing).
+  const auto sections = [](const std::string& text) {
+    std::set<std::string> out;
+    std::istringstream in(text);
+    for (std::string line; std::getline(in, line);) {
+      if (line.rfind("## ", 0) == 0) out.insert(line.substr(3));
+    }
+    return out;
+  };
+  const std::set<std::string> built = sections(r.out), committed = sections(docs);
+  std::string missing;
+  for (const std::string& s : committed) {
+    if (built.count(s) == 0) missing += " " + s;
+  }
+  if (!missing.empty() && std::includes(committed.begin(), committed.end(), built.begin(),
+                                        built.end())) {
+    GTEST_SKIP() << "docs/recipes.md has sections for engines this build lacks:" << missing;
+  }
   EXPECT_EQ(r.out, docs) << "docs/recipes.md is stale: regenerate it with "
                             "`whirlbench recipe --table-for-docs > docs/recipes.md`";
 }

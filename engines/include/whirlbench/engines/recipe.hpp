@@ -31,6 +31,16 @@ double contact_duration(const RecipeRequest& request);
 // request and the variant (EngineInfo::variant). The plugin adds its parameters and notes.
 Recipe begin_recipe(const EngineInfo& info, const RecipeRequest& request);
 
+// Fills what begin_recipe fills and a plugin's Engine::recipe left out, from the engine's own
+// capabilities and the request (the bench calls it on every recipe, so a plugin that builds its
+// Recipe by hand is reported like one that starts from begin_recipe): engine and variant names
+// when empty; contact law and mapping_applies from the variant's capabilities (a rigid contact,
+// an exact integrator or the engine's own defaults: the mapping does not apply); X(eta), the
+// classic restitution, the contact duration and its steps; largest_step (the contact duration
+// where the mapping applies, else no limit) and K', c' (K and c) when left at 0; the
+// effective-mass note when absent. Idempotent on a recipe from begin_recipe.
+void complete_recipe(const EngineInfo& info, const RecipeRequest& request, Recipe& recipe);
+
 // Throws InvalidParameter("time_step", h, ...) when h >= recipe.largest_step, the message naming
 // the largest usable h and why (`why`: the limit's reason in words).
 void require_resolvable_step(const Recipe& recipe, const RecipeRequest& request,
