@@ -26,3 +26,11 @@ if(WHIRLBENCH_BUILD_BENCH)
     message(STATUS "whirlbench: Google Benchmark not found, Box2D benchmark off")
   endif()
 endif()
+
+# The native recipe test: Box2D's recipe applied in a flat-wall scene of its own.
+whirlbench_add_recipe_test(box2d SOURCES recipe_test.cpp engine_impl.cpp bore.cpp
+                           LIBS box2d::box2d)
+if(TARGET engines_test_recipe_box2d)
+  target_compile_definitions(engines_test_recipe_box2d PRIVATE
+                             WHIRLBENCH_BOX2D_VERSION="${box2d_VERSION}")
+endif()
