@@ -61,3 +61,12 @@ if(WHIRLBENCH_BUILD_BENCH)
   endif()
 endif()
 
+
+# The native recipe test: Siconos' recipe applied in a flat-wall scene of its own.
+set_source_files_properties(recipe_test.cpp PROPERTIES COMPILE_OPTIONS "-std=c++17")
+whirlbench_add_recipe_test(siconos SOURCES recipe_test.cpp engine_impl.cpp bore.cpp
+                           LIBS whirlbench_siconos_native)
+if(TARGET engines_test_recipe_siconos)
+  target_compile_definitions(engines_test_recipe_siconos PRIVATE
+                             WHIRLBENCH_SICONOS_VERSION="${SICONOS_VERSION}")
+endif()
