@@ -416,14 +416,13 @@ int table_for_docs() {
             // u- of the bench's scenario: 0.5 r |omega| = 0.5 r omega_bar omegaB (recipe.cpp).
             const std::string& scene = m.at("scene").get_ref<const std::string&>();
             const auto at = scene.find("u- = 0.5 r|omega| = ");
-            const std::string u =
-                at == std::string::npos
-                    ? "-"
-                    : scene.substr(at + 20, scene.find(' ', at + 20) - (at + 20));
+            const std::string u = at == std::string::npos
+                                      ? "-"
+                                      : scene.substr(at + 20, scene.find(' ', at + 20) - (at + 20));
             rows << "| " << g(K) << " | " << g(eta) << " | "
                  << "T/" << g(n) << " = " << g(q.time_step, 4) << " s | " << u << " | "
-                 << r.at("mapping").get<std::string>() << " | " << params << " | " << err
-                 << " | " << steps << " |\n";
+                 << r.at("mapping").get<std::string>() << " | " << params << " | " << err << " | "
+                 << steps << " |\n";
           }
         }
       }

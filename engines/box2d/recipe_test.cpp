@@ -89,7 +89,7 @@ class WallScene {
   double mass() const { return body_->GetMass(); }
 
  private:
-  static constexpr double kRadius = 0.1;  // m
+  static constexpr double kRadius = 0.1;                                  // m
   static constexpr int kVelocityIterations = 8, kPositionIterations = 3;  // Box2D's testbed's
   Recipe recipe_;
   RecipeRequest q_;
@@ -129,10 +129,11 @@ TEST_P(Box2dRecipe, NewtonRestitutionIsX) {
   const Case c = GetParam();
   const RecipeRequest q = request(c.steps_per_T, c.eta, 0.0);
   const WallDropResult wall = drop(q, c.vn, 0.0);
-  std::printf("box2d flat wall, eta %g, h = T/%g, u- %g m/s: restitution %.7f (X %.7f), error "
-              "%+.2e, contact %.1f steps\n",
-              c.eta, c.steps_per_T, c.vn, wall.restitution, restitution_coefficient(c.eta),
-              wall.restitution_error, wall.contact_steps);
+  std::printf(
+      "box2d flat wall, eta %g, h = T/%g, u- %g m/s: restitution %.7f (X %.7f), error "
+      "%+.2e, contact %.1f steps\n",
+      c.eta, c.steps_per_T, c.vn, wall.restitution, restitution_coefficient(c.eta),
+      wall.restitution_error, wall.contact_steps);
   EXPECT_NEAR(wall.restitution_error, 0.0, 1e-5);
   EXPECT_GE(wall.contact_steps, 1.0);  // an impulse of one step, observed
   EXPECT_LE(wall.contact_steps, 2.0);

@@ -225,9 +225,10 @@ TEST_P(BulletRecipe, FormBIsFormA) {
   BulletEngine engine;
   const RecipeMeasurement bench = measure_recipe(engine, q, false);
   ASSERT_TRUE(bench.measured);
-  std::printf("bullet flat wall, form B, eta 0.1, h = T/%g: matched error %+.4f %% (form A %+.4f %%), "
-              "contact %.1f steps\n",
-              n, 100.0 * b.restitution_error, 100.0 * a.restitution_error, b.contact_steps);
+  std::printf(
+      "bullet flat wall, form B, eta 0.1, h = T/%g: matched error %+.4f %% (form A %+.4f %%), "
+      "contact %.1f steps\n",
+      n, 100.0 * b.restitution_error, 100.0 * a.restitution_error, b.contact_steps);
   EXPECT_NEAR(b.restitution, a.restitution, 1e-9);
   EXPECT_GT(b.contact_steps, 0.5 * contact_duration(q) / q.time_step);  // a spring, not an impulse
   EXPECT_LE(std::abs(b.restitution_error), std::abs(bench.restitution_error) + kSceneSpread);
@@ -271,8 +272,7 @@ TEST(BulletShippedRecipe, WhatBulletsDefaultsDoToTheBounce) {
       "(threshold 0, erp2 0): 1 m/s %.6f\n",
       X, q.time_step, slow.restitution, 100.0 * slow.restitution_error, fast.restitution,
       100.0 * fast.restitution_error, 100.0 * slow_nt.restitution_error,
-      100.0 * slow_rigid.restitution_error, 100.0 * fast_rigid.restitution_error,
-      spec.restitution);
+      100.0 * slow_rigid.restitution_error, 100.0 * fast_rigid.restitution_error, spec.restitution);
   // 1e-6: the push-out's mean over the 8 phases is 0.1 u- up to the one-step rounding of the
   // position in double precision (measured |deviation| below 1e-7).
   constexpr double kPushOut = 0.2 * 0.5;  // m_erp2 x the mean depth u- h / 2, over h, per u-

@@ -25,3 +25,6 @@ if(WHIRLBENCH_BUILD_BENCH)
     message(STATUS "whirlbench: Google Benchmark not found, DART benchmark off")
   endif()
 endif()
+
+# The native recipe test: DART's recipe applied in a flat-wall scene of its own.
+whirlbench_add_recipe_test(dart SOURCES recipe_test.cpp engine_impl.cpp bore.cpp LIBS dart)

@@ -122,10 +122,11 @@ TEST_P(SiconosRecipe, NewtonRestitutionIsX) {
   const Case c = GetParam();
   const RecipeRequest q = request(c.steps_per_T, c.eta, 0.0);
   const WallDropResult wall = drop(q, 0.5, 0.0);
-  std::printf("siconos flat wall, eta %g, h = T/%g: restitution %.9f (X %.9f), error %+.2e, "
-              "contact %.1f steps\n",
-              c.eta, c.steps_per_T, wall.restitution, restitution_coefficient(c.eta),
-              wall.restitution_error, wall.contact_steps);
+  std::printf(
+      "siconos flat wall, eta %g, h = T/%g: restitution %.9f (X %.9f), error %+.2e, "
+      "contact %.1f steps\n",
+      c.eta, c.steps_per_T, wall.restitution, restitution_coefficient(c.eta),
+      wall.restitution_error, wall.contact_steps);
   EXPECT_NEAR(wall.restitution_error, 0.0, 1e-9);
   EXPECT_GE(wall.contact_steps, 1.0);  // an impulse, observed
   EXPECT_LE(wall.contact_steps, 2.0);

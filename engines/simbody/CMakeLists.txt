@@ -37,3 +37,11 @@ if(WHIRLBENCH_BUILD_BENCH)
     message(STATUS "whirlbench: Google Benchmark not found, Simbody benchmark off")
   endif()
 endif()
+
+# The native recipe test: Simbody's recipe applied in a flat-wall scene of its own.
+set_source_files_properties(recipe_test.cpp PROPERTIES COMPILE_OPTIONS "-std=c++17")
+whirlbench_add_recipe_test(simbody SOURCES recipe_test.cpp engine_impl.cpp bore.cpp
+                           LIBS whirlbench_simbody_native)
+if(TARGET engines_test_recipe_simbody)
+  target_link_options(engines_test_recipe_simbody PRIVATE "LINKER:-z,nodelete")
+endif()

@@ -176,8 +176,8 @@ TEST_F(RecipeCli, DocsTableIsCurrent) {
   for (const std::string& s : committed) {
     if (built.count(s) == 0) missing += " " + s;
   }
-  if (!missing.empty() && std::includes(committed.begin(), committed.end(), built.begin(),
-                                        built.end())) {
+  if (!missing.empty() &&
+      std::includes(committed.begin(), committed.end(), built.begin(), built.end())) {
     GTEST_SKIP() << "docs/recipes.md has sections for engines this build lacks:" << missing;
   }
   EXPECT_EQ(r.out, docs) << "docs/recipes.md is stale: regenerate it with "
