@@ -42,6 +42,11 @@ add_dependencies(whirlbench_version_header whirlbench_version)
 set(WHIRLBENCH_PLUGIN_BUILD_DIR "${CMAKE_BINARY_DIR}/plugins")
 set(WHIRLBENCH_PLUGIN_INSTALL_DIR "${CMAKE_INSTALL_LIBDIR}/whirlbench/plugins")
 
+# Testing on before the engines: their folders register the native recipe tests
+# (whirlbench_add_recipe_test), which ctest finds only in directories added after enable_testing.
+if(WHIRLBENCH_BUILD_TESTS)
+  enable_testing()
+endif()
 add_subdirectory(core)
 add_subdirectory(engines)
 if(WHIRLBENCH_BUILD_BENCH)
