@@ -24,8 +24,9 @@ set(bench_timeout_test_exit_status 40)
 # readme_examples: three quick reference runs and about twenty commands, 6 s on an idle machine
 # (the extended suite's plan alone 1.5 s).
 set(bench_timeout_test_readme_examples 60)
-# recipe: the docs table (about 1.2 s for every engine on the idle machine) with room.
-set(bench_timeout_test_recipe 60)
+# recipe: the docs table, now a section per plugin found (11 s for `recipe --table-for-docs` on
+# the shared 2-core machine; DocsTableIsCurrent 34 s beside a parallel build), with room.
+set(bench_timeout_test_recipe 120)
 file(GLOB bench_tests CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp")
 foreach(src ${bench_tests})
   get_filename_component(name ${src} NAME_WE)
