@@ -156,6 +156,36 @@ TEST_F(RecipeCli, ReferenceIsTheKelvinVoigtLawItself) {
   EXPECT_LT(std::abs(rec.at("measured").at("restitution_error").get<double>()), 1e-5);
 }
 
+// A mapping one engine lacks (Simbody has no textbook form of its continuous law) is reported
+// beside the other under --mapping both, and refused (exit 2) when asked for alone; a rigid
+// engine's recipe is one recipe, measured (Box2D's reset accepts only the default mapping).
+TEST_F(RecipeCli, AMappingAnEngineLacksIsListedNotFatal) {
+  const auto both = run_wb(kBase + " --engine simbody", dir);
+  if (both.status == 2 && both.err.find("'simbody'") != std::string::npos &&
+      both.err.find("not") != std::string::npos && both.err.find("textbook") == std::string::npos) {
+    GTEST_SKIP() << "simbody is not built: " << both.err;
+  }
+  ASSERT_EQ(both.status, 0) << both.err;
+  const json out = json::parse(both.out);
+  ASSERT_EQ(out.at("recipes").size(), 1u);
+  EXPECT_EQ(out.at("recipes").at(0).at("mapping"), "matched");
+  ASSERT_TRUE(out.contains("mappings_refused"));
+  EXPECT_EQ(out.at("mappings_refused").at(0).at("mapping"), "textbook");
+  const auto alone = run_wb(kBase + " --engine simbody --mapping textbook", dir);
+  EXPECT_EQ(alone.status, 2);
+  EXPECT_NE(alone.err.find("textbook"), std::string::npos) << alone.err;
+  EXPECT_TRUE(alone.out.empty());
+
+  const auto rigid = run_wb(kBase + " --engine box2d", dir);
+  if (rigid.status == 2) GTEST_SKIP() << "box2d is not built: " << rigid.err;
+  ASSERT_EQ(rigid.status, 0) << rigid.err;
+  const json rj = json::parse(rigid.out);
+  ASSERT_EQ(rj.at("recipes").size(), 1u);
+  EXPECT_EQ(rj.at("recipes").at(0).at("mapping"), "does not apply");
+  EXPECT_EQ(rj.at("recipes").at(0).at("contact_law"), "rigid");
+  EXPECT_TRUE(rj.at("recipes").at(0).at("measured").at("measured").get<bool>());
+}
+
 TEST_F(RecipeCli, DocsTableIsCurrent) {
   const auto r = run_wb("recipe --table-for-docs", dir);
   ASSERT_EQ(r.status, 0) << r.err;
