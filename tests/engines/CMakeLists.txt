@@ -37,6 +37,15 @@ target_compile_definitions(engines_test_conformance PRIVATE
   WHIRLBENCH_TEST_PLUGIN_TARGETS="${plugin_targets}")
 add_dependencies(engines_test_conformance whirlbench_engine_plugins)
 
+# Thread safety: per variant of every engine plugin whose EngineInfo says it is thread safe, the
+# same case run in four threads at once equals the serial run bit for bit (0.4 s to 6 s per
+# variant, measured in Release on a busy 2-core machine; the slowest Bullet's faceted bore).
+whirlbench_add_gtest(engines_test_thread_safety SOURCES test_thread_safety.cpp
+                     LIBS whirlbench::engines LABELS "engines;conformance" TIMEOUT 60)
+target_compile_definitions(engines_test_thread_safety PRIVATE
+  WHIRLBENCH_TEST_PLUGIN_DIR="${WHIRLBENCH_PLUGIN_BUILD_DIR}")
+add_dependencies(engines_test_thread_safety whirlbench_engine_plugins)
+
 # The observer's health checks against synthetic streams, and per engine plugin the default
 # suite's evolution cases that a frame error once turned unhealthy.
 whirlbench_add_gtest(engines_test_observer_health SOURCES test_observer_health.cpp
