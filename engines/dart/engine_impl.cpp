@@ -99,8 +99,12 @@ EngineInfo DartEngine::info() const {
   i.precision = "float64";
   Capabilities soft;
   soft.coulomb_friction = false;  // the global CFM softens the friction rows too: no sticking
+  // kv is not in the default suite (it runs with --engines dart:kv or dart:*, like every other
+  // engine's further variants): DART's share of the default suite must stay within an engine's
+  // budget, and the default variant's cases alone exceed it (measured with `whirlbench run
+  // --engines reference,dart:soft,dart:kv`: 114 s of engine CPU for soft, 70 s for kv, two thirds
+  // of each in the onset experiment).
   Capabilities kv;
-  kv.in_default_suite = true;
   Capabilities rigid;
   rigid.contact_law = ContactLaw::rigid;
   i.variants = {

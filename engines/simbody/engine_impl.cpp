@@ -210,6 +210,11 @@ std::unique_ptr<NativeScene> build_native_scene(const Scene& scene, const Native
     ns->integrator->setAccuracy(o.accuracy);
   } else {
     ns->integrator->setFixedStepSize(o.time_step);
+    // Each stepTo((n + 1) h) then ends on a step, not on an interpolated state: with
+    // interpolation allowed, the step's end t_n + h lands an ulp past (n + 1) h and Simbody built
+    // an interpolated state (a State copy and a realization) for every sample, half of the step's
+    // time (perf, whirlbench_benchmark_simbody).
+    ns->integrator->setAllowInterpolation(false);
   }
   ns->integrator->initialize(state);
   return ns;
