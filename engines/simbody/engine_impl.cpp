@@ -245,7 +245,8 @@ EngineInfo SimbodyEngine::info() const {
        "Kelvin-Voigt force generator",
        kv},
       {"error_controlled",
-       "RungeKuttaMersonIntegrator under its error control (integrator_accuracy, default 1e-3); "
+       "RungeKuttaMersonIntegrator under its error control (integrator_accuracy, default 1e-5; "
+       "Simbody's own 1e-3 misses restitution by up to 1.1 %); "
        "h is the sampling interval only",
        kv},
       {"hertz",
@@ -297,7 +298,7 @@ void SimbodyEngine::reset(const Scene& scene, const EngineSettings& settings) {
       settings.integrator_accuracy == 0.0 ? kDefaultAccuracy : settings.integrator_accuracy;
   if (!std::isfinite(accuracy) || accuracy <= 0.0 || accuracy >= 1.0) {
     throw InvalidParameter("integrator_accuracy", settings.integrator_accuracy,
-                           "(0, 1), or 0 for Simbody's default 1e-3");
+                           "(0, 1), or 0 for the variant's default 1e-5");
   }
   if (settings.bore == BoreKind::faceted) {
     throw UnsupportedFeature(

@@ -43,7 +43,7 @@
 //   - semi_explicit_euler: SemiExplicitEuler2Integrator with the fixed step h (each step two
 //     semi-explicit Euler half steps, the game-engine method), first order.
 //   - error_controlled: RungeKuttaMersonIntegrator under its own error control, accuracy
-//     EngineSettings::integrator_accuracy (default Simbody's 1e-3); h is only the sampling
+//     EngineSettings::integrator_accuracy (default 1e-5, kDefaultAccuracy); h is only the sampling
 //     interval, so its cost per simulated second is what the work-precision figure compares.
 //   - hertz: Simbody's native Hertz / Hunt-Crossley law F = k_H x^1.5 (1 + 1.5 c xdot) with its
 //     native Stribeck friction (transition speed vt), fixed-step RK-Merson. k_H gives the linear
@@ -72,9 +72,17 @@ namespace whirlbench::engines::simbody {
 // (mu N / (M vt) per second, 2e5 /s at an impact's peak force), which the fixed-step integrators
 // meet as a bounded chatter between +-mu N (the ramp saturates) rather than a blow-up.
 inline constexpr double kDefaultTransitionSpeed = 1.0e-3;
-// Simbody's own default integrator accuracy (Integrator::setAccuracy), used by the
-// error_controlled variant when EngineSettings::integrator_accuracy is 0.
-inline constexpr double kDefaultAccuracy = 1.0e-3;
+// The error_controlled variant's integrator accuracy (Integrator::setAccuracy) when
+// EngineSettings::integrator_accuracy is 0. Not Simbody's own default, 1e-3: the Kelvin-Voigt
+// force jumps by c u- at contact onset (0.8 of the peak spring force at eta 0.4), and an
+// error-controlled step crosses that jump unlocalised (no event trigger), accepting an error of
+// the order of the accuracy; over an impact's steps the restitution then misses by about ten times
+// the accuracy, growing with eta. Measured (`whirlbench run restitution --engines
+// simbody:error_controlled --set restitution.eta=0.01,0.1,0.4`, exact bore, h = T/10 to T/100):
+// largest errors with 1e-3: 0.15 % (eta 0.01), 0.60 % (0.1), 1.10 % (0.4); 1e-4: 0.02 %, 0.05 %,
+// 0.25 %; 1e-5: 1.3e-4, 8.1e-5, 2.5e-4, within the 0.5 % tolerance at every eta. In rolling
+// contact 1e-5 costs about 8 % more per sample than 1e-3 (BM_SimbodyInterface/2, alternated runs).
+inline constexpr double kDefaultAccuracy = 1.0e-5;
 // The hertz variant's fit: the impact speed, in units of r |omega|, at which its stiffness and
 // dissipation reproduce the linear wall's maximum penetration and restitution X(eta). 0.5 is the
 // normal impact speed u- of the restitution experiment and of the conformance suite.

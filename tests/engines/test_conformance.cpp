@@ -343,7 +343,7 @@ const RegressionGate kGates[] = {
     {"simbody", "invariants.max_relative_spin_error", 0},
     {"simbody", "restitution_error_vs_reference.eta=0.1.h=T/50.matched.variant=rk_merson", -6.3e-06},
     {"simbody", "restitution_error_vs_reference.eta=0.1.h=T/50.matched.variant=semi_explicit_euler", -0.000804},
-    {"simbody", "restitution_error_vs_reference.eta=0.1.h=T/50.matched.variant=error_controlled", -0.00128},
+    {"simbody", "restitution_error_vs_reference.eta=0.1.h=T/50.matched.variant=error_controlled", 5.25e-05},  // accuracy 1e-5 (was -1.28e-3 at Simbody's 1e-3)
     {"simbody", "defaults_restitution_error_vs_reference.variant=hertz.u-=0.25.h=T/50", 0.152},
     {"simbody", "defaults_restitution_error_vs_reference.variant=hertz.u-=0.5.h=T/50", 0.00529},
     {"simbody", "defaults_restitution_error_vs_reference.variant=hertz.u-=1.h=T/50", -0.205},
