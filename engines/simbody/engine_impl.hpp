@@ -74,10 +74,10 @@ namespace whirlbench::engines::simbody {
 inline constexpr double kDefaultTransitionSpeed = 1.0e-3;
 // The error_controlled variant's integrator accuracy (Integrator::setAccuracy) when
 // EngineSettings::integrator_accuracy is 0. Not Simbody's own default, 1e-3: the Kelvin-Voigt
-// force jumps by c u- at contact onset (0.8 of the peak spring force at eta 0.4), and an
-// error-controlled step crosses that jump unlocalised (no event trigger), accepting an error of
-// the order of the accuracy; over an impact's steps the restitution then misses by about ten times
-// the accuracy, growing with eta. Measured (`whirlbench run restitution --engines
+// force jumps by c u- at contact onset (0.8 of the peak spring force at eta 0.4), a jump an
+// error-controlled step crosses unlocalised (no event trigger), where its error estimate does not
+// hold; the restitution error scales with the accuracy (10 to 25 times it) and grows with eta, as
+// the jump does. Measured (`whirlbench run restitution --engines
 // simbody:error_controlled --set restitution.eta=0.01,0.1,0.4`, exact bore, h = T/10 to T/100):
 // largest errors with 1e-3: 0.15 % (eta 0.01), 0.60 % (0.1), 1.10 % (0.4); 1e-4: 0.02 %, 0.05 %,
 // 0.25 %; 1e-5: 1.3e-4, 8.1e-5, 2.5e-4, within the 0.5 % tolerance at every eta. In rolling
