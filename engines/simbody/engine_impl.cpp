@@ -275,11 +275,14 @@ EngineInfo SimbodyEngine::info() const {
       "spin imposed by Constraint::ConstantSpeed on the Planar mobiliser's rotation",
   };
   i.thread_safe = true;  // one system per instance; the tracker and generator hold no shared state
-  // whirlbench_benchmark_simbody: 181 us of CPU a step (RK-Merson at fixed h), 40 times ODE's;
-  // its quick-suite cases alone took over 10 minutes.
+  // whirlbench_benchmark_simbody: about 100 us of CPU a step (RK-Merson at fixed h, 125-154 us on
+  // busy cores), 20 times DART's. The default suite's cases for the default variant (exact bore,
+  // matched: the plan DART kv runs there, 6.4 million steps, 4.8 million of them onset's) would
+  // take about 640 s of CPU against an engine's 30 s; within it a step would have to cost 5 us.
   i.suite_exclusion =
-      "its steps cost about 181 us of CPU each (RK-Merson, whirlbench_benchmark_simbody), too "
-      "slow for the default suite's 5-minute budget";
+      "its steps cost about 100 us of CPU each (RK-Merson, whirlbench_benchmark_simbody): its "
+      "default-suite cases (6.4 million steps) would take about 640 s of CPU, over the 30 s an "
+      "engine may add to the default suite";
   return i;
 }
 
