@@ -104,7 +104,8 @@ struct Trajectory {
   std::size_t contacts = 0;
   std::string health;  // the observer's verdict (healthy, or the issue that ended the run)
   Sample last;
-  std::string error;  // what an instance threw (reset refused the case, ...)
+  std::string error;         // what an instance threw (reset refused the case, ...)
+  bool unsupported = false;  // the throw was UnsupportedFeature (the engine cannot do the case)
 };
 
 // One run on a new instance. With `start`, the run waits there after its reset (at its first
@@ -133,6 +134,9 @@ Trajectory run_once(const VariantCase& c, const Scene& scene, const EngineSettin
     t.contacts = r.contacts.size();
     t.health = r.health.ok() ? "healthy" : to_string(r.health.issue);
     t.last = r.last;
+  } catch (const UnsupportedFeature& ex) {
+    t.error = ex.what();
+    t.unsupported = true;
   } catch (const std::exception& ex) {
     t.error = ex.what();
   }
@@ -173,7 +177,7 @@ class ThreadSafety : public ::testing::TestWithParam<VariantCase> {
     const Trajectory serial = run_once(c, scene, st);
     const double serial_seconds =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    if (bore == BoreKind::faceted && !serial.error.empty()) {
+    if (bore == BoreKind::faceted && serial.unsupported) {
       // An engine without a faceted bore refuses it at reset (UnsupportedFeature): recorded.
       RecordProperty("not_applicable.faceted", serial.error);
       std::cout << "[not applicable] engine=" << label() << " faceted bore: " << serial.error
