@@ -204,6 +204,11 @@ std::unique_ptr<NativeScene> build_native_scene(const Scene& scene, const Native
     ns->integrator->setAccuracy(o.accuracy);
   } else {
     ns->integrator->setFixedStepSize(o.time_step);
+    // Each stepTo((n + 1) h) then ends on a step, not on an interpolated state: with
+    // interpolation allowed, the step's end t_n + h lands an ulp past (n + 1) h and Simbody built
+    // an interpolated state (a State copy and a realization) for every sample, half of the step's
+    // time (perf, whirlbench_benchmark_simbody).
+    ns->integrator->setAllowInterpolation(false);
   }
   ns->integrator->initialize(state);
   return ns;
@@ -234,7 +239,8 @@ EngineInfo SimbodyEngine::info() const {
        "Kelvin-Voigt force generator",
        kv},
       {"error_controlled",
-       "RungeKuttaMersonIntegrator under its error control (integrator_accuracy, default 1e-3); "
+       "RungeKuttaMersonIntegrator under its error control (integrator_accuracy, default 1e-5; "
+       "Simbody's own 1e-3 misses restitution by up to 1.1 %); "
        "h is the sampling interval only",
        kv},
       {"hertz",
@@ -263,11 +269,14 @@ EngineInfo SimbodyEngine::info() const {
       "spin imposed by Constraint::ConstantSpeed on the Planar mobiliser's rotation",
   };
   i.thread_safe = true;  // one system per instance; the tracker and generator hold no shared state
-  // whirlbench_benchmark_simbody: 181 us of CPU a step (RK-Merson at fixed h), 40 times ODE's;
-  // its quick-suite cases alone took over 10 minutes.
+  // whirlbench_benchmark_simbody: about 100 us of CPU a step (RK-Merson at fixed h, 125-154 us on
+  // busy cores), 20 times DART's. The default suite's cases for the default variant (exact bore,
+  // matched: the plan DART kv runs there, 6.4 million steps, 4.8 million of them onset's) would
+  // take about 640 s of CPU against an engine's 30 s; within it a step would have to cost 5 us.
   i.suite_exclusion =
-      "its steps cost about 181 us of CPU each (RK-Merson, whirlbench_benchmark_simbody), too "
-      "slow for the default suite's 5-minute budget";
+      "its steps cost about 100 us of CPU each (RK-Merson, whirlbench_benchmark_simbody): its "
+      "default-suite cases (6.4 million steps) would take about 640 s of CPU, over the 30 s an "
+      "engine may add to the default suite";
   return i;
 }
 
@@ -285,7 +294,7 @@ void SimbodyEngine::reset(const Scene& scene, const EngineSettings& settings) {
       settings.integrator_accuracy == 0.0 ? kDefaultAccuracy : settings.integrator_accuracy;
   if (!std::isfinite(accuracy) || accuracy <= 0.0 || accuracy >= 1.0) {
     throw InvalidParameter("integrator_accuracy", settings.integrator_accuracy,
-                           "(0, 1), or 0 for Simbody's default 1e-3");
+                           "(0, 1), or 0 for the variant's default 1e-5");
   }
   if (settings.bore == BoreKind::faceted) {
     throw UnsupportedFeature(
