@@ -115,14 +115,26 @@ void WallContacts::PreSolve(b2Contact* contact, const b2Manifold* /*old_manifold
     return;
   }
   const double ex = x / rho, ey = y / rho;
-  const double plane = bore_radius_ + kExactProxyRadiusFactor * bore_radius_;
+  // The penetration pen > 0 and the clip point t e_r beyond the disk centre, with the plane so
+  // placed that Box2D's separation is -(b2_linearSlop + pen) (its position solver then removes
+  // the true penetration, not only what exceeds its slop) and the contact point, halfway
+  // between the plane and the disk's surface as Box2D evaluates them, is the disk's surface
+  // point (rho + r) e_r (the friction's lever arm is r): see the file comment.
+  const double slop = static_cast<double>(b2_linearSlop);
+  const double pen = rho + disk_radius_ - bore_radius_;
+  const double t = 0.5 * (slop + pen);
+  const double plane = kExactProxyRadiusFactor * bore_radius_ + bore_radius_ - slop + t;
   b2Manifold* m = contact->GetManifold();
   // The static proxy sits at the origin with zero angle: its local frame is the world frame.
   m->type = disk_is_a ? b2Manifold::e_faceB : b2Manifold::e_faceA;
   m->localNormal.Set(static_cast<float>(-ex), static_cast<float>(-ey));
   m->localPoint.Set(static_cast<float>(plane * ex), static_cast<float>(plane * ey));
   m->pointCount = 1;
-  m->points[0].localPoint.Set(0.0f, 0.0f);  // the disk centre, in the disk's frame
+  // The clip point t e_r from the disk centre, in the disk's (spinning) frame.
+  const double angle = disk_->GetBody()->GetAngle();
+  const double ca = std::cos(angle), sa = std::sin(angle);
+  m->points[0].localPoint.Set(static_cast<float>(t * (ca * ex + sa * ey)),
+                              static_cast<float>(t * (-sa * ex + ca * ey)));
   m->points[0].id.key = 0;
   m->points[0].normalImpulse = 0.0f;  // warm starting is off (engine_impl.hpp)
   m->points[0].tangentImpulse = 0.0f;

@@ -6,12 +6,19 @@
 // on the bore axis, which overlaps the disk wherever the disk is inside the bore (rho < R + r),
 // keeps a circle-circle contact alive; WallContacts::PreSolve replaces its manifold every step
 // with the exact bore's: a face manifold whose reference face belongs to the static circle
-// (e_faceA, or e_faceB when Box2D ordered the disk first), localNormal = -e_r, localPoint =
-// (R + R_proxy) e_r and one point at the disk centre. Box2D then evaluates (b2WorldManifold)
-//     separation = (R + R_proxy - rho) - R_proxy - r = (R - r) - rho,
-// the wall point R e_r and the disk's surface point (rho + r) e_r, and the contact point is their
-// midpoint, within half the penetration of the disk's surface. While the disk does not penetrate
-// the exact bore (rho + r <= R) the contact is disabled for the step (b2Contact::SetEnabled).
+// (e_faceA, or e_faceB when Box2D ordered the disk first), localNormal = -e_r, one clip point
+// t e_r from the disk centre (in the disk's frame) and the plane point (R_proxy + R - s + t) e_r,
+// with pen = rho + r - R > 0 the true penetration, s = b2_linearSlop (5 mm) and t = (s + pen)/2.
+// Box2D then evaluates (b2WorldManifold, b2PositionSolverManifold)
+//     separation = (R - s + t) - (rho + t) - r = -(s + pen),
+// so its position solver, which corrects only what lies beyond s, removes the true penetration;
+// and the contact point, halfway between the plane and the disk's surface as Box2D places them,
+// is (rho + t) e_r + (r + separation / 2) e_r = (rho + r) e_r, the disk's surface point: the
+// friction acts with the lever arm r. (With the clip point at the disk centre and the plane at
+// R, a rolling disk sank to the 5 mm slop, 5 % of the gap, and its surface slipped at |omega|
+// times half of it, 2.5 % of r |omega|: rolling was never held.) While the disk does not
+// penetrate the exact bore (rho + r <= R) the contact is disabled for the step
+// (b2Contact::SetEnabled).
 // The radial frame e_r is taken from the disk position at the start of the step (the contact
 // manager collides before it solves).
 //
