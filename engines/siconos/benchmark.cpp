@@ -15,6 +15,7 @@
 #include <ctime>
 #include <memory>
 
+#include "blas_threads.hpp"
 #include "bore.hpp"
 #include "engine_impl.hpp"
 #include "whirlbench/core/impact_law.hpp"
@@ -48,6 +49,7 @@ EngineSettings settings_for(bool nsgs) {
 class BareScene {
  public:
   BareScene(const Scene& s, const EngineSettings& es) : spin_(s.spin) {
+    wsic::use_one_blas_thread();  // as the adapter's reset() does: the same native calls
     const double h = es.resolved_time_step(s);
     const double M = s.mass, r = s.disk_radius, wB = s.bending_frequency, xi = s.bending_damping;
     auto q0 = std::make_shared<SiconosVector>(3);

@@ -9,6 +9,7 @@
 #include <sstream>
 #include <string>
 
+#include "blas_threads.hpp"
 #include "bore.hpp"
 #include "whirlbench/core/errors.hpp"
 #include "whirlbench/core/impact_law.hpp"
@@ -111,6 +112,7 @@ EngineInfo SiconosEngine::info() const {
 
 void SiconosEngine::reset(const Scene& scene, const EngineSettings& settings) {
   validate(scene);
+  use_one_blas_thread();  // blas_threads.hpp: OpenBLAS's pool costs more than the step
   const Variant variant = parse_variant(settings.variant);
   const double h = settings.resolved_time_step(scene);
   require_positive("time_step", h);
