@@ -34,6 +34,11 @@ struct Trial {
   bool kept = false;
   std::string decided_by;
   double tau = 0.0;  // scaled time the trial ran
+  // Engine trials: the wall contacts the run saw, and the first contact's share of its samples
+  // in stick (|slip| below the observer's stick threshold) and its largest slip inside the
+  // friction cone / (r |omega|): what a trial that never rolls shows of its contact.
+  int contacts = 0;
+  double stick_fraction = kNaN, slip_in_cone_max = kNaN;
 };
 
 struct Bisection {
@@ -48,8 +53,13 @@ struct Bisection {
 json trials_json(const std::vector<Trial>& ts) {
   json a = json::array();
   for (const auto& t : ts) {
-    a.push_back(
-        json{{"value", t.value}, {"kept", t.kept}, {"decided_by", t.decided_by}, {"tau", t.tau}});
+    json j{{"value", t.value}, {"kept", t.kept}, {"decided_by", t.decided_by}, {"tau", t.tau}};
+    if (t.contacts > 0) {
+      j["contacts"] = t.contacts;
+      j["stick_fraction"] = number(t.stick_fraction);
+      j["slip_in_cone_max"] = number(t.slip_in_cone_max);
+    }
+    a.push_back(j);
   }
   return a;
 }
@@ -63,6 +73,7 @@ Bisection bisect(double lim, double bracket, int iterations, double upper_limit,
   double hi = std::min(lim * (1.0 + bracket), upper_limit);
   auto run = [&](double v) {
     Trial t = trial(v, b);
+    t.value = v;
     b.trials.push_back(t);
     return t.kept;
   };
@@ -290,6 +301,12 @@ class Onset final : public Experiment {
     const auto run = engines::run_engine(*engine, start, c.settings, o);
     if (b.settings_used.empty()) b.settings_used = settings_used_json(run.settings_used);
     t.tau = run.time_end * wB;
+    t.contacts = static_cast<int>(run.contacts.size());
+    if (!run.contacts.empty() && run.contacts.front().samples > 0) {
+      t.stick_fraction = run.contacts.front().time_sticking /
+                         (run.contacts.front().samples * c.settings.time_step);
+    }
+    t.slip_in_cone_max = run.deviations.slip_in_cone_max;
     if (!run.health.ok()) {
       b.health = health_json(run.health);
       t.decided_by = "unhealthy";
@@ -385,6 +402,35 @@ class Onset final : public Experiment {
     return r;
   }
 
+  // Why the engine's trials did not bracket a threshold, from what they measured: a start whose
+  // contact never held (no trial rolled for 5 tau, every one lost or drifting down) is named with
+  // its measured stick share and slip, never left as a bare non-result.
+  static std::string no_bracket_reason(const Bisection& b, bool rolling_start) {
+    int kept = 0, rolled = 0, left = 0, contacts_max = 0;
+    double stick_max = 0.0, slip_max = 0.0;
+    for (const auto& t : b.trials) {
+      kept += t.kept;
+      rolled += t.decided_by == "rolled for 5 tau";
+      left += t.decided_by == "left the wall";
+      contacts_max = std::max(contacts_max, t.contacts);
+      if (std::isfinite(t.stick_fraction)) stick_max = std::max(stick_max, t.stick_fraction);
+      if (std::isfinite(t.slip_in_cone_max)) slip_max = std::max(slip_max, t.slip_in_cone_max);
+    }
+    const std::string n = std::to_string(b.trials.size());
+    if (b.unhealthy()) return "no bracket: a trial was unhealthy";
+    if (rolling_start && rolled == 0 && kept == 0) {
+      return "no bracket: rolling contact not held (none of " + n +
+             " trials rolled for 5 tau; the first contact stuck in at most " +
+             fmt_g(100.0 * stick_max, 3) + " % of its samples, slip inside the friction cone up " +
+             "to " + fmt_g(slip_max, 3) + " r|omega|; " + std::to_string(left) +
+             " left the wall, up to " + std::to_string(contacts_max) + " contacts a trial)";
+    }
+    if (kept == 0) return "no bracket: every one of " + n + " trials lost contact";
+    if (kept == static_cast<int>(b.trials.size()))
+      return "no bracket: every one of " + n + " trials kept contact";
+    return "no bracket within the widened bracket (" + n + " trials)";
+  }
+
   CaseResult run(const Case& c, RunContext& ctx) const override {
     if (c.params.value("check", std::string()) == "faceted_onset") {
       return guarded([&] { return run_facet_check(c, ctx); });
@@ -473,11 +519,11 @@ class Onset final : public Experiment {
                             true});
       }
       mark_yardstick(r, caps);
-      if (!eng.bracketed && r.reason.empty())
-        r.reason = "the engine's trials did not bracket a threshold";
+      const std::string no_bracket = no_bracket_reason(eng, rolling);
+      if (!eng.bracketed) r.measured["no_bracket"] = no_bracket;
+      if (!eng.bracketed && r.reason.empty()) r.reason = no_bracket;
       r.finalise();
-      if (!eng.bracketed && r.status == "failed")
-        r.reason = "the engine's trials did not bracket a threshold";
+      if (!eng.bracketed && r.status == "failed") r.reason = no_bracket;
       return r;
     });
   }
