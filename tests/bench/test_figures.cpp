@@ -68,7 +68,8 @@ class Figures : public ::testing::Test {
     fs::remove_all(dir_);
     found_ = engines_found(dir_);
     std::string engines = "reference";
-    for (const char* e : {"ode", "ode:quickstep", "bullet", "mujoco"}) {
+    // Box2D: a rigid engine (the cheapest), whose figures are drawn against the rigid yardsticks.
+    for (const char* e : {"ode", "ode:quickstep", "bullet", "mujoco", "box2d"}) {
       const std::string name(e);
       if (found_.count(name.substr(0, name.find(':')))) engines += "," + name;
     }
@@ -272,6 +273,68 @@ void EnginesOverTheirYardsticks() {
   EXPECT_GE(engines, 1);
 }
 
+// Rigid engines (the records scored against the rigid closed forms) are drawn against their
+// rigid yardstick, structured as the compliant ones are: in each figure of that yardstick a
+// rigid engine's series comes after the closed form's (eq 7, eqs 8-10, eq 20, eqs 22-24, the
+// rigid impact map in every panel of the impact sequence), and the figures that compare with a
+// yardstick name it in their axis label (not "reference") when rigid engines are in them.
+void RigidEnginesOverTheirRigidYardsticks() {
+  const json doc = whirlbench::harness::read_json_file(dir_ / "results.json");
+  std::set<std::string> rigid;  // engine labels of rigid records
+  for (const auto& r : doc.at("cases")) {
+    if (r.value("reference", json::object()).value("scored_against", std::string()) ==
+        "rigid closed forms") {
+      const std::string v = r.at("case").value("variant", std::string());
+      rigid.insert(r.at("case").at("engine").get<std::string>() + (v.empty() ? "" : ":" + v));
+    }
+  }
+  if (rigid.empty()) {
+    std::cout << "[note] no rigid engine plugin is built: the rigid figures were NOT checked\n";
+    return;
+  }
+  // Figure -> the title of its rigid yardstick series.
+  const std::map<std::string, std::string> yardstick_of = {
+      {"restitution_vs_eta", "X(eta), eq 7"},
+      {"sticking_tangential_map", "eqs 8-10 (rigid)"},
+      {"onset_rolling", "eq 20"},
+      {"onset_sliding", "eq 20"},
+      {"transients_Omega_bar", "eqs 22-24 (closed form)"},
+      {"impact_sequence_u_plus", "rigid impact map"},
+  };
+  for (const auto& [name, yard] : yardstick_of) {
+    ASSERT_TRUE(figures_.count(name)) << name;
+    int panels_with_rigid = 0;
+    for (const auto& panel : panels(figures_.at(name))) {
+      bool yard_seen = false, rigid_seen = false;
+      for (const auto& s : panel.at("series")) {
+        if (s.at("title") == yard) yard_seen = true;
+        const std::string e = s.at("engine").get<std::string>();
+        if (rigid.count(e)) {
+          rigid_seen = true;
+          EXPECT_TRUE(yard_seen) << name << ": " << s.at("title") << " drawn without " << yard
+                                 << " under it";
+        }
+      }
+      panels_with_rigid += rigid_seen;
+    }
+    EXPECT_GE(panels_with_rigid, 1) << name << " draws no rigid engine";
+  }
+  // The departure index of every rigid engine, and nothing but rigid engines, against u0.
+  ASSERT_TRUE(figures_.count("impact_sequence_departure"));
+  std::set<std::string> drawn;
+  for (const auto& s : figures_.at("impact_sequence_departure").at("series")) {
+    const std::string e = s.at("engine").get<std::string>();
+    EXPECT_TRUE(rigid.count(e)) << e << " is not a rigid engine";
+    drawn.insert(e);
+  }
+  EXPECT_EQ(drawn, rigid);
+  // Axis labels that name the yardstick: a rigid engine's error is not the reference's.
+  for (const char* name : {"restitution_error_vs_h", "transients_error"}) {
+    const std::string y = figures_.at(name).at("ylabel").get<std::string>();
+    EXPECT_EQ(y.find("reference"), std::string::npos) << name << ": " << y;
+  }
+}
+
 // Friction judged apart from restitution: ODE with the textbook mapping at h = T/10 loses
 // restitution (X = 0.494 against 0.746 at eta = 0.1; measured with `whirlbench run sticking`),
 // which alone moves the slip lines by mu (X_eng - X) u- = -0.137 q (reverse) and +0.144 q
@@ -361,6 +424,10 @@ TEST_F(Figures, OfAQuickRunOfEveryExperiment) {
   {
     SCOPED_TRACE("EnginesOverTheirYardsticks");
     EnginesOverTheirYardsticks();
+  }
+  {
+    SCOPED_TRACE("RigidEnginesOverTheirRigidYardsticks");
+    RigidEnginesOverTheirRigidYardsticks();
   }
   {
     SCOPED_TRACE("StickingGatesOnFrictionAtTheEnginesOwnRestitution");

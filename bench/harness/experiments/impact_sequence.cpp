@@ -17,6 +17,8 @@
 #include <cmath>
 #include <limits>
 #include <map>
+#include <set>
+#include <utility>
 
 #include "harness/experiment.hpp"
 #include "harness/report_builder.hpp"
@@ -41,6 +43,10 @@ constexpr double kResolvableSteps = 4.0;
 // rigid impact acts within one step (two samples when it straddles a step boundary).
 constexpr int kImpactSamples = 3;
 constexpr double kInf = std::numeric_limits<double>::infinity();
+// Impacts kept per case for the report's figure (u+ against the map, impact by impact): past
+// every departure index measured on the evolution grid (at most 36, `whirlbench run
+// impact_sequence --suite extended --engines siconos,box2d,dart:rigid`).
+constexpr std::size_t kSeriesImpacts = 60;
 
 const char* const kReasons[] = {"zeno_accumulation", "step_too_large", "velocity_threshold",
                                 "mismatch", "agrees_to_end"};
@@ -181,6 +187,13 @@ class ImpactSequence final : public Experiment {
                          {"impact_map_tau_handover", map.tau},
                          {"u_min", map.u_min}};
       r.errors = json{{"primary", agreed + 1}};
+      // The first impacts' u+ (r |omega|), the engine's and the map's, for the figure.
+      json eu = json::array(), mu_plus = json::array();
+      for (std::size_t k = 0; k < std::min(kSeriesImpacts, cs.size()); ++k)
+        eu.push_back(number(cs[k].ended ? cs[k].u_plus : kNaN));
+      for (std::size_t k = 0; k < std::min(kSeriesImpacts, n_map); ++k)
+        mu_plus.push_back(map.first[k].u_plus);
+      r.series = json{{"u_plus", eu}, {"u_plus_impact_map", mu_plus}};
       mark_yardstick(r, case_capabilities(ctx, c));
       r.finalise();
       return r;
@@ -221,6 +234,117 @@ class ImpactSequence final : public Experiment {
                               "map to follow impact by impact"})}};
   }
 
+  // The departure index against u0, one series per engine, setting and v0 (a sweep over u0).
+  static void plot_departures(ReportBuilder& out, const std::vector<json>& records) {
+    struct Series {
+      std::string engine, rows;
+      double v0 = 0.0;
+      std::set<std::string> sweeps;
+    };
+    std::map<std::string, Series> series;
+    std::set<double> v0s;
+    for (const auto& r : records) {
+      const auto& m = r.at("measured");
+      if (!m.contains("departure_index")) continue;
+      const auto& p = r.at("case").at("params");
+      const double v0 = p.at("v0").get<double>();
+      v0s.insert(v0);
+      const std::string label = engine_label(r) + " " + setting_label(r) + " v0=" + fmt_g(v0);
+      auto& s = series[label];
+      s.engine = engine_label(r);
+      s.v0 = v0;
+      s.rows += data_row({p.at("u0").get<double>(), m.at("departure_index").get<double>()});
+      s.sweeps.insert(sweep_of(r, {"u0"}));
+    }
+    if (series.empty()) return;
+    Plot p;
+    p.name = "impact_sequence_departure";
+    p.width = 900;
+    p.caption =
+        "Where each rigid engine's impact sequence departs from the rigid impact map (its "
+        "yardstick, run from the engine's own first impact): the index of the first impact whose "
+        "u+ or v+ differ from the map's by more than 1 %, against the first impact's normal speed "
+        "u0, one colour per engine, one marker per tangential velocity v0.";
+    int i = 0;
+    for (const auto& [label, s] : series) {
+      const std::string blk = "d" + std::to_string(i++);
+      p.data.push_back({blk, s.rows});
+      const int k = static_cast<int>(std::distance(v0s.begin(), v0s.find(s.v0)));
+      p.series.push_back({blk, 1, 2, label, s.engine, "",
+                          "lp pt " + std::to_string(4 + 2 * (k % 6)) + " ps 1.1",
+                          std::vector<std::string>(s.sweeps.begin(), s.sweeps.end())});
+    }
+    p.xlabel = "u0, the first impact's normal speed (r |omega|)";
+    p.ylabel = "departure index (1)";
+    p.script = "set logscale x\n";
+    out.plot(p);
+  }
+
+  // Each engine's u+ impact by impact over the rigid impact map's, one panel per start (the
+  // first four starts of the grid).
+  static void plot_sequences(ReportBuilder& out, const std::vector<json>& records) {
+    std::map<std::pair<double, double>, std::vector<const json*>> by_start;
+    for (const auto& r : records) {
+      if (!r.at("series").contains("u_plus")) continue;
+      const auto& p = r.at("case").at("params");
+      by_start[{p.at("u0").get<double>(), p.at("v0").get<double>()}].push_back(&r);
+    }
+    if (by_start.empty()) return;
+    Plot p;
+    p.name = "impact_sequence_u_plus";
+    p.width = 900;
+    p.height = 620;
+    p.caption =
+        "u+ of each impact, engine (points, one colour per engine) over the rigid impact map "
+        "(black line; the map run from the first engine's own first impact, as each engine's "
+        "departure index is measured against the map from its own), for the first starts of the "
+        "grid (log scale: the map's u+ falls by X each impact until the hand-over).";
+    int b = 0, panels = 0;
+    for (const auto& [start, recs] : by_start) {
+      if (panels++ == 4) break;
+      PlotPanel panel;
+      panel.title = "u0=" + fmt_g(start.first) + " v0=" + fmt_g(start.second);
+      panel.xlabel = "impact index (1)";
+      panel.ylabel = "u+ (r |omega|)";
+      panel.script = "set logscale y\nset format y '10^{%T}'\n";
+      std::string maprows;
+      const auto& mp = recs.front()->at("series").at("u_plus_impact_map");
+      for (std::size_t k = 0; k < mp.size(); ++k)
+        maprows += data_row({static_cast<double>(k + 1), mp[k].get<double>()});
+      const std::string mblk = "m" + std::to_string(b++);
+      p.data.push_back({mblk, maprows});
+      panel.series.push_back({mblk,
+                              1,
+                              2,
+                              "rigid impact map",
+                              "",
+                              "rgb 'black'",
+                              "l lw 2",
+                              {"rigid impact map " + panel.title}});
+      for (const json* r : recs) {
+        const auto& eu = r->at("series").at("u_plus");
+        std::string rows;
+        for (std::size_t k = 0; k < eu.size(); ++k)
+          rows += data_row(
+              {static_cast<double>(k + 1), eu[k].is_number() ? eu[k].get<double>() : kNaN});
+        const std::string eblk = "e" + std::to_string(b++);
+        p.data.push_back({eblk, rows});
+        const std::string label = engine_label(*r) + " " + setting_label(*r);
+        panel.series.push_back({eblk,
+                                1,
+                                2,
+                                label,
+                                engine_label(*r),
+                                "",
+                                "p pt 7 ps 0.8",
+                                {label + " " + panel.title}});
+      }
+      p.panels.push_back(std::move(panel));
+    }
+    p.columns = 2;
+    out.plot(p);
+  }
+
   void report(ReportBuilder& out, const json& doc,
               const std::vector<json>& records) const override {
     out.text(
@@ -231,6 +355,8 @@ class ImpactSequence final : public Experiment {
         "4 steps; velocity_threshold: the engine stopped bouncing on a resolvable flight; "
         "mismatch: a resolvable impact with other values; agrees_to_end: none departs.");
     write_not_planned(out, doc.at("summary"));
+    plot_departures(out, records);
+    plot_sequences(out, records);
     std::vector<std::vector<std::string>> rows;
     for (const auto& r : doc.at("summary").at("by_engine")) {
       std::string counts;

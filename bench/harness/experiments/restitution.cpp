@@ -391,9 +391,11 @@ class Restitution final : public Experiment {
 
     Plot b;
     b.name = "restitution_error_vs_h";
-    b.caption = "|X / X_reference - 1| against h/T at eta = " + fmt_g(eta_plot) +
-                " (log-log; one colour per engine, one marker per mapping/bore); the dashed line "
-                "is the 0.5 % tolerance.";
+    b.caption = "|X / X_yardstick - 1| against h/T at eta = " + fmt_g(eta_plot) +
+                ", against the yardstick of the engine's class: the reference integrator at the "
+                "same kappa (compliant engines) or X(eta) of eq 7 (rigid engines); log-log, one "
+                "colour per engine, one marker per mapping/bore; the dashed line is the 0.5 % "
+                "tolerance.";
     double hmin = kNaN, hmax = kNaN;
     for (double h : hs) {
       hmin = std::isnan(hmin) ? h : std::min(hmin, h);
@@ -410,7 +412,7 @@ class Restitution final : public Experiment {
                           std::vector<std::string>(s.sweeps.begin(), s.sweeps.end())});
     }
     b.xlabel = "h / T (1)";
-    b.ylabel = "|X / X_reference - 1| (1)";
+    b.ylabel = "|X / X_yardstick - 1| (1)";
     b.script = "set logscale xy\nset format y '10^{%T}'\n";
     b.width = 900;
     out.plot(b);

@@ -291,9 +291,10 @@ class Transients final : public Experiment {
     e.name = "transients_error";
     e.width = 900;
     e.caption =
-        "|Omega_bar(engine) - Omega_bar(reference integrator)| along each transient "
-        "(log scale; a curve ends when either loses contact). The dashed line is the "
-        "0.01 tolerance.";
+        "|Omega_bar(engine) - Omega_bar(yardstick)| along each transient, against the "
+        "yardstick of the engine's class: the reference integrator at the same kappa (compliant "
+        "engines) or the closed form of eqs 22-24 (rigid engines, the limit it describes); log "
+        "scale, a curve ends when either loses contact. The dashed line is the 0.01 tolerance.";
     for (const auto& r : records) {
       const auto& s = r.at("series");
       if (!s.contains("tau")) continue;
@@ -352,9 +353,12 @@ class Transients final : public Experiment {
                           "l lw 1.2 dt " + std::to_string(dash),
                           {label + " " + start}});
       std::string diff;
+      const char* yard = record_yardstick(r) == Yardstick::rigid_closed_forms
+                             ? "Omega_bar_closed_form"
+                             : "Omega_bar_reference";
       for (std::size_t k = 0; k < s.at("tau").size(); ++k) {
         const auto& a = s.at("Omega_bar")[k];
-        const auto& b = s.at("Omega_bar_reference")[k];
+        const auto& b = s.at(yard)[k];
         if (a.is_number() && b.is_number()) {
           diff +=
               data_row({s.at("tau")[k].get<double>(), std::abs(a.get<double>() - b.get<double>())});
@@ -394,7 +398,7 @@ class Transients final : public Experiment {
       e.series.push_back({"tol", 1, 2, "tolerance", "", "rgb 'red'", "l dt 2", {"tolerance"}});
     }
     e.xlabel = "tau = omegaB t (1)";
-    e.ylabel = "|Omega_bar - reference integrator| (1)";
+    e.ylabel = "|Omega_bar - yardstick| (1)";
     e.script = "set logscale y\nset format y '10^{%T}'\n";
     if (i > 0) out.plot(e);
     std::vector<std::vector<std::string>> t;
