@@ -124,8 +124,9 @@ EngineInfo Box2dEngine::info() const {
       "the solver, restitutionThreshold set to 0 (its 1 m/s default removes every bounce at or "
       "below 1 m/s); the contact mappings do not apply",
       "exact bore through a manifold rewrite of a static proxy circle in b2ContactListener::"
-      "PreSolve (no custom shapes in Box2D 2.4); the contact point lies half the penetration "
-      "inside the disk's surface",
+      "PreSolve (no custom shapes in Box2D 2.4), placed so that Box2D's position solver removes "
+      "the true penetration (not only what exceeds its 5 mm b2_linearSlop) and the contact "
+      "point is the disk's surface point (bore.hpp)",
       "faceted bore: a clockwise b2ChainShape loop; its 0.01 m skin (b2_polygonRadius) is "
       "compensated by building the loop kSkin outside the shared polygon's facets; the corners "
       "are rounded by the skin; at most max_loop_facets(R) facets (CreateLoop asserts corners "
@@ -140,9 +141,12 @@ EngineInfo Box2dEngine::info() const {
       "speed than X and friction does positive work at a facet corner (unhealthy in 2 of 8 onset "
       "phases); 256 facets 5.3 % more on average, up to 11 % (normal energy up to 23 % above eq "
       "7's); frictionless 0.51 % (64) and 0.04 % (256)",
-      "no resting contact: each step's approach in sustained contact is bounced with X, so "
-      "accumulating impacts chatter (the default suite's evolution base case: 122 contacts, "
-      "undecided after 15 s at h = T/20, where the finite-kappa reference rolls after 66)",
+      "restitution threshold 0: each step's approach in sustained contact is bounced with X "
+      "(micro-impacts of X a h); on the exact bore the accumulation still settles into rolling "
+      "(the quick suite's evolution base case rolls after 92 contacts, tau 26.6); on the "
+      "faceted bore (Box2D's own chain collision) a rolling start at omega_bar 2 (mu 0.2, xi "
+      "0.1, h = T/5) is unhealthy within 0.05 s at 64 and 256 facets: a corner returns the "
+      "disk faster than it came (normal speed 2.1 and 1.3 times the impact's)",
       "spin imposed by an inertia of 1e12 M r^2 reset to omega before every step",
       "bending force explicit: evaluated from the state at the start of each step",
       "continuous collision (time of impact), warm starting and sleeping off",
