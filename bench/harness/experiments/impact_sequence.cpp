@@ -281,7 +281,7 @@ class ImpactSequence final : public Experiment {
   }
 
   // Each engine's u+ impact by impact over the rigid impact map's, one panel per start (the
-  // first four starts of the grid).
+  // four starts spread over the grid).
   static void plot_sequences(ReportBuilder& out, const std::vector<json>& records) {
     std::map<std::pair<double, double>, std::vector<const json*>> by_start;
     for (const auto& r : records) {
@@ -297,11 +297,17 @@ class ImpactSequence final : public Experiment {
     p.caption =
         "u+ of each impact, engine (points, one colour per engine) over the rigid impact map "
         "(black line; the map run from the first engine's own first impact, as each engine's "
-        "departure index is measured against the map from its own), for the first starts of the "
-        "grid (log scale: the map's u+ falls by X each impact until the hand-over).";
-    int b = 0, panels = 0;
+        "departure index is measured against the map from its own), for four starts spread over "
+        "the grid (log scale: the map's u+ falls by X each impact until the hand-over).";
+    // Four starts spread over the grid's (u0, v0) order (all of them when there are four or fewer).
+    std::set<std::size_t> chosen;
+    const std::size_t n = by_start.size();
+    for (std::size_t i = 0; i < std::min<std::size_t>(4, n); ++i)
+      chosen.insert(n <= 4 ? i : i * (n - 1) / 3);
+    int b = 0;
+    std::size_t index = 0;
     for (const auto& [start, recs] : by_start) {
-      if (panels++ == 4) break;
+      if (!chosen.count(index++)) continue;
       PlotPanel panel;
       panel.title = "u0=" + fmt_g(start.first) + " v0=" + fmt_g(start.second);
       panel.xlabel = "impact index (1)";
