@@ -379,6 +379,15 @@ class ImpactSequence final : public Experiment {
     out.table({"engine", "starts", "min index", "median index", "max index", "reasons",
                "measured against"},
               rows);
+    // summary.md: where each rigid engine's sequence departs from the rigid impact map.
+    out.markdown(
+        "| engine | starts | departure index min / median / max (vs the rigid impact map) | "
+        "reasons |");
+    out.markdown("|---|---|---|---|");
+    for (const auto& r : rows) {
+      out.markdown("| " + r[0] + " | " + r[1] + " | " + r[2] + " / " + r[3] + " / " + r[4] + " | " +
+                   r[5] + " |");
+    }
     std::vector<std::vector<std::string>> cases;
     for (const auto& r : records) {
       const auto& m = r.at("measured");
