@@ -103,10 +103,9 @@ EngineInfo SiconosEngine::info() const {
       "version reported)",
   };
   i.thread_safe = true;
-  // Its onset cases alone cost about 9 x 16 s of CPU in the default suite, even at T/5.
-  i.suite_exclusion =
-      "its onset cases alone take about 140 s of CPU (9 cases of about 16 s at h = T/5), beyond "
-      "the default suite's 5-minute budget";
+  // In the default suite (lemke): 305 cases, 25 s of engine CPU in all (`whirlbench run
+  // --engines reference,siconos`), within the 30 s an engine may add, since one OpenBLAS thread
+  // (blas_threads.hpp) made its steps four times cheaper; its onset cases were 16 s each before.
   return i;
 }
 
