@@ -3,7 +3,8 @@
 // tiny BLAS/LAPACK calls and waits for it with sched_yield: about one yield per step, so that on
 // loaded cores a step waits for the scheduler (8 ms wall against 91 us CPU per step at a load
 // average of 20), and the pool's threads spin. One BLAS thread removes both
-// (`whirlbench_benchmark_siconos`: 22.6 us -> 5.7 us CPU per Lemke step).
+// (`whirlbench_benchmark_siconos`, on loaded cores: 22.6 us CPU per Lemke step before, 9.8 us
+// after).
 #pragma once
 
 namespace whirlbench::engines::siconos {
