@@ -66,7 +66,7 @@ endif()
 
 # The native recipe test: Siconos' recipe applied in a flat-wall scene of its own.
 set_source_files_properties(recipe_test.cpp PROPERTIES COMPILE_OPTIONS "-std=c++17")
-whirlbench_add_recipe_test(siconos SOURCES recipe_test.cpp engine_impl.cpp bore.cpp
+whirlbench_add_recipe_test(siconos SOURCES recipe_test.cpp engine_impl.cpp bore.cpp blas_threads.cpp
                            LIBS whirlbench_siconos_native)
 if(TARGET engines_test_recipe_siconos)
   target_compile_definitions(engines_test_recipe_siconos PRIVATE
