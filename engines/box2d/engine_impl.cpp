@@ -18,8 +18,6 @@ namespace whirlbench::engines::box2d {
 
 namespace {
 
-
-
 // b2Contact fills its shape-pair registry on the first contact it creates, unguarded: do that
 // once per process before any engine steps, so that two engines in two threads never race on it.
 void ensure_box2d_initialised() {
@@ -265,7 +263,7 @@ std::map<std::string, std::string> Box2dEngine::settings_used() const {
   m["warm_starting"] = "off";
   m["continuous_collision"] = "off";
   m["spin_inertia"] = exact_text(static_cast<float>(kSpinInertiaFactor * scene_.mass *
-                                              scene_.disk_radius * scene_.disk_radius));
+                                                    scene_.disk_radius * scene_.disk_radius));
   m["linear_slop"] = exact_text(b2_linearSlop);
   m["polygon_radius_skin"] = exact_text(b2_polygonRadius);
   m["blow_up_bound"] = guard_.text();

@@ -84,7 +84,7 @@ class Box2dEngine final : public Engine {
   EngineSettings settings_{};
   double time_step_ = 0.0;    // h (s)
   double restitution_ = 0.0;  // X (-)
-  BlowUpGuard guard_;  // the blow-up bounds of the scene (adapter_support.hpp)
+  BlowUpGuard guard_;         // the blow-up bounds of the scene (adapter_support.hpp)
   bool finite_ = true;
   long long steps_ = 0;
   Box2dWorld w_;

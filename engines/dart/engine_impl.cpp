@@ -23,7 +23,6 @@ using ::dart::constraint::ContactConstraint;
 
 constexpr double kInfinity = std::numeric_limits<double>::infinity();
 
-
 // The default is "soft", DART's own soft contact through ContactConstraint's ERP and CFM: it is
 // what a DART user who wants a compliant wall of given K and c sets up with DART's public API
 // (kv needs a subclass of DART's internals, rigid drops K). kv is the one with Coulomb friction
@@ -470,8 +469,8 @@ Recipe DartEngine::recipe(const RecipeRequest& q) const {
   r.parameters.push_back({"error_allowance", 0.0, "m", cc + "setErrorAllowance"});
   r.parameters.push_back(
       {"restitution_coeff", 0.0, "-", "DynamicsAspect::setRestitutionCoeff (no bounce)"});
-  r.notes.push_back("K' = " + exact_text(sd.stiffness) + " N/m, c' = " + exact_text(sd.damping) + " N s/m (" +
-                    to_string(q.mapping) + " mapping)");
+  r.notes.push_back("K' = " + exact_text(sd.stiffness) + " N/m, c' = " + exact_text(sd.damping) +
+                    " N s/m (" + to_string(q.mapping) + " mapping)");
   return r;
 }
 

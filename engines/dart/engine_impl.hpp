@@ -61,8 +61,8 @@
 #include <vector>
 
 #include "bore.hpp"
-#include "whirlbench/engines/contact_mapping.hpp"
 #include "whirlbench/engines/adapter_support.hpp"
+#include "whirlbench/engines/contact_mapping.hpp"
 #include "whirlbench/engines/engine.hpp"
 
 namespace whirlbench::engines::dart_engine {
@@ -130,7 +130,7 @@ class DartEngine final : public Engine {
   SpringDamper spring_damper_{};
   ErpCfm erp_cfm_{};          // the compliant variants' ERP and CFM (ODE's form), 0 for rigid
   double restitution_ = 0.0;  // the rigid variant's X(eta), 0 for the compliant ones
-  BlowUpGuard guard_;  // the blow-up bounds of the scene (adapter_support.hpp)
+  BlowUpGuard guard_;         // the blow-up bounds of the scene (adapter_support.hpp)
 
   std::shared_ptr<::dart::simulation::World> world_;
   std::shared_ptr<::dart::dynamics::Skeleton> disk_, wall_;

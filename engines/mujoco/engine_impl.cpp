@@ -440,7 +440,8 @@ std::map<std::string, std::string> MujocoEngine::settings_used() const {
     }
     u["mapping"] = "not used: MuJoCo's default contact";
     u["contact_model"] = "MuJoCo defaults: only the friction coefficient set";
-    u["solref"] = exact_text(m->geom_solref[mjNREF * g]) + " " + exact_text(m->geom_solref[mjNREF * g + 1]) +
+    u["solref"] = exact_text(m->geom_solref[mjNREF * g]) + " " +
+                  exact_text(m->geom_solref[mjNREF * g + 1]) +
                   " (MuJoCo default: time constant (s), damping ratio)";
     std::string imp;
     for (int k = 0; k < mjNIMP; ++k) {
@@ -458,7 +459,8 @@ std::map<std::string, std::string> MujocoEngine::settings_used() const {
     if (tc > 0.0 && zeta > 0.0) {
       u["contact_stiffness_effective"] =
           exact_text(scene_.mass / (tc * tc * zeta * zeta)) + " (beyond solimp's width)";
-      u["contact_damping_effective"] = exact_text(2.0 * scene_.mass / tc) + " (beyond solimp's width)";
+      u["contact_damping_effective"] =
+          exact_text(2.0 * scene_.mass / tc) + " (beyond solimp's width)";
     }
   }
   return u;

@@ -22,8 +22,6 @@ namespace whirlbench::engines::siconos {
 
 namespace {
 
-
-
 Variant parse_variant(const std::string& name) {
   if (name.empty() || name == "lemke") return Variant::lemke;
   if (name == "nsgs") return Variant::nsgs;
@@ -263,7 +261,8 @@ std::map<std::string, std::string> SiconosEngine::settings_used() const {
   m["contact_law"] = "rigid";
   m["nonsmooth_law"] = "NewtonImpactFrictionNSL(en, et = 0, mu, 2)";
   m["restitution_en"] = exact_text(restitution_);
-  m["restitution_source"] = "X(eta) of eq 7 (corrected), eta = " + exact_text(scene_.contact_damping);
+  m["restitution_source"] =
+      "X(eta) of eq 7 (corrected), eta = " + exact_text(scene_.contact_damping);
   m["friction_mu"] = exact_text(scene_.friction);
   m["integrator"] = "MoreauJeanOSI(theta = 0.5)";
   m["one_step_problem"] = variant_ == Variant::lemke

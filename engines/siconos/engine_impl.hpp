@@ -62,7 +62,7 @@ class SiconosEngine final : public Engine {
   Variant variant_ = Variant::lemke;
   double time_step_ = 0.0;    // h (s)
   double restitution_ = 0.0;  // X(eta) (-)
-  BlowUpGuard guard_;  // the blow-up bounds of the scene (adapter_support.hpp)
+  BlowUpGuard guard_;         // the blow-up bounds of the scene (adapter_support.hpp)
   bool finite_ = true;        // false once the state has blown up: Siconos is no longer called
   long long steps_ = 0;
   long long contact_steps_ = 0;    // steps with the wall interaction active

@@ -16,7 +16,6 @@ namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
-
 constexpr const char* kVariantNames =
     "\"rk_merson\" (the default), \"semi_explicit_euler\", \"error_controlled\" or \"hertz\"";
 
@@ -432,8 +431,8 @@ std::map<std::string, std::string> SimbodyEngine::settings_used() const {
     m["contact_law"] = "Kelvin-Voigt ContactForceGenerator: N = K x + c xdot, released at N <= 0";
     m["friction_law"] = "regularised Coulomb: mu N v_t / max(|v_t|, vt)";
     m["contact_stiffness"] = exact_text(scene_.contact_stiffness);
-    m["contact_damping"] =
-        exact_text(2.0 * scene_.contact_damping * std::sqrt(scene_.mass * scene_.contact_stiffness));
+    m["contact_damping"] = exact_text(2.0 * scene_.contact_damping *
+                                      std::sqrt(scene_.mass * scene_.contact_stiffness));
   }
   m["spin_constraint"] = "Constraint::ConstantSpeed on MobilizedBody::Planar u0";
   m["bending"] = "Force::MobilityLinearSpring k = " +

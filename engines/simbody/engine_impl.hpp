@@ -172,9 +172,9 @@ class SimbodyEngine final : public Engine {
   Scene scene_{};
   EngineSettings settings_{};
   NativeOptions options_{};
-  BlowUpGuard guard_;  // the blow-up bounds of the scene (adapter_support.hpp)
-  bool finite_ = true;        // false once the state has blown up: Simbody is no longer called
-  std::string failure_;       // Simbody's exception text when a step failed
+  BlowUpGuard guard_;    // the blow-up bounds of the scene (adapter_support.hpp)
+  bool finite_ = true;   // false once the state has blown up: Simbody is no longer called
+  std::string failure_;  // Simbody's exception text when a step failed
   long long steps_ = 0;
   Sample sample_{};
 };

@@ -146,11 +146,11 @@ Trajectory run_once(const VariantCase& c, const Scene& scene, const EngineSettin
 
 bool same_bits(const Sample& a, const Sample& b) {
   const double fa[] = {
-      a.time,         a.x,    a.y,         a.z,           a.vx,           a.vy,
-      a.vz,           a.spin, a.tilt_rate, a.penetration, a.normal_force, a.friction_force};
+      a.time, a.x,    a.y,         a.z,           a.vx,           a.vy,
+      a.vz,   a.spin, a.tilt_rate, a.penetration, a.normal_force, a.friction_force};
   const double fb[] = {
-      b.time,         b.x,    b.y,         b.z,           b.vx,           b.vy,
-      b.vz,           b.spin, b.tilt_rate, b.penetration, b.normal_force, b.friction_force};
+      b.time, b.x,    b.y,         b.z,           b.vx,           b.vy,
+      b.vz,   b.spin, b.tilt_rate, b.penetration, b.normal_force, b.friction_force};
   return std::memcmp(fa, fb, sizeof fa) == 0 && a.contact_points == b.contact_points;
 }
 
