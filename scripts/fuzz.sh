@@ -7,12 +7,14 @@
 # New inputs and any finding's input go to build/fuzz/runs/<target>/ (corpus/, artifacts/, log);
 # add a finding's input to the seed corpus once the reader is fixed (tests/fuzz/README.md).
 #
-# Cost, measured 2026-12-18 on the 2-core machine under a load average of 15 to 23 (other builds):
-# the cold build of the preset (`rm -rf build/fuzz; CCACHE_DISABLE=1 scripts/fuzz.sh`, the core,
-# engine interface and bench libraries and 8 executables) took 732 s of CPU (user + sys), about
-# 6 minutes on 2 idle cores; `scripts/fuzz.sh 60` on the built tree took 128 s wall (4 targets x
-# 60 s / 2 jobs, plus start-up). CI (.ci/run, 895 s before this step) runs 30 s a target: about
-# 366 + 70 s more, which puts CI near 22 minutes, over its 20-minute bound: the build is the cost.
+# Cost, measured 2026-12-18 on the 2-core machine: the cold build of the preset (`rm -rf
+# build/fuzz; CCACHE_DISABLE=1 scripts/fuzz.sh`, the core, engine interface and bench libraries and
+# 8 executables) took 732 s of CPU (user + sys) under a load average of 15 to 23; `scripts/fuzz.sh
+# 60` on the built tree took 128 s wall (4 targets x 60 s / 2 jobs, plus start-up). In CI
+# (`bash .ci/run` on a fresh clone, 2 idle cores, no compiler cache) `scripts/fuzz.sh 30` took
+# 291 s with its build, in a run of 1111 s in all (scripts/test.sh 578 s, the gcc sanitize build
+# and its suites 132 s, the mutation check 110 s); CI now builds the core suites in this preset
+# instead of the gcc sanitize build (.ci/run prints each step's time).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 seconds="${1:-${FUZZ_SECONDS:-60}}"

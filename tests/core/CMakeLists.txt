@@ -7,6 +7,9 @@ find_package(Boost 1.74 REQUIRED)  # Odeint for independent numerical checks
 # iterations can run on without end; the bound turns that into a failure).
 set(core_timeout_test_free_flight 15)
 file(GLOB core_tests CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp")
+# Every core suite, for a preset that builds only some targets (the fuzz preset builds these and
+# the fuzz targets: one sanitizer build serves both in CI).
+add_custom_target(whirlbench_core_tests)
 foreach(src ${core_tests})
   get_filename_component(name ${src} NAME_WE)
   set(timeout 10)
@@ -15,4 +18,5 @@ foreach(src ${core_tests})
   endif()
   whirlbench_add_gtest(core_${name} SOURCES ${src} LIBS whirlbench::core Boost::headers LABELS core
                        TIMEOUT ${timeout})
+  add_dependencies(whirlbench_core_tests core_${name})
 endforeach()
