@@ -15,6 +15,7 @@
 
 #include "engine_impl.hpp"
 #include "whirlbench/core/scene.hpp"
+#include "whirlbench/engines/benchmark_support.hpp"
 
 namespace {
 
@@ -23,6 +24,7 @@ using whirlbench::engines::BoreKind;
 using whirlbench::engines::Engine;
 using whirlbench::engines::EngineSettings;
 using whirlbench::engines::Sample;
+using whirlbench::engines::thread_cpu_seconds;
 using whirlbench::engines::bullet::BulletEngine;
 
 constexpr long kWarmupSteps = 200;
@@ -122,12 +124,6 @@ void BM_BareLoop(benchmark::State& state) {
     ++n;
   }
   label(state);
-}
-
-double thread_cpu_seconds() {
-  timespec t{};
-  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
-  return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
 }
 
 // The ratio itself, robust to a machine whose load drifts between cases: two identical worlds

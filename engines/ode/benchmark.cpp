@@ -20,6 +20,7 @@
 #include "engine_impl.hpp"
 #include "whirlbench/core/precession.hpp"
 #include "whirlbench/core/scene.hpp"
+#include "whirlbench/engines/benchmark_support.hpp"
 #include "whirlbench/engines/contact_mapping.hpp"
 
 namespace {
@@ -176,17 +177,6 @@ void BM_OdeBare(benchmark::State& state) {
   state.SetItemsProcessed(state.iterations());
 }
 
-double thread_cpu_seconds() {
-  timespec t{};
-  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
-  return static_cast<double>(t.tv_sec) + 1.0e-9 * static_cast<double>(t.tv_nsec);
-}
-
-// Both loops in one case, alternating blocks of kBlock steps and timing each block in this
-// thread's CPU time, so that a machine whose load changes during the run biases neither side:
-// the counter `overhead` is (interface time per step) / (bare time per step) - 1.
-constexpr int kBlock = 200;
-
 void BM_OdeAdapterOverhead(benchmark::State& state) {
   const auto bore = state.range(0) == 0 ? BoreKind::exact : BoreKind::faceted;
   const bool quickstep = state.range(1) != 0;
@@ -196,28 +186,7 @@ void BM_OdeAdapterOverhead(benchmark::State& state) {
   whirlbench::engines::Engine& engine = concrete;
   engine.reset(scene, settings);
   BareScene bare(scene, settings);
-  for (int i = 0; i < kWarmUpSteps; ++i) {
-    engine.step();
-    bare.step();
-  }
-  double interface_s = 0.0, bare_s = 0.0;
-  for (auto _ : state) {
-    const double t0 = thread_cpu_seconds();
-    for (int i = 0; i < kBlock; ++i) {
-      engine.step();
-      benchmark::DoNotOptimize(engine.observe());
-    }
-    const double t1 = thread_cpu_seconds();
-    for (int i = 0; i < kBlock; ++i) benchmark::DoNotOptimize(bare.step());
-    const double t2 = thread_cpu_seconds();
-    interface_s += t1 - t0;
-    bare_s += t2 - t1;
-  }
-  const double steps = static_cast<double>(state.iterations()) * kBlock;
-  state.SetItemsProcessed(state.iterations() * 2 * kBlock);
-  state.counters["interface_ns"] = 1.0e9 * interface_s / steps;
-  state.counters["bare_ns"] = 1.0e9 * bare_s / steps;
-  state.counters["overhead"] = interface_s / bare_s - 1.0;
+  whirlbench::engines::measure_adapter_overhead(state, engine, bare, kWarmUpSteps);
 }
 
 // Arguments: {bore (0 exact, 1 faceted), stepper (0 dWorldStep, 1 dWorldQuickStep)}.

@@ -16,6 +16,7 @@
 #include "engine_impl.hpp"
 #include "whirlbench/core/precession.hpp"
 #include "whirlbench/core/scene.hpp"
+#include "whirlbench/engines/benchmark_support.hpp"
 
 namespace {
 
@@ -100,17 +101,6 @@ void BM_SimbodyBare(benchmark::State& state) {
   state.SetLabel(kVariants[state.range(0)]);
 }
 
-double thread_cpu_seconds() {
-  timespec t{};
-  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
-  return static_cast<double>(t.tv_sec) + 1.0e-9 * static_cast<double>(t.tv_nsec);
-}
-
-// Both loops in one case, alternating blocks of kBlock steps and timing each block in this
-// thread's CPU time, so that a machine whose load changes during the run biases neither side:
-// the counter `overhead` is (interface time per step) / (bare time per step) - 1.
-constexpr int kBlock = 200;
-
 void BM_SimbodyAdapterOverhead(benchmark::State& state) {
   const Scene scene = rolling_scene();
   const EngineSettings settings = settings_for(static_cast<int>(state.range(0)));
@@ -118,28 +108,9 @@ void BM_SimbodyAdapterOverhead(benchmark::State& state) {
   whirlbench::engines::Engine& engine = concrete;
   engine.reset(scene, settings);
   BareScene bare(scene, settings);
-  for (int i = 0; i < kWarmUpSteps; ++i) {
-    engine.step();
-    bare.step();
-  }
-  double t_interface = 0.0, t_bare = 0.0;
-  for (auto _ : state) {
-    double t0 = thread_cpu_seconds();
-    for (int i = 0; i < kBlock; ++i) {
-      engine.step();
-      benchmark::DoNotOptimize(engine.observe());
-    }
-    double t1 = thread_cpu_seconds();
-    for (int i = 0; i < kBlock; ++i) benchmark::DoNotOptimize(bare.step());
-    double t2 = thread_cpu_seconds();
-    t_interface += t1 - t0;
-    t_bare += t2 - t1;
-  }
-  state.counters["overhead"] = t_interface / t_bare - 1.0;
-  state.counters["interface_steps_per_cpu_s"] =
-      static_cast<double>(state.iterations()) * kBlock / t_interface;
-  state.counters["bare_steps_per_cpu_s"] =
-      static_cast<double>(state.iterations()) * kBlock / t_bare;
+  const auto t = whirlbench::engines::measure_adapter_overhead(state, engine, bare, kWarmUpSteps);
+  state.counters["interface_steps_per_cpu_s"] = t.steps / t.interface_s;
+  state.counters["bare_steps_per_cpu_s"] = t.steps / t.bare_s;
   state.SetLabel(kVariants[state.range(0)]);
 }
 
