@@ -32,6 +32,15 @@ function(whirlbench_add_gtest name)
   # tests/support/: the set-up the suites share.
   target_include_directories(${name} PRIVATE "${PROJECT_SOURCE_DIR}/tests")
   whirlbench_set_warnings(${name})
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60
-                       PROPERTIES LABELS "${ARG_LABELS}" TIMEOUT ${timeout})
+  # gtest_discover_tests flattens PROPERTIES into one list, so a test with two labels
+  # ("engines;conformance") would get the first as its label and the second as a property name.
+  # The labels are set instead by a script CTest includes after the discovered tests: it applies
+  # them to the list of test names discovery defines (<name>_TESTS).
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT ${timeout})
+  if(ARG_LABELS)
+    set(script "${CMAKE_CURRENT_BINARY_DIR}/${name}_labels.cmake")
+    file(CONFIGURE OUTPUT "${script}" @ONLY
+         CONTENT "if(DEFINED @name@_TESTS)\n  set_tests_properties(\${@name@_TESTS} PROPERTIES LABELS \"@ARG_LABELS@\")\nendif()\n")
+    set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES "${script}")
+  endif()
 endfunction()
