@@ -109,7 +109,8 @@ EngineInfo DartEngine::info() const {
        "friction",
        kv},
       {"rigid",
-       "DART's impulsive contact: restitution X(eta), ERP 0, CFM 1e-9; no bounce below "
+       "DART's impulsive contact: restitution X(eta), ERP 0.01 (DART's default), CFM 1e-9; no "
+       "bounce below "
        "X u- = 0.1 m/s (DART's compile-time threshold)",
        rigid},
   };
@@ -121,7 +122,10 @@ EngineInfo DartEngine::info() const {
       "sticking is lost (measured in the conformance suite's variant check)",
       "rigid: no bounce when X u- <= 0.1 m/s (DART_BOUNCING_VELOCITY_THRESHOLD, compile-time): "
       "an impact sequence ends in a plastic contact once the approach speed falls below "
-      "0.1 m/s / X; ERP 0, so a penetration once made is never corrected",
+      "0.1 m/s / X",
+      "rigid: the normal row holds the velocity along the step's start normal, so rolling on the "
+      "bore drifts outward by h^2 V^2 / (2 (R - r)) a step; ERP 0.01 (DART's default) holds the "
+      "penetration at that over 0.01 (5.7e-4 m at h = T/5, V = 1.7 m/s)",
       "spin imposed by an inertia of 1e12 M r^2 reset to omega before every step: the friction "
       "row's effective mass is M (1 + 1e-12)",
       "bending force explicit: evaluated from the state at the start of each step",
@@ -247,7 +251,7 @@ void DartEngine::apply_globals(std::size_t contacts) const {
       set_cfm(kTinyCfm);  // unused by the subclass, which sets its rows itself
       break;
     case Variant::rigid:
-      set_erp(0.0);
+      set_erp(kRigidErp);  // the rolling drift's correction (engine_impl.hpp)
       set_cfm(kTinyCfm);
       break;
   }
@@ -391,7 +395,7 @@ std::map<std::string, std::string> DartEngine::settings_used() const {
   if (variant_ == Variant::rigid) {
     m["mapping"] = "none (rigid: restitution X(eta))";
     m["restitution"] = exact_text(restitution_);
-    m["erp"] = "0";
+    m["erp"] = exact_text(kRigidErp);
     m["cfm"] = exact_text(kTinyCfm);
     m["bounce_threshold"] = exact_text(kDartBounceThreshold) + " m/s (compile-time)";
   } else {
@@ -437,8 +441,13 @@ Recipe DartEngine::recipe(const RecipeRequest& q) const {
     r.parameters.push_back({"restitution_coeff", restitution_coefficient(q.damping_ratio), "-",
                             "DynamicsAspect::setRestitutionCoeff (eq 7; DART multiplies the two "
                             "shapes': 1 on the other)"});
-    r.parameters.push_back({"erp", 0.0, "-", cc + "setErrorReductionParameter (global)"});
+    r.parameters.push_back({"erp", kRigidErp, "-",
+                            cc + "setErrorReductionParameter (global; DART's default: corrects "
+                                 "the penetration a rolling contact drifts into)"});
     r.parameters.push_back({"cfm", kTinyCfm, "-", cc + "setConstraintForceMixing (global)"});
+    r.parameters.push_back({"max_error_reduction_velocity", kInfinity, "m/s",
+                            cc + "setMaxErrorReductionVelocity (DART's default 1e-3 m/s is "
+                                 "below the rolling drift's h V^2 / (2 (R - r)))"});
     r.notes = {"the textbook and matched mappings do not apply: the wall is rigid, K is not used",
                "no bounce when restitution x approach speed <= 0.1 m/s "
                "(DART_BOUNCING_VELOCITY_THRESHOLD, compile-time)"};

@@ -38,8 +38,9 @@
 // - kv: a ContactConstraint subclass (NormalCompliantContactConstraint) that applies cfm to the
 //   normal row only and kTinyCfm to the friction rows: Coulomb friction, eqs 8-10.
 // - rigid: DART's ContactConstraint with the restitution coefficient X(eta) (eq 7, core's
-//   restitution_coefficient) on the disk (1 on the wall: DART multiplies them), ERP 0 and CFM
-//   kTinyCfm: an impulsive wall. DART bounces only when X times the approach speed exceeds its
+//   restitution_coefficient) on the disk (1 on the wall: DART multiplies them), ERP kRigidErp
+//   (DART's default: the penetration correction that bounds the rolling drift) and CFM kTinyCfm:
+//   an impulsive wall. DART bounces only when X times the approach speed exceeds its
 //   compile-time DART_BOUNCING_VELOCITY_THRESHOLD (kDartBounceThreshold, 0.1 m/s); below it the
 //   contact becomes plastic.
 //
@@ -73,6 +74,19 @@ inline constexpr double kSpinInertiaFactor = 1.0e12;
 inline constexpr double kWallHeightFactor = 0.4;
 // The relative CFM of rows meant to be rigid (DART's setter clamps anything smaller to 1e-9).
 inline constexpr double kTinyCfm = 1.0e-9;
+// The rigid variant's error reduction parameter (dimensionless): DART's own default (DART_ERP in
+// constraint/ContactConstraint.cpp). Why not 0: DART's contact row holds the normal velocity at
+// the step's start normal n0, J v1 = b, and the disk then moves along the tangent of its circle,
+// so each step of rolling on the bore at speed V takes it h^2 V^2 / (2 rho) outward (rho = R - r
+// for the centre's circle). With ERP 0 nothing takes it back: the penetration grows by
+// h V^2 / (2 rho) per second without bound (9.2e-3 m/s at h = T/5, V = 1.7 m/s, the onset
+// experiment's drift past the observer's bound after 1 s). DART's correction velocity
+// b = ERP (depth - allowance) / h balances it at depth = h^2 V^2 / (2 rho ERP): 5.7e-4 m at T/5
+// and 1.7 m/s, 3.6e-7 m at T/200. It leaves the restitution alone: DART takes the larger of the
+// correction and X times the approach speed, and an impact's depth is at most h u-, so the
+// correction ERP depth / h <= ERP u- is below X u- for X > ERP (eta < 0.82). The maximum
+// error-reduction velocity stays unlimited: DART's default cap (1e-3 m/s) is below that drift.
+inline constexpr double kRigidErp = 0.01;
 // DART_BOUNCING_VELOCITY_THRESHOLD in constraint/ContactConstraint.cpp (m/s), a compile-time
 // constant of the library: no bounce while restitution x approach speed is at or below it.
 inline constexpr double kDartBounceThreshold = 0.1;

@@ -327,6 +327,56 @@ TEST_P(RigidConformance, FirstContactIsAtTheWall) {
   }
 }
 
+// ---- Continuous contact: the depth of a rolling contact does not drift -----------------------
+
+// From a rolling start on the exact bore (omega_bar 2, above eq 20's 1.62 at mu 0.2, xi 0.1: the
+// rolling is held) at h = T/5, the onset experiment's step for rigid engines, for 2 s. A contact
+// row that holds the normal velocity along the step's start normal lets the disk move along the
+// tangent of its circle, h^2 V^2 / (2 rho) outward a step (rho = R - r, V = rho theta_dot): the
+// penetration then grows at the drift rate h V^2 / (2 rho), 1.26e-2 m/s here (DART's rigid
+// variant with ERP 0 did: past the observer's bound after 1 s of the onset experiment). An
+// engine that corrects penetration holds a steady depth. The check: the largest penetration in
+// the run's last quarter exceeds that in its second by at most kDriftFraction of what the drift
+// rate adds over that second: 5 %, where the measured growth is 0 (DART rigid, ERP 0.01: held at
+// 7.8e-4 m, the h^2 V^2 / (2 rho ERP) of engine_impl.hpp), 1.5e-8 m (Box2D, 1.9e-5 m) and
+// 5.7e-7 m (Siconos, 3.1e-5 m: 4.5e-5 of the drift) against 1.26e-2 m without correction.
+constexpr double kDriftFraction = 0.05;
+TEST_P(RigidConformance, RollingContactDepthDoesNotDrift) {
+  auto e = make();
+  ScaledParameters p = base_parameters();
+  p.mu = 0.2;
+  const Scene base = default_si_scene(p);
+  const EngineSettings st = settings_at(base, 1.0 / 5.0);
+  Scene scene = base;
+  scene.initial = state_in_contact_si(scene, p.omega_bar, st);
+  e->reset(scene, st);
+  const double h = st.resolved_time_step(scene);
+  const double duration = 2.0;  // s
+  const int steps = static_cast<int>(std::lround(duration / h));
+  double quarter_max[4] = {0.0, 0.0, 0.0, 0.0};  // m
+  int free_steps = 0;
+  for (int i = 0; i < steps; ++i) {
+    e->step();
+    const Sample s = e->observe();
+    const double depth = std::max(s.penetration, std::hypot(s.x, s.y) - scene.gap());
+    double& m = quarter_max[std::min(3, 4 * i / steps)];
+    m = std::max(m, depth);
+    if (s.contact_points == 0) ++free_steps;
+  }
+  const double V = scene.initial.rho * scene.initial.theta_dot;  // m/s
+  const double drift_rate = h * V * V / (2.0 * scene.gap());     // m/s
+  const double growth = quarter_max[3] - quarter_max[1];         // m, over duration / 2
+  report("rigid_rolling_penetration_last_quarter_max", quarter_max[3],
+         "second quarter " + fmt(quarter_max[1]) + " m, " + std::to_string(free_steps) + " of " +
+             std::to_string(steps) + " steps without contact");
+  report("rigid_rolling_penetration_growth_vs_drift", growth / (drift_rate * duration / 2.0),
+         "growth " + fmt(growth) + " m against the unstabilised drift's " +
+             fmt(drift_rate * duration / 2.0) + " m");
+  EXPECT_LE(growth, kDriftFraction * drift_rate * duration / 2.0)
+      << "the rolling contact's depth drifts outward: " << quarter_max[1] << " m -> "
+      << quarter_max[3] << " m";
+}
+
 // ---- The faceted bore -------------------------------------------------------------------------
 
 // Its restitution and energy against X, at 64 and 256 facets, frictionless and at mu 0.2 (a
