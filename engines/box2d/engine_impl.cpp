@@ -134,10 +134,18 @@ EngineInfo Box2dEngine::info() const {
       "7's); frictionless 0.51 % (64) and 0.04 % (256)",
       "restitution threshold 0: each step's approach in sustained contact is bounced with X "
       "(micro-impacts of X a h); on the exact bore the accumulation still settles into rolling "
-      "(the quick suite's evolution base case rolls after 92 contacts, tau 26.6); on the "
-      "faceted bore (Box2D's own chain collision) a rolling start at omega_bar 2 (mu 0.2, xi "
-      "0.1, h = T/5) is unhealthy within 0.05 s at 64 and 256 facets: a corner returns the "
-      "disk faster than it came (normal speed 2.1 and 1.3 times the impact's)",
+      "(the quick suite's evolution base case rolls after 92 contacts, tau 26.6)",
+      "faceted bore: rolling is never held (whirlbench run onset --set onset.bores=faceted: 360 "
+      "facets, h = T/5, mu 0.1-0.4, xi 0.05-0.2, all 74 trials leave the wall within 2 to 8 "
+      "steps; 12 of 18 cases flagged energy_gain, 6 never bracket). Inside a polygon every "
+      "corner is a rigid impact on the next facet at u- = V sin(2 pi / N), and restitution "
+      "threshold 0 bounces it: from a rolling start at V = 2 m/s (engines_test_rigid_conformance "
+      "FacetedBoreRollingStartIsStated) the next facet is approached at 0.035 m/s and left at "
+      "0.021 m/s (0.82 X), the disk is in contact in 18 % of the steps of 0.1 s, and the kinetic "
+      "plus bending energy falls (-1.1e-4 J/kg over the first step). The energy_gain verdict is "
+      "the observer's exact-bore radial frame, which near a corner carries V sin(pi / N) of the "
+      "tangential speed (onset 0.011 m/s, exit 0.023 m/s in the onset cases). The rigid law on "
+      "a polygon, not the chain's skin, winding or ghost vertices",
       "spin imposed by an inertia of 1e12 M r^2 reset to omega before every step",
       "bending force explicit: evaluated from the state at the start of each step",
       "continuous collision (time of impact), warm starting and sleeping off",

@@ -92,6 +92,11 @@ const RigidBand kBands[] = {
     {"box2d", "rigid_faceted_restitution_max_vs_X.N=64.mu=0.2", 0.0161},
     {"box2d", "rigid_faceted_restitution_error_vs_X.N=256.mu=0.2", 0.0528},
     {"box2d", "rigid_faceted_restitution_max_vs_X.N=256.mu=0.2", 0.110},
+    // FacetedBoreRollingStartIsStated (360 facets, h = T/5).
+    {"box2d", "rigid_faceted_rolling_contact_share", 0.182},
+    {"box2d", "rigid_faceted_rolling_corner_restitution_vs_X", -0.181},
+    {"dart:rigid", "rigid_faceted_rolling_contact_share", 0.899},
+    {"dart:rigid", "rigid_faceted_rolling_corner_restitution_vs_X", -0.724},
 };
 
 const Registry& registry() {
@@ -435,6 +440,64 @@ TEST_P(RigidConformance, FacetedBoreRestitutionAndEnergyAreStated) {
       report("rigid_faceted_kinetic_energy_ratio_max_minus_1." + tag, gain_max);
     }
   }
+}
+
+// A rolling start on the faceted bore (360 facets, omega_bar 2, mu 0.2, eta 0.1, h = T/5, the
+// onset experiment's faceted case): inside a polygon each corner is an impact on the next facet,
+// approached at V sin(2 pi / N) along its normal. Measured and reported: that facet-frame normal
+// speed before and after the first step, their ratio against X, the kinetic plus bending energy
+// over the step, and the share of steps in contact over the first 0.1 s; held to the regression
+// bands above (an engine that bounces the corner leaves the wall; one with a bounce threshold
+// above the corner speed, DART's 0.1 m/s, stays on it).
+TEST_P(RigidConformance, FacetedBoreRollingStartIsStated) {
+  auto e = make();
+  ScaledParameters p = base_parameters();
+  p.mu = 0.2;
+  Scene scene = default_si_scene(p);
+  EngineSettings st = settings_at(scene, 1.0 / 5.0);
+  st.bore = BoreKind::faceted;
+  st.facets = 360;
+  scene.initial = state_in_contact_si(scene, p.omega_bar, st);
+  try {
+    e->reset(scene, st);
+  } catch (const UnsupportedFeature& u) {
+    GTEST_SKIP() << key() << " has no faceted bore: " << u.what();
+  }
+  const double wB2 = scene.bending_frequency * scene.bending_frequency;  // 1/s^2
+  const auto energy = [&](const Sample& s) {  // J/kg: kinetic plus bending
+    return 0.5 * (s.vx * s.vx + s.vy * s.vy) + 0.5 * wB2 * (s.x * s.x + s.y * s.y);
+  };
+  const double facet_angle = 2.0 * kPi / st.facets;  // rad
+  const Sample s0 = e->observe();
+  // The next facet in the direction of motion (the start is at a facet centre, theta = 0).
+  const double direction = (s0.vy * s0.x - s0.vx * s0.y) >= 0.0 ? 1.0 : -1.0;
+  const double k0 = std::round(std::atan2(s0.y, s0.x) / facet_angle);
+  const double nx = std::cos((k0 + direction) * facet_angle);
+  const double ny = std::sin((k0 + direction) * facet_angle);
+  e->step();
+  const Sample s1 = e->observe();
+  const double u_minus = s0.vx * nx + s0.vy * ny;    // m/s, toward the next facet
+  const double u_plus = -(s1.vx * nx + s1.vy * ny);  // m/s, away from it
+  const double X = restitution_coefficient(scene.contact_damping);
+  const double V = std::hypot(s0.vx, s0.vy);
+  report("rigid_faceted_rolling_corner_approach", u_minus,
+         "V sin(2 pi / N) = " + fmt(V * std::sin(facet_angle)) + " m/s");
+  report("rigid_faceted_rolling_corner_rebound", u_plus);
+  report("rigid_faceted_rolling_corner_restitution_vs_X", u_plus / u_minus / X - 1.0);
+  report("rigid_faceted_rolling_first_step_energy_change", energy(s1) - energy(s0),
+         "J/kg, of " + fmt(energy(s0)));
+  const int steps = static_cast<int>(std::lround(0.1 / st.resolved_time_step(scene)));
+  int in_contact = s1.contact_points > 0 ? 1 : 0;
+  for (int i = 1; i < steps; ++i) {
+    e->step();
+    in_contact += e->observe().contact_points > 0 ? 1 : 0;
+  }
+  const double share = static_cast<double>(in_contact) / steps;
+  report("rigid_faceted_rolling_contact_share", share,
+         std::to_string(in_contact) + " of " + std::to_string(steps) + " steps");
+  EXPECT_GT(u_minus, 0.0) << "the start does not approach the next facet";
+  band("rigid_faceted_rolling_contact_share", share);
+  band("rigid_faceted_rolling_corner_restitution_vs_X", u_plus / u_minus / X - 1.0);
 }
 
 // A facet count the engine cannot build is refused with UnsupportedFeature naming the facets,
