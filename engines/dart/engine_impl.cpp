@@ -125,7 +125,8 @@ EngineInfo DartEngine::info() const {
       "0.1 m/s / X",
       "rigid: the normal row holds the velocity along the step's start normal, so rolling on the "
       "bore drifts outward by h^2 V^2 / (2 (R - r)) a step; ERP 0.01 (DART's default) holds the "
-      "penetration at that over 0.01 (5.7e-4 m at h = T/5, V = 1.7 m/s)",
+      "penetration at that over 0.01: 7.8e-4 m at h = T/5, V = 2 m/s (engines_test_rigid_"
+      "conformance RollingContactDepthDoesNotDrift; with ERP 0 it grew by 1.1e-2 m a second)",
       "spin imposed by an inertia of 1e12 M r^2 reset to omega before every step: the friction "
       "row's effective mass is M (1 + 1e-12)",
       "bending force explicit: evaluated from the state at the start of each step",

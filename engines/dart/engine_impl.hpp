@@ -79,13 +79,15 @@ inline constexpr double kTinyCfm = 1.0e-9;
 // the step's start normal n0, J v1 = b, and the disk then moves along the tangent of its circle,
 // so each step of rolling on the bore at speed V takes it h^2 V^2 / (2 rho) outward (rho = R - r
 // for the centre's circle). With ERP 0 nothing takes it back: the penetration grows by
-// h V^2 / (2 rho) per second without bound (9.2e-3 m/s at h = T/5, V = 1.7 m/s, the onset
+// h V^2 / (2 rho) per second without bound (9.2e-3 m/s at h = T/5, V = 1.72 m/s, the onset
 // experiment's drift past the observer's bound after 1 s). DART's correction velocity
-// b = ERP (depth - allowance) / h balances it at depth = h^2 V^2 / (2 rho ERP): 5.7e-4 m at T/5
-// and 1.7 m/s, 3.6e-7 m at T/200. It leaves the restitution alone: DART takes the larger of the
-// correction and X times the approach speed, and an impact's depth is at most h u-, so the
-// correction ERP depth / h <= ERP u- is below X u- for X > ERP (eta < 0.82). The maximum
-// error-reduction velocity stays unlimited: DART's default cap (1e-3 m/s) is below that drift.
+// b = ERP (depth - allowance) / h balances it at depth = h^2 V^2 / (2 rho ERP): 7.9e-4 m at T/5
+// and 2 m/s (measured 7.8e-4 m, engines_test_rigid_conformance RollingContactDepthDoesNotDrift,
+// where ERP 0 grew 1.1e-2 m in a second), 4.9e-7 m at T/200. It leaves the restitution alone: DART
+// takes the larger of the correction and X times the approach speed, and an impact's depth is at
+// most h u-, so the correction ERP depth / h <= ERP u- is below X u- for X > ERP (X(0.8) = 0.18, eq
+// 7 corrected). The maximum error-reduction velocity stays unlimited: DART's default cap (1e-3 m/s)
+// is below that drift.
 inline constexpr double kRigidErp = 0.01;
 // DART_BOUNCING_VELOCITY_THRESHOLD in constraint/ContactConstraint.cpp (m/s), a compile-time
 // constant of the library: no bounce while restitution x approach speed is at or below it.
