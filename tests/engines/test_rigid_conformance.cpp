@@ -92,6 +92,11 @@ const RigidBand kBands[] = {
     {"box2d", "rigid_faceted_restitution_max_vs_X.N=64.mu=0.2", 0.0161},
     {"box2d", "rigid_faceted_restitution_error_vs_X.N=256.mu=0.2", 0.0528},
     {"box2d", "rigid_faceted_restitution_max_vs_X.N=256.mu=0.2", 0.110},
+    // FacetedBoreRollingStartIsStated (360 facets, h = T/5).
+    {"box2d", "rigid_faceted_rolling_contact_share", 0.182},
+    {"box2d", "rigid_faceted_rolling_corner_restitution_vs_X", -0.181},
+    {"dart:rigid", "rigid_faceted_rolling_contact_share", 0.899},
+    {"dart:rigid", "rigid_faceted_rolling_corner_restitution_vs_X", -0.724},
 };
 
 const Registry& registry() {
@@ -327,6 +332,56 @@ TEST_P(RigidConformance, FirstContactIsAtTheWall) {
   }
 }
 
+// ---- Continuous contact: the depth of a rolling contact does not drift -----------------------
+
+// From a rolling start on the exact bore (omega_bar 2, above eq 20's 1.62 at mu 0.2, xi 0.1: the
+// rolling is held) at h = T/5, the onset experiment's step for rigid engines, for 2 s. A contact
+// row that holds the normal velocity along the step's start normal lets the disk move along the
+// tangent of its circle, h^2 V^2 / (2 rho) outward a step (rho = R - r, V = rho theta_dot): the
+// penetration then grows at the drift rate h V^2 / (2 rho), 1.26e-2 m/s here (DART's rigid
+// variant with ERP 0 did: past the observer's bound after 1 s of the onset experiment). An
+// engine that corrects penetration holds a steady depth. The check: the largest penetration in
+// the run's last quarter exceeds that in its second by at most kDriftFraction of what the drift
+// rate adds over that second: 5 %, where the measured growth is 0 (DART rigid, ERP 0.01: held at
+// 7.8e-4 m, the h^2 V^2 / (2 rho ERP) of engine_impl.hpp), 1.5e-8 m (Box2D, 1.9e-5 m) and
+// 5.7e-7 m (Siconos, 3.1e-5 m: 4.5e-5 of the drift) against 1.26e-2 m without correction.
+constexpr double kDriftFraction = 0.05;
+TEST_P(RigidConformance, RollingContactDepthDoesNotDrift) {
+  auto e = make();
+  ScaledParameters p = base_parameters();
+  p.mu = 0.2;
+  const Scene base = default_si_scene(p);
+  const EngineSettings st = settings_at(base, 1.0 / 5.0);
+  Scene scene = base;
+  scene.initial = state_in_contact_si(scene, p.omega_bar, st);
+  e->reset(scene, st);
+  const double h = st.resolved_time_step(scene);
+  const double duration = 2.0;  // s
+  const int steps = static_cast<int>(std::lround(duration / h));
+  double quarter_max[4] = {0.0, 0.0, 0.0, 0.0};  // m
+  int free_steps = 0;
+  for (int i = 0; i < steps; ++i) {
+    e->step();
+    const Sample s = e->observe();
+    const double depth = std::max(s.penetration, std::hypot(s.x, s.y) - scene.gap());
+    double& m = quarter_max[std::min(3, 4 * i / steps)];
+    m = std::max(m, depth);
+    if (s.contact_points == 0) ++free_steps;
+  }
+  const double V = scene.initial.rho * scene.initial.theta_dot;  // m/s
+  const double drift_rate = h * V * V / (2.0 * scene.gap());     // m/s
+  const double growth = quarter_max[3] - quarter_max[1];         // m, over duration / 2
+  report("rigid_rolling_penetration_last_quarter_max", quarter_max[3],
+         "second quarter " + fmt(quarter_max[1]) + " m, " + std::to_string(free_steps) + " of " +
+             std::to_string(steps) + " steps without contact");
+  report("rigid_rolling_penetration_growth_vs_drift", growth / (drift_rate * duration / 2.0),
+         "growth " + fmt(growth) + " m against the unstabilised drift's " +
+             fmt(drift_rate * duration / 2.0) + " m");
+  EXPECT_LE(growth, kDriftFraction * drift_rate * duration / 2.0)
+      << "the rolling contact's depth drifts outward: " << quarter_max[1] << " m -> "
+      << quarter_max[3] << " m";
+}
+
 // ---- The faceted bore -------------------------------------------------------------------------
 
 // Its restitution and energy against X, at 64 and 256 facets, frictionless and at mu 0.2 (a
@@ -385,6 +440,64 @@ TEST_P(RigidConformance, FacetedBoreRestitutionAndEnergyAreStated) {
       report("rigid_faceted_kinetic_energy_ratio_max_minus_1." + tag, gain_max);
     }
   }
+}
+
+// A rolling start on the faceted bore (360 facets, omega_bar 2, mu 0.2, eta 0.1, h = T/5, the
+// onset experiment's faceted case): inside a polygon each corner is an impact on the next facet,
+// approached at V sin(2 pi / N) along its normal. Measured and reported: that facet-frame normal
+// speed before and after the first step, their ratio against X, the kinetic plus bending energy
+// over the step, and the share of steps in contact over the first 0.1 s; held to the regression
+// bands above (an engine that bounces the corner leaves the wall; one with a bounce threshold
+// above the corner speed, DART's 0.1 m/s, stays on it).
+TEST_P(RigidConformance, FacetedBoreRollingStartIsStated) {
+  auto e = make();
+  ScaledParameters p = base_parameters();
+  p.mu = 0.2;
+  Scene scene = default_si_scene(p);
+  EngineSettings st = settings_at(scene, 1.0 / 5.0);
+  st.bore = BoreKind::faceted;
+  st.facets = 360;
+  scene.initial = state_in_contact_si(scene, p.omega_bar, st);
+  try {
+    e->reset(scene, st);
+  } catch (const UnsupportedFeature& u) {
+    GTEST_SKIP() << key() << " has no faceted bore: " << u.what();
+  }
+  const double wB2 = scene.bending_frequency * scene.bending_frequency;  // 1/s^2
+  const auto energy = [&](const Sample& s) {  // J/kg: kinetic plus bending
+    return 0.5 * (s.vx * s.vx + s.vy * s.vy) + 0.5 * wB2 * (s.x * s.x + s.y * s.y);
+  };
+  const double facet_angle = 2.0 * kPi / st.facets;  // rad
+  const Sample s0 = e->observe();
+  // The next facet in the direction of motion (the start is at a facet centre, theta = 0).
+  const double direction = (s0.vy * s0.x - s0.vx * s0.y) >= 0.0 ? 1.0 : -1.0;
+  const double k0 = std::round(std::atan2(s0.y, s0.x) / facet_angle);
+  const double nx = std::cos((k0 + direction) * facet_angle);
+  const double ny = std::sin((k0 + direction) * facet_angle);
+  e->step();
+  const Sample s1 = e->observe();
+  const double u_minus = s0.vx * nx + s0.vy * ny;    // m/s, toward the next facet
+  const double u_plus = -(s1.vx * nx + s1.vy * ny);  // m/s, away from it
+  const double X = restitution_coefficient(scene.contact_damping);
+  const double V = std::hypot(s0.vx, s0.vy);
+  report("rigid_faceted_rolling_corner_approach", u_minus,
+         "V sin(2 pi / N) = " + fmt(V * std::sin(facet_angle)) + " m/s");
+  report("rigid_faceted_rolling_corner_rebound", u_plus);
+  report("rigid_faceted_rolling_corner_restitution_vs_X", u_plus / u_minus / X - 1.0);
+  report("rigid_faceted_rolling_first_step_energy_change", energy(s1) - energy(s0),
+         "J/kg, of " + fmt(energy(s0)));
+  const int steps = static_cast<int>(std::lround(0.1 / st.resolved_time_step(scene)));
+  int in_contact = s1.contact_points > 0 ? 1 : 0;
+  for (int i = 1; i < steps; ++i) {
+    e->step();
+    in_contact += e->observe().contact_points > 0 ? 1 : 0;
+  }
+  const double share = static_cast<double>(in_contact) / steps;
+  report("rigid_faceted_rolling_contact_share", share,
+         std::to_string(in_contact) + " of " + std::to_string(steps) + " steps");
+  EXPECT_GT(u_minus, 0.0) << "the start does not approach the next facet";
+  band("rigid_faceted_rolling_contact_share", share);
+  band("rigid_faceted_rolling_corner_restitution_vs_X", u_plus / u_minus / X - 1.0);
 }
 
 // A facet count the engine cannot build is refused with UnsupportedFeature naming the facets,
