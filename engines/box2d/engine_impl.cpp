@@ -159,13 +159,8 @@ void Box2dEngine::reset(const Scene& scene, const EngineSettings& settings) {
   }
   const double X = restitution_coefficient(scene.contact_damping);  // eq 7 (corrected)
 
-  scene_ = scene;
-  settings_ = settings;
-  time_step_ = h;
+  start_run(scene, settings, h);
   restitution_ = X;
-  guard_ = BlowUpGuard(scene);
-  finite_ = true;
-  steps_ = 0;
   build_world(w_, scene, settings, X);
   // The sample at reset: the state, no wall impulse yet (a rigid contact has no force law of
   // the state to report).
@@ -183,19 +178,11 @@ double Box2dEngine::penetration(double x, double y) const {
 
 void Box2dEngine::step() {
   if (!w_.world) throw std::logic_error("box2d: step() before reset()");
-  ++steps_;
-  if (!finite_) {
-    update_sample(0.0, 0.0, 0, 1.0, 0.0);
-    return;
-  }
+  if (!count_step()) return;
   const b2Vec2 pf = w_.disk->GetPosition();
   const b2Vec2 vf = w_.disk->GetLinearVelocity();
   const double px = pf.x, py = pf.y, vx = vf.x, vy = vf.y;
-  if (!guard_.within(px, py, 0.0, vx, vy, 0.0)) {
-    finite_ = false;
-    update_sample(0.0, 0.0, 0, 1.0, 0.0);
-    return;
-  }
+  if (!within_guard(px, py, 0.0, vx, vy, 0.0)) return;
   // Bending mode, paper eqs 1-2 in Cartesian form (Scene::bending_force).
   const PlanarForce f = scene_.bending_force(px, py, vx, vy);
   w_.disk->ApplyForceToCenter(b2Vec2(static_cast<float>(f.x), static_cast<float>(f.y)), true);
@@ -212,18 +199,13 @@ void Box2dEngine::step() {
 // split along the radial direction (nx, ny) at the start of the step, where the contact was
 // found: N = -F.e_rho and F_theta = F.e_theta, e_theta = z x e_rho (the rolling direction).
 void Box2dEngine::update_sample(double fx, double fy, int points, double nx, double ny) {
-  Sample s;
-  s.time = static_cast<double>(steps_) * time_step_;
+  Sample s = new_sample();
   const b2Vec2 p = w_.disk->GetPosition();
   const b2Vec2 v = w_.disk->GetLinearVelocity();
   const double w = w_.disk->GetAngularVelocity();
-  if (finite_ &&
-      !(std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(v.x) && std::isfinite(v.y) &&
-        std::isfinite(w) && std::isfinite(fx) && std::isfinite(fy))) {
-    finite_ = false;
-  }
-  if (!finite_) {
-    sample_ = not_finite_sample(s.time);  // a blown-up run, for the observer to flag
+  if (!keep_finite(std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(v.x) &&
+                   std::isfinite(v.y) && std::isfinite(w) && std::isfinite(fx) &&
+                   std::isfinite(fy))) {
     return;
   }
   s.x = p.x;

@@ -35,8 +35,7 @@
 #include <string>
 
 #include "bore.hpp"
-#include "whirlbench/engines/adapter_support.hpp"
-#include "whirlbench/engines/engine.hpp"
+#include "whirlbench/engines/engine_adapter.hpp"
 
 namespace whirlbench::engines::box2d {
 
@@ -62,17 +61,14 @@ struct Box2dWorld {
 // UnsupportedFeature for a faceted bore Box2D cannot build (bore.hpp).
 void build_world(Box2dWorld& w, const Scene& scene, const EngineSettings& settings, double X);
 
-class Box2dEngine final : public Engine {
+class Box2dEngine final : public EngineAdapter {
  public:
   Box2dEngine();
   ~Box2dEngine() override;
-  Box2dEngine(const Box2dEngine&) = delete;
-  Box2dEngine& operator=(const Box2dEngine&) = delete;
 
   EngineInfo info() const override;
   void reset(const Scene& scene, const EngineSettings& settings) override;
   void step() override;
-  Sample observe() const override { return sample_; }
   std::map<std::string, std::string> settings_used() const override;
   Recipe recipe(const RecipeRequest& request) const override;
 
@@ -80,15 +76,8 @@ class Box2dEngine final : public Engine {
   void update_sample(double fx, double fy, int points, double nx, double ny);
   double penetration(double x, double y) const;
 
-  Scene scene_{};
-  EngineSettings settings_{};
-  double time_step_ = 0.0;    // h (s)
   double restitution_ = 0.0;  // X (-)
-  BlowUpGuard guard_;         // the blow-up bounds of the scene (adapter_support.hpp)
-  bool finite_ = true;
-  long long steps_ = 0;
   Box2dWorld w_;
-  Sample sample_{};
 };
 
 }  // namespace whirlbench::engines::box2d

@@ -25,13 +25,6 @@ namespace {
 
 // The recipe's `index`-th parameter of that name (Box2D's recipe names the moving body's value
 // first and the wall's second).
-double parameter(const Recipe& r, const std::string& name, int index = 0) {
-  for (const auto& p : r.parameters) {
-    if (p.name == name && index-- == 0) return p.value;
-  }
-  throw std::runtime_error("the recipe has no parameter " + name);
-}
-
 // A circle of radius 0.1 m and the request's mass above the wall surface y = 0, moving in x-y.
 class WallScene {
  public:
@@ -48,9 +41,9 @@ class WallScene {
     edge.SetTwoSided(b2Vec2(-100.0f, -b2_polygonRadius), b2Vec2(100.0f, -b2_polygonRadius));
     b2FixtureDef wf;
     wf.shape = &edge;
-    wf.restitution = static_cast<float>(parameter(recipe_, "restitution", 1));
-    wf.restitutionThreshold = static_cast<float>(parameter(recipe_, "restitutionThreshold"));
-    wf.friction = static_cast<float>(parameter(recipe_, "friction", 1));
+    wf.restitution = static_cast<float>(recipe_parameter(recipe_, "restitution", 1));
+    wf.restitutionThreshold = static_cast<float>(recipe_parameter(recipe_, "restitutionThreshold"));
+    wf.friction = static_cast<float>(recipe_parameter(recipe_, "friction", 1));
     wall->CreateFixture(&wf);
 
     b2BodyDef bd;
@@ -65,9 +58,9 @@ class WallScene {
     b2FixtureDef cf;
     cf.shape = &circle;
     cf.density = static_cast<float>(q_.effective_mass / (std::numbers::pi * kRadius * kRadius));
-    cf.restitution = static_cast<float>(parameter(recipe_, "restitution", 0));
-    cf.restitutionThreshold = static_cast<float>(parameter(recipe_, "restitutionThreshold"));
-    cf.friction = static_cast<float>(parameter(recipe_, "friction", 0));
+    cf.restitution = static_cast<float>(recipe_parameter(recipe_, "restitution", 0));
+    cf.restitutionThreshold = static_cast<float>(recipe_parameter(recipe_, "restitutionThreshold"));
+    cf.friction = static_cast<float>(recipe_parameter(recipe_, "friction", 0));
     body_->CreateFixture(&cf);
   }
 
@@ -97,22 +90,10 @@ class WallScene {
   b2Body* body_ = nullptr;
 };
 
-RecipeRequest request(double steps_per_T, double eta, double mu) {
-  RecipeRequest q;
-  q.stiffness = 1.0e6;  // N/m (does not enter a rigid contact)
-  q.damping_ratio = eta;
-  q.effective_mass = 2.0;  // kg
-  q.time_step = contact_time_scale(q) / steps_per_T;
-  q.friction = mu;
-  return q;
-}
-
+// K (flat_wall_request's) does not enter a rigid contact: it sets h through T.
 WallDropResult drop(const RecipeRequest& q, double vn, double vt) {
-  Box2dEngine engine;
-  WallScene scene(engine.recipe(q), q);
-  return measure_wall_drop(
-      q, vn, vt, [&](double g, double n, double t) { scene.reset(g, n, t); },
-      [&] { return scene.step(); });
+  WallScene scene(Box2dEngine().recipe(q), q);
+  return measure_wall_drop(scene, q, vn, vt);
 }
 
 struct Case {
@@ -127,7 +108,7 @@ class Box2dRecipe : public ::testing::TestWithParam<Case> {};
 // offset (2 % at eta 0.1) and 2 % of the bench's own error at T/20 (-0.116 %, docs/recipes.md).
 TEST_P(Box2dRecipe, NewtonRestitutionIsX) {
   const Case c = GetParam();
-  const RecipeRequest q = request(c.steps_per_T, c.eta, 0.0);
+  const RecipeRequest q = flat_wall_request(c.steps_per_T, c.eta, 0.0);
   const WallDropResult wall = drop(q, c.vn, 0.0);
   std::printf(
       "box2d flat wall, eta %g, h = T/%g, u- %g m/s: restitution %.7f (X %.7f), error "
@@ -146,7 +127,7 @@ INSTANTIATE_TEST_SUITE_P(Steps, Box2dRecipe,
 // Friction: a sliding impact loses mu (1 + X) v_n- of its tangential speed; a slow one sticks.
 // 1e-5 m/s: float32 rounding of impulses near 1 N s (8 velocity iterations converge on one point).
 TEST(Box2dRecipeFriction, FrictionIsCoulombs) {
-  const RecipeRequest q = request(20.0, 0.1, 0.2);
+  const RecipeRequest q = flat_wall_request(20.0, 0.1, 0.2);
   const WallDropResult sliding = drop(q, 0.5, 1.0);
   std::printf("box2d flat wall, mu 0.2: v_t+ %.6f (Coulomb %.6f)\n", sliding.tangential_after,
               sliding.tangential_expected);

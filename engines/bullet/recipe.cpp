@@ -9,8 +9,6 @@
 #include <string>
 
 #include "engine_impl.hpp"
-#include "whirlbench/core/errors.hpp"
-#include "whirlbench/engines/contact_mapping.hpp"
 
 namespace whirlbench::engines::bullet {
 
@@ -52,26 +50,12 @@ Recipe BulletEngine::recipe(const RecipeRequest& request) const {
         "bodies: the flat-wall test (engines/bullet/recipe_test.cpp) measures X to 1e-9 then");
     return r;
   }
-  SpringDamper sd;
-  ErpCfm ec;
-  sd = effective_spring_damper(request.mapping, request.stiffness, request.damping_ratio,
-                               request.effective_mass, request.time_step);
-  try {
-    ec = erp_cfm(sd, request.time_step);
-  } catch (const InvalidParameter& e) {
-    throw InvalidParameter("damping_ratio", request.damping_ratio,
-                           "(0, 1) for the matched mapping on Bullet (" + e.valid_range() + ")");
-  }
-  require_resolvable_step(r, request,
-                          "the largest h is the contact duration (eq 25 corrected): a longer step "
-                          "begins and ends the contact inside one step");
-  r.stiffness_effective = sd.stiffness;
-  r.damping_effective = sd.damping;
+  const ErpCfm ec = erp_cfm_recipe(request, "Bullet", r);
   r.parameters = {
-      {"contact_stiffness", sd.stiffness, "N/m",
+      {"contact_stiffness", r.stiffness_effective, "N/m",
        "btCollisionObject::setContactStiffnessAndDamping(stiffness, damping) on one body (form "
        "A); the other body setContactStiffnessAndDamping(BT_LARGE_FLOAT, 0)"},
-      {"contact_damping", sd.damping, "N s/m",
+      {"contact_damping", r.damping_effective, "N s/m",
        "the damping argument of setContactStiffnessAndDamping (form A)"},
       {"contact_erp", ec.erp, "-",
        "btManifoldPoint::m_contactERP with m_contactPointFlags |= BT_CONTACT_FLAG_HAS_CONTACT_ERP, "

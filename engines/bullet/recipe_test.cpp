@@ -24,13 +24,6 @@
 namespace whirlbench::engines::bullet {
 namespace {
 
-double parameter(const Recipe& r, const std::string& name) {
-  for (const auto& p : r.parameters) {
-    if (p.name == name) return p.value;
-  }
-  throw std::runtime_error("the recipe has no parameter " + name);
-}
-
 // How the recipe is handed to Bullet: form A (setContactStiffnessAndDamping), form B (per-contact
 // ERP/CFM in a contact-added callback), or the shipped variant's (restitution and friction only,
 // everything else at Bullet's defaults).
@@ -84,10 +77,10 @@ class WallScene {
     sphere_->setAngularFactor(btVector3(0, 0, 0));
     sphere_->setLinearVelocity(btVector3(vt, -vn, 0));
     // The recipe, as its "where" says.
-    sphere_->setFriction(parameter(recipe_, "friction"));
+    sphere_->setFriction(recipe_parameter(recipe_, "friction"));
     plane_->setFriction(1);
     if (form_ == Form::shipped) {
-      sphere_->setRestitution(parameter(recipe_, "restitution"));
+      sphere_->setRestitution(recipe_parameter(recipe_, "restitution"));
       plane_->setRestitution(1);
       if (!speculative) {
         sphere_->setContactProcessingThreshold(0);
@@ -95,19 +88,19 @@ class WallScene {
       }
     } else {
       if (form_ == Form::stiffness_damping) {
-        sphere_->setContactStiffnessAndDamping(parameter(recipe_, "contact_stiffness"),
-                                               parameter(recipe_, "contact_damping"));
+        sphere_->setContactStiffnessAndDamping(recipe_parameter(recipe_, "contact_stiffness"),
+                                               recipe_parameter(recipe_, "contact_damping"));
         plane_->setContactStiffnessAndDamping(BT_LARGE_FLOAT, 0);
       } else {
-        g_contact_erp = parameter(recipe_, "contact_erp");
-        g_contact_cfm = parameter(recipe_, "contact_cfm");
+        g_contact_erp = recipe_parameter(recipe_, "contact_erp");
+        g_contact_cfm = recipe_parameter(recipe_, "contact_cfm");
         gContactAddedCallback = contact_erp_cfm;
         sphere_->setCollisionFlags(sphere_->getCollisionFlags() |
                                    btCollisionObject::CF_CUSTOM_MATERIAL_CALLBACK);
       }
-      sphere_->setRestitution(parameter(recipe_, "restitution"));
+      sphere_->setRestitution(recipe_parameter(recipe_, "restitution"));
       plane_->setRestitution(0);
-      const double threshold = parameter(recipe_, "contact_processing_threshold");
+      const double threshold = recipe_parameter(recipe_, "contact_processing_threshold");
       sphere_->setContactProcessingThreshold(threshold);
       plane_->setContactProcessingThreshold(threshold);
     }
@@ -147,14 +140,9 @@ class WallScene {
 
 RecipeRequest request(double steps_per_T, ContactMapping mapping, double mu,
                       const std::string& variant = "") {
-  RecipeRequest q;
-  q.variant = variant;
-  q.stiffness = 1.0e6;  // N/m
-  q.damping_ratio = 0.1;
-  q.effective_mass = 2.0;  // kg (not 1, so that a recipe that drops M_eff fails)
-  q.time_step = contact_time_scale(q) / steps_per_T;
+  RecipeRequest q = flat_wall_request(steps_per_T, 0.1, mu);
   q.mapping = mapping;
-  q.friction = mu;
+  q.variant = variant;
   return q;
 }
 
@@ -162,13 +150,10 @@ WallDropResult drop(const RecipeRequest& q, double vn, double vt,
                     Form form = Form::stiffness_damping,
                     const std::function<void(btContactSolverInfo&)>& edit = {},
                     bool speculative = true) {
-  BulletEngine engine;
-  WallScene scene(engine.recipe(q), q, form);
+  WallScene scene(BulletEngine().recipe(q), q, form);
   scene.solver_info_edit = edit;
   scene.speculative = speculative;
-  const WallDropResult r = measure_wall_drop(
-      q, vn, vt, [&](double g, double n, double t) { scene.reset(g, n, t); },
-      [&] { return scene.step(); });
+  const WallDropResult r = measure_wall_drop(scene, q, vn, vt);
   gContactAddedCallback = nullptr;
   return r;
 }

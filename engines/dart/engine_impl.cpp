@@ -153,16 +153,11 @@ void DartEngine::reset(const Scene& scene, const EngineSettings& settings) {
   disk_.reset();
   wall_.reset();
 
-  scene_ = scene;
-  settings_ = settings;
+  start_run(scene, settings, h);
   variant_ = variant;
-  time_step_ = h;
   spring_damper_ = sd;
   erp_cfm_ = ec;
   restitution_ = X;
-  guard_ = BlowUpGuard(scene);
-  finite_ = true;
-  steps_ = 0;
   max_contacts_ = 0;
 
   world_ = ::dart::simulation::World::create("whirlbench");
@@ -309,18 +304,10 @@ void DartEngine::step_native() {
 
 void DartEngine::step() {
   if (world_ == nullptr) throw std::logic_error("dart: step() before reset()");
-  ++steps_;
-  if (!finite_) {
-    update_sample(0, 0.0, 0.0, 1.0, 0.0);
-    return;
-  }
+  if (!count_step()) return;
   const Eigen::Vector3d p = disk_body_->getWorldTransform().translation();
   const Eigen::Vector3d v = disk_body_->getLinearVelocity();
-  if (!guard_.within(p.x(), p.y(), p.z(), v.x(), v.y(), v.z())) {
-    finite_ = false;
-    update_sample(0, 0.0, 0.0, 1.0, 0.0);
-    return;
-  }
+  if (!within_guard(p.x(), p.y(), p.z(), v.x(), v.y(), v.z())) return;
   // The radial direction at the start of the step, where the contact force acts.
   const double rho = std::hypot(p.x(), p.y());
   const double nx = rho > 0.0 ? p.x() / rho : 1.0, ny = rho > 0.0 ? p.y() / rho : 0.0;
@@ -340,17 +327,12 @@ void DartEngine::step() {
 // The wall force on the disk (fx, fy) is split along the radial direction (nx, ny) at the start
 // of the step: N = -F.e_rho, F_theta = F.e_theta with e_theta = z x e_rho.
 void DartEngine::update_sample(std::size_t contacts, double fx, double fy, double nx, double ny) {
-  Sample s;
-  s.time = static_cast<double>(steps_) * time_step_;
+  Sample s = new_sample();
   const Eigen::Vector3d p = disk_body_->getWorldTransform().translation();
   const Eigen::Vector3d v = disk_body_->getLinearVelocity();
   const Eigen::Vector3d w = disk_body_->getAngularVelocity();
-  if (finite_ && !(p.allFinite() && v.allFinite() && w.allFinite() && std::isfinite(fx) &&
+  if (!keep_finite(p.allFinite() && v.allFinite() && w.allFinite() && std::isfinite(fx) &&
                    std::isfinite(fy))) {
-    finite_ = false;
-  }
-  if (!finite_) {
-    sample_ = not_finite_sample(s.time);  // a blown-up run, for the observer to flag
     return;
   }
   s.x = p.x();

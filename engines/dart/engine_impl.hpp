@@ -61,9 +61,8 @@
 #include <vector>
 
 #include "bore.hpp"
-#include "whirlbench/engines/adapter_support.hpp"
 #include "whirlbench/engines/contact_mapping.hpp"
-#include "whirlbench/engines/engine.hpp"
+#include "whirlbench/engines/engine_adapter.hpp"
 
 namespace whirlbench::engines::dart_engine {
 
@@ -100,17 +99,14 @@ class NormalCompliantContactConstraint final : public ::dart::constraint::Contac
   std::size_t row_ = 0;
 };
 
-class DartEngine final : public Engine {
+class DartEngine final : public EngineAdapter {
  public:
   DartEngine();
   ~DartEngine() override;
-  DartEngine(const DartEngine&) = delete;
-  DartEngine& operator=(const DartEngine&) = delete;
 
   EngineInfo info() const override;
   void reset(const Scene& scene, const EngineSettings& settings) override;
   void step() override;
-  Sample observe() const override { return sample_; }
   std::map<std::string, std::string> settings_used() const override;
   Recipe recipe(const RecipeRequest& request) const override;
 
@@ -123,14 +119,10 @@ class DartEngine final : public Engine {
   void update_sample(std::size_t contacts, double fx, double fy, double nx, double ny);
   double relative_cfm(std::size_t contacts) const;
 
-  Scene scene_{};
-  EngineSettings settings_{};
   Variant variant_ = Variant::soft;
-  double time_step_ = 0.0;  // h (s)
   SpringDamper spring_damper_{};
   ErpCfm erp_cfm_{};          // the compliant variants' ERP and CFM (ODE's form), 0 for rigid
   double restitution_ = 0.0;  // the rigid variant's X(eta), 0 for the compliant ones
-  BlowUpGuard guard_;         // the blow-up bounds of the scene (adapter_support.hpp)
 
   std::shared_ptr<::dart::simulation::World> world_;
   std::shared_ptr<::dart::dynamics::Skeleton> disk_, wall_;
@@ -141,10 +133,7 @@ class DartEngine final : public Engine {
   std::vector<::dart::collision::Contact> contacts_;  // held by reference by the constraints
   std::vector<std::shared_ptr<::dart::constraint::ContactConstraint>> constraints_;
 
-  bool finite_ = true;  // false once the state has blown up: DART is no longer called
-  long long steps_ = 0;
   std::size_t max_contacts_ = 0;
-  Sample sample_{};
 };
 
 }  // namespace whirlbench::engines::dart_engine

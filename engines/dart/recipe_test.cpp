@@ -42,13 +42,6 @@ bool has(const Recipe& r, const std::string& name) {
   }
   return false;
 }
-double parameter(const Recipe& r, const std::string& name) {
-  for (const auto& p : r.parameters) {
-    if (p.name == name) return p.value;
-  }
-  throw std::runtime_error("the recipe has no parameter " + name);
-}
-
 // A sphere of radius 0.1 m and the request's mass above the box face y = 0, moving in x-y.
 class WallScene {
  public:
@@ -61,14 +54,14 @@ class WallScene {
     world_->getConstraintSolver()->setCollisionDetector(
         ::dart::collision::DARTCollisionDetector::create());
     // The recipe's globals, as its "where" says.
-    ContactConstraint::setErrorReductionParameter(parameter(recipe_, "erp"));
-    ContactConstraint::setConstraintForceMixing(parameter(recipe_, "cfm"));
+    ContactConstraint::setErrorReductionParameter(recipe_parameter(recipe_, "erp"));
+    ContactConstraint::setConstraintForceMixing(recipe_parameter(recipe_, "cfm"));
     if (has(recipe_, "max_error_reduction_velocity")) {
       ContactConstraint::setMaxErrorReductionVelocity(
-          parameter(recipe_, "max_error_reduction_velocity"));
+          recipe_parameter(recipe_, "max_error_reduction_velocity"));
     }
     if (has(recipe_, "error_allowance")) {
-      ContactConstraint::setErrorAllowance(parameter(recipe_, "error_allowance"));
+      ContactConstraint::setErrorAllowance(recipe_parameter(recipe_, "error_allowance"));
     }
 
     auto wall = dd::Skeleton::create("wall");
@@ -92,8 +85,8 @@ class WallScene {
                                         (Eigen::Vector3d(I, I, I)).asDiagonal()));
     auto* shape = pair.second->createShapeNodeWith<dd::CollisionAspect, dd::DynamicsAspect>(
         std::make_shared<dd::SphereShape>(kRadius));
-    shape->getDynamicsAspect()->setRestitutionCoeff(parameter(recipe_, "restitution_coeff"));
-    shape->getDynamicsAspect()->setFrictionCoeff(parameter(recipe_, "friction_coeff"));
+    shape->getDynamicsAspect()->setRestitutionCoeff(recipe_parameter(recipe_, "restitution_coeff"));
+    shape->getDynamicsAspect()->setFrictionCoeff(recipe_parameter(recipe_, "friction_coeff"));
     world_->addSkeleton(body_);
     body_->setPositions(Eigen::Vector3d(0.0, kRadius + gap0, 0.0));
     body_->setVelocities(Eigen::Vector3d(vt, -vn, 0.0));
@@ -121,22 +114,15 @@ class WallScene {
 };
 
 RecipeRequest request(double steps_per_T, ContactMapping mapping, const std::string& variant) {
-  RecipeRequest q;
-  q.stiffness = 1.0e6;  // N/m
-  q.damping_ratio = 0.1;
-  q.effective_mass = 2.0;  // kg (not 1, so that a recipe that drops M_eff fails)
-  q.time_step = contact_time_scale(q) / steps_per_T;
+  RecipeRequest q = flat_wall_request(steps_per_T, 0.1, 0.0);
   q.mapping = mapping;
   q.variant = variant;
   return q;
 }
 
 WallDropResult drop(const RecipeRequest& q, double vn) {
-  DartEngine engine;
-  WallScene scene(engine.recipe(q), q);
-  return measure_wall_drop(
-      q, vn, 0.0, [&](double g, double n, double t) { scene.reset(g, n, t); },
-      [&] { return scene.step(); });
+  WallScene scene(DartEngine().recipe(q), q);
+  return measure_wall_drop(scene, q, vn, 0.0);
 }
 
 class DartRecipe : public ::testing::TestWithParam<double> {};
@@ -186,8 +172,8 @@ TEST(DartRigidRecipe, NewtonRestitutionIsXAboveTheThreshold) {
       fast.restitution, restitution_coefficient(q.damping_ratio), fast.restitution_error,
       slow.restitution);
   const double X = restitution_coefficient(q.damping_ratio);
-  EXPECT_NEAR(fast.restitution_error, -parameter(DartEngine().recipe(q), "cfm") * (1.0 + X) / X,
-              1e-12);
+  EXPECT_NEAR(fast.restitution_error,
+              -recipe_parameter(DartEngine().recipe(q), "cfm") * (1.0 + X) / X, 1e-12);
   EXPECT_LT(slow.restitution, 0.01);  // the threshold: a plastic impact
 }
 

@@ -293,14 +293,9 @@ void MujocoEngine::reset(const Scene& scene, const EngineSettings& settings) {
 
   native_ = build_native_scene(scene, h, contact, settings.solver_iterations,
                                variant == Variant::shipped);
-  scene_ = scene;
-  settings_ = settings;
+  start_run(scene, settings, h);
   variant_ = variant;
-  time_step_ = h;
   contact_ = contact;
-  guard_ = BlowUpGuard(scene);
-  finite_ = true;
-  steps_ = 0;
   // The sample at reset: MuJoCo's own solve at the initial state (contacts, forces), exactly what
   // the first step will use, so that a run started in contact is seen in contact from its first
   // sample, as the reference engine reports it.
@@ -315,17 +310,9 @@ void MujocoEngine::apply_loads() {
 
 void MujocoEngine::step() {
   if (!native_) throw std::logic_error("mujoco: step() before reset()");
-  ++steps_;
-  if (!finite_) {
-    update_sample();
-    return;
-  }
+  if (!count_step()) return;
   mjData* d = native_->data;
-  if (!guard_.within(d->qpos[0], d->qpos[1], 0.0, d->qvel[0], d->qvel[1], 0.0)) {
-    finite_ = false;
-    update_sample();
-    return;
-  }
+  if (!within_guard(d->qpos[0], d->qpos[1], 0.0, d->qvel[0], d->qvel[1], 0.0)) return;
   apply_loads();
   forward_stages(native_->model, d, variant_ == Variant::compensated);
   mj_Euler(native_->model, d);
@@ -337,15 +324,10 @@ void MujocoEngine::step() {
 // negative of the contact-frame force (the frame's normal points from the disk to the wall):
 // normal force N = f_n, friction along +theta = -f_t1 (the first tangent is e_theta, bore.hpp).
 void MujocoEngine::update_sample() {
-  Sample s;
-  s.time = static_cast<double>(steps_) * time_step_;
+  Sample s = new_sample();
   const mjModel* m = native_->model;
   const mjData* d = native_->data;
-  if (finite_ && !(finite3(d->qpos) && finite3(d->qvel))) finite_ = false;
-  if (!finite_) {
-    sample_ = not_finite_sample(s.time);
-    return;
-  }
+  if (!keep_finite(finite3(d->qpos) && finite3(d->qvel))) return;
   s.x = d->qpos[0];
   s.y = d->qpos[1];
   s.z = 0.0;  // no z motion: the disk has no such degree of freedom
@@ -364,11 +346,7 @@ void MujocoEngine::update_sample() {
     if (d->contact[i].dim > 1) friction -= f[1];
     ++points;
   }
-  if (!std::isfinite(normal) || !std::isfinite(friction)) {
-    finite_ = false;
-    update_sample();
-    return;
-  }
+  if (!keep_finite(std::isfinite(normal) && std::isfinite(friction))) return;
   s.contact_points = points;
   s.normal_force = normal;
   s.friction_force = friction;

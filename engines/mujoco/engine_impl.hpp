@@ -96,9 +96,8 @@
 #include <string>
 
 #include "bore.hpp"
-#include "whirlbench/engines/adapter_support.hpp"
 #include "whirlbench/engines/contact_mapping.hpp"
-#include "whirlbench/engines/engine.hpp"
+#include "whirlbench/engines/engine_adapter.hpp"
 
 namespace whirlbench::engines::mujoco {
 
@@ -155,17 +154,14 @@ void apply_bending_and_spin(const Scene& scene, mjData* d);
 // contact's normal reference acceleration, the constraint solve and the Euler update.
 void compensated_step(const mjModel* m, mjData* d);
 
-class MujocoEngine final : public Engine {
+class MujocoEngine final : public EngineAdapter {
  public:
   MujocoEngine();
   ~MujocoEngine() override;
-  MujocoEngine(const MujocoEngine&) = delete;
-  MujocoEngine& operator=(const MujocoEngine&) = delete;
 
   EngineInfo info() const override;
   void reset(const Scene& scene, const EngineSettings& settings) override;
   void step() override;
-  Sample observe() const override { return sample_; }
   std::map<std::string, std::string> settings_used() const override;
   // The native contact parameters for a Kelvin-Voigt wall (recipe.cpp).
   Recipe recipe(const RecipeRequest& request) const override;
@@ -175,15 +171,8 @@ class MujocoEngine final : public Engine {
   void update_sample();
 
   std::unique_ptr<NativeScene> native_;
-  Scene scene_{};
-  EngineSettings settings_{};
   Variant variant_ = Variant::native;
-  double time_step_ = 0.0;  // h (s)
   UnitSpringDamper contact_{};
-  BlowUpGuard guard_;   // the blow-up bounds of the scene (adapter_support.hpp)
-  bool finite_ = true;  // false once the state has blown up: MuJoCo is no longer called
-  long long steps_ = 0;
-  Sample sample_{};
 };
 
 }  // namespace whirlbench::engines::mujoco

@@ -23,33 +23,22 @@
 namespace whirlbench::engines::mujoco {
 namespace {
 
-double parameter(const Recipe& r, const std::string& name) {
-  for (const auto& p : r.parameters) {
-    if (p.name == name) return p.value;
-  }
-  throw std::runtime_error("the recipe has no parameter " + name);
-}
-
-std::string text(double x) {
-  char buffer[40];
-  std::snprintf(buffer, sizeof buffer, "%.17g", x);
-  return buffer;
-}
-
 // A sphere of radius 0.1 m and the request's mass above the plane z = 0, sliding along x, z.
 class WallScene {
  public:
   WallScene(const Recipe& r, const RecipeRequest& q) : q_(q) {
     std::ostringstream attrs;
-    attrs << " solref=\"" << text(parameter(r, "solref[0]")) << " "
-          << text(parameter(r, "solref[1]")) << "\" solimp=\"" << text(parameter(r, "solimp[0]"))
-          << " " << text(parameter(r, "solimp[1]")) << " 0.001 0.5 2\" friction=\""
-          << text(parameter(r, "friction")) << " 0 0\" condim=\"1\" margin=\"0\" gap=\"0\"";
+    attrs << " solref=\"" << exact_text(recipe_parameter(r, "solref[0]")) << " "
+          << exact_text(recipe_parameter(r, "solref[1]")) << "\" solimp=\""
+          << exact_text(recipe_parameter(r, "solimp[0]")) << " "
+          << exact_text(recipe_parameter(r, "solimp[1]")) << " 0.001 0.5 2\" friction=\""
+          << exact_text(recipe_parameter(r, "friction"))
+          << " 0 0\" condim=\"1\" margin=\"0\" gap=\"0\"";
     std::ostringstream xml;
-    xml << "<mujoco><option timestep=\"" << text(q.time_step)
+    xml << "<mujoco><option timestep=\"" << exact_text(q.time_step)
         << "\" gravity=\"0 0 0\" integrator=\"Euler\" cone=\"elliptic\"/>"
         << "<worldbody><geom type=\"plane\" size=\"10 10 0.1\"" << attrs.str() << "/>"
-        << "<body pos=\"0 0 0\"><inertial pos=\"0 0 0\" mass=\"" << text(q.effective_mass)
+        << "<body pos=\"0 0 0\"><inertial pos=\"0 0 0\" mass=\"" << exact_text(q.effective_mass)
         << "\" diaginertia=\"1 1 1\"/>"
         << "<joint name=\"x\" type=\"slide\" axis=\"1 0 0\"/>"
         << "<joint name=\"z\" type=\"slide\" axis=\"0 0 1\"/>"
@@ -97,21 +86,14 @@ class WallScene {
 };
 
 RecipeRequest request(double steps_per_T, ContactMapping mapping) {
-  RecipeRequest q;
-  q.stiffness = 1.0e6;  // N/m
-  q.damping_ratio = 0.1;
-  q.effective_mass = 2.0;  // kg (not 1, so that a recipe that drops M_eff fails)
-  q.time_step = contact_time_scale(q) / steps_per_T;
+  RecipeRequest q = flat_wall_request(steps_per_T, 0.1, 0.0);
   q.mapping = mapping;
   return q;
 }
 
 WallDropResult drop(const RecipeRequest& q) {
-  MujocoEngine engine;
-  WallScene scene(engine.recipe(q), q);
-  return measure_wall_drop(
-      q, 0.5, 0.0, [&](double g, double n, double t) { scene.reset(g, n, t); },
-      [&] { return scene.step(); });
+  WallScene scene(MujocoEngine().recipe(q), q);
+  return measure_wall_drop(scene, q, 0.5, 0.0);
 }
 
 class MujocoRecipe : public ::testing::TestWithParam<double> {};

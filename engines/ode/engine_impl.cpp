@@ -142,16 +142,11 @@ void OdeEngine::reset(const Scene& scene, const EngineSettings& settings) {
   const ErpCfm ec = erp_cfm(sd, h);
 
   destroy_world();
-  scene_ = scene;
-  settings_ = settings;
+  start_run(scene, settings, h);
   variant_ = variant;
-  time_step_ = h;
   spring_damper_ = sd;
   erp_cfm_ = ec;
   disk_thickness_ = kDiskThicknessFactor * scene.disk_radius;
-  guard_ = BlowUpGuard(scene);
-  finite_ = true;
-  steps_ = 0;
   saturated_steps_ = 0;
   messages_at_reset_ = ode_message_count();
 
@@ -223,18 +218,10 @@ void OdeEngine::observe_initial_contacts(double nx, double ny) {
 
 void OdeEngine::step() {
   if (world_ == nullptr) throw std::logic_error("ode: step() before reset()");
-  ++steps_;
-  if (!finite_) {
-    update_sample(0, 0.0, 0.0, 1.0, 0.0);
-    return;
-  }
+  if (!count_step()) return;
   const dReal* p = dBodyGetPosition(body_);
   const dReal* v = dBodyGetLinearVel(body_);
-  if (!guard_.within(p[0], p[1], p[2], v[0], v[1], v[2])) {
-    finite_ = false;
-    update_sample(0, 0.0, 0.0, 1.0, 0.0);
-    return;
-  }
+  if (!within_guard(p[0], p[1], p[2], v[0], v[1], v[2])) return;
   // Bending mode, paper eqs 1-2 in Cartesian form (Scene::bending_force).
   const PlanarForce f = scene_.bending_force(p[0], p[1], v[0], v[1]);
   dBodyAddForce(body_, f.x, f.y, 0.0);
@@ -292,17 +279,12 @@ void OdeEngine::step() {
 // F_theta = F.e_theta with e_theta = z x e_rho (the rolling direction, +theta). Projecting keeps
 // the friction row's force out of the normal force (dJointFeedback gives only their sum).
 void OdeEngine::update_sample(int contacts, double fx, double fy, double nx, double ny) {
-  Sample s;
-  s.time = static_cast<double>(steps_) * time_step_;
+  Sample s = new_sample();
   const dReal* p = dBodyGetPosition(body_);
   const dReal* v = dBodyGetLinearVel(body_);
   const dReal* w = dBodyGetAngularVel(body_);
-  if (finite_ && !(all_finite(p) && all_finite(v) && all_finite(w) && std::isfinite(fx) &&
+  if (!keep_finite(all_finite(p) && all_finite(v) && all_finite(w) && std::isfinite(fx) &&
                    std::isfinite(fy))) {
-    finite_ = false;
-  }
-  if (!finite_) {
-    sample_ = not_finite_sample(s.time);  // a blown-up run, for the observer to flag
     return;
   }
   s.x = p[0];

@@ -40,9 +40,8 @@
 #include <string>
 
 #include "bore.hpp"
-#include "whirlbench/engines/adapter_support.hpp"
 #include "whirlbench/engines/contact_mapping.hpp"
-#include "whirlbench/engines/engine.hpp"
+#include "whirlbench/engines/engine_adapter.hpp"
 
 namespace whirlbench::engines::ode {
 
@@ -76,17 +75,14 @@ std::string ode_version();
 std::string ode_configuration();
 bool ode_is_double_precision();  // dReal is double and dGetConfiguration says so
 
-class OdeEngine final : public Engine {
+class OdeEngine final : public EngineAdapter {
  public:
   OdeEngine();
   ~OdeEngine() override;
-  OdeEngine(const OdeEngine&) = delete;
-  OdeEngine& operator=(const OdeEngine&) = delete;
 
   EngineInfo info() const override;
   void reset(const Scene& scene, const EngineSettings& settings) override;
   void step() override;
-  Sample observe() const override { return sample_; }
   std::map<std::string, std::string> settings_used() const override;
   // The native contact parameters for a Kelvin-Voigt wall (recipe.cpp).
   Recipe recipe(const RecipeRequest& request) const override;
@@ -96,10 +92,7 @@ class OdeEngine final : public Engine {
   void observe_initial_contacts(double nx, double ny);
   void update_sample(int contacts, double fx, double fy, double nx, double ny);
 
-  Scene scene_{};
-  EngineSettings settings_{};
   Variant variant_ = Variant::step;
-  double time_step_ = 0.0;  // h (s)
   SpringDamper spring_damper_{};
   ErpCfm erp_cfm_{};
   double disk_thickness_ = 0.0;  // m
@@ -114,12 +107,8 @@ class OdeEngine final : public Engine {
   std::array<dContactGeom, kMaxContacts> contact_geoms_{};
   std::array<dJointFeedback, kMaxContacts> feedback_{};  // ODE writes here during the step
 
-  BlowUpGuard guard_;   // the blow-up bounds of the scene (adapter_support.hpp)
-  bool finite_ = true;  // false once the state has blown up: ODE is no longer called
-  long long steps_ = 0;
   long long saturated_steps_ = 0;    // steps whose contacts filled every slot
   long long messages_at_reset_ = 0;  // ode_message_count() at reset
-  Sample sample_{};
 };
 
 }  // namespace whirlbench::engines::ode

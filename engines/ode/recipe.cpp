@@ -6,28 +6,12 @@
 #include <string>
 
 #include "engine_impl.hpp"
-#include "whirlbench/core/errors.hpp"
-#include "whirlbench/engines/contact_mapping.hpp"
 
 namespace whirlbench::engines::ode {
 
 Recipe OdeEngine::recipe(const RecipeRequest& request) const {
   Recipe r = begin_recipe(info(), request);
-  const SpringDamper sd =
-      effective_spring_damper(request.mapping, request.stiffness, request.damping_ratio,
-                              request.effective_mass, request.time_step);
-  ErpCfm ec;
-  try {
-    ec = erp_cfm(sd, request.time_step);
-  } catch (const InvalidParameter& e) {
-    throw InvalidParameter("damping_ratio", request.damping_ratio,
-                           "(0, 1) for the matched mapping on ODE (" + e.valid_range() + ")");
-  }
-  require_resolvable_step(r, request,
-                          "the largest h is the contact duration (eq 25 corrected): a longer step "
-                          "begins and ends the contact inside one step");
-  r.stiffness_effective = sd.stiffness;
-  r.damping_effective = sd.damping;
+  const ErpCfm ec = erp_cfm_recipe(request, "ODE", r);
   r.parameters = {
       {"soft_erp", ec.erp, "-",
        "dContact::surface.soft_erp, with dContactSoftERP in surface.mode (in the near callback, "

@@ -22,13 +22,6 @@
 namespace whirlbench::engines::ode {
 namespace {
 
-double parameter(const Recipe& r, const std::string& name) {
-  for (const auto& p : r.parameters) {
-    if (p.name == name) return p.value;
-  }
-  throw std::runtime_error("the recipe has no parameter " + name);
-}
-
 // A sphere of radius 0.1 m and the request's mass above the plane y = 0, moving in the x-y plane.
 class WallScene {
  public:
@@ -69,9 +62,9 @@ class WallScene {
       c.geom = geoms[static_cast<std::size_t>(i)];
       // The recipe, as its "where" says.
       c.surface.mode = dContactSoftERP | dContactSoftCFM | dContactApprox1;
-      c.surface.soft_erp = parameter(recipe_, "soft_erp");
-      c.surface.soft_cfm = parameter(recipe_, "soft_cfm") * n;
-      c.surface.mu = parameter(recipe_, "mu");
+      c.surface.soft_erp = recipe_parameter(recipe_, "soft_erp");
+      c.surface.soft_cfm = recipe_parameter(recipe_, "soft_cfm") * n;
+      c.surface.mu = recipe_parameter(recipe_, "mu");
       dJointID j = dJointCreateContact(world_, group_, &c);
       dJointAttach(j, body_, nullptr);
       dJointSetFeedback(j, &feedback[static_cast<std::size_t>(i)]);
@@ -113,23 +106,15 @@ class WallScene {
 
 RecipeRequest request(double steps_per_T, ContactMapping mapping, double mu,
                       const std::string& variant) {
-  RecipeRequest q;
-  q.stiffness = 1.0e6;  // N/m
-  q.damping_ratio = 0.1;
-  q.effective_mass = 2.0;  // kg (not 1, so that a recipe that drops M_eff fails)
-  q.time_step = contact_time_scale(q) / steps_per_T;
+  RecipeRequest q = flat_wall_request(steps_per_T, 0.1, mu);
   q.mapping = mapping;
-  q.friction = mu;
   q.variant = variant;
   return q;
 }
 
 WallDropResult drop(const RecipeRequest& q, double vn, double vt) {
-  OdeEngine engine;
-  WallScene scene(engine.recipe(q), q, q.variant == "quickstep");
-  return measure_wall_drop(
-      q, vn, vt, [&](double g, double n, double t) { scene.reset(g, n, t); },
-      [&] { return scene.step(); });
+  WallScene scene(OdeEngine().recipe(q), q, q.variant == "quickstep");
+  return measure_wall_drop(scene, q, vn, vt);
 }
 
 struct Case {

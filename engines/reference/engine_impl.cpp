@@ -39,35 +39,28 @@ void ReferenceEngine::reset(const Scene& scene, const EngineSettings& settings) 
   }
   require_in_range("reference_rtol", settings.reference_rtol, 0.0, 1.0, false, false);
   const double h = checked_time_step(scene, settings);
-  scene_ = scene;
-  settings_ = settings;
-  time_step_ = h;
-  steps_ = 0;
+  start_run(scene, settings, h);
   IntegratorOptions opt;
   opt.rtol = settings.reference_rtol;
   opt.tau_max = std::numeric_limits<double>::max();  // stepped by advance_to: no limit
   opt.max_contacts = std::numeric_limits<int>::max();
   model_.emplace(scene.scaled(), scene.scaled_initial_state(), opt, 0.0);
-}
-
-void ReferenceEngine::require_reset() const {
-  if (!model_) throw std::logic_error("reference engine: step() or observe() before reset()");
+  update_sample();
 }
 
 void ReferenceEngine::step() {
-  require_reset();
+  if (!model_) throw std::logic_error("reference engine: step() before reset()");
   ++steps_;
   model_->advance_to(static_cast<double>(steps_) * time_step_ * scene_.bending_frequency);
+  update_sample();
 }
 
-Sample ReferenceEngine::observe() const {
-  require_reset();
+void ReferenceEngine::update_sample() {
   const double L = scene_.gap();
   const double V = L * scene_.bending_frequency;                // velocity scale (m/s)
   const double F = scene_.mass * scene_.bending_frequency * V;  // force scale M omegaB^2 L
   const ModelState& m = model_->state();
-  Sample s;
-  s.time = static_cast<double>(steps_) * time_step_;
+  Sample s = new_sample();
   s.x = m.x * L;
   s.y = m.y * L;
   s.vx = m.vx * V;
@@ -79,7 +72,7 @@ Sample ReferenceEngine::observe() const {
   s.penetration = overlap > 0.0 ? overlap : 0.0;
   s.normal_force = model_->normal_force() * F;
   s.friction_force = model_->friction_force() * F;
-  return s;
+  sample_ = s;
 }
 
 std::map<std::string, std::string> ReferenceEngine::settings_used() const {

@@ -6,7 +6,8 @@
 // - step() integrates exactly to the next sample time: the n-th step ends at tau = n h omegaB
 //   (counted, not accumulated), through every contact event inside the step. The step size only
 //   sets the sampling; there is no step-size error (EngineInfo::exact_between_steps).
-// - observe() converts back to SI: the contact point on the disk's surface (the model's own
+// - Every sample (at reset and after each step) converts back to SI: the contact point on the
+// disk's surface (the model's own
 //   convention), the geometric penetration rho - (R - r) while the disk overlaps the wall (as a
 //   collider would report it, also during a release at zero force), the normal force
 //   N M omegaB^2 (R - r), the friction force along +theta and the slip rho theta_dot - r |omega|.
@@ -21,29 +22,24 @@
 
 #include "whirlbench/core/full_model.hpp"
 #include "whirlbench/core/scene.hpp"
-#include "whirlbench/engines/engine.hpp"
+#include "whirlbench/engines/engine_adapter.hpp"
 
 namespace whirlbench::engines::reference {
 
-class ReferenceEngine final : public Engine {
+class ReferenceEngine final : public EngineAdapter {
  public:
   ReferenceEngine() = default;
 
   EngineInfo info() const override;
   void reset(const Scene& scene, const EngineSettings& settings) override;
   void step() override;
-  Sample observe() const override;
   std::map<std::string, std::string> settings_used() const override;
   // The native contact parameters for a Kelvin-Voigt wall (recipe.cpp).
   Recipe recipe(const RecipeRequest& request) const override;
 
  private:
-  void require_reset() const;
+  void update_sample();
 
-  Scene scene_{};
-  EngineSettings settings_{};
-  double time_step_ = 0.0;  // h (s)
-  long steps_ = 0;
   std::optional<FullModel> model_;
 };
 

@@ -113,14 +113,9 @@ void SiconosEngine::reset(const Scene& scene, const EngineSettings& settings) {
   if (variant == Variant::nsgs) require_solver_iterations(settings, " for nsgs");
   const double X = restitution_coefficient(scene.contact_damping);  // eq 7, corrected
 
-  scene_ = scene;
-  settings_ = settings;
+  start_run(scene, settings, h);
   variant_ = variant;
-  time_step_ = h;
   restitution_ = X;
-  guard_ = BlowUpGuard(scene);
-  finite_ = true;
-  steps_ = 0;
   contact_steps_ = 0;
   solver_failures_ = 0;
 
@@ -181,19 +176,11 @@ void SiconosEngine::reset(const Scene& scene, const EngineSettings& settings) {
 
 void SiconosEngine::step() {
   if (!native_) throw std::logic_error("siconos: step() before reset()");
-  ++steps_;
-  if (!finite_) {
-    update_sample(false, 0.0, 0.0, 1.0, 0.0);
-    return;
-  }
+  if (!count_step()) return;
   const SiconosVector& q = *native_->position;
   const SiconosVector& v = *native_->velocity;
   const double x = q.getValue(0), y = q.getValue(1), vx = v.getValue(0), vy = v.getValue(1);
-  if (!guard_.within(x, y, 0.0, vx, vy, 0.0)) {
-    finite_ = false;
-    update_sample(false, 0.0, 0.0, 1.0, 0.0);
-    return;
-  }
+  if (!within_guard(x, y, 0.0, vx, vy, 0.0)) return;
   // The radial direction at the start of the step, where the relation's rows are taken.
   const double rho = std::hypot(x, y);
   const double nx = rho > 0.0 ? x / rho : 1.0, ny = rho > 0.0 ? y / rho : 0.0;
@@ -220,8 +207,7 @@ void SiconosEngine::step() {
 // h); the tangential impulse acts along e_t (+theta) on the contact point (F_theta = lambda_t / h).
 void SiconosEngine::update_sample(bool in_contact, double lambda_n, double lambda_t, double /*nx*/,
                                   double /*ny*/) {
-  Sample s;
-  s.time = static_cast<double>(steps_) * time_step_;
+  Sample s = new_sample();
   if (finite_) {
     const SiconosVector& q = *native_->position;
     const SiconosVector& v = *native_->velocity;
@@ -232,14 +218,10 @@ void SiconosEngine::update_sample(bool in_contact, double lambda_n, double lambd
     s.spin = v.getValue(2);
     s.normal_force = in_contact ? std::max(0.0, lambda_n) / time_step_ : 0.0;
     s.friction_force = in_contact ? lambda_t / time_step_ : 0.0;
-    if (!(std::isfinite(s.x) && std::isfinite(s.y) && std::isfinite(s.vx) && std::isfinite(s.vy) &&
-          std::isfinite(s.spin) && std::isfinite(s.normal_force) &&
-          std::isfinite(s.friction_force))) {
-      finite_ = false;
-    }
   }
-  if (!finite_) {
-    sample_ = not_finite_sample(s.time);  // a blown-up run, for the observer to flag
+  if (!keep_finite(std::isfinite(s.x) && std::isfinite(s.y) && std::isfinite(s.vx) &&
+                   std::isfinite(s.vy) && std::isfinite(s.spin) && std::isfinite(s.normal_force) &&
+                   std::isfinite(s.friction_force))) {
     return;
   }
   // An active interaction with a zero impulse exerts no force: not a wall contact.

@@ -25,8 +25,7 @@
 #include <memory>
 #include <string>
 
-#include "whirlbench/engines/adapter_support.hpp"
-#include "whirlbench/engines/engine.hpp"
+#include "whirlbench/engines/engine_adapter.hpp"
 
 namespace whirlbench::engines::siconos {
 
@@ -39,17 +38,14 @@ enum class Variant { lemke, nsgs };
 
 std::string siconos_version();  // the version Siconos' CMake config states
 
-class SiconosEngine final : public Engine {
+class SiconosEngine final : public EngineAdapter {
  public:
   SiconosEngine();
   ~SiconosEngine() override;
-  SiconosEngine(const SiconosEngine&) = delete;
-  SiconosEngine& operator=(const SiconosEngine&) = delete;
 
   EngineInfo info() const override;
   void reset(const Scene& scene, const EngineSettings& settings) override;
   void step() override;
-  Sample observe() const override { return sample_; }
   std::map<std::string, std::string> settings_used() const override;
   Recipe recipe(const RecipeRequest& request) const override;
 
@@ -57,18 +53,11 @@ class SiconosEngine final : public Engine {
   struct Native;  // the Siconos objects (engine_impl.cpp)
   void update_sample(bool in_contact, double lambda_n, double lambda_t, double nx, double ny);
 
-  Scene scene_{};
-  EngineSettings settings_{};
   Variant variant_ = Variant::lemke;
-  double time_step_ = 0.0;    // h (s)
-  double restitution_ = 0.0;  // X(eta) (-)
-  BlowUpGuard guard_;         // the blow-up bounds of the scene (adapter_support.hpp)
-  bool finite_ = true;        // false once the state has blown up: Siconos is no longer called
-  long long steps_ = 0;
+  double restitution_ = 0.0;       // X(eta) (-)
   long long contact_steps_ = 0;    // steps with the wall interaction active
   long long solver_failures_ = 0;  // one-step problems whose solver reported non-convergence
   std::unique_ptr<Native> native_;
-  Sample sample_{};
 };
 
 }  // namespace whirlbench::engines::siconos

@@ -23,13 +23,6 @@
 namespace whirlbench::engines::siconos {
 namespace {
 
-double parameter(const Recipe& r, const std::string& name) {
-  for (const auto& p : r.parameters) {
-    if (p.name == name) return p.value;
-  }
-  throw std::runtime_error("the recipe has no parameter " + name);
-}
-
 // The body's centre at (x, y) with a radius 0.1 m: gap y - 0.1 (normal row), tangent x.
 class WallScene {
  public:
@@ -57,14 +50,15 @@ class WallScene {
     e->setValue(1, 0.0);
     auto relation = std::make_shared<LagrangianLinearTIR>(C, e);
     // The recipe, as its "where" says.
-    auto law = std::make_shared<NewtonImpactFrictionNSL>(
-        parameter(recipe_, "en"), parameter(recipe_, "et"), parameter(recipe_, "mu"), 2);
+    auto law = std::make_shared<NewtonImpactFrictionNSL>(recipe_parameter(recipe_, "en"),
+                                                         recipe_parameter(recipe_, "et"),
+                                                         recipe_parameter(recipe_, "mu"), 2);
     wall_ = std::make_shared<Interaction>(law, relation);
     auto system = std::make_shared<NonSmoothDynamicalSystem>(0.0, 1.0e12);
     system->insertDynamicalSystem(body_);
     system->link(wall_, body_);
-    auto integrator = std::make_shared<MoreauJeanOSI>(parameter(recipe_, "theta"));
-    auto discretisation = std::make_shared<TimeDiscretisation>(0.0, parameter(recipe_, "h"));
+    auto integrator = std::make_shared<MoreauJeanOSI>(recipe_parameter(recipe_, "theta"));
+    auto discretisation = std::make_shared<TimeDiscretisation>(0.0, recipe_parameter(recipe_, "h"));
     auto problem = std::make_shared<FrictionContact>(2, SICONOS_FRICTION_2D_LEMKE);
     simulation_ = std::make_shared<TimeStepping>(system, discretisation, integrator, problem);
     simulation_->initialize();
@@ -91,22 +85,10 @@ class WallScene {
   SP::TimeStepping simulation_;
 };
 
-RecipeRequest request(double steps_per_T, double eta, double mu) {
-  RecipeRequest q;
-  q.stiffness = 1.0e6;  // N/m (does not enter a rigid contact)
-  q.damping_ratio = eta;
-  q.effective_mass = 2.0;  // kg
-  q.time_step = contact_time_scale(q) / steps_per_T;
-  q.friction = mu;
-  return q;
-}
-
+// K (flat_wall_request's) does not enter a rigid contact: it sets h through T.
 WallDropResult drop(const RecipeRequest& q, double vn, double vt) {
-  SiconosEngine engine;
-  WallScene scene(engine.recipe(q), q);
-  return measure_wall_drop(
-      q, vn, vt, [&](double g, double n, double t) { scene.reset(g, n, t); },
-      [&] { return scene.step(); });
+  WallScene scene(SiconosEngine().recipe(q), q);
+  return measure_wall_drop(scene, q, vn, vt);
 }
 
 struct Case {
@@ -120,7 +102,7 @@ class SiconosRecipe : public ::testing::TestWithParam<Case> {};
 // restitution is 2 % off at eta 0.1 and 30 % at eta 0.4.
 TEST_P(SiconosRecipe, NewtonRestitutionIsX) {
   const Case c = GetParam();
-  const RecipeRequest q = request(c.steps_per_T, c.eta, 0.0);
+  const RecipeRequest q = flat_wall_request(c.steps_per_T, c.eta, 0.0);
   const WallDropResult wall = drop(q, 0.5, 0.0);
   std::printf(
       "siconos flat wall, eta %g, h = T/%g: restitution %.9f (X %.9f), error %+.2e, "
@@ -138,7 +120,7 @@ INSTANTIATE_TEST_SUITE_P(Steps, SiconosRecipe,
 // Friction: a sliding impact loses mu (1 + X) v_n- of its tangential speed; a slow one sticks
 // (et = 0). 1e-9 m/s: Lemke's exact solve, as above.
 TEST(SiconosRecipeFriction, FrictionIsCoulombs) {
-  const RecipeRequest q = request(20.0, 0.1, 0.2);
+  const RecipeRequest q = flat_wall_request(20.0, 0.1, 0.2);
   const WallDropResult sliding = drop(q, 0.5, 1.0);
   std::printf("siconos flat wall, mu 0.2: v_t+ %.9f (Coulomb %.9f)\n", sliding.tangential_after,
               sliding.tangential_expected);

@@ -316,32 +316,22 @@ void SimbodyEngine::reset(const Scene& scene, const EngineSettings& settings) {
   }
   native_.reset();
   native_ = build_native_scene(scene, o);
-  scene_ = scene;
-  settings_ = settings;
+  start_run(scene, settings, h);
   options_ = o;
-  guard_ = BlowUpGuard(scene);
-  finite_ = true;
   failure_.clear();
-  steps_ = 0;
   update_sample();
 }
 
 void SimbodyEngine::step() {
   if (!native_) throw std::logic_error("simbody: step() before reset()");
-  ++steps_;
-  if (finite_) {
-    const double x = sample_.x, y = sample_.y, vx = sample_.vx, vy = sample_.vy;
-    if (!guard_.within(x, y, 0.0, vx, vy, 0.0)) {
-      finite_ = false;
-    }
-  }
-  if (finite_) {
-    try {
-      native_->step();
-    } catch (const std::exception& e) {
-      finite_ = false;
-      failure_ = e.what();
-    }
+  if (!count_step()) return;
+  // The state at the step's start is the last sample's.
+  if (!within_guard(sample_.x, sample_.y, 0.0, sample_.vx, sample_.vy, 0.0)) return;
+  try {
+    native_->step();
+  } catch (const std::exception& e) {
+    finite_ = false;
+    failure_ = e.what();
   }
   update_sample();
 }
@@ -351,12 +341,8 @@ void SimbodyEngine::step() {
 // The wall force on the disk F is split along the radial direction e_rho of the end state:
 // N = -F.e_rho (the normal force's magnitude) and F_theta = F.e_theta (+theta, rolling).
 void SimbodyEngine::update_sample() {
-  Sample s;
-  s.time = static_cast<double>(steps_) * options_.time_step;
-  if (!finite_) {
-    sample_ = not_finite_sample(s.time);  // a blown-up run, for the observer to flag
-    return;
-  }
+  Sample s = new_sample();
+  if (!keep_finite(true)) return;  // blown up at an earlier step, or the step failed
   const SimTK::State& st = native_->state();
   const SimTK::MobilizedBody::Planar& disk = native_->disk;
   s.x = disk.getOneQ(st, 1);
@@ -377,15 +363,13 @@ void SimbodyEngine::update_sample() {
     }
     s.contact_points = native_->tracker.getActiveContacts(st).getNumContacts();
   } catch (const std::exception& e) {
-    finite_ = false;
     failure_ = e.what();
-    update_sample();
+    keep_finite(false);
     return;
   }
-  if (!(std::isfinite(s.x) && std::isfinite(s.y) && std::isfinite(s.vx) && std::isfinite(s.vy) &&
-        std::isfinite(s.spin) && std::isfinite(fx) && std::isfinite(fy))) {
-    finite_ = false;
-    update_sample();
+  if (!keep_finite(std::isfinite(s.x) && std::isfinite(s.y) && std::isfinite(s.vx) &&
+                   std::isfinite(s.vy) && std::isfinite(s.spin) && std::isfinite(fx) &&
+                   std::isfinite(fy))) {
     return;
   }
   s.penetration = exact_penetration(s.x, s.y, scene_.disk_radius, scene_.bore_radius);

@@ -59,8 +59,7 @@
 #include <string>
 
 #include "bore.hpp"
-#include "whirlbench/engines/adapter_support.hpp"
-#include "whirlbench/engines/engine.hpp"
+#include "whirlbench/engines/engine_adapter.hpp"
 
 namespace whirlbench::engines::simbody {
 
@@ -151,17 +150,14 @@ struct NativeOptions {
 // Builds the scene at its initial state and initialises the integrator.
 std::unique_ptr<NativeScene> build_native_scene(const Scene& scene, const NativeOptions& options);
 
-class SimbodyEngine final : public Engine {
+class SimbodyEngine final : public EngineAdapter {
  public:
   SimbodyEngine();
   ~SimbodyEngine() override;
-  SimbodyEngine(const SimbodyEngine&) = delete;
-  SimbodyEngine& operator=(const SimbodyEngine&) = delete;
 
   EngineInfo info() const override;
   void reset(const Scene& scene, const EngineSettings& settings) override;
   void step() override;
-  Sample observe() const override { return sample_; }
   std::map<std::string, std::string> settings_used() const override;
   Recipe recipe(const RecipeRequest& request) const override;
 
@@ -169,14 +165,8 @@ class SimbodyEngine final : public Engine {
   void update_sample();
 
   std::unique_ptr<NativeScene> native_;
-  Scene scene_{};
-  EngineSettings settings_{};
   NativeOptions options_{};
-  BlowUpGuard guard_;    // the blow-up bounds of the scene (adapter_support.hpp)
-  bool finite_ = true;   // false once the state has blown up: Simbody is no longer called
   std::string failure_;  // Simbody's exception text when a step failed
-  long long steps_ = 0;
-  Sample sample_{};
 };
 
 }  // namespace whirlbench::engines::simbody

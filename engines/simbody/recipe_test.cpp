@@ -26,13 +26,6 @@
 namespace whirlbench::engines::simbody {
 namespace {
 
-double parameter(const Recipe& r, const std::string& name) {
-  for (const auto& p : r.parameters) {
-    if (p.name == name) return p.value;
-  }
-  throw std::runtime_error("the recipe has no parameter " + name);
-}
-
 constexpr double kRadius = 0.1;  // m
 
 // The recipe's wall: a Kelvin-Voigt normal force released at zero force, and regularised friction.
@@ -70,15 +63,15 @@ class WallScene {
         SimTK::MassProperties(q_.effective_mass, SimTK::Vec3(0), SimTK::UnitInertia(1)));
     body_ = SimTK::MobilizedBody::Translation(matter_->Ground(), body);
     // The recipe, as its "where" says.
-    SimTK::Force::Custom(
-        *forces_,
-        new FlatWall(body_, parameter(recipe_, "stiffness"), parameter(recipe_, "dissipation"),
-                     parameter(recipe_, "friction"), parameter(recipe_, "transition_velocity")));
+    SimTK::Force::Custom(*forces_, new FlatWall(body_, recipe_parameter(recipe_, "stiffness"),
+                                                recipe_parameter(recipe_, "dissipation"),
+                                                recipe_parameter(recipe_, "friction"),
+                                                recipe_parameter(recipe_, "transition_velocity")));
     SimTK::State state = system_->realizeTopology();
     body_.setQToFitTranslation(state, SimTK::Vec3(0, kRadius + gap0, 0));
     body_.setUToFitLinearVelocity(state, SimTK::Vec3(vt, -vn, 0));
     integrator_ = std::make_unique<SimTK::RungeKuttaMersonIntegrator>(*system_);
-    integrator_->setFixedStepSize(parameter(recipe_, "fixed_step_size"));
+    integrator_->setFixedStepSize(recipe_parameter(recipe_, "fixed_step_size"));
     integrator_->initialize(state);
     steps_ = 0;
   }
@@ -93,9 +86,10 @@ class WallScene {
     WallState w;
     w.normal_velocity = v[1];
     w.tangential_velocity = v[0];
-    w.in_contact = kRadius - p[1] > 0.0 && parameter(recipe_, "stiffness") * (kRadius - p[1]) -
-                                                   parameter(recipe_, "dissipation") * v[1] >
-                                               0.0;
+    w.in_contact =
+        kRadius - p[1] > 0.0 && recipe_parameter(recipe_, "stiffness") * (kRadius - p[1]) -
+                                        recipe_parameter(recipe_, "dissipation") * v[1] >
+                                    0.0;
     return w;
   }
 
@@ -111,22 +105,14 @@ class WallScene {
 };
 
 RecipeRequest request(double steps_per_T, double mu) {
-  RecipeRequest q;
-  q.stiffness = 1.0e6;  // N/m
-  q.damping_ratio = 0.1;
-  q.effective_mass = 2.0;  // kg (not 1, so that a recipe that drops M_eff fails)
-  q.time_step = contact_time_scale(q) / steps_per_T;
+  RecipeRequest q = flat_wall_request(steps_per_T, 0.1, mu);
   q.mapping = ContactMapping::matched;  // Simbody has no textbook recipe
-  q.friction = mu;
   return q;
 }
 
 WallDropResult drop(const RecipeRequest& q, double vn, double vt) {
-  SimbodyEngine engine;
-  WallScene scene(engine.recipe(q), q);
-  return measure_wall_drop(
-      q, vn, vt, [&](double g, double n, double t) { scene.reset(g, n, t); },
-      [&] { return scene.step(); });
+  WallScene scene(SimbodyEngine().recipe(q), q);
+  return measure_wall_drop(scene, q, vn, vt);
 }
 
 class SimbodyRecipe : public ::testing::TestWithParam<double> {};

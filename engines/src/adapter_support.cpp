@@ -6,6 +6,7 @@
 #include <limits>
 
 #include "whirlbench/core/errors.hpp"
+#include "whirlbench/engines/engine_adapter.hpp"
 
 namespace whirlbench::engines {
 
@@ -59,6 +60,37 @@ Sample not_finite_sample(double time) {
   s.x = s.y = s.z = s.vx = s.vy = s.vz = s.spin = s.tilt_rate = nan;
   s.penetration = s.normal_force = s.friction_force = nan;
   return s;
+}
+
+void EngineAdapter::start_run(const Scene& scene, const EngineSettings& settings,
+                              double time_step) {
+  scene_ = scene;
+  settings_ = settings;
+  time_step_ = time_step;
+  guard_ = BlowUpGuard(scene);
+  finite_ = true;
+  steps_ = 0;
+}
+
+bool EngineAdapter::count_step() {
+  ++steps_;
+  return keep_finite(true);
+}
+
+bool EngineAdapter::within_guard(double px, double py, double pz, double vx, double vy, double vz) {
+  return keep_finite(guard_.within(px, py, pz, vx, vy, vz));
+}
+
+Sample EngineAdapter::new_sample() const {
+  Sample s;
+  s.time = sample_time();
+  return s;
+}
+
+bool EngineAdapter::keep_finite(bool finite) {
+  if (!finite) finite_ = false;
+  if (!finite_) sample_ = not_finite_sample(sample_time());
+  return finite_;
 }
 
 }  // namespace whirlbench::engines

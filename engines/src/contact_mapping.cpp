@@ -7,12 +7,21 @@
 
 namespace whirlbench::engines {
 
-SpringDamper effective_spring_damper(ContactMapping mapping, double stiffness, double eta,
-                                     double effective_mass, double time_step) {
+namespace {
+
+// The contact both mappings take: K > 0 (N/m), eta in [0, 1), M_eff > 0 (kg), h > 0 (s).
+void require_contact(double stiffness, double eta, double effective_mass, double time_step) {
   require_positive("contact_stiffness", stiffness);
   require_in_range("contact_damping", eta, 0.0, 1.0, true, false);
   require_positive("effective_mass", effective_mass);
   require_positive("time_step", time_step);
+}
+
+}  // namespace
+
+SpringDamper effective_spring_damper(ContactMapping mapping, double stiffness, double eta,
+                                     double effective_mass, double time_step) {
+  require_contact(stiffness, eta, effective_mass, time_step);
   const double K = stiffness, M = effective_mass, h = time_step;
   if (mapping == ContactMapping::textbook) {
     return {K, 2.0 * eta * std::sqrt(M * K)};  // paper eq 3: c = 2 eta sqrt(M K)
@@ -58,10 +67,7 @@ ErpCfm erp_cfm(const SpringDamper& sd, double time_step) {
 
 UnitSpringDamper unit_spring_damper(ContactMapping mapping, double stiffness, double eta,
                                     double effective_mass, double time_step) {
-  require_positive("contact_stiffness", stiffness);
-  require_in_range("contact_damping", eta, 0.0, 1.0, true, false);
-  require_positive("effective_mass", effective_mass);
-  require_positive("time_step", time_step);
+  require_contact(stiffness, eta, effective_mass, time_step);
   const double w = std::sqrt(stiffness / effective_mass);  // rad/s
   const double h = time_step;
   if (mapping == ContactMapping::textbook) {

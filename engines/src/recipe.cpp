@@ -116,13 +116,12 @@ std::vector<std::string> rigid_restitution_notes(double eta) {
   };
 }
 
-Recipe begin_recipe(const EngineInfo& info, const RecipeRequest& request) {
-  validate(request);
-  const VariantInfo& v = info.variant(request.variant);  // throws InvalidParameter
-  Recipe r;
-  r.engine = info.name;
-  r.variant = v.name;
-  r.mapping = request.mapping;
+namespace {
+
+// What the variant's capabilities and the request decide alone: the contact law, whether the
+// mapping applies (a rigid contact, an exact integrator or the engine's own defaults: it does
+// not), X(eta), the classic restitution, the contact duration and its steps.
+void set_contact_figures(const VariantInfo& v, const RecipeRequest& request, Recipe& r) {
   r.contact_law = v.capabilities.contact_law;
   r.mapping_applies = v.capabilities.contact_law == ContactLaw::compliant &&
                       !v.capabilities.exact_between_steps && !v.capabilities.engine_defaults;
@@ -130,10 +129,26 @@ Recipe begin_recipe(const EngineInfo& info, const RecipeRequest& request) {
   r.restitution_classic = restitution_at_zero_penetration(request.damping_ratio);
   r.contact_duration = contact_duration(request);
   r.contact_steps = r.contact_duration / request.time_step;
+}
+
+// The textbook damping c = 2 eta sqrt(M_eff K) (paper eq 3), N s/m.
+double textbook_damping(const RecipeRequest& request) {
+  return 2.0 * request.damping_ratio * std::sqrt(request.effective_mass * request.stiffness);
+}
+
+}  // namespace
+
+Recipe begin_recipe(const EngineInfo& info, const RecipeRequest& request) {
+  validate(request);
+  const VariantInfo& v = info.variant(request.variant);  // throws InvalidParameter
+  Recipe r;
+  r.engine = info.name;
+  r.variant = v.name;
+  r.mapping = request.mapping;
+  set_contact_figures(v, request, r);
   r.largest_step = r.mapping_applies ? r.contact_duration : kInf;
   r.stiffness_effective = request.stiffness;
-  r.damping_effective =
-      2.0 * request.damping_ratio * std::sqrt(request.effective_mass * request.stiffness);
+  r.damping_effective = textbook_damping(request);
   r.notes.push_back(effective_mass_note());
   return r;
 }
@@ -142,19 +157,10 @@ void complete_recipe(const EngineInfo& info, const RecipeRequest& request, Recip
   const VariantInfo& v = info.variant(request.variant);  // throws InvalidParameter
   if (r.engine.empty()) r.engine = info.name;
   if (r.variant.empty()) r.variant = v.name;
-  r.contact_law = v.capabilities.contact_law;
-  r.mapping_applies = v.capabilities.contact_law == ContactLaw::compliant &&
-                      !v.capabilities.exact_between_steps && !v.capabilities.engine_defaults;
-  r.restitution_target = restitution_coefficient(request.damping_ratio);
-  r.restitution_classic = restitution_at_zero_penetration(request.damping_ratio);
-  r.contact_duration = contact_duration(request);
-  r.contact_steps = r.contact_duration / request.time_step;
+  set_contact_figures(v, request, r);
   if (r.largest_step == 0.0) r.largest_step = r.mapping_applies ? r.contact_duration : kInf;
   if (r.stiffness_effective == 0.0) r.stiffness_effective = request.stiffness;
-  if (r.damping_effective == 0.0) {
-    r.damping_effective =
-        2.0 * request.damping_ratio * std::sqrt(request.effective_mass * request.stiffness);
-  }
+  if (r.damping_effective == 0.0) r.damping_effective = textbook_damping(request);
   const std::string note = effective_mass_note();
   if (std::find(r.notes.begin(), r.notes.end(), note) == r.notes.end()) {
     r.notes.insert(r.notes.begin(), note);
@@ -168,6 +174,26 @@ void require_resolvable_step(const Recipe& recipe, const RecipeRequest& request,
                          "(0, " + g(recipe.largest_step, 6) + ") s for " + recipe.engine +
                              (recipe.variant.empty() ? "" : ":" + recipe.variant) + " " +
                              to_string(recipe.mapping) + ": " + why);
+}
+
+ErpCfm erp_cfm_recipe(const RecipeRequest& request, const std::string& engine, Recipe& r) {
+  const SpringDamper sd =
+      effective_spring_damper(request.mapping, request.stiffness, request.damping_ratio,
+                              request.effective_mass, request.time_step);
+  ErpCfm ec;
+  try {
+    ec = erp_cfm(sd, request.time_step);
+  } catch (const InvalidParameter& e) {
+    throw InvalidParameter(
+        "damping_ratio", request.damping_ratio,
+        "(0, 1) for the matched mapping on " + engine + " (" + e.valid_range() + ")");
+  }
+  require_resolvable_step(r, request,
+                          "the largest h is the contact duration (eq 25 corrected): a longer step "
+                          "begins and ends the contact inside one step");
+  r.stiffness_effective = sd.stiffness;
+  r.damping_effective = sd.damping;
+  return ec;
 }
 
 RecipeMeasurement measure_recipe(Engine& engine, const RecipeRequest& r, bool search_usable_step) {

@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "whirlbench/engines/contact_mapping.hpp"
 #include "whirlbench/engines/engine.hpp"
 
 namespace whirlbench::engines {
@@ -45,6 +46,14 @@ void complete_recipe(const EngineInfo& info, const RecipeRequest& request, Recip
 // the largest usable h and why (`why`: the limit's reason in words).
 void require_resolvable_step(const Recipe& recipe, const RecipeRequest& request,
                              const std::string& why);
+
+// The wall of an ERP/CFM engine (ODE's soft_erp / soft_cfm, Bullet's per-contact ERP and CFM or
+// setContactStiffnessAndDamping): the request's K', c' under its mapping (contact_mapping.hpp),
+// written into the recipe's stiffness_effective and damping_effective, and their ERP and CFM.
+// Throws InvalidParameter("damping_ratio") where (K', c') has no ERP/CFM form (the matched
+// mapping at eta = 0), the range naming `engine` (e.g. "ODE"), and ("time_step") from
+// require_resolvable_step where h is at or beyond the contact duration.
+ErpCfm erp_cfm_recipe(const RecipeRequest& request, const std::string& engine, Recipe& recipe);
 
 // The effective-mass note every recipe carries.
 std::string effective_mass_note();
