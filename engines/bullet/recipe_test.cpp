@@ -169,22 +169,15 @@ class BulletRecipe : public ::testing::TestWithParam<double> {};
 constexpr double kSceneSpread = 5.0e-4;
 TEST_P(BulletRecipe, MatchedRestitutionWithinTheBenchError) {
   const double n = GetParam();
-  const RecipeRequest q = request(n, ContactMapping::matched, 0.0);
-  const WallDropResult wall = drop(q, 0.5, 0.0);
   BulletEngine engine;
-  const RecipeMeasurement bench = measure_recipe(engine, q, false);
-  ASSERT_TRUE(bench.measured);
-  const WallDropResult textbook = drop(request(n, ContactMapping::textbook, 0.0), 0.5, 0.0);
-  std::printf(
-      "bullet flat wall, eta 0.1, h = T/%g: matched error %+.4f %% (bench %+.4f %%), "
-      "textbook %+.4f %%, contact %.1f steps\n",
-      n, 100.0 * wall.restitution_error, 100.0 * bench.restitution_error,
-      100.0 * textbook.restitution_error, wall.contact_steps);
-  EXPECT_LE(std::abs(wall.restitution_error), std::abs(bench.restitution_error) + kSceneSpread)
-      << "flat wall " << wall.restitution << " against X(eta) "
-      << restitution_coefficient(q.damping_ratio);
+  const MatchedRecipeCheck c = check_matched_recipe(
+      engine, request(n, ContactMapping::matched, 0.0), request(n, ContactMapping::textbook, 0.0),
+      [](const RecipeRequest& q) { return drop(q, 0.5, 0.0); });
+  ASSERT_TRUE(c.bench.measured);
+  std::printf("bullet flat wall, eta 0.1, h = T/%g: %s\n", n, c.text().c_str());
+  EXPECT_TRUE(c.within_bench_error(kSceneSpread)) << c.text();
   // The textbook recipe loses energy in Bullet's backward-Euler step: the matched one must beat it.
-  EXPECT_LT(std::abs(wall.restitution_error), std::abs(textbook.restitution_error));
+  EXPECT_TRUE(c.beats_textbook()) << c.text();
 }
 
 // Friction: a sliding impact loses mu (1 + X) v_n- of its tangential speed (Coulomb, the

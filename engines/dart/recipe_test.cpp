@@ -136,21 +136,15 @@ constexpr double kSceneSpread = 5.0e-4;
 TEST_P(DartRecipe, SoftMatchedRestitutionWithinTheBenchError) {
   const double n = GetParam();
   const RecipeRequest q = request(n, ContactMapping::matched, "soft");
-  const WallDropResult wall = drop(q, 0.5);
   DartEngine engine;
-  const RecipeMeasurement bench = measure_recipe(engine, q, false);
-  ASSERT_TRUE(bench.measured);
-  const WallDropResult textbook = drop(request(n, ContactMapping::textbook, "soft"), 0.5);
-  std::printf(
-      "dart:soft flat wall, eta 0.1, h = T/%g: matched error %+.4f %% (bench %+.4f %%), "
-      "textbook %+.4f %%, contact %.1f steps\n",
-      n, 100.0 * wall.restitution_error, 100.0 * bench.restitution_error,
-      100.0 * textbook.restitution_error, wall.contact_steps);
-  EXPECT_LE(std::abs(wall.restitution_error), std::abs(bench.restitution_error) + kSceneSpread)
-      << "flat wall " << wall.restitution << " against X(eta) "
-      << restitution_coefficient(q.damping_ratio);
-  EXPECT_LT(std::abs(wall.restitution_error), std::abs(textbook.restitution_error));
-  EXPECT_GT(wall.contact_steps, 0.5 * contact_duration(q) / q.time_step);  // a spring
+  const MatchedRecipeCheck c =
+      check_matched_recipe(engine, q, request(n, ContactMapping::textbook, "soft"),
+                           [](const RecipeRequest& r) { return drop(r, 0.5); });
+  ASSERT_TRUE(c.bench.measured);
+  std::printf("dart:soft flat wall, eta 0.1, h = T/%g: %s\n", n, c.text().c_str());
+  EXPECT_TRUE(c.within_bench_error(kSceneSpread)) << c.text();
+  EXPECT_TRUE(c.beats_textbook()) << c.text();
+  EXPECT_GT(c.matched.contact_steps, 0.5 * contact_duration(q) / q.time_step);  // a spring
 }
 
 INSTANTIATE_TEST_SUITE_P(Steps, DartRecipe, ::testing::Values(20.0, 50.0), [](const auto& tp) {

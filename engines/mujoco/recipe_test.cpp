@@ -107,21 +107,14 @@ class MujocoRecipe : public ::testing::TestWithParam<double> {};
 constexpr double kSceneSpread = 5.0e-4;
 TEST_P(MujocoRecipe, MatchedRestitutionWithinTheBenchError) {
   const double n = GetParam();
-  const RecipeRequest q = request(n, ContactMapping::matched);
-  const WallDropResult wall = drop(q);
   MujocoEngine engine;
-  const RecipeMeasurement bench = measure_recipe(engine, q, false);
-  ASSERT_TRUE(bench.measured);
-  const WallDropResult textbook = drop(request(n, ContactMapping::textbook));
-  std::printf(
-      "mujoco flat wall, eta 0.1, h = T/%g: matched error %+.4f %% (bench %+.4f %%), "
-      "textbook %+.4f %%, contact %.1f steps\n",
-      n, 100.0 * wall.restitution_error, 100.0 * bench.restitution_error,
-      100.0 * textbook.restitution_error, wall.contact_steps);
-  EXPECT_LE(std::abs(wall.restitution_error), std::abs(bench.restitution_error) + kSceneSpread)
-      << "flat wall " << wall.restitution << " against X(eta) "
-      << restitution_coefficient(q.damping_ratio);
-  EXPECT_LT(std::abs(wall.restitution_error), std::abs(textbook.restitution_error));
+  const MatchedRecipeCheck c = check_matched_recipe(engine, request(n, ContactMapping::matched),
+                                                    request(n, ContactMapping::textbook),
+                                                    [](const RecipeRequest& q) { return drop(q); });
+  ASSERT_TRUE(c.bench.measured);
+  std::printf("mujoco flat wall, eta 0.1, h = T/%g: %s\n", n, c.text().c_str());
+  EXPECT_TRUE(c.within_bench_error(kSceneSpread)) << c.text();
+  EXPECT_TRUE(c.beats_textbook()) << c.text();
 }
 
 TEST_P(MujocoRecipe, Friction) {

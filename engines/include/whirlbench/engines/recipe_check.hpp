@@ -10,6 +10,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <functional>
 #include <stdexcept>
 #include <string>
@@ -83,6 +84,45 @@ inline WallDropResult measure_wall_drop(const RecipeRequest& q, double vn, doubl
   }
   r.restitution_error = r.restitution / restitution_coefficient(q.damping_ratio) - 1.0;
   return r;
+}
+
+// The matched recipe on the flat wall beside the bench's measurement of the same request
+// (measure_recipe: the bore scenario, through the Engine interface) and beside the textbook
+// recipe on the flat wall. The tests of the compliant engines ask for the matched error within
+// the bench's plus the spread between the two scenes, and below the textbook recipe's.
+struct MatchedRecipeCheck {
+  WallDropResult matched, textbook;
+  RecipeMeasurement bench;
+
+  // |matched error| <= |bench error| + spread (spread: the scenes' difference, dimensionless).
+  bool within_bench_error(double spread) const {
+    return std::abs(matched.restitution_error) <= std::abs(bench.restitution_error) + spread;
+  }
+  bool beats_textbook() const {
+    return std::abs(matched.restitution_error) < std::abs(textbook.restitution_error);
+  }
+  // "matched error +x % (bench +y %), textbook +z %, contact n steps; restitution r against X(eta)"
+  std::string text() const {
+    char buffer[240];
+    std::snprintf(buffer, sizeof buffer,
+                  "matched error %+.4f %% (bench %+.4f %%), textbook %+.4f %%, contact %.1f "
+                  "steps; restitution %.9f against X(eta) %.9f",
+                  100.0 * matched.restitution_error, 100.0 * bench.restitution_error,
+                  100.0 * textbook.restitution_error, matched.contact_steps, matched.restitution,
+                  matched.restitution / (1.0 + matched.restitution_error));
+    return buffer;
+  }
+};
+
+// The matched drop, then the bench's measurement (check bench.measured), then the textbook drop.
+inline MatchedRecipeCheck check_matched_recipe(
+    Engine& engine, const RecipeRequest& matched, const RecipeRequest& textbook,
+    const std::function<WallDropResult(const RecipeRequest&)>& drop) {
+  MatchedRecipeCheck c;
+  c.matched = drop(matched);
+  c.bench = measure_recipe(engine, matched, false);
+  if (c.bench.measured) c.textbook = drop(textbook);
+  return c;
 }
 
 // The same for a scene object with the two members: reset(gap0, vn, vt) and step().
