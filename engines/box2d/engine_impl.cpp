@@ -98,10 +98,12 @@ void build_world(Box2dWorld& w, const Scene& scene, const EngineSettings& settin
   w.contacts.configure(w.disk_fixture, settings.bore, scene.bore_radius, scene.disk_radius);
 }
 
-Box2dEngine::Box2dEngine() = default;
 Box2dEngine::~Box2dEngine() = default;
 
-EngineInfo Box2dEngine::info() const {
+namespace {
+
+// The engine's description, fixed for the adapter's life (EngineAdapter::info()).
+EngineInfo engine_info() {
   EngineInfo i;
   i.name = "box2d";
   i.version = WHIRLBENCH_BOX2D_VERSION;
@@ -144,6 +146,10 @@ EngineInfo Box2dEngine::info() const {
   };
   return i;
 }
+
+}  // namespace
+
+Box2dEngine::Box2dEngine() : EngineAdapter(engine_info()) {}
 
 void Box2dEngine::reset(const Scene& scene, const EngineSettings& settings) {
   validate(scene);

@@ -66,7 +66,6 @@ class Box2dEngine final : public EngineAdapter {
   Box2dEngine();
   ~Box2dEngine() override;
 
-  EngineInfo info() const override;
   void reset(const Scene& scene, const EngineSettings& settings) override;
   void step() override;
   std::map<std::string, std::string> settings_used() const override;

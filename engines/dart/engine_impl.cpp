@@ -78,13 +78,14 @@ void NormalCompliantContactConstraint::getVelocityChange(double* vel, bool withC
   if (withCfm) vel[row_] *= 1.0 + (row_ == 0 ? cfm_normal_ : cfm_friction_);
 }
 
-DartEngine::DartEngine() = default;
-
 DartEngine::~DartEngine() {
   bore_.reset();
 }
 
-EngineInfo DartEngine::info() const {
+namespace {
+
+// The engine's description, fixed for the adapter's life (EngineAdapter::info()).
+EngineInfo engine_info() {
   EngineInfo i;
   i.name = "dart";
   i.version = dart_version();
@@ -131,6 +132,10 @@ EngineInfo DartEngine::info() const {
   i.thread_safe = false;
   return i;
 }
+
+}  // namespace
+
+DartEngine::DartEngine() : EngineAdapter(engine_info()) {}
 
 void DartEngine::reset(const Scene& scene, const EngineSettings& settings) {
   validate(scene);

@@ -104,7 +104,6 @@ class DartEngine final : public EngineAdapter {
   DartEngine();
   ~DartEngine() override;
 
-  EngineInfo info() const override;
   void reset(const Scene& scene, const EngineSettings& settings) override;
   void step() override;
   std::map<std::string, std::string> settings_used() const override;

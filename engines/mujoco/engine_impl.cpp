@@ -219,10 +219,12 @@ void compensated_step(const mjModel* m, mjData* d) {
   mj_Euler(m, d);
 }
 
-MujocoEngine::MujocoEngine() = default;
 MujocoEngine::~MujocoEngine() = default;
 
-EngineInfo MujocoEngine::info() const {
+namespace {
+
+// The engine's description, fixed for the adapter's life (EngineAdapter::info()).
+EngineInfo engine_info() {
   EngineInfo i;
   i.name = "mujoco";
   i.version = mujoco_version();
@@ -274,6 +276,10 @@ EngineInfo MujocoEngine::info() const {
   i.thread_safe = true;  // one mjModel/mjData per instance; the collider reads only its arguments
   return i;
 }
+
+}  // namespace
+
+MujocoEngine::MujocoEngine() : EngineAdapter(engine_info()) {}
 
 void MujocoEngine::reset(const Scene& scene, const EngineSettings& settings) {
   validate(scene);

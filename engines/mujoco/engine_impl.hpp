@@ -159,7 +159,6 @@ class MujocoEngine final : public EngineAdapter {
   MujocoEngine();
   ~MujocoEngine() override;
 
-  EngineInfo info() const override;
   void reset(const Scene& scene, const EngineSettings& settings) override;
   void step() override;
   std::map<std::string, std::string> settings_used() const override;

@@ -80,8 +80,6 @@ bool ode_is_double_precision() {
   return sizeof(dReal) == sizeof(double) && dCheckConfiguration("ODE_double_precision") != 0;
 }
 
-OdeEngine::OdeEngine() = default;
-
 OdeEngine::~OdeEngine() {
   destroy_world();
 }
@@ -98,7 +96,10 @@ void OdeEngine::destroy_world() {
   plane_joint_ = nullptr;
 }
 
-EngineInfo OdeEngine::info() const {
+namespace {
+
+// The engine's description, fixed for the adapter's life (EngineAdapter::info()).
+EngineInfo engine_info() {
   EngineInfo i;
   i.name = "ode";
   i.version = ode_version();
@@ -125,6 +126,10 @@ EngineInfo OdeEngine::info() const {
   i.thread_safe = false;
   return i;
 }
+
+}  // namespace
+
+OdeEngine::OdeEngine() : EngineAdapter(engine_info()) {}
 
 void OdeEngine::reset(const Scene& scene, const EngineSettings& settings) {
   validate(scene);

@@ -80,7 +80,6 @@ class OdeEngine final : public EngineAdapter {
   OdeEngine();
   ~OdeEngine() override;
 
-  EngineInfo info() const override;
   void reset(const Scene& scene, const EngineSettings& settings) override;
   void step() override;
   std::map<std::string, std::string> settings_used() const override;

@@ -12,7 +12,10 @@
 
 namespace whirlbench::engines::reference {
 
-EngineInfo ReferenceEngine::info() const {
+namespace {
+
+// The engine's description, fixed for the adapter's life (EngineAdapter::info()).
+EngineInfo engine_info() {
   EngineInfo i;
   i.name = "reference";
   i.version = std::string("whirlbench ") + kVersion + "+" + kGitCommit;
@@ -27,6 +30,10 @@ EngineInfo ReferenceEngine::info() const {
   i.thread_safe = true;
   return i;
 }
+
+}  // namespace
+
+ReferenceEngine::ReferenceEngine() : EngineAdapter(engine_info()) {}
 
 void ReferenceEngine::reset(const Scene& scene, const EngineSettings& settings) {
   validate(scene);
@@ -45,17 +52,17 @@ void ReferenceEngine::reset(const Scene& scene, const EngineSettings& settings) 
   opt.tau_max = std::numeric_limits<double>::max();  // stepped by advance_to: no limit
   opt.max_contacts = std::numeric_limits<int>::max();
   model_.emplace(scene.scaled(), scene.scaled_initial_state(), opt, 0.0);
-  update_sample();
+  convert_state();
 }
 
 void ReferenceEngine::step() {
   if (!model_) throw std::logic_error("reference engine: step() before reset()");
   ++steps_;
   model_->advance_to(static_cast<double>(steps_) * time_step_ * scene_.bending_frequency);
-  update_sample();
+  convert_state();
 }
 
-void ReferenceEngine::update_sample() {
+void ReferenceEngine::convert_state() {
   const double L = scene_.gap();
   const double V = L * scene_.bending_frequency;                // velocity scale (m/s)
   const double F = scene_.mass * scene_.bending_frequency * V;  // force scale M omegaB^2 L

@@ -28,9 +28,8 @@ namespace whirlbench::engines::reference {
 
 class ReferenceEngine final : public EngineAdapter {
  public:
-  ReferenceEngine() = default;
+  ReferenceEngine();
 
-  EngineInfo info() const override;
   void reset(const Scene& scene, const EngineSettings& settings) override;
   void step() override;
   std::map<std::string, std::string> settings_used() const override;
@@ -38,7 +37,8 @@ class ReferenceEngine final : public EngineAdapter {
   Recipe recipe(const RecipeRequest& request) const override;
 
  private:
-  void update_sample();
+  // sample_ from the model's scaled state, in SI (the conversions above).
+  void convert_state();
 
   std::optional<FullModel> model_;
 };

@@ -61,10 +61,12 @@ std::string siconos_version() {
   return WHIRLBENCH_SICONOS_VERSION;
 }
 
-SiconosEngine::SiconosEngine() = default;
 SiconosEngine::~SiconosEngine() = default;
 
-EngineInfo SiconosEngine::info() const {
+namespace {
+
+// The engine's description, fixed for the adapter's life (EngineAdapter::info()).
+EngineInfo engine_info() {
   EngineInfo i;
   i.name = "siconos";
   i.version = siconos_version();
@@ -99,6 +101,10 @@ EngineInfo SiconosEngine::info() const {
   // (blas_threads.hpp) made its steps four times cheaper; its onset cases were 16 s each before.
   return i;
 }
+
+}  // namespace
+
+SiconosEngine::SiconosEngine() : EngineAdapter(engine_info()) {}
 
 void SiconosEngine::reset(const Scene& scene, const EngineSettings& settings) {
   validate(scene);

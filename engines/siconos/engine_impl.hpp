@@ -43,7 +43,6 @@ class SiconosEngine final : public EngineAdapter {
   SiconosEngine();
   ~SiconosEngine() override;
 
-  EngineInfo info() const override;
   void reset(const Scene& scene, const EngineSettings& settings) override;
   void step() override;
   std::map<std::string, std::string> settings_used() const override;

@@ -215,10 +215,12 @@ std::unique_ptr<NativeScene> build_native_scene(const Scene& scene, const Native
 
 // ---- The engine --------------------------------------------------------------------------
 
-SimbodyEngine::SimbodyEngine() = default;
 SimbodyEngine::~SimbodyEngine() = default;
 
-EngineInfo SimbodyEngine::info() const {
+namespace {
+
+// The engine's description, fixed for the adapter's life (EngineAdapter::info()).
+EngineInfo engine_info() {
   EngineInfo i;
   i.name = "simbody";
   i.version = simbody_version();
@@ -278,6 +280,10 @@ EngineInfo SimbodyEngine::info() const {
       "engine may add to the default suite";
   return i;
 }
+
+}  // namespace
+
+SimbodyEngine::SimbodyEngine() : EngineAdapter(engine_info()) {}
 
 void SimbodyEngine::reset(const Scene& scene, const EngineSettings& settings) {
   validate(scene);

@@ -155,7 +155,6 @@ class SimbodyEngine final : public EngineAdapter {
   SimbodyEngine();
   ~SimbodyEngine() override;
 
-  EngineInfo info() const override;
   void reset(const Scene& scene, const EngineSettings& settings) override;
   void step() override;
   std::map<std::string, std::string> settings_used() const override;

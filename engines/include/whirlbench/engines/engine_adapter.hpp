@@ -1,6 +1,7 @@
 // The base of an engine adapter (engines/<name>/engine_impl.hpp): the state every adapter keeps
-// beside its engine, with no native engine type. An adapter derives from EngineAdapter, declares
-// info(), reset(), step(), settings_used() and recipe(), and keeps its native objects itself:
+// beside its engine, with no native engine type. An adapter derives from EngineAdapter, hands it
+// its EngineInfo at construction, declares reset(), step(), settings_used() and recipe(), and
+// keeps its native objects itself:
 //
 //   reset():  the adapter's checks, then start_run(scene, settings, h), then it builds its scene
 //             and reports the initial sample (sample_);
@@ -11,6 +12,8 @@
 //
 // observe() returns sample_. Adapters are not copyable (they own native objects).
 #pragma once
+
+#include <utility>
 
 #include "whirlbench/core/scene.hpp"
 #include "whirlbench/engines/adapter_support.hpp"
@@ -23,11 +26,13 @@ class EngineAdapter : public Engine {
   EngineAdapter(const EngineAdapter&) = delete;
   EngineAdapter& operator=(const EngineAdapter&) = delete;
 
+  // The description handed over at construction.
+  EngineInfo info() const final { return info_; }
   // The sample of the last step (or of the reset).
   Sample observe() const override { return sample_; }
 
  protected:
-  EngineAdapter() = default;
+  explicit EngineAdapter(EngineInfo info) : info_(std::move(info)) {}
   ~EngineAdapter() override = default;
 
   // reset()'s common part, once the adapter's own checks have passed: keeps the scene, its
@@ -58,6 +63,9 @@ class EngineAdapter : public Engine {
   bool finite_ = true;      // false once the state has blown up: the engine is no longer called
   long long steps_ = 0;
   Sample sample_{};
+
+ private:
+  EngineInfo info_;
 };
 
 }  // namespace whirlbench::engines
