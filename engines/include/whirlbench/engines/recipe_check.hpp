@@ -4,12 +4,16 @@
 // body gap0 metres from the wall, approaching at vn, sliding along it at vt; apply the recipe)
 // and `step()` (one step of h, returning the body's state); this helper chooses the starts
 // (contact onset at (3 + phase) h, phases (k + 1/2)/8 as the bench's restitution scenario) and
-// reads the result. A new engine adds one test file with its two callbacks.
+// reads the result. A new engine adds one test file with its scene (a class with those two
+// members, measured by the measure_wall_drop overload taking it).
 #pragma once
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <functional>
+#include <stdexcept>
+#include <string>
 
 #include "whirlbench/core/impact_law.hpp"
 #include "whirlbench/engines/engine.hpp"
@@ -30,6 +34,28 @@ struct WallDropResult {
   double tangential_expected = 0.0;  // mean of Coulomb's max(0, vt - mu (1 + X_eng) vn) (m/s)
   double contact_steps = 0.0;        // mean steps with a wall force (-)
 };
+
+// The value of the recipe's parameter `name` (the index-th of that name, from 0), as a test hands
+// it to its engine. Throws std::runtime_error when the recipe has no such parameter.
+inline double recipe_parameter(const Recipe& r, const std::string& name, int index = 0) {
+  for (const auto& p : r.parameters) {
+    if (p.name == name && index-- == 0) return p.value;
+  }
+  throw std::runtime_error("the recipe has no parameter " + name);
+}
+
+// The flat-wall tests' request: K = 1e6 N/m, M_eff = 2 kg (not 1, so that a recipe that drops
+// M_eff fails), damping ratio eta, friction mu and h = T / steps_per_T (T = pi sqrt(M_eff / K)).
+// Mapping and variant are left at their defaults for the test to set.
+inline RecipeRequest flat_wall_request(double steps_per_T, double eta, double mu) {
+  RecipeRequest q;
+  q.stiffness = 1.0e6;  // N/m
+  q.damping_ratio = eta;
+  q.effective_mass = 2.0;  // kg
+  q.time_step = contact_time_scale(q) / steps_per_T;
+  q.friction = mu;
+  return q;
+}
 
 // Runs `phases` drops at normal speed vn and tangential speed vt (m/s). The body leaves the wall
 // at constant velocity (no gravity, no other force), so its velocity 4 contact durations after the
@@ -58,6 +84,54 @@ inline WallDropResult measure_wall_drop(const RecipeRequest& q, double vn, doubl
   }
   r.restitution_error = r.restitution / restitution_coefficient(q.damping_ratio) - 1.0;
   return r;
+}
+
+// The matched recipe on the flat wall beside the bench's measurement of the same request
+// (measure_recipe: the bore scenario, through the Engine interface) and beside the textbook
+// recipe on the flat wall. The tests of the compliant engines ask for the matched error within
+// the bench's plus the spread between the two scenes, and below the textbook recipe's.
+struct MatchedRecipeCheck {
+  WallDropResult matched, textbook;
+  RecipeMeasurement bench;
+
+  // |matched error| <= |bench error| + spread (spread: the scenes' difference, dimensionless).
+  bool within_bench_error(double spread) const {
+    return std::abs(matched.restitution_error) <= std::abs(bench.restitution_error) + spread;
+  }
+  bool beats_textbook() const {
+    return std::abs(matched.restitution_error) < std::abs(textbook.restitution_error);
+  }
+  // "matched error +x % (bench +y %), textbook +z %, contact n steps; restitution r against X(eta)"
+  std::string text() const {
+    char buffer[240];
+    std::snprintf(buffer, sizeof buffer,
+                  "matched error %+.4f %% (bench %+.4f %%), textbook %+.4f %%, contact %.1f "
+                  "steps; restitution %.9f against X(eta) %.9f",
+                  100.0 * matched.restitution_error, 100.0 * bench.restitution_error,
+                  100.0 * textbook.restitution_error, matched.contact_steps, matched.restitution,
+                  matched.restitution / (1.0 + matched.restitution_error));
+    return buffer;
+  }
+};
+
+// The matched drop, then the bench's measurement (check bench.measured), then the textbook drop.
+inline MatchedRecipeCheck check_matched_recipe(
+    Engine& engine, const RecipeRequest& matched, const RecipeRequest& textbook,
+    const std::function<WallDropResult(const RecipeRequest&)>& drop) {
+  MatchedRecipeCheck c;
+  c.matched = drop(matched);
+  c.bench = measure_recipe(engine, matched, false);
+  if (c.bench.measured) c.textbook = drop(textbook);
+  return c;
+}
+
+// The same for a scene object with the two members: reset(gap0, vn, vt) and step().
+template <class WallScene>
+WallDropResult measure_wall_drop(WallScene& scene, const RecipeRequest& q, double vn, double vt,
+                                 int phases = 8) {
+  return measure_wall_drop(
+      q, vn, vt, [&](double g, double n, double t) { scene.reset(g, n, t); },
+      [&] { return scene.step(); }, phases);
 }
 
 }  // namespace whirlbench::engines
