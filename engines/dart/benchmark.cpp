@@ -1,28 +1,19 @@
-// Steps per second of the DART scene through the Engine interface, and through a bare loop of the
-// same DART calls, for each bore and variant. The adapter's overhead is the ratio of the two
-// (interface time per step / bare time per step - 1): BM_DartAdapterOverhead measures it directly,
-// interleaving both loops; the separate cases give each loop's steps per second.
-//
-// Load: the documented SI scene (Scene::from_scaled with the default ScaledParameters: mu = 0.2,
-// eta = 0.1, xi = 0.1, omega_bar = 2 > omega_bar_lim = 1.618, kappa = 1e4) started in rolling
-// precession at its static penetration, so every step carries the wall contact; h = T/50, matched
-// mapping. The faceted bore has 360 facets.
-#include <benchmark/benchmark.h>
-
-#include <cmath>
-#include <ctime>
+// DART's micro-benchmark (engines/include/whirlbench/engines/benchmark_support.hpp): steps per
+// second through the Engine interface and through a bare loop of the same DART calls, and the
+// adapter's overhead from both loops interleaved, for each bore (exact, 360 facets) and variant
+// (soft, kv, rigid), on the documented scene rolling at its static penetration.
 #include <dart/constraint/ConstraintSolver.hpp>
 #include <dart/dynamics/PlanarJoint.hpp>
 #include <dart/dynamics/SphereShape.hpp>
 #include <dart/dynamics/WeldJoint.hpp>
+#include <limits>
 #include <memory>
+#include <string>
 #include <vector>
 
 #include "bore.hpp"
 #include "engine_impl.hpp"
 #include "whirlbench/core/impact_law.hpp"
-#include "whirlbench/core/precession.hpp"
-#include "whirlbench/core/scene.hpp"
 #include "whirlbench/engines/benchmark_support.hpp"
 #include "whirlbench/engines/contact_mapping.hpp"
 
@@ -30,33 +21,11 @@ namespace {
 
 using whirlbench::Scene;
 using whirlbench::engines::BoreKind;
-using whirlbench::engines::ContactMapping;
 using whirlbench::engines::EngineSettings;
+namespace wb = whirlbench::engines;
 namespace wd = whirlbench::engines::dart_engine;
 namespace dd = ::dart::dynamics;
 using ::dart::constraint::ContactConstraint;
-
-const char* const kVariants[] = {"soft", "kv", "rigid"};
-
-Scene rolling_scene() {
-  Scene s = Scene::from_scaled(whirlbench::ScaledParameters{});
-  const double rho_bar = whirlbench::static_contact_radius(s.omega_bar(), s.kappa());
-  s.initial.rho = rho_bar * s.gap();
-  s.initial.theta = 0.0;
-  s.initial.rho_dot = 0.0;
-  // Rolling: rho theta_dot = r |omega| (conventions.hpp).
-  s.initial.theta_dot = s.disk_radius * std::abs(s.spin) / s.initial.rho;
-  return s;
-}
-
-EngineSettings settings_for(BoreKind bore, int variant) {
-  EngineSettings es;
-  es.mapping = ContactMapping::matched;
-  es.bore = bore;
-  es.facets = 360;
-  es.variant = kVariants[variant];
-  return es;
-}
 
 // The bare loop: the adapter's DART calls and nothing else (no Sample, no checks, no virtual
 // call): the same skeletons, bore contacts, constraints and World::step.
@@ -158,53 +127,18 @@ class BareScene {
   std::vector<std::shared_ptr<ContactConstraint>> constraints_;
 };
 
-constexpr int kWarmUpSteps = 1000;  // past the start, into steady rolling
-
-void BM_DartInterface(benchmark::State& state) {
-  const auto bore = state.range(0) == 0 ? BoreKind::exact : BoreKind::faceted;
-  wd::DartEngine concrete;
-  whirlbench::engines::Engine& engine = concrete;  // every call through the interface
-  engine.reset(rolling_scene(), settings_for(bore, static_cast<int>(state.range(1))));
-  for (int i = 0; i < kWarmUpSteps; ++i) engine.step();
-  for (auto _ : state) {
-    engine.step();
-    benchmark::DoNotOptimize(engine.observe());
-  }
-  state.SetItemsProcessed(state.iterations());
-  state.counters["contacts"] = engine.observe().contact_points;
-}
-
-void BM_DartBare(benchmark::State& state) {
-  const auto bore = state.range(0) == 0 ? BoreKind::exact : BoreKind::faceted;
-  BareScene scene(rolling_scene(), settings_for(bore, static_cast<int>(state.range(1))));
-  for (int i = 0; i < kWarmUpSteps; ++i) scene.step();
-  for (auto _ : state) benchmark::DoNotOptimize(scene.step());
-  state.SetItemsProcessed(state.iterations());
-}
-
-void BM_DartAdapterOverhead(benchmark::State& state) {
-  const auto bore = state.range(0) == 0 ? BoreKind::exact : BoreKind::faceted;
-  const Scene scene = rolling_scene();
-  const EngineSettings settings = settings_for(bore, static_cast<int>(state.range(1)));
-  wd::DartEngine concrete;
-  whirlbench::engines::Engine& engine = concrete;
-  engine.reset(scene, settings);
-  BareScene bare(scene, settings);
-  whirlbench::engines::measure_adapter_overhead(state, engine, bare, kWarmUpSteps);
-}
-
-// Arguments: {bore (0 exact, 1 faceted), variant (0 soft, 1 kv, 2 rigid)}.
-void bore_and_variant(benchmark::internal::Benchmark* b) {
-  b->ArgNames({"faceted", "variant"});
-  for (int bore : {0, 1}) {
-    for (int variant : {0, 1, 2}) b->Args({bore, variant});
-  }
-}
-
-BENCHMARK(BM_DartInterface)->Apply(bore_and_variant);
-BENCHMARK(BM_DartBare)->Apply(bore_and_variant);
-BENCHMARK(BM_DartAdapterOverhead)->Apply(bore_and_variant);
-
 }  // namespace
 
-BENCHMARK_MAIN();
+int main(int argc, char** argv) {
+  wb::EngineBenchmarks b("Dart", {"faceted", "variant"});
+  const char* const variants[] = {"soft", "kv", "rigid"};
+  for (int faceted : {0, 1}) {
+    for (int variant : {0, 1, 2}) {
+      b.variants.emplace_back(
+          std::vector<std::int64_t>{faceted, variant},
+          wb::benchmark_settings(faceted ? BoreKind::faceted : BoreKind::exact, variants[variant]));
+    }
+  }
+  wb::register_engine_benchmarks<wd::DartEngine, BareScene>(b);
+  return wb::run_benchmarks(argc, argv);
+}

@@ -1,25 +1,16 @@
-// Steps per second of the ODE scene through the Engine interface, and through a bare loop of the
-// same ODE calls, for each bore and stepper. The adapter's overhead is the ratio of the two
-// (interface time per step / bare time per step - 1): BM_OdeAdapterOverhead measures it directly,
-// interleaving both loops; the separate cases give each loop's steps per second.
-//
-// Load: the documented SI scene (Scene::from_scaled with the default ScaledParameters: mu = 0.2,
-// eta = 0.1, xi = 0.1, omega_bar = 2 > omega_bar_lim = 1.618, kappa = 1e4) started in rolling
-// precession at its static penetration, so every step carries the wall contact; h = T/50, matched
-// mapping. The faceted bore has 360 facets.
-#include <benchmark/benchmark.h>
+// ODE's micro-benchmark (engines/include/whirlbench/engines/benchmark_support.hpp): steps per
+// second through the Engine interface and through a bare loop of the same ODE calls, and the
+// adapter's overhead from both loops interleaved, for each bore (exact, 360 facets) and stepper
+// (dWorldStep, dWorldQuickStep), on the documented scene rolling at its static penetration.
 #include <ode/ode.h>
 
 #include <array>
 #include <cmath>
 #include <cstring>
-#include <ctime>
 #include <memory>
 
 #include "bore.hpp"
 #include "engine_impl.hpp"
-#include "whirlbench/core/precession.hpp"
-#include "whirlbench/core/scene.hpp"
 #include "whirlbench/engines/benchmark_support.hpp"
 #include "whirlbench/engines/contact_mapping.hpp"
 
@@ -27,30 +18,9 @@ namespace {
 
 using whirlbench::Scene;
 using whirlbench::engines::BoreKind;
-using whirlbench::engines::ContactMapping;
 using whirlbench::engines::EngineSettings;
+namespace wb = whirlbench::engines;
 namespace wode = whirlbench::engines::ode;
-
-Scene rolling_scene() {
-  Scene s = Scene::from_scaled(whirlbench::ScaledParameters{});
-  const double rho_bar = whirlbench::static_contact_radius(s.omega_bar(), s.kappa());
-  s.initial.rho = rho_bar * s.gap();
-  s.initial.theta = 0.0;
-  s.initial.rho_dot = 0.0;
-  // Rolling: rho theta_dot = r |omega| (conventions.hpp).
-  s.initial.theta_dot = s.disk_radius * std::abs(s.spin) / s.initial.rho;
-  return s;
-}
-
-EngineSettings settings_for(BoreKind bore, bool quickstep) {
-  EngineSettings es;
-  es.mapping = ContactMapping::matched;
-  es.bore = bore;
-  es.facets = 360;
-  es.solver_iterations = 50;
-  es.variant = quickstep ? "quickstep" : "step";
-  return es;
-}
 
 // The bare loop: the adapter's ODE calls and nothing else (no Sample, no checks, no virtual call).
 class BareScene {
@@ -151,56 +121,17 @@ class BareScene {
   std::array<dJointFeedback, wode::kMaxContacts> feedback_{};
 };
 
-constexpr int kWarmUpSteps = 1000;  // past the start, into steady rolling
-
-void BM_OdeInterface(benchmark::State& state) {
-  const auto bore = state.range(0) == 0 ? BoreKind::exact : BoreKind::faceted;
-  const bool quickstep = state.range(1) != 0;
-  wode::OdeEngine concrete;
-  whirlbench::engines::Engine& engine = concrete;  // every call through the interface
-  engine.reset(rolling_scene(), settings_for(bore, quickstep));
-  for (int i = 0; i < kWarmUpSteps; ++i) engine.step();
-  for (auto _ : state) {
-    engine.step();
-    benchmark::DoNotOptimize(engine.observe());
-  }
-  state.SetItemsProcessed(state.iterations());
-  state.counters["contacts"] = engine.observe().contact_points;
-}
-
-void BM_OdeBare(benchmark::State& state) {
-  const auto bore = state.range(0) == 0 ? BoreKind::exact : BoreKind::faceted;
-  const bool quickstep = state.range(1) != 0;
-  BareScene scene(rolling_scene(), settings_for(bore, quickstep));
-  for (int i = 0; i < kWarmUpSteps; ++i) scene.step();
-  for (auto _ : state) benchmark::DoNotOptimize(scene.step());
-  state.SetItemsProcessed(state.iterations());
-}
-
-void BM_OdeAdapterOverhead(benchmark::State& state) {
-  const auto bore = state.range(0) == 0 ? BoreKind::exact : BoreKind::faceted;
-  const bool quickstep = state.range(1) != 0;
-  const Scene scene = rolling_scene();
-  const EngineSettings settings = settings_for(bore, quickstep);
-  wode::OdeEngine concrete;
-  whirlbench::engines::Engine& engine = concrete;
-  engine.reset(scene, settings);
-  BareScene bare(scene, settings);
-  whirlbench::engines::measure_adapter_overhead(state, engine, bare, kWarmUpSteps);
-}
-
-// Arguments: {bore (0 exact, 1 faceted), stepper (0 dWorldStep, 1 dWorldQuickStep)}.
-void bore_and_stepper(benchmark::internal::Benchmark* b) {
-  b->ArgNames({"faceted", "quickstep"});
-  for (int bore : {0, 1}) {
-    for (int quick : {0, 1}) b->Args({bore, quick});
-  }
-}
-
-BENCHMARK(BM_OdeInterface)->Apply(bore_and_stepper);
-BENCHMARK(BM_OdeBare)->Apply(bore_and_stepper);
-BENCHMARK(BM_OdeAdapterOverhead)->Apply(bore_and_stepper);
-
 }  // namespace
 
-BENCHMARK_MAIN();
+int main(int argc, char** argv) {
+  wb::EngineBenchmarks b("Ode", {"faceted", "quickstep"});
+  for (int faceted : {0, 1}) {
+    for (int quick : {0, 1}) {
+      b.variants.emplace_back(std::vector<std::int64_t>{faceted, quick},
+                              wb::benchmark_settings(faceted ? BoreKind::faceted : BoreKind::exact,
+                                                     quick ? "quickstep" : "step"));
+    }
+  }
+  wb::register_engine_benchmarks<wode::OdeEngine, BareScene>(b);
+  return wb::run_benchmarks(argc, argv);
+}

@@ -1,49 +1,25 @@
-// Steps per second of the Siconos scene through the Engine interface, and through a bare loop of
-// the same Siconos calls, for each one-step solver. The adapter's overhead is the ratio of the two
-// (interface time per step / bare time per step - 1): BM_SiconosAdapterOverhead measures it
-// directly, interleaving both loops; the separate cases give each loop's steps per second.
-//
-// Load: the documented SI scene (Scene::from_scaled with the default ScaledParameters: mu = 0.2,
-// eta = 0.1, xi = 0.1, omega_bar = 2 > omega_bar_lim = 1.618) started in rolling precession on
-// the wall (rho = R - r: the rigid limit has no static penetration), so every step carries the
-// wall contact; h = T/50, T = pi sqrt(M/K).
+// Siconos' micro-benchmark (engines/include/whirlbench/engines/benchmark_support.hpp): steps per
+// second through the Engine interface and through a bare loop of the same Siconos calls, and the
+// adapter's overhead from both loops interleaved, for each one-step solver (Lemke, NSGS), on the
+// documented scene rolling on the wall (rho = R - r: the rigid limit has no static penetration);
+// h = T/50, T = pi sqrt(M/K).
 #include <SolverOptions.h>
-#include <benchmark/benchmark.h>
 
 #include <SiconosKernel.hpp>
-#include <cmath>
-#include <ctime>
 #include <memory>
 
 #include "blas_threads.hpp"
 #include "bore.hpp"
 #include "engine_impl.hpp"
 #include "whirlbench/core/impact_law.hpp"
-#include "whirlbench/core/scene.hpp"
 #include "whirlbench/engines/benchmark_support.hpp"
 
 namespace {
 
 using whirlbench::Scene;
 using whirlbench::engines::EngineSettings;
+namespace wb = whirlbench::engines;
 namespace wsic = whirlbench::engines::siconos;
-
-Scene rolling_scene() {
-  Scene s = Scene::from_scaled(whirlbench::ScaledParameters{});
-  s.initial.rho = s.gap();
-  s.initial.theta = 0.0;
-  s.initial.rho_dot = 0.0;
-  // Rolling: rho theta_dot = r |omega| (conventions.hpp).
-  s.initial.theta_dot = s.disk_radius * std::abs(s.spin) / s.initial.rho;
-  return s;
-}
-
-EngineSettings settings_for(bool nsgs) {
-  EngineSettings es;
-  es.solver_iterations = 50;
-  es.variant = nsgs ? "nsgs" : "lemke";
-  return es;
-}
 
 // The bare loop: the adapter's Siconos calls and nothing else (no Sample, no checks, no virtual
 // call).
@@ -107,49 +83,15 @@ class BareScene {
   SP::TimeStepping sim_;
 };
 
-constexpr int kWarmUpSteps = 1000;  // past the start, into steady rolling
-
-void BM_SiconosInterface(benchmark::State& state) {
-  wsic::SiconosEngine concrete;
-  whirlbench::engines::Engine& engine = concrete;  // every call through the interface
-  engine.reset(rolling_scene(), settings_for(state.range(0) != 0));
-  for (int i = 0; i < kWarmUpSteps; ++i) engine.step();
-  for (auto _ : state) {
-    engine.step();
-    benchmark::DoNotOptimize(engine.observe());
-  }
-  state.SetItemsProcessed(state.iterations());
-  state.counters["in_contact"] = engine.observe().contact_points > 0 ? 1 : 0;
-}
-
-void BM_SiconosBare(benchmark::State& state) {
-  BareScene scene(rolling_scene(), settings_for(state.range(0) != 0));
-  for (int i = 0; i < kWarmUpSteps; ++i) scene.step();
-  for (auto _ : state) benchmark::DoNotOptimize(scene.step());
-  state.SetItemsProcessed(state.iterations());
-}
-
-void BM_SiconosAdapterOverhead(benchmark::State& state) {
-  const Scene scene = rolling_scene();
-  const EngineSettings settings = settings_for(state.range(0) != 0);
-  wsic::SiconosEngine concrete;
-  whirlbench::engines::Engine& engine = concrete;
-  engine.reset(scene, settings);
-  BareScene bare(scene, settings);
-  whirlbench::engines::measure_adapter_overhead(state, engine, bare, kWarmUpSteps);
-}
-
-// Argument: the one-step solver (0 Lemke, 1 NSGS).
-void solvers(benchmark::internal::Benchmark* b) {
-  b->ArgNames({"nsgs"});
-  b->Arg(0);
-  b->Arg(1);
-}
-
-BENCHMARK(BM_SiconosInterface)->Apply(solvers);
-BENCHMARK(BM_SiconosBare)->Apply(solvers);
-BENCHMARK(BM_SiconosAdapterOverhead)->Apply(solvers);
-
 }  // namespace
 
-BENCHMARK_MAIN();
+int main(int argc, char** argv) {
+  wb::EngineBenchmarks b("Siconos", {"nsgs"});
+  b.start = wb::RollingStart::on_wall;
+  for (int nsgs : {0, 1}) {
+    b.variants.emplace_back(std::vector<std::int64_t>{nsgs},
+                            wb::benchmark_settings(wb::BoreKind::exact, nsgs ? "nsgs" : "lemke"));
+  }
+  wb::register_engine_benchmarks<wsic::SiconosEngine, BareScene>(b);
+  return wb::run_benchmarks(argc, argv);
+}

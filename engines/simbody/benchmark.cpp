@@ -1,47 +1,21 @@
-// Steps per second of the Simbody scene through the Engine interface, and through a bare loop of
-// the same Simbody calls, for each variant. The adapter's overhead is the ratio of the two
-// (interface time per step / bare time per step - 1): BM_SimbodyAdapterOverhead measures it
-// directly, interleaving both loops; the separate cases give each loop's steps per second.
-//
-// Load: the documented SI scene (Scene::from_scaled with the default ScaledParameters: mu = 0.2,
-// eta = 0.1, xi = 0.1, omega_bar = 2 > omega_bar_lim = 1.618, kappa = 1e4) started in rolling
-// precession at its static penetration, so every step carries the wall contact; h = T/50, matched
-// mapping, exact bore (Simbody has no faceted one), vt = 1e-3 m/s (the default).
-#include <benchmark/benchmark.h>
-
+// Simbody's micro-benchmark (engines/include/whirlbench/engines/benchmark_support.hpp): steps per
+// second through the Engine interface and through a bare loop of the same Simbody calls, and the
+// adapter's overhead from both loops interleaved (50 blocks), for each variant, on the documented
+// scene rolling at its static penetration, exact bore (Simbody has no faceted one), vt = 1e-3 m/s
+// (the default).
 #include <cmath>
-#include <ctime>
 #include <memory>
+#include <string>
 
 #include "engine_impl.hpp"
-#include "whirlbench/core/precession.hpp"
-#include "whirlbench/core/scene.hpp"
 #include "whirlbench/engines/benchmark_support.hpp"
 
 namespace {
 
 using whirlbench::Scene;
 using whirlbench::engines::EngineSettings;
+namespace wb = whirlbench::engines;
 namespace wsb = whirlbench::engines::simbody;
-
-Scene rolling_scene() {
-  Scene s = Scene::from_scaled(whirlbench::ScaledParameters{});
-  const double rho_bar = whirlbench::static_contact_radius(s.omega_bar(), s.kappa());
-  s.initial.rho = rho_bar * s.gap();
-  s.initial.theta = 0.0;
-  s.initial.rho_dot = 0.0;
-  // Rolling: rho theta_dot = r |omega| (conventions.hpp).
-  s.initial.theta_dot = s.disk_radius * std::abs(s.spin) / s.initial.rho;
-  return s;
-}
-
-const char* kVariants[] = {"rk_merson", "semi_explicit_euler", "error_controlled", "hertz"};
-
-EngineSettings settings_for(int variant) {
-  EngineSettings es;
-  es.variant = kVariants[variant];
-  return es;
-}
 
 // The bare loop: the native scene the adapter builds (the same function), stepped, with the
 // contact force read as the adapter reads it; no Sample, no checks, no virtual call.
@@ -78,46 +52,16 @@ class BareScene {
   std::unique_ptr<wsb::NativeScene> native_;
 };
 
-constexpr int kWarmUpSteps = 1000;  // past the start, into steady rolling
-
-void BM_SimbodyInterface(benchmark::State& state) {
-  wsb::SimbodyEngine concrete;
-  whirlbench::engines::Engine& engine = concrete;  // every call through the interface
-  engine.reset(rolling_scene(), settings_for(static_cast<int>(state.range(0))));
-  for (int i = 0; i < kWarmUpSteps; ++i) engine.step();
-  for (auto _ : state) {
-    engine.step();
-    benchmark::DoNotOptimize(engine.observe());
-  }
-  state.SetItemsProcessed(state.iterations());
-  state.SetLabel(kVariants[state.range(0)]);
-}
-
-void BM_SimbodyBare(benchmark::State& state) {
-  BareScene scene(rolling_scene(), settings_for(static_cast<int>(state.range(0))));
-  for (int i = 0; i < kWarmUpSteps; ++i) scene.step();
-  for (auto _ : state) benchmark::DoNotOptimize(scene.step());
-  state.SetItemsProcessed(state.iterations());
-  state.SetLabel(kVariants[state.range(0)]);
-}
-
-void BM_SimbodyAdapterOverhead(benchmark::State& state) {
-  const Scene scene = rolling_scene();
-  const EngineSettings settings = settings_for(static_cast<int>(state.range(0)));
-  wsb::SimbodyEngine concrete;
-  whirlbench::engines::Engine& engine = concrete;
-  engine.reset(scene, settings);
-  BareScene bare(scene, settings);
-  const auto t = whirlbench::engines::measure_adapter_overhead(state, engine, bare, kWarmUpSteps);
-  state.counters["interface_steps_per_cpu_s"] = t.steps / t.interface_s;
-  state.counters["bare_steps_per_cpu_s"] = t.steps / t.bare_s;
-  state.SetLabel(kVariants[state.range(0)]);
-}
-
-BENCHMARK(BM_SimbodyInterface)->DenseRange(0, 3);
-BENCHMARK(BM_SimbodyBare)->DenseRange(0, 3);
-BENCHMARK(BM_SimbodyAdapterOverhead)->DenseRange(0, 3)->Iterations(50);
-
 }  // namespace
 
-BENCHMARK_MAIN();
+int main(int argc, char** argv) {
+  wb::EngineBenchmarks b("Simbody");
+  const char* const variants[] = {"rk_merson", "semi_explicit_euler", "error_controlled", "hertz"};
+  for (int v = 0; v < 4; ++v) {
+    b.variants.emplace_back(std::vector<std::int64_t>{v},
+                            wb::benchmark_settings(wb::BoreKind::exact, variants[v]), variants[v]);
+    b.variants.back().overhead_iterations = 50;
+  }
+  wb::register_engine_benchmarks<wsb::SimbodyEngine, BareScene>(b);
+  return wb::run_benchmarks(argc, argv);
+}
