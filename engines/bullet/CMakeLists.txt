@@ -17,36 +17,15 @@ if(NOT WHIRLBENCH_BULLET64_CFLAGS_OTHER MATCHES "BT_USE_DOUBLE_PRECISION")
 endif()
 message(STATUS "whirlbench: Bullet ${WHIRLBENCH_BULLET64_VERSION} (float64), bullet plugin on")
 
-set(WHIRLBENCH_BULLET_SOURCES plugin.cpp engine_impl.cpp recipe.cpp bore.cpp)
-
-whirlbench_add_engine_plugin(bullet
-  SOURCES ${WHIRLBENCH_BULLET_SOURCES}
-  LIBS PkgConfig::WHIRLBENCH_BULLET64)
+whirlbench_add_engine(bullet SOURCES engine_impl.cpp recipe.cpp bore.cpp
+                      LIBS PkgConfig::WHIRLBENCH_BULLET64)
 
 pkg_check_modules(WHIRLBENCH_BULLET32 QUIET IMPORTED_TARGET bullet)
 if(WHIRLBENCH_BULLET32_FOUND AND NOT WHIRLBENCH_BULLET32_CFLAGS_OTHER MATCHES "BT_USE_DOUBLE_PRECISION")
   message(STATUS "whirlbench: Bullet ${WHIRLBENCH_BULLET32_VERSION} (float32), bullet-float32 plugin on")
   whirlbench_add_engine_plugin(bullet-float32
-    SOURCES ${WHIRLBENCH_BULLET_SOURCES}
+    SOURCES plugin.cpp engine_impl.cpp recipe.cpp bore.cpp
     LIBS PkgConfig::WHIRLBENCH_BULLET32)
 else()
   message(STATUS "whirlbench: Bullet single precision (bullet.pc) not found, bullet-float32 plugin off")
 endif()
-
-# Steps per second through the Engine interface against a bare loop of the same Bullet calls.
-if(WHIRLBENCH_BUILD_BENCH)
-  find_package(benchmark QUIET)
-  if(benchmark_FOUND)
-    add_executable(whirlbench_benchmark_bullet benchmark.cpp engine_impl.cpp recipe.cpp bore.cpp)
-    target_link_libraries(whirlbench_benchmark_bullet PRIVATE whirlbench::engines whirlbench::core
-                                                              PkgConfig::WHIRLBENCH_BULLET64
-                                                              benchmark::benchmark)
-    whirlbench_set_warnings(whirlbench_benchmark_bullet)
-  else()
-    message(STATUS "whirlbench: Google Benchmark not found, Bullet benchmark off")
-  endif()
-endif()
-
-# The native recipe test: Bullet's recipe applied in a flat-wall scene of its own.
-whirlbench_add_recipe_test(bullet SOURCES recipe_test.cpp engine_impl.cpp recipe.cpp bore.cpp
-                           LIBS PkgConfig::WHIRLBENCH_BULLET64)

@@ -24,26 +24,7 @@ add_library(whirlbench_mujoco_native INTERFACE)
 target_include_directories(whirlbench_mujoco_native SYSTEM INTERFACE "${WHIRLBENCH_MUJOCO_INCLUDE_DIR}")
 target_link_libraries(whirlbench_mujoco_native INTERFACE "${WHIRLBENCH_MUJOCO_LIBRARY}")
 
-whirlbench_add_engine_plugin(mujoco
-  SOURCES plugin.cpp engine_impl.cpp recipe.cpp bore.cpp
-  LIBS whirlbench_mujoco_native)
 # The plugin installs a function of its own in MuJoCo's process-wide collision table (bore.hpp):
-# keep it mapped after dlclose, as long as MuJoCo is.
-target_link_options(whirlbench_engine_mujoco PRIVATE "LINKER:-z,nodelete")
-
-# Steps per second through the Engine interface against a bare loop of the same MuJoCo calls.
-if(WHIRLBENCH_BUILD_BENCH)
-  find_package(benchmark QUIET)
-  if(benchmark_FOUND)
-    add_executable(whirlbench_benchmark_mujoco benchmark.cpp engine_impl.cpp recipe.cpp bore.cpp)
-    target_link_libraries(whirlbench_benchmark_mujoco PRIVATE whirlbench::engines whirlbench::core
-                                                              whirlbench_mujoco_native benchmark::benchmark)
-    whirlbench_set_warnings(whirlbench_benchmark_mujoco)
-  else()
-    message(STATUS "whirlbench: Google Benchmark not found, MuJoCo benchmark off")
-  endif()
-endif()
-
-# The native recipe test: MuJoCo's recipe applied in a flat-wall model of its own.
-whirlbench_add_recipe_test(mujoco SOURCES recipe_test.cpp engine_impl.cpp recipe.cpp bore.cpp
-                           LIBS whirlbench_mujoco_native)
+# NODELETE keeps it mapped after dlclose, as long as MuJoCo is.
+whirlbench_add_engine(mujoco SOURCES engine_impl.cpp recipe.cpp bore.cpp
+                      LIBS whirlbench_mujoco_native NODELETE)

@@ -29,33 +29,7 @@ if(NOT WHIRLBENCH_ODE_IS_DOUBLE)
 endif()
 message(STATUS "whirlbench: ODE ${ODE_VERSION} (double precision), ode plugin on")
 
-whirlbench_add_engine_plugin(ode
-  SOURCES plugin.cpp engine_impl.cpp recipe.cpp bore.cpp
-  LIBS PkgConfig::ODE)
-target_compile_definitions(whirlbench_engine_ode PRIVATE WHIRLBENCH_ODE_VERSION="${ODE_VERSION}")
 # The plugin hands ODE pointers into itself that outlive any one engine (the exact bore's geom
-# class and collider, the message handler): keep it mapped after dlclose.
-target_link_options(whirlbench_engine_ode PRIVATE "LINKER:-z,nodelete")
-
-# Steps per second through the Engine interface against a bare loop of the same ODE calls.
-if(WHIRLBENCH_BUILD_BENCH)
-  find_package(benchmark QUIET)
-  if(benchmark_FOUND)
-    add_executable(whirlbench_benchmark_ode benchmark.cpp engine_impl.cpp recipe.cpp bore.cpp)
-    target_link_libraries(whirlbench_benchmark_ode PRIVATE whirlbench::engines whirlbench::core
-                                                           PkgConfig::ODE benchmark::benchmark)
-    target_compile_definitions(whirlbench_benchmark_ode PRIVATE
-                               WHIRLBENCH_ODE_VERSION="${ODE_VERSION}")
-    whirlbench_set_warnings(whirlbench_benchmark_ode)
-  else()
-    message(STATUS "whirlbench: Google Benchmark not found, ODE benchmark off")
-  endif()
-endif()
-
-# The native recipe test: ODE's recipe applied in a flat-wall scene of its own.
-whirlbench_add_recipe_test(ode SOURCES recipe_test.cpp engine_impl.cpp recipe.cpp bore.cpp
-                           LIBS PkgConfig::ODE)
-if(TARGET engines_test_recipe_ode)
-  target_compile_definitions(engines_test_recipe_ode PRIVATE
-                             WHIRLBENCH_ODE_VERSION="${ODE_VERSION}")
-endif()
+# class and collider, the message handler): NODELETE keeps it mapped after dlclose.
+whirlbench_add_engine(ode SOURCES engine_impl.cpp recipe.cpp bore.cpp LIBS PkgConfig::ODE
+                      DEFINITIONS WHIRLBENCH_ODE_VERSION="${ODE_VERSION}" NODELETE)

@@ -30,45 +30,17 @@ target_link_libraries(whirlbench_siconos_native INTERFACE
   ${SICONOS_KERNEL_LIBRARY} ${SICONOS_NUMERICS_LIBRARY} Boost::boost)
 message(STATUS "whirlbench: Siconos (CMake config ${SICONOS_VERSION}), siconos plugin on")
 
-whirlbench_add_engine_plugin(siconos
-  SOURCES plugin.cpp engine_impl.cpp bore.cpp blas_threads.cpp
-  LIBS whirlbench_siconos_native)
-target_compile_definitions(whirlbench_engine_siconos PRIVATE
-                           WHIRLBENCH_SICONOS_VERSION="${SICONOS_VERSION}")
 # Siconos' headers include Boost uBLAS, whose storage (Boost 1.74, Debian 12) calls
 # std::allocator::construct, removed in C++20: the files that include them are compiled as C++17
 # (a source file's own -std flag comes after the target's, and the later one wins), as Siconos
 # itself is (its targets require cxx_std_17).
 set_source_files_properties(plugin.cpp engine_impl.cpp bore.cpp blas_threads.cpp benchmark.cpp
-                            test_siconos.cpp
+                            recipe_test.cpp test_siconos.cpp
                             PROPERTIES COMPILE_OPTIONS "-std=c++17")
+whirlbench_add_engine(siconos SOURCES engine_impl.cpp bore.cpp blas_threads.cpp
+                      LIBS whirlbench_siconos_native
+                      DEFINITIONS WHIRLBENCH_SICONOS_VERSION="${SICONOS_VERSION}")
 # The plugin's own tests (tests/engines/CMakeLists.txt builds them from these sources).
 set(WHIRLBENCH_SICONOS_TEST_SOURCES "${CMAKE_CURRENT_SOURCE_DIR}/test_siconos.cpp"
     "${CMAKE_CURRENT_SOURCE_DIR}/engine_impl.cpp" "${CMAKE_CURRENT_SOURCE_DIR}/bore.cpp"
     "${CMAKE_CURRENT_SOURCE_DIR}/blas_threads.cpp" CACHE INTERNAL "the Siconos plugin's test sources")
-
-# Steps per second through the Engine interface against a bare loop of the same Siconos calls.
-if(WHIRLBENCH_BUILD_BENCH)
-  find_package(benchmark QUIET)
-  if(benchmark_FOUND)
-    add_executable(whirlbench_benchmark_siconos benchmark.cpp engine_impl.cpp bore.cpp
-                                               blas_threads.cpp)
-    target_link_libraries(whirlbench_benchmark_siconos PRIVATE whirlbench::engines whirlbench::core
-                                                               whirlbench_siconos_native benchmark::benchmark)
-    target_compile_definitions(whirlbench_benchmark_siconos PRIVATE
-                               WHIRLBENCH_SICONOS_VERSION="${SICONOS_VERSION}")
-    whirlbench_set_warnings(whirlbench_benchmark_siconos)
-  else()
-    message(STATUS "whirlbench: Google Benchmark not found, Siconos benchmark off")
-  endif()
-endif()
-
-
-# The native recipe test: Siconos' recipe applied in a flat-wall scene of its own.
-set_source_files_properties(recipe_test.cpp PROPERTIES COMPILE_OPTIONS "-std=c++17")
-whirlbench_add_recipe_test(siconos SOURCES recipe_test.cpp engine_impl.cpp bore.cpp blas_threads.cpp
-                           LIBS whirlbench_siconos_native)
-if(TARGET engines_test_recipe_siconos)
-  target_compile_definitions(engines_test_recipe_siconos PRIVATE
-                             WHIRLBENCH_SICONOS_VERSION="${SICONOS_VERSION}")
-endif()
