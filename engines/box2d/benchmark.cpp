@@ -8,13 +8,8 @@
 #include "whirlbench/core/impact_law.hpp"
 #include "whirlbench/engines/benchmark_support.hpp"
 
+namespace whirlbench::engines::box2d {
 namespace {
-
-using whirlbench::Scene;
-using whirlbench::engines::BoreKind;
-using whirlbench::engines::EngineSettings;
-namespace wb = whirlbench::engines;
-namespace wb2 = whirlbench::engines::box2d;
 
 // The bare loop: the adapter's Box2D calls and nothing else (no Sample, no checks, no virtual
 // call).
@@ -23,7 +18,7 @@ class BareScene {
   BareScene(const Scene& s, const EngineSettings& es)
       : scene_(s), iterations_(es.solver_iterations) {
     h_ = es.resolved_time_step(s);
-    wb2::build_world(w_, s, es, whirlbench::restitution_coefficient(s.contact_damping));
+    build_world(w_, s, es, whirlbench::restitution_coefficient(s.contact_damping));
   }
   double step() {
     const b2Vec2 p = w_.disk->GetPosition();
@@ -32,7 +27,7 @@ class BareScene {
     w_.disk->ApplyForceToCenter(b2Vec2(static_cast<float>(f.x), static_cast<float>(f.y)), true);
     w_.disk->SetAngularVelocity(static_cast<float>(scene_.spin));
     w_.contacts.begin_step();
-    w_.world->Step(static_cast<float>(h_), iterations_, wb2::kPositionIterations);
+    w_.world->Step(static_cast<float>(h_), iterations_, kPositionIterations);
     return w_.contacts.impulse_x();
   }
 
@@ -40,17 +35,24 @@ class BareScene {
   Scene scene_;
   int iterations_;
   double h_ = 0.0;
-  wb2::Box2dWorld w_;
+  Box2dWorld w_;
 };
 
 }  // namespace
 
-int main(int argc, char** argv) {
-  wb::EngineBenchmarks b("Box2d", {"faceted"});
+// The variants (benchmark_support.hpp registers their cases).
+void register_benchmarks() {
+  EngineBenchmarks b("Box2d", {"faceted"});
   for (int faceted : {0, 1}) {
     b.variants.emplace_back(std::vector<std::int64_t>{faceted},
-                            wb::benchmark_settings(faceted ? BoreKind::faceted : BoreKind::exact));
+                            benchmark_settings(faceted ? BoreKind::faceted : BoreKind::exact));
   }
-  wb::register_engine_benchmarks<wb2::Box2dEngine, BareScene>(b);
-  return wb::run_benchmarks(argc, argv);
+  register_engine_benchmarks<Box2dEngine, BareScene>(b);
+}
+
+}  // namespace whirlbench::engines::box2d
+
+int main(int argc, char** argv) {
+  whirlbench::engines::box2d::register_benchmarks();
+  return whirlbench::engines::run_benchmarks(argc, argv);
 }

@@ -8,13 +8,8 @@
 #include "engine_impl.hpp"
 #include "whirlbench/engines/benchmark_support.hpp"
 
+namespace whirlbench::engines::bullet {
 namespace {
-
-using whirlbench::Scene;
-using whirlbench::engines::BoreKind;
-using whirlbench::engines::EngineSettings;
-using whirlbench::engines::bullet::BulletEngine;
-namespace wb = whirlbench::engines;
 
 // The same calls BulletEngine::step() makes, written out against the native world the adapter
 // builds (its own instance, stepped only here).
@@ -52,21 +47,28 @@ constexpr int kBlock = 500;
 
 }  // namespace
 
-int main(int argc, char** argv) {
-  wb::EngineBenchmarks b("Bullet");
-  b.start = wb::RollingStart::on_wall;
+// The variants (benchmark_support.hpp registers their cases).
+void register_benchmarks() {
+  EngineBenchmarks b("Bullet");
+  b.start = RollingStart::on_wall;
   b.warm_up_steps = 200;
   b.overhead_block = kBlock;
   b.interface_name = "BM_InterfaceStepObserve";
   b.bare_name = "BM_BareLoop";
   b.overhead_name = "BM_AdapterOverhead";
   b.step_only_name = "BM_InterfaceStep";
-  b.variants.emplace_back(std::vector<std::int64_t>{0}, wb::benchmark_settings(BoreKind::exact),
+  b.variants.emplace_back(std::vector<std::int64_t>{0}, benchmark_settings(BoreKind::exact),
                           "exact bore");
-  b.variants.emplace_back(std::vector<std::int64_t>{1}, wb::benchmark_settings(BoreKind::faceted),
+  b.variants.emplace_back(std::vector<std::int64_t>{1}, benchmark_settings(BoreKind::faceted),
                           "faceted bore, 360 facets");
   b.variants.back().iterations = kFacetedSteps;
   b.variants.back().overhead_iterations = kFacetedSteps / kBlock;
-  wb::register_engine_benchmarks<BulletEngine, BareScene>(b);
-  return wb::run_benchmarks(argc, argv);
+  register_engine_benchmarks<BulletEngine, BareScene>(b);
+}
+
+}  // namespace whirlbench::engines::bullet
+
+int main(int argc, char** argv) {
+  whirlbench::engines::bullet::register_benchmarks();
+  return whirlbench::engines::run_benchmarks(argc, argv);
 }

@@ -17,13 +17,9 @@
 #include "whirlbench/engines/benchmark_support.hpp"
 #include "whirlbench/engines/contact_mapping.hpp"
 
+namespace whirlbench::engines::dart_engine {
 namespace {
 
-using whirlbench::Scene;
-using whirlbench::engines::BoreKind;
-using whirlbench::engines::EngineSettings;
-namespace wb = whirlbench::engines;
-namespace wd = whirlbench::engines::dart_engine;
 namespace dd = ::dart::dynamics;
 using ::dart::constraint::ContactConstraint;
 
@@ -34,9 +30,9 @@ class BareScene {
   BareScene(const Scene& s, const EngineSettings& es) : scene_(s), variant_(es.variant) {
     h_ = es.resolved_time_step(s);
     if (variant_ != "rigid") {
-      const auto sd = whirlbench::engines::effective_spring_damper(es.mapping, s.contact_stiffness,
-                                                                   s.contact_damping, s.mass, h_);
-      const auto ec = whirlbench::engines::erp_cfm(sd, h_);
+      const auto sd =
+          effective_spring_damper(es.mapping, s.contact_stiffness, s.contact_damping, s.mass, h_);
+      const auto ec = erp_cfm(sd, h_);
       erp_ = ec.erp;
       cfm_one_ = s.mass * ec.cfm / h_;
     }
@@ -47,7 +43,7 @@ class BareScene {
     auto pair = disk_->createJointAndBodyNodePair<dd::PlanarJoint>();
     pair.first->setXYPlane();
     body_ = pair.second;
-    const double r = s.disk_radius, I = wd::kSpinInertiaFactor * s.mass * r * r;
+    const double r = s.disk_radius, I = kSpinInertiaFactor * s.mass * r * r;
     body_->setInertia(
         dd::Inertia(s.mass, Eigen::Vector3d::Zero(), Eigen::Vector3d(I, I, I).asDiagonal()));
     auto* shape = body_->createShapeNodeWith<dd::CollisionAspect, dd::DynamicsAspect>(
@@ -60,11 +56,10 @@ class BareScene {
     wall_ = dd::Skeleton::create("wall");
     auto* wall_body = wall_->createJointAndBodyNodePair<dd::WeldJoint>().second;
     wall_->setMobile(false);
-    std::unique_ptr<wd::FacetedBore> faceted;
+    std::unique_ptr<FacetedBore> faceted;
     std::shared_ptr<dd::Shape> geometry;
     if (es.bore == BoreKind::faceted) {
-      faceted =
-          std::make_unique<wd::FacetedBore>(s.bore_radius, es.facets, wd::kWallHeightFactor * r);
+      faceted = std::make_unique<FacetedBore>(s.bore_radius, es.facets, kWallHeightFactor * r);
       geometry = faceted->mesh();
     } else {
       geometry = std::make_shared<dd::SphereShape>(s.bore_radius);
@@ -77,7 +72,7 @@ class BareScene {
       faceted->attach(shape, wall_shape);
       bore_ = std::move(faceted);
     } else {
-      bore_ = std::make_unique<wd::ExactBore>(s.bore_radius, shape, wall_shape);
+      bore_ = std::make_unique<ExactBore>(s.bore_radius, shape, wall_shape);
     }
     disk_->setPositions(Eigen::Vector3d(s.initial.rho, 0.0, 0.0));
     disk_->setVelocities(Eigen::Vector3d(0.0, s.initial.rho * s.initial.theta_dot, s.spin));
@@ -94,14 +89,13 @@ class BareScene {
     ContactConstraint::setErrorAllowance(0.0);
     ContactConstraint::setMaxErrorReductionVelocity(std::numeric_limits<double>::infinity());
     ContactConstraint::setErrorReductionParameter(erp_);
-    ContactConstraint::setConstraintForceMixing(variant_ == "soft" ? n * cfm_one_ : wd::kTinyCfm);
+    ContactConstraint::setConstraintForceMixing(variant_ == "soft" ? n * cfm_one_ : kTinyCfm);
     auto solver = world_->getConstraintSolver();
     constraints_.clear();
     for (auto& c : contacts_) {
       std::shared_ptr<ContactConstraint> cc;
       if (variant_ == "kv") {
-        cc = std::make_shared<wd::NormalCompliantContactConstraint>(c, h_, n * cfm_one_,
-                                                                    wd::kTinyCfm);
+        cc = std::make_shared<NormalCompliantContactConstraint>(c, h_, n * cfm_one_, kTinyCfm);
       } else {
         cc = std::make_shared<ContactConstraint>(c, h_);
       }
@@ -122,23 +116,30 @@ class BareScene {
   std::shared_ptr<::dart::simulation::World> world_;
   std::shared_ptr<dd::Skeleton> disk_, wall_;
   dd::BodyNode* body_ = nullptr;
-  std::unique_ptr<wd::Bore> bore_;
+  std::unique_ptr<Bore> bore_;
   std::vector<::dart::collision::Contact> contacts_;
   std::vector<std::shared_ptr<ContactConstraint>> constraints_;
 };
 
 }  // namespace
 
-int main(int argc, char** argv) {
-  wb::EngineBenchmarks b("Dart", {"faceted", "variant"});
+// The variants (benchmark_support.hpp registers their cases).
+void register_benchmarks() {
+  EngineBenchmarks b("Dart", {"faceted", "variant"});
   const char* const variants[] = {"soft", "kv", "rigid"};
   for (int faceted : {0, 1}) {
     for (int variant : {0, 1, 2}) {
       b.variants.emplace_back(
           std::vector<std::int64_t>{faceted, variant},
-          wb::benchmark_settings(faceted ? BoreKind::faceted : BoreKind::exact, variants[variant]));
+          benchmark_settings(faceted ? BoreKind::faceted : BoreKind::exact, variants[variant]));
     }
   }
-  wb::register_engine_benchmarks<wd::DartEngine, BareScene>(b);
-  return wb::run_benchmarks(argc, argv);
+  register_engine_benchmarks<DartEngine, BareScene>(b);
+}
+
+}  // namespace whirlbench::engines::dart_engine
+
+int main(int argc, char** argv) {
+  whirlbench::engines::dart_engine::register_benchmarks();
+  return whirlbench::engines::run_benchmarks(argc, argv);
 }

@@ -9,12 +9,8 @@
 #include "engine_impl.hpp"
 #include "whirlbench/engines/benchmark_support.hpp"
 
+namespace whirlbench::engines::mujoco {
 namespace {
-
-using whirlbench::Scene;
-using whirlbench::engines::EngineSettings;
-namespace wb = whirlbench::engines;
-namespace wmj = whirlbench::engines::mujoco;
 
 // The bare loop: the adapter's MuJoCo calls and nothing else (no Sample, no checks, no virtual
 // call): the loads, then the compensated sequence or mj_step.
@@ -22,19 +18,19 @@ class BareScene {
  public:
   BareScene(const Scene& s, const EngineSettings& es) : scene_(s), native_(es.variant == "native") {
     const double h = es.resolved_time_step(s);
-    const auto contact = whirlbench::engines::unit_spring_damper(es.mapping, s.contact_stiffness,
-                                                                 s.contact_damping, s.mass, h);
-    ns_ = wmj::build_native_scene(s, h, contact, es.solver_iterations);
+    const auto contact =
+        unit_spring_damper(es.mapping, s.contact_stiffness, s.contact_damping, s.mass, h);
+    ns_ = build_native_scene(s, h, contact, es.solver_iterations);
   }
 
   double step() {
     mjModel* m = ns_->model;
     mjData* d = ns_->data;
-    wmj::apply_bending_and_spin(scene_, d);
+    apply_bending_and_spin(scene_, d);
     if (native_) {
       mj_step(m, d);
     } else {
-      wmj::compensated_step(m, d);
+      compensated_step(m, d);
     }
     return d->ncon > 0 ? d->efc_force[d->contact[0].efc_address] : 0.0;
   }
@@ -42,18 +38,24 @@ class BareScene {
  private:
   Scene scene_;
   bool native_;
-  std::unique_ptr<wmj::NativeScene> ns_;
+  std::unique_ptr<NativeScene> ns_;
 };
 
 }  // namespace
 
-int main(int argc, char** argv) {
-  wb::EngineBenchmarks b("Mujoco", {"native"});
+// The variants (benchmark_support.hpp registers their cases).
+void register_benchmarks() {
+  EngineBenchmarks b("Mujoco", {"native"});
   for (int native : {0, 1}) {
-    b.variants.emplace_back(
-        std::vector<std::int64_t>{native},
-        wb::benchmark_settings(wb::BoreKind::exact, native ? "native" : "compensated"));
+    b.variants.emplace_back(std::vector<std::int64_t>{native},
+                            benchmark_settings(BoreKind::exact, native ? "native" : "compensated"));
   }
-  wb::register_engine_benchmarks<wmj::MujocoEngine, BareScene>(b);
-  return wb::run_benchmarks(argc, argv);
+  register_engine_benchmarks<MujocoEngine, BareScene>(b);
+}
+
+}  // namespace whirlbench::engines::mujoco
+
+int main(int argc, char** argv) {
+  whirlbench::engines::mujoco::register_benchmarks();
+  return whirlbench::engines::run_benchmarks(argc, argv);
 }

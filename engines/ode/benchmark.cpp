@@ -14,25 +14,20 @@
 #include "whirlbench/engines/benchmark_support.hpp"
 #include "whirlbench/engines/contact_mapping.hpp"
 
+namespace whirlbench::engines::ode {
 namespace {
-
-using whirlbench::Scene;
-using whirlbench::engines::BoreKind;
-using whirlbench::engines::EngineSettings;
-namespace wb = whirlbench::engines;
-namespace wode = whirlbench::engines::ode;
 
 // The bare loop: the adapter's ODE calls and nothing else (no Sample, no checks, no virtual call).
 class BareScene {
  public:
   BareScene(const Scene& s, const EngineSettings& es)
       : scene_(s), quickstep_(es.variant == "quickstep") {
-    wode::ensure_ode_initialised();
+    ensure_ode_initialised();
     h_ = es.resolved_time_step(s);
-    const auto sd = whirlbench::engines::effective_spring_damper(es.mapping, s.contact_stiffness,
-                                                                 s.contact_damping, s.mass, h_);
-    ec_ = whirlbench::engines::erp_cfm(sd, h_);
-    dRandSetSeed(wode::kRandomSeed);
+    const auto sd =
+        effective_spring_damper(es.mapping, s.contact_stiffness, s.contact_damping, s.mass, h_);
+    ec_ = erp_cfm(sd, h_);
+    dRandSetSeed(kRandomSeed);
     world_ = dWorldCreate();
     dWorldSetGravity(world_, 0.0, 0.0, 0.0);
     dWorldSetAutoDisableFlag(world_, 0);
@@ -41,21 +36,21 @@ class BareScene {
     dWorldSetQuickStepNumIterations(world_, es.solver_iterations);
     group_ = dJointGroupCreate(0);
     body_ = dBodyCreate(world_);
-    const double I = wode::kSpinInertiaFactor * s.mass * s.disk_radius * s.disk_radius;
+    const double I = kSpinInertiaFactor * s.mass * s.disk_radius * s.disk_radius;
     dMass m;
     dMassSetParameters(&m, s.mass, 0.0, 0.0, 0.0, I, I, I, 0.0, 0.0, 0.0);
     dBodySetMass(body_, &m);
     dBodySetAutoDisableFlag(body_, 0);
     dBodySetGyroscopicMode(body_, 0);
-    const double thickness = wode::kDiskThicknessFactor * s.disk_radius;
+    const double thickness = kDiskThicknessFactor * s.disk_radius;
     geom_ = dCreateCylinder(nullptr, s.disk_radius, thickness);
     dGeomSetBody(geom_, body_);
     dJointAttach(dJointCreatePlane2D(world_, nullptr), body_, nullptr);
     if (es.bore == BoreKind::exact) {
-      bore_ = std::make_unique<wode::ExactBore>(s.bore_radius);
+      bore_ = std::make_unique<ExactBore>(s.bore_radius);
     } else {
-      bore_ = std::make_unique<wode::FacetedBore>(s.bore_radius, es.facets,
-                                                  wode::kWallHeightFactor * thickness);
+      bore_ =
+          std::make_unique<FacetedBore>(s.bore_radius, es.facets, kWallHeightFactor * thickness);
     }
     const double v = s.initial.rho * s.initial.theta_dot;
     dBodySetPosition(body_, s.initial.rho, 0.0, 0.0);
@@ -76,7 +71,7 @@ class BareScene {
     const whirlbench::PlanarForce f = scene_.bending_force(p[0], p[1], v[0], v[1]);
     dBodyAddForce(body_, f.x, f.y, 0.0);
     dBodySetAngularVel(body_, 0.0, 0.0, scene_.spin);
-    const int n = dCollide(geom_, bore_->geom(), wode::kMaxContacts, contacts_.data(),
+    const int n = dCollide(geom_, bore_->geom(), kMaxContacts, contacts_.data(),
                            static_cast<int>(sizeof(dContactGeom)));
     for (int i = 0; i < n; ++i) {
       dContact c;
@@ -111,27 +106,34 @@ class BareScene {
   Scene scene_;
   bool quickstep_;
   double h_ = 0.0;
-  whirlbench::engines::ErpCfm ec_{};
+  ErpCfm ec_{};
   dWorldID world_ = nullptr;
   dJointGroupID group_ = nullptr;
   dBodyID body_ = nullptr;
   dGeomID geom_ = nullptr;
-  std::unique_ptr<wode::Bore> bore_;
-  std::array<dContactGeom, wode::kMaxContacts> contacts_{};
-  std::array<dJointFeedback, wode::kMaxContacts> feedback_{};
+  std::unique_ptr<Bore> bore_;
+  std::array<dContactGeom, kMaxContacts> contacts_{};
+  std::array<dJointFeedback, kMaxContacts> feedback_{};
 };
 
 }  // namespace
 
-int main(int argc, char** argv) {
-  wb::EngineBenchmarks b("Ode", {"faceted", "quickstep"});
+// The variants (benchmark_support.hpp registers their cases).
+void register_benchmarks() {
+  EngineBenchmarks b("Ode", {"faceted", "quickstep"});
   for (int faceted : {0, 1}) {
     for (int quick : {0, 1}) {
       b.variants.emplace_back(std::vector<std::int64_t>{faceted, quick},
-                              wb::benchmark_settings(faceted ? BoreKind::faceted : BoreKind::exact,
-                                                     quick ? "quickstep" : "step"));
+                              benchmark_settings(faceted ? BoreKind::faceted : BoreKind::exact,
+                                                 quick ? "quickstep" : "step"));
     }
   }
-  wb::register_engine_benchmarks<wode::OdeEngine, BareScene>(b);
-  return wb::run_benchmarks(argc, argv);
+  register_engine_benchmarks<OdeEngine, BareScene>(b);
+}
+
+}  // namespace whirlbench::engines::ode
+
+int main(int argc, char** argv) {
+  whirlbench::engines::ode::register_benchmarks();
+  return whirlbench::engines::run_benchmarks(argc, argv);
 }

@@ -14,19 +14,15 @@
 #include "whirlbench/core/impact_law.hpp"
 #include "whirlbench/engines/benchmark_support.hpp"
 
+namespace whirlbench::engines::siconos {
 namespace {
-
-using whirlbench::Scene;
-using whirlbench::engines::EngineSettings;
-namespace wb = whirlbench::engines;
-namespace wsic = whirlbench::engines::siconos;
 
 // The bare loop: the adapter's Siconos calls and nothing else (no Sample, no checks, no virtual
 // call).
 class BareScene {
  public:
   BareScene(const Scene& s, const EngineSettings& es) : spin_(s.spin) {
-    wsic::use_one_blas_thread();  // as the adapter's reset() does: the same native calls
+    use_one_blas_thread();  // as the adapter's reset() does: the same native calls
     const double h = es.resolved_time_step(s);
     const double M = s.mass, r = s.disk_radius, wB = s.bending_frequency, xi = s.bending_damping;
     auto q0 = std::make_shared<SiconosVector>(3);
@@ -40,7 +36,7 @@ class BareScene {
     mass->zero();
     mass->setValue(0, 0, M);
     mass->setValue(1, 1, M);
-    mass->setValue(2, 2, wsic::kSpinInertiaFactor * M * r * r);
+    mass->setValue(2, 2, kSpinInertiaFactor * M * r * r);
     auto K = std::make_shared<SimpleMatrix>(3, 3);
     K->zero();
     K->setValue(0, 0, M * wB * wB);
@@ -50,11 +46,11 @@ class BareScene {
     C->setValue(0, 0, 2.0 * xi * wB * M);
     C->setValue(1, 1, 2.0 * xi * wB * M);
     disk_ = std::make_shared<LagrangianLinearTIDS>(q0, v0, mass, K, C);
-    auto relation = std::make_shared<wsic::ExactBoreRelation>(s.bore_radius, r);
+    auto relation = std::make_shared<ExactBoreRelation>(s.bore_radius, r);
     auto law = std::make_shared<NewtonImpactFrictionNSL>(
         whirlbench::restitution_coefficient(s.contact_damping), 0.0, s.friction, 2);
     wall_ = std::make_shared<Interaction>(law, relation);
-    auto system = std::make_shared<NonSmoothDynamicalSystem>(0.0, wsic::kHorizon);
+    auto system = std::make_shared<NonSmoothDynamicalSystem>(0.0, kHorizon);
     system->insertDynamicalSystem(disk_);
     system->link(wall_, disk_);
     auto osi = std::make_shared<MoreauJeanOSI>(0.5);
@@ -85,13 +81,20 @@ class BareScene {
 
 }  // namespace
 
-int main(int argc, char** argv) {
-  wb::EngineBenchmarks b("Siconos", {"nsgs"});
-  b.start = wb::RollingStart::on_wall;
+// The variants (benchmark_support.hpp registers their cases).
+void register_benchmarks() {
+  EngineBenchmarks b("Siconos", {"nsgs"});
+  b.start = RollingStart::on_wall;
   for (int nsgs : {0, 1}) {
     b.variants.emplace_back(std::vector<std::int64_t>{nsgs},
-                            wb::benchmark_settings(wb::BoreKind::exact, nsgs ? "nsgs" : "lemke"));
+                            benchmark_settings(BoreKind::exact, nsgs ? "nsgs" : "lemke"));
   }
-  wb::register_engine_benchmarks<wsic::SiconosEngine, BareScene>(b);
-  return wb::run_benchmarks(argc, argv);
+  register_engine_benchmarks<SiconosEngine, BareScene>(b);
+}
+
+}  // namespace whirlbench::engines::siconos
+
+int main(int argc, char** argv) {
+  whirlbench::engines::siconos::register_benchmarks();
+  return whirlbench::engines::run_benchmarks(argc, argv);
 }

@@ -10,33 +10,28 @@
 #include "engine_impl.hpp"
 #include "whirlbench/engines/benchmark_support.hpp"
 
+namespace whirlbench::engines::simbody {
 namespace {
-
-using whirlbench::Scene;
-using whirlbench::engines::EngineSettings;
-namespace wb = whirlbench::engines;
-namespace wsb = whirlbench::engines::simbody;
 
 // The bare loop: the native scene the adapter builds (the same function), stepped, with the
 // contact force read as the adapter reads it; no Sample, no checks, no virtual call.
 class BareScene {
  public:
   BareScene(const Scene& s, const EngineSettings& es) {
-    wsb::NativeOptions o;
-    o.variant = es.variant == std::string("semi_explicit_euler") ? wsb::Variant::semi_explicit_euler
-                : es.variant == std::string("error_controlled")  ? wsb::Variant::error_controlled
-                : es.variant == std::string("hertz")             ? wsb::Variant::hertz
-                                                                 : wsb::Variant::rk_merson;
+    NativeOptions o;
+    o.variant = es.variant == std::string("semi_explicit_euler") ? Variant::semi_explicit_euler
+                : es.variant == std::string("error_controlled")  ? Variant::error_controlled
+                : es.variant == std::string("hertz")             ? Variant::hertz
+                                                                 : Variant::rk_merson;
     o.time_step = es.resolved_time_step(s);
-    o.transition_speed = wsb::kDefaultTransitionSpeed;
-    o.accuracy = wsb::kDefaultAccuracy;
-    if (o.variant == wsb::Variant::hertz) {
-      o.hertz =
-          wsb::fit_hertz(s.mass, s.contact_stiffness, s.contact_damping,
-                         wsb::kHertzFitSpeed * s.disk_radius * std::abs(s.spin),
-                         s.disk_radius * s.bore_radius / (s.bore_radius - s.disk_radius), 0.0);
+    o.transition_speed = kDefaultTransitionSpeed;
+    o.accuracy = kDefaultAccuracy;
+    if (o.variant == Variant::hertz) {
+      o.hertz = fit_hertz(s.mass, s.contact_stiffness, s.contact_damping,
+                          kHertzFitSpeed * s.disk_radius * std::abs(s.spin),
+                          s.disk_radius * s.bore_radius / (s.bore_radius - s.disk_radius), 0.0);
     }
-    native_ = wsb::build_native_scene(s, o);
+    native_ = build_native_scene(s, o);
   }
   double step() {
     native_->step();
@@ -49,19 +44,26 @@ class BareScene {
   }
 
  private:
-  std::unique_ptr<wsb::NativeScene> native_;
+  std::unique_ptr<NativeScene> native_;
 };
 
 }  // namespace
 
-int main(int argc, char** argv) {
-  wb::EngineBenchmarks b("Simbody");
+// The variants (benchmark_support.hpp registers their cases).
+void register_benchmarks() {
+  EngineBenchmarks b("Simbody");
   const char* const variants[] = {"rk_merson", "semi_explicit_euler", "error_controlled", "hertz"};
   for (int v = 0; v < 4; ++v) {
     b.variants.emplace_back(std::vector<std::int64_t>{v},
-                            wb::benchmark_settings(wb::BoreKind::exact, variants[v]), variants[v]);
+                            benchmark_settings(BoreKind::exact, variants[v]), variants[v]);
     b.variants.back().overhead_iterations = 50;
   }
-  wb::register_engine_benchmarks<wsb::SimbodyEngine, BareScene>(b);
-  return wb::run_benchmarks(argc, argv);
+  register_engine_benchmarks<SimbodyEngine, BareScene>(b);
+}
+
+}  // namespace whirlbench::engines::simbody
+
+int main(int argc, char** argv) {
+  whirlbench::engines::simbody::register_benchmarks();
+  return whirlbench::engines::run_benchmarks(argc, argv);
 }
