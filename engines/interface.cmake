@@ -96,12 +96,13 @@ function(whirlbench_add_engine_plugin name)
   set_property(GLOBAL APPEND PROPERTY WHIRLBENCH_ENGINE_PLUGIN_TARGETS ${target})
 endfunction()
 
-# _whirlbench_optional(<out> <option> <package> <package's name> <what>)
-# Sets <out> true when <option> is on and find_package(<package>) finds it (its imported targets
-# then exist in the calling folder); else false, with a STATUS line when only the package is
-# missing.
-function(_whirlbench_optional out option package package_name what)
-  set(${out} FALSE PARENT_SCOPE)
+# _whirlbench_engine_target(<option> <package> <package's name> <what> <arguments>...)
+# The start of an engine's optional target (a macro, so that its return() leaves the calling
+# function): reads SOURCES, LIBS and DEFINITIONS into ARG_*, then returns unless <option> is on
+# and find_package(<package>) finds it (its imported targets then exist in the calling folder),
+# with a STATUS line when only the package is missing.
+macro(_whirlbench_engine_target option package package_name what)
+  cmake_parse_arguments(ARG "" "" "SOURCES;LIBS;DEFINITIONS" ${ARGN})
   if(NOT ${option})
     return()
   endif()
@@ -110,8 +111,7 @@ function(_whirlbench_optional out option package package_name what)
     message(STATUS "whirlbench: ${package_name} not found, ${what} off")
     return()
   endif()
-  set(${out} TRUE PARENT_SCOPE)
-endfunction()
+endmacro()
 
 # whirlbench_add_recipe_test(<engine> SOURCES ... [LIBS ...] [DEFINITIONS ...])
 # The engine's native recipe test (engines/<name>/recipe_test.cpp: a flat-wall scene of its own,
@@ -120,11 +120,8 @@ endfunction()
 # GoogleTest is found. SOURCES: the test and the adapter sources it needs (native types stay in
 # the engine's folder); LIBS: the engine's own libraries; DEFINITIONS: its compile definitions.
 function(whirlbench_add_recipe_test engine)
-  cmake_parse_arguments(ARG "" "" "SOURCES;LIBS;DEFINITIONS" ${ARGN})
-  _whirlbench_optional(wanted WHIRLBENCH_BUILD_TESTS GTest "GoogleTest" "${engine} recipe test")
-  if(NOT wanted)
-    return()
-  endif()
+  _whirlbench_engine_target(WHIRLBENCH_BUILD_TESTS GTest "GoogleTest" "${engine} recipe test"
+                             ${ARGN})
   include(GoogleTest)
   enable_testing()
   # 60 s: the suite measured at about 1-3 s in Release on the busy 2-core machine, with room.
@@ -140,11 +137,8 @@ endfunction()
 # is on and Google Benchmark is found (else switched off with a STATUS message). SOURCES: the
 # benchmark and the adapter sources it needs; LIBS, DEFINITIONS: the engine's own.
 function(whirlbench_add_engine_benchmark engine)
-  cmake_parse_arguments(ARG "" "" "SOURCES;LIBS;DEFINITIONS" ${ARGN})
-  _whirlbench_optional(wanted WHIRLBENCH_BUILD_BENCH benchmark "Google Benchmark" "${engine} benchmark")
-  if(NOT wanted)
-    return()
-  endif()
+  _whirlbench_engine_target(WHIRLBENCH_BUILD_BENCH benchmark "Google Benchmark"
+                             "${engine} benchmark" ${ARGN})
   set(target whirlbench_benchmark_${engine})
   add_executable(${target} ${ARG_SOURCES})
   target_link_libraries(${target} PRIVATE whirlbench::engines whirlbench::core ${ARG_LIBS}
