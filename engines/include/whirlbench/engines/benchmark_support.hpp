@@ -4,11 +4,16 @@
 // only its bare loop (a class `Bare` built from (Scene, EngineSettings) whose step() makes the
 // adapter's native calls and nothing else) and the list of its variants:
 //
-//   int main(int argc, char** argv) {
+//   namespace whirlbench::engines::ode {
+//   void register_benchmarks() {
 //     EngineBenchmarks b("Ode", {"faceted", "quickstep"});
 //     b.variants.emplace_back(args, benchmark_settings(bore, variant));  // per variant
 //     register_engine_benchmarks<OdeEngine, BareScene>(b);
-//     return run_benchmarks(argc, argv);
+//   }
+//   }
+//   int main(int argc, char** argv) {
+//     whirlbench::engines::ode::register_benchmarks();
+//     return whirlbench::engines::run_benchmarks(argc, argv);
 //   }
 //
 // registers, per variant, BM_<family>Interface (steps through the Engine interface, each followed
