@@ -8,8 +8,9 @@ target_link_libraries(engines_template_check PRIVATE whirlbench::engines whirlbe
 whirlbench_set_warnings(engines_template_check)
 add_dependencies(engines_template_check whirlbench_engine_plugins)
 
-# 300 s: the copy's configure and build took about 40 s in Release on the busy 2-core machine
-# (three sources), with room for a loaded machine.
+# 300 s: the whole test (the copy's configure, its build of three sources, the check) took 22 s to
+# 46 s in Release on the busy 2-core machine (`ctest --preset release -R engines_template_plugin`,
+# four runs, 2026-12-18), with room for a loaded machine.
 math(EXPR template_timeout "300 * ${WHIRLBENCH_TEST_TIMEOUT_SCALE}")
 add_test(NAME engines_template_plugin
          COMMAND "${CMAKE_COMMAND}" -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
