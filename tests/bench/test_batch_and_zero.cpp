@@ -61,11 +61,8 @@ TEST(NegativeZero, IsZeroEverywhere) {
   ASSERT_EQ(s.status, 0) << s.err;
   EXPECT_DOUBLE_EQ(duration(json::parse(s.out)), pi);
 
-  const auto run = run_wb(
-      "run restitution --engines reference --quick --no-report --set restitution.eta=-0.0 "
-      "--set restitution.phases=2 --out " +
-          quote(d / "o"),
-      d);
+  const auto run =
+      run_wb(small_restitution_run("-0.0") + " --no-report --out " + quote(d / "o"), d);
   ASSERT_EQ(run.status, 0) << run.err;
   const json doc = load(d / "o");
   ASSERT_FALSE(doc.at("cases").empty());

@@ -9,63 +9,27 @@
 // engine's default variant hashes the variant's name (MuJoCo's default is "native"), and the
 // sticking gate judges friction apart from restitution.
 #include <gtest/gtest.h>
-#include <sys/wait.h>
-#include <unistd.h>
 
 #include <algorithm>
 #include <cmath>
-#include <cstdlib>
-#include <filesystem>
-#include <fstream>
 #include <iostream>
 #include <map>
 #include <set>
 #include <sstream>
 #include <vector>
 
+#include "cli_support.hpp"
 #include "harness/json_util.hpp"
 #include "harness/report_builder.hpp"
 
-namespace fs = std::filesystem;
-using whirlbench::harness::json;
+using namespace wbtest;
 
 namespace {
-
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
-int sh(const std::string& cmd) {
-  const int rc = std::system(cmd.c_str());
-  return WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
-}
-
-std::string exe() {
-  return std::string("'") + WHIRLBENCH_EXE + "'";
-}
-
-// The engines loaded from the build tree, from `whirlbench engines`.
-std::set<std::string> engines_found(const fs::path& dir) {
-  const fs::path out = dir.string() + "_engines.txt";
-  sh("WHIRLBENCH_ENGINE_PATH= " + exe() + " engines > '" + out.string() + "' 2>&1");
-  std::set<std::string> found;
-  std::istringstream in(slurp(out));
-  std::string line;
-  while (std::getline(in, line)) {
-    const auto sp = line.find(" version ");
-    if (sp != std::string::npos && line[0] != ' ') found.insert(line.substr(0, line.find(' ')));
-  }
-  return found;
-}
 
 class Figures : public ::testing::Test {
  public:
   static void SetUpTestSuite() {
-    dir_ = fs::path(::testing::TempDir()) / ("whirlbench_figures_" + std::to_string(::getpid()));
-    fs::remove_all(dir_);
+    dir_ = fresh_path("figures");
     found_ = engines_found(dir_);
     std::string engines = "reference";
     // Box2D: a rigid engine (the cheapest), whose figures are drawn against the rigid yardsticks.
@@ -74,7 +38,7 @@ class Figures : public ::testing::Test {
       if (found_.count(name.substr(0, name.find(':')))) engines += "," + name;
     }
     // Every experiment (quick grids); two h sweeps and both mappings in the sticking map.
-    status_ = sh("WHIRLBENCH_ENGINE_PATH= " + exe() + " run --quick --jobs 2 --engines " + engines +
+    status_ = sh(wb_command() + " run --quick --jobs 2 --engines " + engines +
                  " --set sticking.points=3 --set sticking.h_over_T=0.1,0.02 "
                  "--set sticking.mappings=textbook,matched --set transients.Omega_bar_0=2.0 "
                  "--out '" +
@@ -372,8 +336,8 @@ void TheDefaultVariantIsHashedByName() {
   }
   auto list = [&](const std::string& engines) {
     const fs::path out = dir_.string() + "_list_" + std::to_string(engines.size()) + ".txt";
-    sh("WHIRLBENCH_ENGINE_PATH= " + exe() + " run restitution --quick --list-cases --engines " +
-       engines + " > '" + out.string() + "' 2>/dev/null");
+    sh(wb_command() + " run restitution --quick --list-cases --engines " + engines + " > '" +
+       out.string() + "' 2>/dev/null");
     return slurp(out);
   };
   const std::string by_default = list("mujoco"), native = list("mujoco:native"),

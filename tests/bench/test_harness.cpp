@@ -6,59 +6,21 @@
 // and the case identity as library functions. Runs use the reference engine and tiny grids
 // (seconds).
 #include <gtest/gtest.h>
-#include <sys/wait.h>
 
-#include <cstdlib>
-#include <filesystem>
-#include <fstream>
 #include <set>
-#include <sstream>
 #include <string>
 #include <vector>
 
+#include "cli_support.hpp"
 #include "harness/experiment.hpp"
 #include "harness/json_util.hpp"
 #include "harness/results.hpp"
 #include "harness/runner.hpp"
 #include "whirlbench/core/errors.hpp"
 
-namespace fs = std::filesystem;
-using whirlbench::harness::json;
+using namespace wbtest;
 
 namespace {
-
-struct Result {
-  int status = -1;
-  std::string out, err;
-};
-
-fs::path fresh_dir(const std::string& name) {
-  const fs::path d = fs::path(::testing::TempDir()) /
-                     ("whirlbench_harness_" + name + "_" + std::to_string(::getpid()));
-  fs::remove_all(d);
-  fs::create_directories(d);
-  return d;
-}
-
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
-// Runs the whirlbench executable with the build tree's plugins only.
-Result run_wb(const std::string& args, const fs::path& scratch) {
-  const auto o = scratch / "stdout.txt", e = scratch / "stderr.txt";
-  const std::string cmd = std::string("WHIRLBENCH_ENGINE_PATH= '") + WHIRLBENCH_EXE + "' " + args +
-                          " > '" + o.string() + "' 2> '" + e.string() + "'";
-  const int rc = std::system(cmd.c_str());
-  Result r;
-  r.status = WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
-  r.out = slurp(o);
-  r.err = slurp(e);
-  return r;
-}
 
 // A tiny plan over every experiment with the reference engine: thirteen cases.
 const std::string kTiny =
@@ -70,10 +32,6 @@ const std::string kTiny =
     "--set evolution.vary_omegaB_over_omega=1.15 --set evolution.vary_xi=0.1 "
     "--set evolution.map_u0=0.5 --set evolution.map_v0=0.0,1.0 --set evolution.tau_max=40 "
     "--set convergence.h_over_T=0.1 --set convergence.timing_simulated_s=0.01";
-
-json load(const fs::path& dir) {
-  return whirlbench::harness::load_document(dir);
-}
 
 // The fields of two run documents that differ, compared field by field (every key, every array
 // element, numbers bit for bit), written here rather than through the harness's own

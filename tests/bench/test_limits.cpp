@@ -10,6 +10,7 @@
 
 #include <chrono>
 #include <thread>
+#include <utility>
 
 #include "cli_support.hpp"
 
@@ -59,20 +60,19 @@ TEST(Limits, TrajectorySamplesAndDurations) {
 
 TEST(Limits, ReferenceCounts) {
   const auto d = fresh_dir("limits_counts");
-  expect_refused(run_wb(kSim + " --max-contacts 2e6", d),
-                 "parameter '--max-contacts' = 2e6 is invalid: valid range [1, 1000000], finite, "
-                 "an integer");
-  expect_refused(run_wb(kSim + " --events 2e6", d),
-                 "parameter '--events' = 2e6 is invalid: valid range [0, 1000000], finite, an "
-                 "integer");
   const std::string seq =
       "reference sequence --mu .2 --eta .1 --xi .1 --omega-bar 2 --u0 .5 --v0 .5";
-  expect_refused(run_wb(seq + " --max-impacts 1e9", d),
-                 "parameter '--max-impacts' = 1e9 is invalid: valid range [1, 10000000], finite, "
-                 "an integer");
-  expect_refused(run_wb(seq + " --keep-first 1e7", d),
-                 "parameter '--keep-first' = 1e7 is invalid: valid range [0, 1000000], finite, an "
-                 "integer");
+  // Each count one past its bound, and the message that names the bound (all integers).
+  const std::pair<std::string, std::string> refused[] = {
+      {kSim + " --max-contacts 2e6", "'--max-contacts' = 2e6 is invalid: valid range [1, 1000000]"},
+      {kSim + " --events 2e6", "'--events' = 2e6 is invalid: valid range [0, 1000000]"},
+      {seq + " --max-impacts 1e9", "'--max-impacts' = 1e9 is invalid: valid range [1, 10000000]"},
+      {seq + " --keep-first 1e7", "'--keep-first' = 1e7 is invalid: valid range [0, 1000000]"},
+  };
+  for (const auto& [args, message] : refused) {
+    SCOPED_TRACE(args);
+    expect_refused(run_wb(args, d), "parameter " + message + ", finite, an integer");
+  }
 }
 
 TEST(Limits, BatchForms) {

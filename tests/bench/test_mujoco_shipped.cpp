@@ -5,48 +5,25 @@
 // Newton, 100 iterations, tolerance 1e-8), where the default variant carries the scene's matched
 // contact.
 #include <gtest/gtest.h>
-#include <sys/wait.h>
-#include <unistd.h>
 
-#include <cstdlib>
-#include <filesystem>
-#include <fstream>
 #include <map>
-#include <sstream>
 #include <string>
 
+#include "cli_support.hpp"
 #include "harness/json_util.hpp"
 
-namespace fs = std::filesystem;
-using whirlbench::harness::json;
+using namespace wbtest;
 
 namespace {
-
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
-int sh(const std::string& cmd) {
-  const int rc = std::system(cmd.c_str());
-  return WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
-}
 
 class MujocoShipped : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
-    dir_ = fs::path(::testing::TempDir()) / ("whirlbench_shipped_" + std::to_string(::getpid()));
-    fs::remove_all(dir_);
-    const std::string exe = std::string("WHIRLBENCH_ENGINE_PATH= '") + WHIRLBENCH_EXE + "'";
-    const fs::path engines = dir_.string() + "_engines.txt";
-    sh(exe + " engines > '" + engines.string() + "' 2>&1");
-    found_ = slurp(engines).find("\nmujoco ") != std::string::npos ||
-             slurp(engines).rfind("mujoco ", 0) == 0;
+    dir_ = fresh_path("shipped");
+    found_ = engines_found(dir_).count("mujoco") == 1;
     if (!found_) return;
     status_ =
-        sh(exe +
+        sh(wb_command() +
            " run restitution --quick --engines mujoco,mujoco:shipped --set restitution.eta=0.1 "
            "--set restitution.h_over_T=0.02 --set restitution.mappings=matched --out '" +
            dir_.string() + "' > '" + dir_.string() + ".log' 2>&1");

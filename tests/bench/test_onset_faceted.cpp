@@ -4,43 +4,25 @@
 // engine whose trimesh collider passes the check at some facet count), two facet counts, only
 // the check's cases (--case), so that it takes a few seconds.
 #include <gtest/gtest.h>
-#include <sys/wait.h>
-#include <unistd.h>
 
-#include <cstdlib>
-#include <filesystem>
-#include <fstream>
 #include <map>
 #include <sstream>
 #include <string>
 
+#include "cli_support.hpp"
 #include "harness/json_util.hpp"
 
-namespace fs = std::filesystem;
-using whirlbench::harness::json;
+using namespace wbtest;
 
 namespace {
 
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
-int sh(const std::string& cmd) {
-  const int rc = std::system(cmd.c_str());
-  return WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
-}
-
-const std::string kPlan = std::string("WHIRLBENCH_ENGINE_PATH= '") + WHIRLBENCH_EXE +
-                          "' run onset --quick --engines reference,ode --set onset.facets=64,256";
+const std::string kPlan =
+    wb_command() + " run onset --quick --engines reference,ode --set onset.facets=64,256";
 
 class FacetedOnset : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
-    dir_ = fs::path(::testing::TempDir()) / ("whirlbench_faceted_" + std::to_string(::getpid()));
-    fs::remove_all(dir_);
+    dir_ = fresh_path("faceted");
     const fs::path list = dir_.string() + "_list.txt";
     if (sh(kPlan + " --list-cases > '" + list.string() + "' 2>&1") != 0) return;
     ode_ = slurp(list).find("ode:step") != std::string::npos;

@@ -12,9 +12,7 @@
 using namespace wbtest;
 
 namespace {
-const std::string kSmall =
-    "run restitution --engines reference --quick --set restitution.eta=0.1 "
-    "--set restitution.phases=2";
+const std::string kSmall = small_restitution_run("0.1");
 }
 
 TEST(OutputFolder, SecondRunIsRefusedWhileTheLockIsHeld) {

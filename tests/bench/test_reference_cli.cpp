@@ -21,6 +21,7 @@
 #include <vector>
 
 #include "common/scene_io.hpp"
+#include "support/scenes.hpp"
 #include "whirlbench/core/flight_law.hpp"
 #include "whirlbench/core/full_model.hpp"
 #include "whirlbench/core/impact_law.hpp"
@@ -254,14 +255,9 @@ const std::vector<std::string> kSimulate{
     "reference", "simulate", "--mu", "0.3",  "--eta", "0.3",  "--xi", "0.05",      "--omega-bar",
     "3",         "--kappa",  "1000", "--u0", "0.5",   "--v0", "0.2",  "--tau-max", "20"};
 
+// kSimulate's scaled parameters.
 ScaledParameters simulate_parameters() {
-  ScaledParameters p;
-  p.mu = 0.3;
-  p.eta = 0.3;
-  p.xi = 0.05;
-  p.omega_bar = 3.0;
-  p.kappa = 1000.0;
-  return p;
+  return whirlbench::test::params(0.3, 0.3, 0.05, 3.0, 1000.0);
 }
 
 TEST_F(ReferenceCli, SimulateMatchesTheLibraryAndWritesTheTrajectory) {

@@ -15,6 +15,7 @@
 #include "common/bad_input.hpp"
 #include "common/json_output.hpp"
 #include "common/scene_io.hpp"
+#include "support/near.hpp"
 #include "whirlbench/core/errors.hpp"
 
 namespace whirlbench::cli {
@@ -24,18 +25,16 @@ namespace fs = std::filesystem;
 
 // A scene with no two fields alike, so that a swapped field cannot go unnoticed.
 Scene distinct_scene() {
-  Scene s;
-  s.mass = 2.5;
-  s.disk_radius = 0.31;
-  s.bore_radius = 0.37;
-  s.contact_stiffness = 3.3e5;
-  s.contact_damping = 0.15;
-  s.friction = 0.27;
-  s.spin = -11.0;
-  s.bending_frequency = 7.0;
-  s.bending_damping = 0.05;
-  s.initial = InitialState{0.06, 0.4, -0.2, 1.7};
-  return s;
+  return Scene{.mass = 2.5,
+               .disk_radius = 0.31,
+               .bore_radius = 0.37,
+               .contact_stiffness = 3.3e5,
+               .contact_damping = 0.15,
+               .friction = 0.27,
+               .spin = -11.0,
+               .bending_frequency = 7.0,
+               .bending_damping = 0.05,
+               .initial = InitialState{0.06, 0.4, -0.2, 1.7}};
 }
 
 void expect_same_scene(const Scene& a, const Scene& b) {
@@ -164,10 +163,7 @@ TEST(ScaledInitialState, PolarToCartesianInGapUnits) {
   s.initial = InitialState{L, kPi / 2, 0.0, 2.0};  // at the wall on +y, moving in -x at rho theta'
   const ModelState m = s.scaled_initial_state();
   // cos(pi/2) is 6e-17, not 0.
-  EXPECT_NEAR(m.x, 0.0, 1e-15);
-  EXPECT_NEAR(m.y, 1.0, 1e-15);
-  EXPECT_NEAR(m.vx, -L * 2.0 / (L * s.bending_frequency), 1e-15);
-  EXPECT_NEAR(m.vy, 0.0, 1e-15);
+  EXPECT_CLOSE(m, (ModelState{0.0, 1.0, -L * 2.0 / (L * s.bending_frequency), 0.0}), 1e-15);
 }
 
 class AtomicFileTest : public ::testing::Test {

@@ -6,35 +6,18 @@
 // the background), the page must log no script error, and the screenshot must not be blank. A
 // missing gnuplot must be said in the report, not fail it. Skips loudly without Chromium.
 #include <gtest/gtest.h>
-#include <sys/wait.h>
-#include <unistd.h>
 
-#include <cstdlib>
-#include <filesystem>
-#include <fstream>
-#include <sstream>
 #include <vector>
 
+#include "cli_support.hpp"
 #include "harness/json_util.hpp"
 #include "harness/png.hpp"
 
-namespace fs = std::filesystem;
+using namespace wbtest;
 
 namespace {
 
 constexpr const char* kChromium = "/usr/bin/chromium";
-
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
-int sh(const std::string& cmd) {
-  const int rc = std::system(cmd.c_str());
-  return WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
-}
 
 // Values of name="..." in order (a plain scan: std::regex recurses per character and overflows
 // the stack on megabytes of base64).
@@ -58,13 +41,12 @@ std::string attribute(const std::string& html, const std::string& name) {
 class Report : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
-    dir_ = fs::path(::testing::TempDir()) / ("whirlbench_report_" + std::to_string(::getpid()));
-    fs::remove_all(dir_);
+    dir_ = fresh_path("report");
     // Every experiment (both onset starts), the reference engine, tiny grids; the report is
     // written at the end of the run.
     status_ =
-        sh(std::string("WHIRLBENCH_ENGINE_PATH= '") + WHIRLBENCH_EXE +
-           "' run --engines reference --quick "
+        sh(wb_command() +
+           " run --engines reference --quick "
            "--set restitution.eta=0.1,0.4 --set restitution.h_over_T=0.05 "
            "--set sticking.points=3 --set onset.iterations=2 --set onset.reference_iterations=3 "
            "--set transients.Omega_bar_0=2.0,1.4 --set evolution.vary_mu=0.2 "

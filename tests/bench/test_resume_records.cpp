@@ -10,9 +10,7 @@
 using namespace wbtest;
 
 namespace {
-const std::string kRun =
-    "run restitution --engines reference --quick --set restitution.eta=0.1,0.4 "
-    "--set restitution.phases=2 --no-report";
+const std::string kRun = small_restitution_run("0.1,0.4") + " --no-report";
 }
 
 TEST(ResumeRecords, InvalidRecordsAreNamedAndRunAgain) {

@@ -11,25 +11,19 @@
 #include <vector>
 
 #include "event_integration.hpp"
+#include "support/near.hpp"
 #include "whirlbench/core/conventions.hpp"
 #include "whirlbench/core/errors.hpp"
 #include "whirlbench/core/flight_law.hpp"
 
 namespace {
 
+// The independent Odeint checks (event_integration.hpp) and the comparison (support/near.hpp).
+using namespace whirlbench::testing;
+using namespace whirlbench::test;
 using whirlbench::FlightMethod;
 using whirlbench::FlightOutcome;
 using whirlbench::kPi;
-using whirlbench::testing::integrate_to_event;
-using whirlbench::testing::max_along;
-using whirlbench::testing::OdeState;
-
-using whirlbench::testing::flight_settings;
-using whirlbench::testing::integrate_flight;
-using whirlbench::testing::NumericalFlight;
-using whirlbench::testing::S6;
-using whirlbench::testing::wall;
-using whirlbench::testing::WallOscillator;
 using Oscillator = WallOscillator;
 
 double horizon(double xi) {
@@ -181,10 +175,10 @@ TEST(FlightLaw, ShallowFlightsMatchNumericalFlight) {
         if (!ex.impact) continue;
         // q integrated with rtol 1e-12 relative to its own small size: times and speeds to
         // ~1e-11 relative; 1e-8 leaves margin.
-        EXPECT_NEAR(ex.tau, num.tau, 1e-8 * num.tau);
+        EXPECT_CLOSE(ex.tau, num.tau, relative(1e-8));
         EXPECT_NEAR(ex.u_minus, num.u_minus, 1e-8 * u);
         EXPECT_NEAR(ex.v_minus, num.v_minus, 1e-10);
-        EXPECT_NEAR(ex.dtheta, num.dtheta, 1e-8 * std::abs(num.dtheta) + 1e-14);
+        EXPECT_CLOSE(ex.dtheta, num.dtheta, (Tolerance{1e-14, 1e-8}));
       }
     }
   }
@@ -195,7 +189,7 @@ TEST(FlightLaw, ShallowFlightsMatchNumericalFlight) {
     ASSERT_TRUE(f.impact);
     // Eq 11. The return is near theta = 2 pi, resolved to an ulp of 2 pi (9e-16): u- carries an
     // absolute error of a few 1e-16 (measured 7e-16 at u = 1e-9).
-    EXPECT_NEAR(f.u_minus, u, 1e-12 * u + 4e-15);
+    EXPECT_CLOSE(f.u_minus, u, (Tolerance{4e-15, 1e-12}));
   }
 }
 
@@ -209,8 +203,8 @@ TEST(FlightLaw, UndampedIdentityEq11) {
         ASSERT_TRUE(ex.impact);
         // Eq 11: (u-, v-) = (u+, v+); the exact map reproduces it to rounding (plus a few
         // 1e-16 absolute for shallow flights, whose phase at return is resolved to an ulp).
-        EXPECT_NEAR(ex.u_minus, u, 1e-12 * u + 4e-15);
-        EXPECT_NEAR(ex.v_minus, v, 1e-12 * (1.0 + std::abs(v)));
+        EXPECT_CLOSE(ex.u_minus, u, (Tolerance{4e-15, 1e-12}));
+        EXPECT_CLOSE(ex.v_minus, v, (Tolerance{1e-12, 1e-12}));
         EXPECT_NEAR(cf.tau, ex.tau, 1e-12);
         EXPECT_NEAR(cf.dtheta, ex.dtheta, 1e-12);
         // A shallow return with |v| omega_bar < 1 stays outside the wall for ~4 u omega_bar near

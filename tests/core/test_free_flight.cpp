@@ -18,6 +18,8 @@
 #include <random>
 #include <vector>
 
+#include "support/dense_root.hpp"
+#include "support/near.hpp"
 #include "whirlbench/core/errors.hpp"
 #include "whirlbench/core/flight_law.hpp"
 
@@ -84,15 +86,7 @@ Reference reference_crossing(double xi, const FreeFlightState& s0, double horizo
         if (crossed) return ref;  // the maximum after the crossing has been checked
       }
       if (!crossed && inside_seen && f_prev < 0.0 && f >= 0.0) {
-        auto g = [&](double tt) {
-          State y;
-          stepper.calc_state(tt, y);
-          return radius2_minus_one(y);
-        };
-        std::uintmax_t it = 200;
-        const auto r = boost::math::tools::toms748_solve(
-            g, t_prev, t, f_prev, f, boost::math::tools::eps_tolerance<double>(50), it);
-        ref.tau = 0.5 * (r.first + r.second);
+        ref.tau = test::dense_output_root(stepper, radius2_minus_one, t_prev, t, f_prev, f, 200);
         stepper.calc_state(*ref.tau, ref.at_crossing);
         crossed = true;
       }
@@ -143,10 +137,7 @@ void check_case(double xi, const FreeFlightState& s, int& compared, int& returns
   ++returns;
   EXPECT_NEAR(*tau, *ref.tau, kTimeTolerance * (1.0 + *ref.tau));
   const FreeFlightState at = propagate_free_flight(xi, s, *tau);
-  EXPECT_NEAR(at.x, ref.at_crossing[0], kStateTolerance * (1.0 + *ref.tau));
-  EXPECT_NEAR(at.y, ref.at_crossing[1], kStateTolerance * (1.0 + *ref.tau));
-  EXPECT_NEAR(at.vx, ref.at_crossing[2], kStateTolerance * (1.0 + *ref.tau));
-  EXPECT_NEAR(at.vy, ref.at_crossing[3], kStateTolerance * (1.0 + *ref.tau));
+  EXPECT_CLOSE(at, ref.at_crossing, kStateTolerance * (1.0 + *ref.tau));
   // The closed-form crossing is on the wall to rounding (TOMS 748 to full precision; the end of
   // the bracket returned is the one at or outside the wall) and moves outward.
   const double r2 = at.x * at.x + at.y * at.y;
@@ -447,10 +438,7 @@ TEST(FreeFlight, PropagationMatchesOdeint) {
       const FreeFlightState p = propagate_free_flight(xi, s, tau);
       // Tolerance: the reference's global error at local tolerance 1e-13 over ~20 time units
       // (a few thousand steps) stays below ~1e-10.
-      EXPECT_NEAR(p.x, x[0], 1.0e-10);
-      EXPECT_NEAR(p.y, x[1], 1.0e-10);
-      EXPECT_NEAR(p.vx, x[2], 1.0e-10);
-      EXPECT_NEAR(p.vy, x[3], 1.0e-10);
+      EXPECT_CLOSE(p, x, 1.0e-10);
     }
   }
 }

@@ -7,7 +7,6 @@
 #include <gtest/gtest.h>
 
 #include <array>
-#include <boost/math/tools/toms748_solve.hpp>
 #include <boost/numeric/odeint.hpp>
 #include <cmath>
 #include <limits>
@@ -15,6 +14,8 @@
 #include <string>
 #include <vector>
 
+#include "support/dense_root.hpp"
+#include "support/near.hpp"
 #include "support/scenes.hpp"
 #include "whirlbench/core/errors.hpp"
 #include "whirlbench/core/full_model.hpp"
@@ -24,6 +25,7 @@ namespace whirlbench {
 namespace {
 
 using test::params;
+using test::simulate_from_impact;
 
 // A sequence of impacts with stick-slip in several of them, ending in rolling precession.
 ScaledParameters impacting() {
@@ -170,18 +172,15 @@ TEST(FullModel, ConservativeContactKeepsEnergyAndAngularMomentum) {
   // mu = eta = xi = 0: |z'|^2 + |z|^2 + kappa delta^2 is conserved and so is the angular
   // momentum rho v_t; with the exit at rho = 1 every impact returns (u, v) unchanged.
   const ScaledParameters p = params(0.0, 0.0, 0.0, 1.5, 1.0e4);
-  IntegratorOptions o;
-  o.tau_max = 20.0;
-  const ModelResult r = simulate(p, state_before_impact(p, 0.7, 0.4), o);
+  const ModelResult r = simulate_from_impact(p, 0.7, 0.4, 20.0);
   ASSERT_GE(r.contacts.size(), 5u);
   EXPECT_EQ(r.outcome, Outcome::persistent_impacts) << r.reason;
   for (const ContactEvent& c : r.contacts) {
     if (!c.ended) continue;
-    // Tolerance: the integration's global error over one contact (~100 steps at rtol 1e-10).
-    EXPECT_NEAR(c.u_plus, 0.7, 1.0e-8);
-    EXPECT_NEAR(c.v_plus, 0.4, 1.0e-8);
-    EXPECT_NEAR(c.u_minus, 0.7, 1.0e-8);
-    EXPECT_NEAR(c.v_minus, 0.4, 1.0e-8);
+    // (u-, v-, u+, v+). Tolerance: the integration's global error over one contact (~100 steps
+    // at rtol 1e-10).
+    EXPECT_CLOSE((std::array{c.u_minus, c.v_minus, c.u_plus, c.v_plus}),
+                 (std::array{0.7, 0.4, 0.7, 0.4}), 1.0e-8);
   }
 }
 
@@ -216,17 +215,8 @@ TEST(FullModel, ReentryOutsideTheWallMatchesOdeint) {
     State a, b;
     dense.calc_state(t0, a);
     dense.calc_state(t1, b);
-    if (H(a) < 0.0 && H(b) >= 0.0) {
-      auto f = [&](double t) {
-        State x;
-        dense.calc_state(t, x);
-        return H(x);
-      };
-      std::uintmax_t it = 100;
-      const auto root = boost::math::tools::toms748_solve(
-          f, t0, t1, H(a), H(b), boost::math::tools::eps_tolerance<double>(50), it);
-      t_reentry = 0.5 * (root.first + root.second);
-    }
+    if (H(a) < 0.0 && H(b) >= 0.0)
+      t_reentry = test::dense_output_root(dense, H, t0, t1, H(a), H(b), 100);
   }
   ASSERT_GT(t_reentry, 0.0);
   // Tolerance: H's slope at the root is ~kappa |rho'| + damping rho'' ~ 1e2 and the reference's
@@ -288,9 +278,7 @@ TEST(FullModel, EveryOutcome) {
   {
     // eta = 0, xi = 0: nothing takes normal energy away; the impacts go on for ever.
     const ScaledParameters p = params(0.2, 0.0, 0.0, 1.5, 1.0e4);
-    IntegratorOptions o;
-    o.tau_max = 100.0;
-    const ModelResult r = simulate(p, state_before_impact(p, 1.0, 0.2), o);
+    const ModelResult r = simulate_from_impact(p, 1.0, 0.2, 100.0);
     EXPECT_EQ(r.outcome, Outcome::persistent_impacts) << r.reason;
     EXPECT_EQ(r.tau_end, 100.0);
   }

@@ -25,6 +25,7 @@ namespace whirlbench {
 namespace {
 
 using test::params;
+using test::simulate_from_impact;
 
 // The first contact of a disk arriving at the wall with (u0, v0), run until it has ended.
 ContactEvent first_impact(const ScaledParameters& p, double u0, double v0) {
@@ -197,9 +198,7 @@ TEST(FullModelVsClosedForms, ExactFlightMapMatchesTheIntegratorsFlights) {
   for (double xi : {0.05, 0.2}) {
     SCOPED_TRACE(testing::Message() << "xi = " << xi);
     const ScaledParameters p = params(0.2, 0.0, xi, 2.0, 1.0e4);
-    IntegratorOptions o;
-    o.tau_max = 30.0;
-    const ModelResult r = simulate(p, state_before_impact(p, 1.0, 0.5), o);
+    const ModelResult r = simulate_from_impact(p, 1.0, 0.5, 30.0);
     ASSERT_GE(r.contacts.size(), 4u);
     int compared = 0;
     for (std::size_t i = 0; i + 1 < r.contacts.size(); ++i) {
@@ -235,9 +234,7 @@ TEST(FullModelVsClosedForms, ExactFlightMapMatchesTheIntegratorsFlights) {
 
 TEST(FullModelVsClosedForms, Eq11UndampedFlightsKeepTheImpactVelocities) {
   const ScaledParameters p = params(0.2, 0.0, 0.0, 1.5, 1.0e4);
-  IntegratorOptions o;
-  o.tau_max = 30.0;
-  const ModelResult r = simulate(p, state_before_impact(p, 1.0, 0.2), o);
+  const ModelResult r = simulate_from_impact(p, 1.0, 0.2, 30.0);
   ASSERT_GE(r.contacts.size(), 5u);
   for (std::size_t i = 0; i + 1 < r.contacts.size(); ++i) {
     const ContactEvent& a = r.contacts[i];
@@ -294,9 +291,8 @@ TEST(FullModelVsClosedForms, UndampedImpactsTendToTheClosedFormLimit) {
   std::vector<double> err;
   for (double kappa : kappas) {
     const ScaledParameters p = params(mu, eta, 0.0, omega_bar, kappa);
-    IntegratorOptions o;
-    o.tau_max = 600.0;  // ~200 impacts: v has settled to ~2e-5 (it moves by <1e-7 per impact)
-    const ModelResult r = simulate(p, state_before_impact(p, u0, v0), o);
+    // ~200 impacts: v has settled to ~2e-5 (it moves by <1e-7 per impact)
+    const ModelResult r = simulate_from_impact(p, u0, v0, 600.0);
     EXPECT_EQ(r.outcome, Outcome::grazing_orbit) << r.reason;
     err.push_back(r.contacts.back().v_minus - v_inf);
   }

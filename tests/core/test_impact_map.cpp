@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "event_integration.hpp"
+#include "support/near.hpp"
 #include "whirlbench/core/errors.hpp"
 #include "whirlbench/core/impact_map.hpp"
 
@@ -20,6 +21,7 @@ namespace {
 using whirlbench::Outcome;
 using whirlbench::SequenceOptions;
 using whirlbench::SequenceResult;
+using whirlbench::test::Tolerance;
 
 // Fig 6 baseline: mu = 0.2, eta = 0.005, omegaB/omega = 1.15, xi = 0.1. The paper does not give
 // r/(R - r); the project's default scene takes r/(R - r) = 5, so
@@ -83,10 +85,10 @@ TEST(ImpactMap, MatchesIterationWithNumericalFlightsAtFig6Baseline) {
     EXPECT_EQ(s.impacts, ref.impacts);
     EXPECT_EQ(s.Omega_bar_0.has_value(), ref.handed_over);  // set exactly at a hand-over
     EXPECT_EQ(s.outcome == Outcome::loss_of_contact && !s.Omega_bar_0, ref.lost);
-    EXPECT_NEAR(s.tau, ref.tau, 1e-7 * (1.0 + ref.tau));
-    EXPECT_NEAR(s.theta, ref.theta, 1e-7 * (1.0 + std::abs(ref.theta)));
-    EXPECT_NEAR(s.v, ref.v, 1e-8);
-    EXPECT_NEAR(s.u, ref.u, 1e-8 * ref.u + 1e-15);
+    EXPECT_CLOSE(s.tau, ref.tau, (Tolerance{1e-7, 1e-7}));
+    EXPECT_CLOSE(s.theta, ref.theta, (Tolerance{1e-7, 1e-7}));
+    EXPECT_CLOSE(s.v, ref.v, 1e-8);
+    EXPECT_CLOSE(s.u, ref.u, (Tolerance{1e-15, 1e-8}));
     if (ref.handed_over) {
       ASSERT_TRUE(s.Omega_bar_0.has_value());
       EXPECT_DOUBLE_EQ(*s.Omega_bar_0, s.v * kBaseOmegaBar);  // the hand-over rule

@@ -122,17 +122,9 @@ TEST(Scene, ScaledParametersValidation) {
 }
 
 TEST(Scene, FromScaledRoundTrips) {
-  whirlbench::ScaledParameters p;
-  p.mu = 0.35;
-  p.eta = 0.07;
-  p.xi = 0.12;
-  p.omega_bar = 3.3;
-  p.kappa = 2.5e4;
-  p.radius_ratio = 4.0;
-  whirlbench::SiReference si;
-  si.mass = 2.0;
-  si.gap = 0.05;
-  si.bending_frequency = 7.0;
+  const whirlbench::ScaledParameters p{
+      .mu = 0.35, .eta = 0.07, .xi = 0.12, .omega_bar = 3.3, .kappa = 2.5e4, .radius_ratio = 4.0};
+  const whirlbench::SiReference si{.mass = 2.0, .gap = 0.05, .bending_frequency = 7.0};
   const Scene s = Scene::from_scaled(p, si);
   EXPECT_NO_THROW(whirlbench::validate(s));
   EXPECT_LT(s.spin, 0.0);  // the convention

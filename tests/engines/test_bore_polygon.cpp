@@ -11,6 +11,8 @@
 #include <string>
 #include <vector>
 
+#include "support/plugins.hpp"
+#include "support/scenes.hpp"
 #include "whirlbench/core/conventions.hpp"
 #include "whirlbench/core/errors.hpp"
 #include "whirlbench/engines/bore_polygon.hpp"
@@ -113,13 +115,8 @@ TEST(BorePolygon, BadInputIsNamed) {
 // N = 64, a wall force 39 times the load). 1e-15 R: the shift is one subtraction on R-sized
 // numbers.
 Scene rolling_scene() {
-  ScaledParameters p;
-  p.mu = 0.2;
-  p.eta = 0.1;
-  p.xi = 0.1;
+  ScaledParameters p = test::documented_parameters(0.2);
   p.omega_bar = 1.05 * 1.618;
-  p.kappa = 1.0e4;
-  p.radius_ratio = 5.0;
   return default_si_scene(p);
 }
 
@@ -151,9 +148,9 @@ TEST(BorePolygon, ContactStartSitsAtTheStaticPenetrationBeyondTheFacet) {
 
 // ---- Per engine: the faceted mesh is the shared polygon ------------------------------------
 
+// The build tree's engine plugins (support/plugins.hpp).
 const Registry& registry() {
-  static const Registry r = Registry::discover({WHIRLBENCH_TEST_PLUGIN_DIR});
-  return r;
+  return test::plugin_registry();
 }
 
 class EngineBorePolygon : public ::testing::TestWithParam<std::string> {};
@@ -166,14 +163,7 @@ class EngineBorePolygon : public ::testing::TestWithParam<std::string> {};
 // circumscribed mesh (facet centres on R) would see no contact.
 TEST_P(EngineBorePolygon, FacetedMeshIsTheSharedPolygon) {
   auto e = registry().create(GetParam());
-  ScaledParameters p;
-  p.mu = 0.0;
-  p.eta = 0.1;
-  p.xi = 0.1;
-  p.omega_bar = 2.0;
-  p.kappa = 1.0e4;
-  p.radius_ratio = 5.0;
-  Scene scene = default_si_scene(p);
+  Scene scene = test::documented_scene();
   const BorePolygon poly(scene.bore_radius, 36);
   scene.initial = InitialState{scene.gap() - 0.5 * poly.sagitta(), 0.0, 0.0, 0.0};
   // A rigid (impulsive) contact acts only on an approach: the disk moves outward at 0.01 m/s,
@@ -223,13 +213,7 @@ TEST_P(EngineBorePolygon, ContactStartOnTheFacetsIsAtTheStaticPenetration) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Engines, EngineBorePolygon, ::testing::ValuesIn(registry().engine_names()),
-                         [](const ::testing::TestParamInfo<std::string>& i) {
-                           std::string n = i.param;
-                           for (char& ch : n) {
-                             if (!std::isalnum(static_cast<unsigned char>(ch))) ch = '_';
-                           }
-                           return n;
-                         });
+                         test::engine_test_name);
 GTEST_ALLOW_UNINSTANTIATED_PARAMETERIZED_TEST(EngineBorePolygon);
 
 }  // namespace

@@ -29,6 +29,8 @@
 #include <thread>
 #include <vector>
 
+#include "support/plugins.hpp"
+#include "support/scenes.hpp"
 #include "whirlbench/core/errors.hpp"
 #include "whirlbench/core/impact_law.hpp"
 #include "whirlbench/core/impact_map.hpp"
@@ -42,6 +44,13 @@ namespace {
 
 using namespace whirlbench;
 using namespace whirlbench::engines;
+using test::documented_parameters;
+using test::fmt;
+
+// The build tree's engine plugins (support/plugins.hpp).
+const Registry& registry() {
+  return test::plugin_registry();
+}
 
 // ---- Tolerances, each with its reason -------------------------------------------------------
 
@@ -373,39 +382,12 @@ const RegressionGate kGates[] = {
 
 // ---- The engines --------------------------------------------------------------------------
 
-const Registry& registry() {
-  static const Registry r = Registry::discover({WHIRLBENCH_TEST_PLUGIN_DIR});
-  return r;
-}
-
-std::vector<std::string> engine_names() {
-  return registry().engine_names();
-}
-
-ScaledParameters base_parameters() {
-  ScaledParameters p;
-  p.mu = 0.0;
-  p.eta = 0.1;
-  p.xi = 0.1;
-  p.omega_bar = 2.0;
-  p.kappa = 1.0e4;
-  p.radius_ratio = 5.0;
-  return p;
-}
-
 EngineSettings base_settings_at(const Scene& scene, double h_over_T,
                                 ContactMapping mapping = ContactMapping::matched) {
   EngineSettings s;
   s.time_step = h_over_T * scene.contact_time_scale();
   s.mapping = mapping;
   return s;
-}
-
-std::string fmt(double x, int precision = 6) {
-  std::ostringstream os;
-  os.precision(precision);
-  os << x;
-  return os.str();
 }
 
 class Conformance : public ::testing::TestWithParam<std::string> {
@@ -545,7 +527,7 @@ TEST_P(Conformance, NormalImpactMatchedRestitution) {
   if (rigid()) GTEST_SKIP() << rigid_skip("the matched restitution");
   auto e = make();
   for (double eta : {0.01, 0.1, 0.4}) {
-    ScaledParameters p = base_parameters();
+    ScaledParameters p = documented_parameters();
     p.eta = eta;
     const Scene scene = default_si_scene(p);
     EngineSettings st = settings_at(scene, 1.0 / 50.0);
@@ -577,7 +559,7 @@ TEST_P(Conformance, NormalImpactTextbookErrorSignAndOrder) {
   {
     // An engine that integrates the continuous law (Simbody) has no textbook (backward-Euler
     // ERP/CFM) form and refuses it with UnsupportedFeature: nothing to measure, the reason named.
-    const Scene scene = default_si_scene(base_parameters());
+    const Scene scene = default_si_scene(documented_parameters());
     EngineSettings st = settings_at(scene, 1.0 / 50.0, ContactMapping::textbook);
     st.variant = mapping_variant();
     try {
@@ -587,7 +569,7 @@ TEST_P(Conformance, NormalImpactTextbookErrorSignAndOrder) {
     }
   }
   for (double eta : {0.01, 0.1, 0.4}) {
-    ScaledParameters p = base_parameters();
+    ScaledParameters p = documented_parameters();
     p.eta = eta;
     const Scene scene = default_si_scene(p);
     const std::vector<double> hs = {1.0 / 25.0, 1.0 / 50.0, 1.0 / 100.0, 1.0 / 200.0};
@@ -616,7 +598,7 @@ TEST_P(Conformance, NormalImpactTextbookErrorSignAndOrder) {
 TEST_P(Conformance, MatchedMappingOnObliqueImpactOnTheCurvedBore) {
   if (rigid()) GTEST_SKIP() << rigid_skip("the matched oblique restitution");
   auto e = make();
-  ScaledParameters p = base_parameters();  // mu = 0: the normal law alone, on a curved wall
+  ScaledParameters p = documented_parameters();  // mu = 0: the normal law alone, on a curved wall
   const Scene scene = default_si_scene(p);
   const RestitutionCase c = restitution(*e, scene, settings_at(scene, 1.0 / 50.0), 0.5, 1.0);
   report("restitution_error_vs_reference.oblique_v0=1.eta=0.1.h=T/50.matched", c.error);
@@ -633,7 +615,7 @@ TEST_P(Conformance, MatchedMappingOnObliqueImpactOnTheCurvedBore) {
 TEST_P(Conformance, MatchedMappingInSustainedRolling) {
   if (rigid()) GTEST_SKIP() << rigid_skip("the steady normal force of the matched contact");
   auto e = make();
-  ScaledParameters p = base_parameters();
+  ScaledParameters p = documented_parameters();
   p.mu = 0.2;  // omega_bar = 2 > omega_bar_lim = 1.618: rolling is stable
   const Scene scene = default_si_scene(p);
   const ContactRunResult r = run_from_contact(*e, scene, settings_at(scene, 1.0 / 50.0),
@@ -682,7 +664,7 @@ TEST_P(Conformance, MatchedMappingInSustainedRolling) {
 TEST_P(Conformance, TangentialMapOneCasePerRegime) {
   if (rigid()) GTEST_SKIP() << rigid_skip("the tangential map at finite kappa");
   auto e = make();
-  ScaledParameters p = base_parameters();
+  ScaledParameters p = documented_parameters();
   p.mu = 0.2;
   const Scene scene = default_si_scene(p);
   const double u0 = 0.5;
@@ -759,7 +741,7 @@ TEST_P(Conformance, RegularisedStickPlateauAgainstTransitionSpeed) {
     GTEST_SKIP() << GetParam() << " has Coulomb friction: its stick is exact, no vt to measure";
   }
   auto e = make();
-  ScaledParameters p = base_parameters();
+  ScaledParameters p = documented_parameters();
   p.mu = 0.2;
   const Scene scene = default_si_scene(p);
   e->reset(scene, settings_at(scene, 1.0 / 50.0));
@@ -794,7 +776,7 @@ TEST_P(Conformance, RegularisedStickPlateauAgainstTransitionSpeed) {
 TEST_P(Conformance, PrecessionKeptAboveAndLostBelowTheLimit) {
   if (rigid()) GTEST_SKIP() << rigid_skip("the loss time from rolling");
   auto e = make();
-  ScaledParameters p = base_parameters();
+  ScaledParameters p = documented_parameters();
   p.mu = 0.2;
   p.xi = 0.1;
   const double limit = *precession_limit(p.mu, p.xi);  // eq 20: 1.618
@@ -874,7 +856,7 @@ TEST_P(Conformance, PrecessionKeptAboveAndLostBelowTheLimit) {
 // sample is planar and carries the imposed spin; the observer's checks hold throughout.
 TEST_P(Conformance, InvariantsHoldAlongARun) {
   auto e = make();
-  ScaledParameters p = base_parameters();
+  ScaledParameters p = documented_parameters();
   p.mu = 0.2;
   Scene scene = default_si_scene(p);
   scene.initial = state_arriving_at_wall(scene, 0.5, 1.0, 0.01);
@@ -899,7 +881,7 @@ TEST_P(Conformance, InvariantsHoldAlongARun) {
 }
 
 TEST_P(Conformance, DeterministicTrajectories) {
-  ScaledParameters p = base_parameters();
+  ScaledParameters p = documented_parameters();
   p.mu = 0.2;
   Scene scene = default_si_scene(p);
   scene.initial = state_arriving_at_wall(scene, 0.5, 1.0, 0.01);
@@ -926,7 +908,7 @@ TEST_P(Conformance, ThreadSafeClaimHolds) {
                  << " is not thread safe (EngineInfo::thread_safe = false): its runs must be "
                     "serialised, never two instances stepped at once";
   }
-  ScaledParameters p = base_parameters();
+  ScaledParameters p = documented_parameters();
   p.mu = 0.2;
   Scene scene = default_si_scene(p);
   scene.initial = state_arriving_at_wall(scene, 0.5, 1.0, 0.01);
@@ -960,7 +942,7 @@ TEST_P(Conformance, FarTooLargeStepIsDetectedUnhealthy) {
                     "contact duration to miss";
   }
   auto e = make();
-  const Scene scene = default_si_scene(base_parameters());
+  const Scene scene = default_si_scene(documented_parameters());
   // h = 10 T: a whole contact fits in one step; the disk sinks deep before the wall acts (ODE
   // and Bullet: 13.5 mm against a physical bound of 7.1 mm). Nothing here looks at h; the
   // observer's checks must find the run unhealthy.
@@ -993,7 +975,7 @@ TEST_P(Conformance, FarTooLargeStepIsDetectedUnhealthy) {
 
 TEST_P(Conformance, FacetedBoreRunsAndItsDeviationIsStated) {
   auto e = make();
-  ScaledParameters p = base_parameters();
+  ScaledParameters p = documented_parameters();
   const Scene scene = default_si_scene(p);
   EngineSettings faceted = settings_at(scene, 1.0 / 50.0);
   faceted.bore = BoreKind::faceted;
@@ -1072,7 +1054,7 @@ TEST_P(Conformance, EveryVariantMatchesTheReferenceAndRepeats) {
   const EngineInfo i = info();
   if (i.variant_names().empty()) GTEST_SKIP() << GetParam() << " has no named variants";
   auto e = make();
-  const Scene scene = default_si_scene(base_parameters());
+  const Scene scene = default_si_scene(documented_parameters());
   for (const std::string& v : i.variant_names()) {
     SCOPED_TRACE("variant " + v);
     EngineSettings st = settings_at(scene, 1.0 / 50.0);
@@ -1104,7 +1086,7 @@ TEST_P(Conformance, EveryVariantMatchesTheReferenceAndRepeats) {
         // A variant without Coulomb friction: the stick regime's v+
         // (TangentialMapOneCasePerRegime's stick case) measured and recorded as the variant's
         // finding, not asserted.
-        ScaledParameters p = base_parameters();
+        ScaledParameters p = documented_parameters();
         p.mu = 0.2;
         const Scene tangential = default_si_scene(p);
         EngineSettings ts = settings_at(tangential, 1.0 / 50.0);
@@ -1147,7 +1129,7 @@ constexpr double kFittedRestitutionTolerance = 1.0e-2;
 TEST_P(Conformance, FittedDefaultsVariantDriftsWithImpactSpeed) {
   const EngineInfo i = info();
   auto e = make();
-  const Scene scene = default_si_scene(base_parameters());
+  const Scene scene = default_si_scene(documented_parameters());
   bool any = false;
   for (const std::string& v : i.variant_names()) {
     if (!i.capabilities(v).engine_defaults) continue;
@@ -1205,7 +1187,7 @@ TEST_P(Conformance, RigidVariantsRestitutionIsX) {
   for (const std::string& v : rigid) {
     SCOPED_TRACE("variant " + v);
     for (double eta : {0.01, 0.1, 0.4}) {
-      ScaledParameters p = base_parameters();
+      ScaledParameters p = documented_parameters();
       p.eta = eta;
       const Scene scene = default_si_scene(p);
       for (double hT : {1.0 / 50.0, 1.0 / 200.0}) {
@@ -1222,7 +1204,7 @@ TEST_P(Conformance, RigidVariantsRestitutionIsX) {
       }
     }
     // The accumulation: impacts until the engine holds the contact.
-    ScaledParameters p = base_parameters();
+    ScaledParameters p = documented_parameters();
     p.mu = 0.2;
     Scene scene = default_si_scene(p);
     const double u0 = 0.5, v0 = 1.0;
@@ -1272,7 +1254,7 @@ TEST_P(Conformance, ReportsWhatItIsAndWhatItUsed) {
   EXPECT_FALSE(i.version.empty());
   EXPECT_TRUE(i.precision == "float64" || i.precision == "float32") << i.precision;
   auto e = make();
-  const Scene scene = default_si_scene(base_parameters());
+  const Scene scene = default_si_scene(documented_parameters());
   e->reset(scene, settings_at(scene, 1.0 / 50.0));
   const auto used = e->settings_used();
   EXPECT_FALSE(used.empty());
@@ -1309,15 +1291,8 @@ TEST(ConformanceSetup, EveryBuiltPluginLoads) {
                                << "first: " << (missing.empty() ? "" : missing.front());
 }
 
-INSTANTIATE_TEST_SUITE_P(Engines, Conformance, ::testing::ValuesIn(engine_names()),
-                         [](const ::testing::TestParamInfo<std::string>& p) {
-                           std::string n = p.param;
-                           std::replace_if(
-                               n.begin(), n.end(),
-                               [](char c) { return !std::isalnum(static_cast<unsigned char>(c)); },
-                               '_');
-                           return n;
-                         });
+INSTANTIATE_TEST_SUITE_P(Engines, Conformance, ::testing::ValuesIn(registry().engine_names()),
+                         test::engine_test_name);
 GTEST_ALLOW_UNINSTANTIATED_PARAMETERIZED_TEST(Conformance);
 
 }  // namespace

@@ -13,6 +13,7 @@
 #include <stdexcept>
 #include <vector>
 
+#include "support/samples.hpp"
 #include "support/scenes.hpp"
 #include "whirlbench/core/impact_law.hpp"
 #include "whirlbench/engines/observer.hpp"
@@ -25,19 +26,14 @@ namespace {
 using namespace whirlbench;
 using namespace whirlbench::engines;
 
+using test::observe_stream;
 using test::spin_speed;
 
 Sample sample_from_state(const Scene& sc, const InitialState& st, double t) {
-  Sample s;
-  s.time = t;
   const double c = std::cos(st.theta), sn = std::sin(st.theta);
   const double vt = st.rho * st.theta_dot;
-  s.x = st.rho * c;
-  s.y = st.rho * sn;
-  s.vx = st.rho_dot * c - vt * sn;
-  s.vy = st.rho_dot * sn + vt * c;
-  s.spin = sc.spin;
-  return s;
+  return test::sample_at(sc, t, st.rho * c, st.rho * sn, st.rho_dot * c - vt * sn,
+                         st.rho_dot * sn + vt * c);
 }
 
 // A synthetic impact: exact free flight reaching the wall (rho = L, theta = 0) at t_c with
@@ -95,11 +91,15 @@ std::vector<Sample> synthesize(const Scene& sc, const SyntheticImpact& im, doubl
   return v;
 }
 
-Observer observe_all(const Scene& sc, const std::vector<Sample>& samples,
-                     const ObserverOptions& opt = {}) {
-  Observer o(sc, opt);
-  for (const auto& s : samples) o.add(s);
-  return o;
+// The observer saw the synthetic stream healthy, with one contact whose onset and exit it saw.
+::testing::AssertionResult one_observed_contact(const Observer& o) {
+  if (!o.health().ok()) return ::testing::AssertionFailure() << "unhealthy: " << o.health().reason;
+  if (o.contacts().size() != 1) {
+    return ::testing::AssertionFailure() << o.contacts().size() << " contacts, not 1";
+  }
+  if (!o.contacts()[0].onset_observed) return ::testing::AssertionFailure() << "onset not seen";
+  if (!o.contacts()[0].ended) return ::testing::AssertionFailure() << "the contact did not end";
+  return ::testing::AssertionSuccess();
 }
 
 class SyntheticImpactTest : public ::testing::TestWithParam<int> {};
@@ -112,12 +112,9 @@ TEST_P(SyntheticImpactTest, RecoversOnsetAndExit) {
   im.t_c = (5.0 + 0.37) * h;
   im.t_e = im.t_c +
            0.97 * contact_duration(sc.contact_damping) * std::sqrt(sc.mass / sc.contact_stiffness);
-  const Observer o = observe_all(sc, synthesize(sc, im, h, im.t_e + 20.0 * h));
-  ASSERT_TRUE(o.health().ok()) << o.health().reason;
-  ASSERT_EQ(o.contacts().size(), 1u);
+  const Observer o = observe_stream(sc, synthesize(sc, im, h, im.t_e + 20.0 * h));
+  ASSERT_TRUE(one_observed_contact(o));
   const ObservedContact& c = o.contacts()[0];
-  EXPECT_TRUE(c.ended);
-  EXPECT_TRUE(c.onset_observed);
   // The crossing is extrapolated from the last free sample outside the wall to second order (its
   // radial velocity and free radial acceleration); even a first-order (linear) crossing would be
   // off only by the free flight's curvature, |a| dt^2 / (2 vr) < 1e-7 s for dt <= 2 h here
@@ -157,12 +154,9 @@ TEST(ObserverCurvedStreams, OnsetAndExitAreSecondOrder) {
   im.parabolic_force = true;
   im.t_c = (5.0 + 0.9) * h;
   im.t_e = (5.0 + 16.0 + 0.5) * h;  // a contact of 15.6 h = 3.06 ms, about the Kelvin-Voigt one
-  const Observer o = observe_all(sc, synthesize(sc, im, h, im.t_e + 10.0 * h));
-  ASSERT_TRUE(o.health().ok()) << o.health().reason;
-  ASSERT_EQ(o.contacts().size(), 1u);
+  const Observer o = observe_stream(sc, synthesize(sc, im, h, im.t_e + 10.0 * h));
+  ASSERT_TRUE(one_observed_contact(o));
   const ObservedContact& c = o.contacts()[0];
-  ASSERT_TRUE(c.ended);
-  ASSERT_TRUE(c.onset_observed);
 
   // Onset. From the last free sample dt = 0.9 h = 1.77e-4 s before the crossing, with
   // vr = 0.1 m/s and the free radial acceleration a_r = v_t^2 / rho - omegaB^2 rho - 2 xi omegaB
@@ -201,28 +195,28 @@ INSTANTIATE_TEST_SUITE_P(Lag, SyntheticImpactTest, ::testing::Values(0, 1),
                            return "lag" + std::to_string(i.param);
                          });
 
-TEST(ObserverHealth, GoodImpactIsHealthy) {
+// The documented scene's synthetic impact at 5.5 steps of h = T/50, a contact of D = 3 ms, and
+// u+ = gain u0: the observer's verdict on its samples up to 10 steps after the exit.
+Observer observe_impact_with_gain(double gain) {
   const Scene sc = test::documented_scene();
   const double h = sc.contact_time_scale() / 50.0;
   SyntheticImpact im;
   im.t_c = 5.5 * h;
   im.t_e = im.t_c + 0.003;
+  im.u_plus = gain * im.u0;
+  return observe_stream(sc, synthesize(sc, im, h, im.t_e + 10 * h));
+}
+
+TEST(ObserverHealth, GoodImpactIsHealthy) {
   // Restitution just below the allowed gain, sqrt(1 + 0.05) = 1.0247, minus the external margin.
-  im.u_plus = 1.02 * im.u0;
-  const Observer o = observe_all(sc, synthesize(sc, im, h, im.t_e + 10 * h));
+  const Observer o = observe_impact_with_gain(1.02);
   EXPECT_TRUE(o.health().ok()) << o.health().reason;
 }
 
 TEST(ObserverHealth, EnergyGainAcrossAnImpactTrips) {
-  const Scene sc = test::documented_scene();
-  const double h = sc.contact_time_scale() / 50.0;
-  SyntheticImpact im;
-  im.t_c = 5.5 * h;
-  im.t_e = im.t_c + 0.003;
   // The external radial acceleration adds at most |a| D = (v_t^2 / rho + omegaB^2 rho) D =
   // (0.36 / 0.1 + 10) 0.003 = 0.04 m/s to the normal speed (1 m/s): 1.0247 + 0.04 < 1.1.
-  im.u_plus = 1.1 * im.u0;
-  const Observer o = observe_all(sc, synthesize(sc, im, h, im.t_e + 10 * h));
+  const Observer o = observe_impact_with_gain(1.1);
   EXPECT_EQ(o.health().issue, HealthIssue::energy_gain) << o.health().reason;
   EXPECT_EQ(o.outcome(1.0), Outcome::unhealthy);
 }
@@ -312,10 +306,10 @@ TEST(ObserverHealth, FrictionAlongTheSlipTrips) {
   const Scene sc = test::documented_scene(0.2);
   const double h = sc.contact_time_scale() / 50.0;
   // Forward slip (v_t > r |omega|): friction must act against it (negative along +theta).
-  const Observer good = observe_all(sc, steady_orbit(sc, h, 0.01, 1.1, -10.0));
+  const Observer good = observe_stream(sc, steady_orbit(sc, h, 0.01, 1.1, -10.0));
   EXPECT_TRUE(good.health().ok()) << good.health().reason;
   EXPECT_FALSE(good.rolling());
-  const Observer bad = observe_all(sc, steady_orbit(sc, h, 0.01, 1.1, +10.0));
+  const Observer bad = observe_stream(sc, steady_orbit(sc, h, 0.01, 1.1, +10.0));
   EXPECT_EQ(bad.health().issue, HealthIssue::friction_positive_work) << bad.health().reason;
 }
 
@@ -350,7 +344,7 @@ TEST(ObserverOutcome, RollingPrecessionAfterTheHold) {
 TEST(ObserverOutcome, SlidingIsNotRolling) {
   const Scene sc = test::documented_scene(0.2);
   const double h = sc.contact_time_scale() / 50.0;
-  const Observer o = observe_all(sc, steady_orbit(sc, h, 1.5, 0.9, 10.0));
+  const Observer o = observe_stream(sc, steady_orbit(sc, h, 1.5, 0.9, 10.0));
   EXPECT_TRUE(o.health().ok()) << o.health().reason;
   EXPECT_FALSE(o.rolling());
   EXPECT_EQ(o.outcome(1.0), Outcome::undecided);
@@ -384,14 +378,7 @@ std::vector<Sample> explicit_flight(const Scene& sc, double h, int steps, bool s
   double x = 0.003, y = 0.0, vx = 0.0, vy = 0.02;
   std::vector<Sample> out;
   for (int n = 0; n <= steps; ++n) {
-    Sample s;
-    s.time = n * h;
-    s.x = x;
-    s.y = y;
-    s.vx = vx;
-    s.vy = vy;
-    s.spin = sc.spin;
-    out.push_back(s);
+    out.push_back(test::sample_at(sc, n * h, x, y, vx, vy));
     const double ax = -w * w * x - 2 * xi * w * vx, ay = -w * w * y - 2 * xi * w * vy;
     if (symplectic) {
       vx += h * ax;
@@ -474,27 +461,27 @@ class FaultyEngine final : public Engine {
   long n_ = 0;
 };
 
-TEST(RunEngine, ExceptionBecomesAnUnhealthyResult) {
+// A FaultyEngine run for 1 s from rest inside the bore (stop_on_outcome off: loss_of_contact
+// would end it at once).
+RunSummary run_faulty(bool throws) {
   Scene sc = test::documented_scene();
   sc.initial = InitialState{0.05, 0.0, 0.0, 0.0};
-  FaultyEngine e(true);
+  FaultyEngine e(throws);
   RunOptions opt;
   opt.duration = 1.0;
-  opt.stop_on_outcome = false;  // at rest inside the bore: loss_of_contact would end it at once
-  const RunSummary r = run_engine(e, sc, EngineSettings{}, opt);
+  opt.stop_on_outcome = false;
+  return run_engine(e, sc, EngineSettings{}, opt);
+}
+
+TEST(RunEngine, ExceptionBecomesAnUnhealthyResult) {
+  const RunSummary r = run_faulty(true);
   EXPECT_EQ(r.outcome, Outcome::unhealthy);
   EXPECT_EQ(r.health.issue, HealthIssue::engine_failure);
   EXPECT_NE(r.reason.find("solver exploded"), std::string::npos) << r.reason;
 }
 
 TEST(RunEngine, StopsEarlyWhenUnhealthy) {
-  Scene sc = test::documented_scene();
-  sc.initial = InitialState{0.05, 0.0, 0.0, 0.0};
-  FaultyEngine e(false);
-  RunOptions opt;
-  opt.duration = 1.0;
-  opt.stop_on_outcome = false;
-  const RunSummary r = run_engine(e, sc, EngineSettings{}, opt);
+  const RunSummary r = run_faulty(false);
   EXPECT_EQ(r.health.issue, HealthIssue::non_planar);
   EXPECT_EQ(r.steps, 8);  // stopped at the first bad sample, not at the duration
   EXPECT_EQ(r.outcome, Outcome::unhealthy);

@@ -17,6 +17,8 @@
 #include <string>
 #include <vector>
 
+#include "support/plugins.hpp"
+#include "support/samples.hpp"
 #include "support/scenes.hpp"
 #include "whirlbench/core/full_model.hpp"
 #include "whirlbench/engines/observer.hpp"
@@ -30,6 +32,7 @@ namespace {
 using namespace whirlbench;
 using namespace whirlbench::engines;
 
+using test::observe_stream;
 using test::spin_speed;
 
 // A contact driven by a velocity-level solver: at every step the velocity is set in the radial
@@ -48,13 +51,7 @@ std::vector<Sample> velocity_level_contact(const Scene& sc, double h, int steps,
       x += h * vx;
       y += h * vy;
     }
-    Sample smp;
-    smp.time = k * h;
-    smp.x = x;
-    smp.y = y;
-    smp.vx = vx;
-    smp.vy = vy;
-    smp.spin = sc.spin;
+    Sample smp = test::sample_at(sc, k * h, x, y, vx, vy);
     smp.contact_points = 1;
     smp.penetration = 1.0e-5;
     smp.normal_force = normal;
@@ -62,12 +59,6 @@ std::vector<Sample> velocity_level_contact(const Scene& sc, double h, int steps,
     out.push_back(smp);
   }
   return out;
-}
-
-Observer observe(const Scene& sc, const std::vector<Sample>& v, const ObserverOptions& o = {}) {
-  Observer obs(sc, o);
-  for (const Sample& s : v) obs.add(s);
-  return obs;
 }
 
 TEST(ObserverFrictionFrame, StuckInTheStartFrameIsNotSlippingAtAHardExit) {
@@ -78,7 +69,7 @@ TEST(ObserverFrictionFrame, StuckInTheStartFrameIsNotSlippingAtAHardExit) {
   // 31 times the stick threshold (1e-4 r |omega| = 2e-4 m/s) and along the friction: the
   // end-of-step frame alone calls this positive work.
   const auto stream = velocity_level_contact(sc, h, 20, -2.0, ss, 500.0, 0.25 * 500.0);
-  const Observer o = observe(sc, stream);
+  const Observer o = observe_stream(sc, stream);
   EXPECT_TRUE(o.health().ok()) << o.health().reason;
   EXPECT_TRUE(o.rolling());
   ASSERT_EQ(o.contacts().size(), 1u);
@@ -95,16 +86,18 @@ TEST(ObserverFrictionFrame, FrictionAlongTheSlipInEveryFrameStillTrips) {
   const double N = 500.0, F = 0.5 * N;  // sliding at mu N
   // Forward slip of 0.1 r |omega| in the start frame, more in the end frame (v_r < 0 adds to it):
   // friction against it (-mu N) is healthy, along it (+mu N) is positive work in every frame.
-  const Observer good = observe(sc, velocity_level_contact(sc, h, 20, -2.0, 1.1 * ss, N, -F));
+  const Observer good =
+      observe_stream(sc, velocity_level_contact(sc, h, 20, -2.0, 1.1 * ss, N, -F));
   EXPECT_TRUE(good.health().ok()) << good.health().reason;
   EXPECT_FALSE(good.rolling());
-  const Observer bad = observe(sc, velocity_level_contact(sc, h, 20, -2.0, 1.1 * ss, N, +F));
+  const Observer bad = observe_stream(sc, velocity_level_contact(sc, h, 20, -2.0, 1.1 * ss, N, +F));
   EXPECT_EQ(bad.health().issue, HealthIssue::friction_positive_work) << bad.health().reason;
   // Reverse slip with the disk arriving (v_r > 0): the two frames' slips differ by v_r dtheta the
   // other way; friction along -theta (with the slip) trips, along +theta does not.
-  const Observer bad2 = observe(sc, velocity_level_contact(sc, h, 20, 2.0, 0.9 * ss, N, -F));
+  const Observer bad2 = observe_stream(sc, velocity_level_contact(sc, h, 20, 2.0, 0.9 * ss, N, -F));
   EXPECT_EQ(bad2.health().issue, HealthIssue::friction_positive_work) << bad2.health().reason;
-  const Observer good2 = observe(sc, velocity_level_contact(sc, h, 20, 2.0, 0.9 * ss, N, +F));
+  const Observer good2 =
+      observe_stream(sc, velocity_level_contact(sc, h, 20, 2.0, 0.9 * ss, N, +F));
   EXPECT_TRUE(good2.health().ok()) << good2.health().reason;
   // The measured ratio: the smaller of the two frames' powers, here the start frame's
   // F * 0.1 r |omega| / (N r |omega|) = 0.1 mu = 0.05 exactly.
@@ -112,13 +105,19 @@ TEST(ObserverFrictionFrame, FrictionAlongTheSlipInEveryFrameStillTrips) {
   EXPECT_NEAR(good.deviations().friction_power_ratio_max, -0.05, 1e-12);
 }
 
+// Forward slip of 0.1 r |omega| (start frame) while leaving the wall at 2 m/s for 20 steps,
+// N = 500 N, friction +250 N = mu N along the slip: positive work for a Coulomb contact.
+std::vector<Sample> pushed_along_the_slip(const Scene& sc, double h) {
+  return velocity_level_contact(sc, h, 20, -2.0, 1.1 * spin_speed(sc), 500.0, +250.0);
+}
+
 TEST(ObserverModelDeviations, NonCoulombFrictionPowerIsMeasuredNotFailed) {
   const Scene sc = test::documented_scene(0.5);
   const double h = sc.contact_time_scale() / 20.0, ss = spin_speed(sc);
-  const auto stream = velocity_level_contact(sc, h, 20, -2.0, 1.1 * ss, 500.0, +250.0);
+  const auto stream = pushed_along_the_slip(sc, h);
   ObserverOptions opt;
   opt.coulomb_friction = false;
-  const Observer o = observe(sc, stream, opt);
+  const Observer o = observe_stream(sc, stream, opt);
   EXPECT_TRUE(o.health().ok()) << o.health().reason;
   EXPECT_NEAR(o.deviations().friction_power_ratio_max, 0.05, 1e-12);
   // The friction is at the cone (|F| = mu N): no in-cone slip is recorded.
@@ -126,7 +125,7 @@ TEST(ObserverModelDeviations, NonCoulombFrictionPowerIsMeasuredNotFailed) {
   // Inside the cone (|F| = 0.5 mu N) while slipping 0.1 r |omega| (start frame, the nearer to
   // stick): a Coulomb contact would stick there.
   const Observer in_cone =
-      observe(sc, velocity_level_contact(sc, h, 20, -2.0, 1.1 * ss, 500.0, -125.0), opt);
+      observe_stream(sc, velocity_level_contact(sc, h, 20, -2.0, 1.1 * ss, 500.0, -125.0), opt);
   EXPECT_NEAR(in_cone.deviations().slip_in_cone_max, 0.1, 1e-12);
 }
 
@@ -175,10 +174,11 @@ TEST(ObserverTunnelling, TheBoundFollowsTheEnginesContactLaw) {
   ObserverOptions own;
   own.engine_contact_law = true;
   const auto soft = impact(sc, h, 0.5, 0.4, 0.02);
-  EXPECT_TRUE(observe(sc, soft, own).health().ok()) << observe(sc, soft, own).health().reason;
-  EXPECT_EQ(observe(sc, soft, ObserverOptions{}).health().issue, HealthIssue::tunnelling);
+  EXPECT_TRUE(observe_stream(sc, soft, own).health().ok())
+      << observe_stream(sc, soft, own).health().reason;
+  EXPECT_EQ(observe_stream(sc, soft, ObserverOptions{}).health().issue, HealthIssue::tunnelling);
   const auto through = impact(sc, h, 0.5, 0.4, 1.2 * sc.disk_radius);
-  EXPECT_EQ(observe(sc, through, own).health().issue, HealthIssue::tunnelling);
+  EXPECT_EQ(observe_stream(sc, through, own).health().issue, HealthIssue::tunnelling);
 }
 
 TEST(ObserverModelDeviations, EnergyGainWithFrictionIsMeasuredForANonCoulombEngine) {
@@ -189,9 +189,9 @@ TEST(ObserverModelDeviations, EnergyGainWithFrictionIsMeasuredForANonCoulombEngi
   {
     const Scene sc = test::documented_scene(0.2);
     const auto stream = impact(sc, h, 0.5, 0.65);
-    const Observer coulomb = observe(sc, stream);
+    const Observer coulomb = observe_stream(sc, stream);
     EXPECT_EQ(coulomb.health().issue, HealthIssue::energy_gain) << coulomb.health().reason;
-    const Observer o = observe(sc, stream, non_coulomb);
+    const Observer o = observe_stream(sc, stream, non_coulomb);
     EXPECT_TRUE(o.health().ok()) << o.health().reason;
     // (u+ - allowed) / u- with allowed = sqrt(1.05) u- + external: 1.3 - 1.0247 = 0.275 less
     // the external share (the bending spring's pull over one contact duration, 0.03 of u-).
@@ -200,12 +200,12 @@ TEST(ObserverModelDeviations, EnergyGainWithFrictionIsMeasuredForANonCoulombEngi
   }
   {
     const Scene sc = test::documented_scene(0.0);  // frictionless: a gain is a numerical failure
-    const Observer o = observe(sc, impact(sc, h, 0.5, 0.65), non_coulomb);
+    const Observer o = observe_stream(sc, impact(sc, h, 0.5, 0.65), non_coulomb);
     EXPECT_EQ(o.health().issue, HealthIssue::energy_gain) << o.health().reason;
   }
   {
     const Scene sc = test::documented_scene(0.2);  // a plain impact: no gain, nothing flagged
-    const Observer o = observe(sc, impact(sc, h, 0.5, 0.45));
+    const Observer o = observe_stream(sc, impact(sc, h, 0.5, 0.45));
     EXPECT_TRUE(o.health().ok()) << o.health().reason;
     EXPECT_LT(o.deviations().restitution_excess_max, 0.0);
   }
@@ -226,7 +226,7 @@ TEST(ObserverContactPoints, CountedOverTheSamplesInContact) {
       s.contact_points = 7;  // reported without a force: not a step in contact
     }
   }
-  const Observer o = observe(sc, stream);
+  const Observer o = observe_stream(sc, stream);
   const ContactPointStats cp = o.contact_points();
   EXPECT_EQ(cp.steps_in_contact, in_contact);
   EXPECT_EQ(cp.points_max, 3);
@@ -260,8 +260,8 @@ class ReplayEngine final : public Engine {
 
 TEST(RunEngine, ObserverFollowsTheEngineCapabilityAndCollectorsSeeEveryRun) {
   const Scene sc = test::documented_scene(0.5);
-  const double h = sc.contact_time_scale() / 20.0, ss = spin_speed(sc);
-  const auto stream = velocity_level_contact(sc, h, 20, -2.0, 1.1 * ss, 500.0, +250.0);
+  const double h = sc.contact_time_scale() / 20.0;
+  const auto stream = pushed_along_the_slip(sc, h);
   EngineSettings st;
   st.time_step = h;
   RunOptions opt;
@@ -293,9 +293,9 @@ TEST(RunEngine, ObserverFollowsTheEngineCapabilityAndCollectorsSeeEveryRun) {
 
 // ---- Per engine: the evolution cases the end-of-step frame turned unhealthy -----------------
 
+// The build tree's engine plugins (support/plugins.hpp).
 const Registry& registry() {
-  static const Registry r = Registry::discover({WHIRLBENCH_TEST_PLUGIN_DIR});
-  return r;
+  return test::plugin_registry();
 }
 
 class ObserverHealthRegression : public ::testing::TestWithParam<std::string> {};
@@ -353,14 +353,7 @@ TEST_P(ObserverHealthRegression, HardImpactExitsStayHealthyAndMatchTheReference)
 }
 
 INSTANTIATE_TEST_SUITE_P(Engines, ObserverHealthRegression,
-                         ::testing::ValuesIn(registry().engine_names()),
-                         [](const ::testing::TestParamInfo<std::string>& i) {
-                           std::string n = i.param;
-                           for (char& ch : n) {
-                             if (!std::isalnum(static_cast<unsigned char>(ch))) ch = '_';
-                           }
-                           return n;
-                         });
+                         ::testing::ValuesIn(registry().engine_names()), test::engine_test_name);
 GTEST_ALLOW_UNINSTANTIATED_PARAMETERIZED_TEST(ObserverHealthRegression);
 
 }  // namespace

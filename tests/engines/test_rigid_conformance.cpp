@@ -20,6 +20,8 @@
 #include <utility>
 #include <vector>
 
+#include "support/plugins.hpp"
+#include "support/scenes.hpp"
 #include "whirlbench/core/conventions.hpp"
 #include "whirlbench/core/impact_law.hpp"
 #include "whirlbench/engines/bore_polygon.hpp"
@@ -31,6 +33,8 @@ namespace {
 
 using namespace whirlbench;
 using namespace whirlbench::engines;
+using test::documented_parameters;
+using test::fmt;
 
 // ---- Tolerances, each with its reason -------------------------------------------------------
 
@@ -65,14 +69,7 @@ double rigid_tangential_tolerance(const Scene& scene, double h, double X, double
 
 // ---- The rigid variants -------------------------------------------------------------------
 
-struct RigidCase {
-  std::string engine;
-  std::string variant;  // "" the default
-};
-
-void PrintTo(const RigidCase& c, std::ostream* os) {
-  *os << c.engine << (c.variant.empty() ? "" : ":" + c.variant);
-}
+using RigidCase = test::VariantCase;
 
 // Regression bands of the findings that have no acceptance level (the faceted bore's): each
 // engine's (and variant's) measured value, held to |value - measured| <= kBandFraction |measured|
@@ -94,49 +91,21 @@ const RigidBand kBands[] = {
     {"box2d", "rigid_faceted_restitution_max_vs_X.N=256.mu=0.2", 0.110},
 };
 
+// The build tree's engine plugins (support/plugins.hpp).
 const Registry& registry() {
-  static const Registry r = Registry::discover({WHIRLBENCH_TEST_PLUGIN_DIR});
-  return r;
+  return test::plugin_registry();
 }
 
+// The variants whose capabilities say ContactLaw::rigid.
 std::vector<RigidCase> rigid_cases() {
-  std::vector<RigidCase> out;
-  for (const std::string& name : registry().engine_names()) {
-    const EngineInfo info = registry().info(name);
-    for (std::size_t i = 0; i < info.variants.size(); ++i) {
-      if (info.variants[i].capabilities.contact_law != ContactLaw::rigid) continue;
-      // The default variant is selected by "" (its name, when it has one, selects it too).
-      out.push_back({name, i == 0 ? std::string() : info.variants[i].name});
-    }
-  }
-  return out;
-}
-
-std::string fmt(double x, int precision = 6) {
-  std::ostringstream os;
-  os.precision(precision);
-  os << x;
-  return os.str();
-}
-
-ScaledParameters base_parameters() {
-  ScaledParameters p;
-  p.mu = 0.0;
-  p.eta = 0.1;
-  p.xi = 0.1;
-  p.omega_bar = 2.0;
-  p.kappa = 1.0e4;
-  p.radius_ratio = 5.0;
-  return p;
+  return test::variant_cases(
+      [](const Capabilities& c) { return c.contact_law == ContactLaw::rigid; });
 }
 
 class RigidConformance : public ::testing::TestWithParam<RigidCase> {
  protected:
   EnginePtr make() const { return registry().create(GetParam().engine); }
-  std::string key() const {
-    return GetParam().variant.empty() ? GetParam().engine
-                                      : GetParam().engine + ":" + GetParam().variant;
-  }
+  std::string key() const { return GetParam().label(); }
   EngineSettings settings_at(const Scene& scene, double h_over_T) const {
     EngineSettings s;
     s.time_step = h_over_T * scene.contact_time_scale();
@@ -166,7 +135,7 @@ TEST_P(RigidConformance, RestitutionIsXOfEta) {
   auto e = make();
   for (double h_over_T : {1.0 / 50.0, 1.0 / 200.0}) {
     for (double eta : {0.01, 0.1, 0.4}) {
-      ScaledParameters p = base_parameters();
+      ScaledParameters p = documented_parameters();
       p.eta = eta;
       const Scene scene = default_si_scene(p);
       const EngineSettings st = settings_at(scene, h_over_T);
@@ -194,7 +163,7 @@ TEST_P(RigidConformance, RestitutionIsXOfEta) {
 // three bounces: its test is strict).
 TEST_P(RigidConformance, RestitutionHasNoSpeedThreshold) {
   auto e = make();
-  const Scene scene = default_si_scene(base_parameters());
+  const Scene scene = default_si_scene(documented_parameters());
   const double X = restitution_coefficient(scene.contact_damping);
   // An engine that states a bounce threshold in settings_used() ("bounce_threshold", m/s: DART's
   // compile-time 0.1 m/s) has it measured as its finding below that speed, not asserted.
@@ -237,7 +206,7 @@ TEST_P(RigidConformance, TangentialMapFollowsEqs8To10) {
   // v- < 1 - q: reverse slip; |v- - 1| <= q: stick; v- > 1 + q: forward slip (eqs 8-10), and the
   // plateau's inner edges (v0 = 1 -/+ 0.9 q) where the slip just reaches zero.
   for (double eta : {0.01, 0.1, 0.4}) {
-    ScaledParameters p = base_parameters();
+    ScaledParameters p = documented_parameters();
     p.mu = 0.2;
     p.eta = eta;
     const Scene scene = default_si_scene(p);
@@ -289,7 +258,7 @@ TEST_P(RigidConformance, FirstContactIsAtTheWall) {
   auto e = make();
   for (BoreKind bore : {BoreKind::exact, BoreKind::faceted}) {
     SCOPED_TRACE(to_string(bore));
-    Scene scene = default_si_scene(base_parameters());
+    Scene scene = default_si_scene(documented_parameters());
     EngineSettings st = settings_at(scene, 1.0 / 50.0);
     st.bore = bore;
     st.facets = 64;
@@ -337,7 +306,7 @@ TEST_P(RigidConformance, FacetedBoreRestitutionAndEnergyAreStated) {
   auto e = make();
   for (int N : {64, 256}) {
     for (double mu : {0.0, 0.2}) {
-      ScaledParameters p = base_parameters();
+      ScaledParameters p = documented_parameters();
       p.mu = mu;
       const Scene scene = default_si_scene(p);
       EngineSettings st = settings_at(scene, 1.0 / 50.0);
@@ -391,7 +360,7 @@ TEST_P(RigidConformance, FacetedBoreRestitutionAndEnergyAreStated) {
 // never a crash (Box2D's CreateLoop asserts, and aborts, at 1024 facets for R = 0.6 m).
 TEST_P(RigidConformance, UnbuildableFacetCountsAreRefused) {
   auto e = make();
-  const Scene scene = default_si_scene(base_parameters());
+  const Scene scene = default_si_scene(documented_parameters());
   {
     // An engine without any faceted bore refuses it at every count: nothing to bound here.
     EngineSettings st = settings_at(scene, 1.0 / 50.0);
@@ -422,12 +391,9 @@ TEST_P(RigidConformance, UnbuildableFacetCountsAreRefused) {
 
 INSTANTIATE_TEST_SUITE_P(Engines, RigidConformance, ::testing::ValuesIn(rigid_cases()),
                          [](const ::testing::TestParamInfo<RigidCase>& i) {
-                           std::string n = i.param.engine +
-                                           (i.param.variant.empty() ? "" : "_" + i.param.variant);
-                           for (char& ch : n) {
-                             if (!std::isalnum(static_cast<unsigned char>(ch))) ch = '_';
-                           }
-                           return n;
+                           return test::test_identifier(
+                               i.param.engine +
+                               (i.param.variant.empty() ? "" : "_" + i.param.variant));
                          });
 GTEST_ALLOW_UNINSTANTIATED_PARAMETERIZED_TEST(RigidConformance);
 

@@ -41,6 +41,8 @@
 #include <thread>
 #include <vector>
 
+#include "support/plugins.hpp"
+#include "support/scenes.hpp"
 #include "whirlbench/engines/registry.hpp"
 #include "whirlbench/engines/run.hpp"
 #include "whirlbench/engines/scenarios.hpp"
@@ -58,42 +60,14 @@ constexpr int kThreads = 4;
 constexpr double kMinConcurrentSeconds = 0.5;
 constexpr int kMaxRounds = 50;
 
-struct VariantCase {
-  std::string engine;
-  std::string variant;  // "" for the default variant
-};
-
-// gtest prints a failing case's parameter with this (not as raw bytes).
-void PrintTo(const VariantCase& c, std::ostream* os) {
-  *os << (c.variant.empty() ? c.engine : c.engine + ":" + c.variant);
-}
-
+// Every variant of every engine plugin in the build tree (support/plugins.hpp).
+using test::VariantCase;
 const Registry& registry() {
-  static const Registry r = Registry::discover({WHIRLBENCH_TEST_PLUGIN_DIR});
-  return r;
-}
-
-std::vector<VariantCase> variant_cases() {
-  std::vector<VariantCase> out;
-  for (const std::string& name : registry().engine_names()) {
-    const EngineInfo info = registry().info(name);
-    for (std::size_t i = 0; i < info.variants.size(); ++i) {
-      // The default variant is selected by "" (its name, when it has one, selects it too).
-      out.push_back({name, i == 0 ? std::string() : info.variants[i].name});
-    }
-  }
-  return out;
+  return test::plugin_registry();
 }
 
 Scene oblique_impact_scene() {
-  ScaledParameters p;
-  p.mu = 0.2;
-  p.eta = 0.1;
-  p.xi = 0.1;
-  p.omega_bar = 2.0;
-  p.kappa = 1.0e4;
-  p.radius_ratio = 5.0;
-  Scene scene = default_si_scene(p);
+  Scene scene = test::documented_scene(0.2);
   scene.initial = state_arriving_at_wall(scene, 0.5, 1.0, 0.01);
   return scene;
 }
@@ -241,17 +215,11 @@ TEST_P(ThreadSafety, ConcurrentRunsEqualTheSerialRunBitForBit) {
   check(BoreKind::faceted);
 }
 
-INSTANTIATE_TEST_SUITE_P(Engines, ThreadSafety, ::testing::ValuesIn(variant_cases()),
+INSTANTIATE_TEST_SUITE_P(Engines, ThreadSafety, ::testing::ValuesIn(test::variant_cases()),
                          [](const ::testing::TestParamInfo<VariantCase>& p) {
-                           std::string n = p.param.engine + "_" +
-                                           (p.param.variant.empty() ? "default" : p.param.variant);
-                           std::replace_if(
-                               n.begin(), n.end(),
-                               [](char ch) {
-                                 return !std::isalnum(static_cast<unsigned char>(ch));
-                               },
-                               '_');
-                           return n;
+                           return test::test_identifier(
+                               p.param.engine + "_" +
+                               (p.param.variant.empty() ? "default" : p.param.variant));
                          });
 GTEST_ALLOW_UNINSTANTIATED_PARAMETERIZED_TEST(ThreadSafety);
 
