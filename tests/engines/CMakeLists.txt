@@ -55,8 +55,9 @@ whirlbench_add_plugin_suite(engines_test_thread_safety SOURCES test_thread_safet
 
 # The observer's health checks against synthetic streams, and per engine plugin the default
 # suite's evolution cases that a frame error once turned unhealthy.
+# Its slowest case, Simbody's hard-impact exits, took 15.6 s of CPU (20 s wall at load 5): 90 s.
 whirlbench_add_plugin_suite(engines_test_observer_health SOURCES test_observer_health.cpp
-  LABELS "engines;conformance")
+  LABELS "engines;conformance" TIMEOUT 90)
 
 # The shared faceted-bore polygon, and per engine plugin that its faceted mesh is that polygon.
 whirlbench_add_plugin_suite(engines_test_bore_polygon SOURCES test_bore_polygon.cpp
