@@ -317,7 +317,7 @@ TEST_P(RigidConformance, FirstContactIsAtTheWall) {
 constexpr double kDriftFraction = 0.05;
 TEST_P(RigidConformance, RollingContactDepthDoesNotDrift) {
   auto e = make();
-  ScaledParameters p = base_parameters();
+  ScaledParameters p = documented_parameters();
   p.mu = 0.2;
   const Scene base = default_si_scene(p);
   const EngineSettings st = settings_at(base, 1.0 / 5.0);
@@ -420,7 +420,7 @@ TEST_P(RigidConformance, FacetedBoreRestitutionAndEnergyAreStated) {
 // above the corner speed, DART's 0.1 m/s, stays on it).
 TEST_P(RigidConformance, FacetedBoreRollingStartIsStated) {
   auto e = make();
-  ScaledParameters p = base_parameters();
+  ScaledParameters p = documented_parameters();
   p.mu = 0.2;
   Scene scene = default_si_scene(p);
   EngineSettings st = settings_at(scene, 1.0 / 5.0);
