@@ -27,11 +27,13 @@ std::string errno_text() {
 // slots and call unlink). A slot is free (0), being written (1) or holds a path (2).
 constexpr int kSlots = 64;
 constexpr std::size_t kPathBytes = 4096;
+// Constant-initialised (zero, in .bss): a dynamic initialiser would touch all 64 slots' pages at
+// every start-up, whatever the command.
 struct TempSlot {
   std::atomic<int> state{0};
-  char path[kPathBytes];
+  char path[kPathBytes]{};
 };
-TempSlot g_slots[kSlots];
+constinit TempSlot g_slots[kSlots]{};
 
 int register_temp(const std::string& path) {
   if (path.size() >= kPathBytes) return -1;
