@@ -48,6 +48,15 @@ if(benchmark_FOUND AND WHIRLBENCH_BENCHMARK_SOURCES)
   add_executable(whirlbench_benchmarks ${WHIRLBENCH_BENCHMARK_SOURCES})
   target_link_libraries(whirlbench_benchmarks PRIVATE whirlbench_cli benchmark::benchmark
                                                       benchmark::benchmark_main)
+  # The start-up benchmarks (startup_benchmarks.cpp) run whirlbench and the lightest C++ process
+  # linked the same way, side by side.
+  add_executable(whirlbench_startup_baseline benchmarks/baseline/main.cpp)
+  whirlbench_set_warnings(whirlbench_startup_baseline)
+  add_dependencies(whirlbench_benchmarks whirlbench whirlbench_startup_baseline)
+  target_compile_definitions(
+    whirlbench_benchmarks
+    PRIVATE WHIRLBENCH_EXECUTABLE="$<TARGET_FILE:whirlbench>"
+            WHIRLBENCH_STARTUP_BASELINE="$<TARGET_FILE:whirlbench_startup_baseline>")
 elseif(NOT benchmark_FOUND)
   message(STATUS "whirlbench: Google Benchmark not found, benchmarks off")
 endif()
