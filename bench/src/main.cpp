@@ -4,13 +4,66 @@
 #include <cstdio>
 #include <cstring>
 #include <exception>
+#include <initializer_list>
 #include <iostream>
+#include <string_view>
 
 #include "common/atomic_file.hpp"
 #include "common/bad_input.hpp"
 #include "common/commands.hpp"
 #include "whirlbench/core/errors.hpp"
 #include "whirlbench/version.hpp"
+
+namespace {
+
+using whirlbench::cli::Action;
+
+// The command modules and the first words of their commands. Only the module a command line
+// names is registered (registering every command's options and validators costs more start-up
+// than a small command's work); a first word no module claims (`--help`, a typo) registers them
+// all, so help and the unknown-command error list every command. A list that misses a word its
+// module adds only costs time: the word is then not found and every module is registered.
+struct Module {
+  std::initializer_list<std::string_view> words;
+  void (*add)(CLI::App&, Action&, std::string_view);
+};
+void add_reference(CLI::App& app, Action& action, std::string_view next) {
+  whirlbench::cli::register_reference_commands(app, action, next);
+}
+void add_harness(CLI::App& app, Action& action, std::string_view) {
+  whirlbench::cli::register_harness_commands(app, action);
+}
+void add_recipe(CLI::App& app, Action& action, std::string_view) {
+  whirlbench::cli::register_recipe_commands(app, action);
+}
+const Module kModules[] = {
+    {{"reference"}, add_reference},
+    {{"list", "engines", "run", "report", "merge", "compare", "worker"}, add_harness},
+    {{"recipe"}, add_recipe},
+};
+
+// Registers the module of argv[1] (told argv[2], for the reference commands' own choice), or
+// every module.
+void register_commands(CLI::App& app, Action& action, int argc, char** argv) {
+  const std::string_view word = argc > 1 ? argv[1] : "";
+  const std::string_view next = argc > 2 ? argv[2] : "";
+  for (const Module& m : kModules) {
+    for (std::string_view w : m.words) {
+      if (w != word) continue;
+      m.add(app, action, next);
+      const auto added = app.get_subcommands([](const CLI::App*) { return true; });
+      for (const CLI::App* sub : added) {
+        if (sub->check_name(std::string(word))) return;
+      }
+      // The module did not add the word after all: fall back to the whole set.
+      for (CLI::App* sub : added) app.remove_subcommand(sub);
+      break;
+    }
+  }
+  for (const Module& m : kModules) m.add(app, action, {});
+}
+
+}  // namespace
 
 int main(int argc, char** argv) {
   using namespace whirlbench::cli;
@@ -28,9 +81,7 @@ int main(int argc, char** argv) {
   app.set_version_flag("--version", version);
   app.require_subcommand(1);
   Action action;
-  register_reference_commands(app, action);
-  register_harness_commands(app, action);
-  register_recipe_commands(app, action);
+  register_commands(app, action, argc, argv);
   // An unknown command word ("reference bogus") is named, with the valid ones (CLI11 would say
   // only that a subcommand is required).
   {
