@@ -16,16 +16,38 @@ file(GLOB WHIRLBENCH_RECIPE_SOURCES CONFIGURE_DEPENDS recipe/*.cpp)
 add_library(whirlbench_cli STATIC ${WHIRLBENCH_COMMON_SOURCES} ${WHIRLBENCH_REFERENCE_SOURCES}
                                   ${WHIRLBENCH_HARNESS_SOURCES} ${WHIRLBENCH_RECIPE_SOURCES})
 target_include_directories(whirlbench_cli PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}")
+# fmt and toml++ are compiled into the few files that use them (their header-only forms), not
+# loaded as shared libraries by every start of whirlbench, whatever the command: each shared
+# library costs the dynamic loader a mapping, its relocations and symbol look-ups
+# (bench/benchmarks/startup_benchmarks.cpp measures start-up). A new file using either joins its
+# list here (without it, it fails to link).
 target_link_libraries(whirlbench_cli PUBLIC whirlbench::core whirlbench_version_header CLI11::CLI11
-                                            nlohmann_json::nlohmann_json fmt::fmt PkgConfig::TOMLPP)
+                                            nlohmann_json::nlohmann_json)
+target_include_directories(whirlbench_cli SYSTEM PRIVATE ${TOMLPP_INCLUDE_DIRS})
+get_target_property(WHIRLBENCH_FMT_INCLUDE fmt::fmt-header-only INTERFACE_INCLUDE_DIRECTORIES)
+target_include_directories(whirlbench_cli SYSTEM PRIVATE ${WHIRLBENCH_FMT_INCLUDE})
+set_property(
+  SOURCE common/table.cpp reference/precession_commands.cpp reference/runner.cpp
+         reference/simulate_command.cpp
+  APPEND PROPERTY COMPILE_DEFINITIONS FMT_HEADER_ONLY=1)
+set_property(SOURCE common/scene_io.cpp harness/runner.cpp APPEND PROPERTY COMPILE_DEFINITIONS
+                                                                      TOML_HEADER_ONLY=1)
 if(TARGET whirlbench::engines)
   target_link_libraries(whirlbench_cli PUBLIC whirlbench::engines)
 endif()
 whirlbench_set_warnings(whirlbench_cli)
 # libpng (optional): the report checks that every gnuplot image drew something, and the report
 # test decodes the browser's screenshot.
+# Linked statically where the static archives are installed (one shared library fewer to load
+# at every start, as for fmt and toml++ above).
 find_package(PNG QUIET)
-if(PNG_FOUND)
+find_library(WHIRLBENCH_PNG_STATIC NAMES libpng16.a libpng.a)
+find_library(WHIRLBENCH_ZLIB_STATIC NAMES libz.a)
+if(PNG_FOUND AND WHIRLBENCH_PNG_STATIC AND WHIRLBENCH_ZLIB_STATIC)
+  target_include_directories(whirlbench_cli SYSTEM PUBLIC ${PNG_INCLUDE_DIRS})
+  target_link_libraries(whirlbench_cli PUBLIC ${WHIRLBENCH_PNG_STATIC} ${WHIRLBENCH_ZLIB_STATIC} m)
+  target_compile_definitions(whirlbench_cli PUBLIC WHIRLBENCH_HAVE_PNG=1)
+elseif(PNG_FOUND)
   target_link_libraries(whirlbench_cli PUBLIC PNG::PNG)
   target_compile_definitions(whirlbench_cli PUBLIC WHIRLBENCH_HAVE_PNG=1)
 else()
