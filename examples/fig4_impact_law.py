@@ -15,6 +15,8 @@ import numpy as np  # noqa: E402
 
 import whirlbench as wb  # noqa: E402
 
+import figure_output  # noqa: E402
+
 
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
@@ -47,10 +49,7 @@ def main():
             title=f"(b) tangential velocity, eqs 8-10 (mu = {a.mu:g}, eta = {a.eta:g})")
     ax2.legend(fontsize=8, loc="upper left")
     ax2.grid(alpha=0.3)
-    fig.suptitle("Fig 4: law of impact (whirlbench closed forms)")
-    fig.tight_layout()
-    fig.savefig(a.out, dpi=110)
-    print(a.out)
+    figure_output.save(fig, a.out, "Fig 4: law of impact (whirlbench closed forms)", dpi=110)
 
 
 if __name__ == "__main__":

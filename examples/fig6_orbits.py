@@ -17,6 +17,8 @@ import numpy as np  # noqa: E402
 
 import whirlbench as wb  # noqa: E402
 
+import figure_output  # noqa: E402
+
 RADIUS_RATIO = 5.0
 BASE = dict(mu=0.2, eta=0.005, omegaB_over_omega=1.15, xi=0.1)
 PANELS = [("mu", "(a) friction mu", (0.05, 0.2, 0.6)),
@@ -50,11 +52,8 @@ def main():
         ax.set(xlim=(-1.15, 1.15), ylim=(-1.15, 1.45), title=title,
                xlabel="x / (R - r)", ylabel="y / (R - r)")
         ax.legend(fontsize=7, loc="upper center")
-    fig.suptitle("Fig 6: orbits in the bore (exact integrator, kappa = 1e4; base mu = 0.2, "
-                 "eta = 0.005, omegaB/omega = 1.15, xi = 0.1)")
-    fig.tight_layout()
-    fig.savefig(a.out, dpi=100)
-    print(a.out)
+    figure_output.save(fig, a.out, "Fig 6: orbits in the bore (exact integrator, kappa = 1e4; "
+                       "base mu = 0.2, eta = 0.005, omegaB/omega = 1.15, xi = 0.1)")
 
 
 if __name__ == "__main__":

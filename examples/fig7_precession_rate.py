@@ -17,6 +17,8 @@ import numpy as np  # noqa: E402
 
 import whirlbench as wb  # noqa: E402
 
+import figure_output  # noqa: E402
+
 MU, XI = 0.2, 0.1
 CASES = [("(a) Omega_bar_0 = omega_bar", [(3.0, 3.0), (1.4, 1.4)]),
          ("(b) Omega_bar_0 > omega_bar", [(3.0, 4.5), (3.0, 6.0), (1.3, 3.0)]),
@@ -49,11 +51,8 @@ def main():
     axes[0].set_ylabel("Omega_bar = theta' / omegaB")
     axes[0].annotate(f"omega_bar_lim = {lim:.3f} (eq 20)", (tau[-1], lim), ha="right",
                      va="bottom", fontsize=8)
-    fig.suptitle(f"Fig 7: rate of precession (eqs 22-24 corrected), mu = {MU:g}, xi = {XI:g}; "
-                 "o loss of contact, ● rolling")
-    fig.tight_layout()
-    fig.savefig(a.out, dpi=100)
-    print(a.out)
+    figure_output.save(fig, a.out, f"Fig 7: rate of precession (eqs 22-24 corrected), "
+                       f"mu = {MU:g}, xi = {XI:g}; o loss of contact, ● rolling")
 
 
 if __name__ == "__main__":

@@ -16,6 +16,8 @@ import matplotlib.pyplot as plt  # noqa: E402
 
 import whirlbench as wb  # noqa: E402
 
+import figure_output  # noqa: E402
+
 
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
@@ -45,10 +47,9 @@ def main():
                title=f"convergence: {m}")
         ax.grid(alpha=0.3, which="both")
         ax.legend(fontsize=7)
-    fig.suptitle(f"Work-precision of the engines ({res.run.get('command', '')[:90]})", fontsize=9)
-    fig.tight_layout()
-    fig.savefig(a.out, dpi=100)
-    print(a.out)
+    figure_output.save(fig, a.out,
+                       f"Work-precision of the engines ({res.run.get('command', '')[:90]})",
+                       fontsize=9)
 
 
 if __name__ == "__main__":

@@ -12,6 +12,8 @@
 //   work_ms          (simulate) the same simulate() call in this process, thread CPU time, so
 //                    cpu_ms - work_ms is the command's start-up, output and exit
 //   whirlbench_benchmarks --benchmark_filter=Startup --benchmark_repetitions=3
+// WHIRLBENCH_STARTUP_EXECUTABLE=PATH times another whirlbench build (an older commit's) against
+// the same baseline instead of this tree's.
 #include <benchmark/benchmark.h>
 #include <fcntl.h>
 #include <spawn.h>
@@ -21,6 +23,7 @@
 
 #include <algorithm>
 #include <cerrno>
+#include <cstdlib>
 #include <ctime>
 #include <string>
 #include <vector>
@@ -97,7 +100,8 @@ double simulate_in_process_seconds() {
 }
 
 void BM_Startup(benchmark::State& state, std::vector<std::string> args, bool with_work) {
-  args.insert(args.begin(), WHIRLBENCH_EXECUTABLE);
+  const char* other = std::getenv("WHIRLBENCH_STARTUP_EXECUTABLE");
+  args.insert(args.begin(), other != nullptr && *other != '\0' ? other : WHIRLBENCH_EXECUTABLE);
   const std::vector<std::string> baseline = {WHIRLBENCH_STARTUP_BASELINE, "--version"};
   std::vector<double> cpu, base, ratio, excess, work;
   for (auto _ : state) {

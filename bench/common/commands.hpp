@@ -47,7 +47,7 @@ int findings_exit_status(bool any_failed, bool any_unhealthy, bool any_error, Fa
 void refuse_empty_values(const CLI::App& app);
 
 // `whirlbench reference <what>` (bench/reference/). Given `only` (the word after `reference` on
-// the command line) naming one of its commands, adds only that command's group (start-up time);
+// the command line) naming one of its commands, adds only that command (start-up time);
 // otherwise, or when `only` names none, every command.
 void register_reference_commands(CLI::App& app, Action& action, std::string_view only = {});
 // `whirlbench list|run|report|merge|compare|engines` (bench/harness/). Defined as a weak no-op

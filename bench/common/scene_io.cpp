@@ -9,6 +9,7 @@
 
 #include "common/bad_input.hpp"
 #include "whirlbench/core/errors.hpp"
+#include "whirlbench/core/number_text.hpp"
 
 namespace whirlbench::cli {
 namespace {
@@ -71,10 +72,7 @@ double toml_number(const std::string& source, const std::string& key, const toml
 }
 
 std::string round_trip(double value) {
-  std::ostringstream os;
-  os.precision(17);
-  os << value;
-  std::string s = os.str();
+  std::string s = exact_number_text(value);
   // TOML floats need a decimal point or exponent; "1" would read back as an integer (accepted,
   // but a float keeps the file's meaning plain).
   if (s.find_first_of(".eEn") == std::string::npos) s += ".0";

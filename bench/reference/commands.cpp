@@ -3,8 +3,8 @@
 // The shared machinery (options, --scene, --grid, --batch, output) is in reference/runner.hpp.
 #include "common/commands.hpp"
 
-#include <initializer_list>
 #include <string_view>
+#include <utility>
 
 #include "reference/runner.hpp"
 
@@ -12,16 +12,16 @@ namespace whirlbench::cli {
 
 namespace {
 
-// Each group of `reference` commands and the words it adds (see register_reference_commands).
-struct Group {
-  std::initializer_list<std::string_view> words;
-  void (*add)(CLI::App&, Action&);
+// Each `reference` command by its name; the name is checked against the spec when registered.
+struct Command {
+  std::string_view name;
+  reference::CommandSpec (*spec)();
 };
-const Group kGroups[] = {
-    {{"restitution", "impact", "flight"}, reference::add_impact_commands},
-    {{"sequence"}, reference::add_sequence_command},
-    {{"precession-limit", "precession-rate"}, reference::add_precession_commands},
-    {{"simulate"}, reference::add_simulate_command},
+const Command kCommands[] = {
+    {"restitution", reference::restitution_command}, {"impact", reference::impact_command},
+    {"flight", reference::flight_command},           {"sequence", reference::sequence_command},
+    {"precession-limit", reference::limit_command},  {"precession-rate", reference::rate_command},
+    {"simulate", reference::simulate_command},
 };
 
 }  // namespace
@@ -30,19 +30,14 @@ void register_reference_commands(CLI::App& app, Action& action, std::string_view
   CLI::App* reference = app.add_subcommand(
       "reference", "the paper's closed forms and the exact integrator of the full model");
   reference->require_subcommand(1);
-  for (const Group& g : kGroups) {
-    for (std::string_view w : g.words) {
-      if (w != only) continue;
-      g.add(*reference, action);
-      const auto added = reference->get_subcommands([](const CLI::App*) { return true; });
-      for (const CLI::App* sub : added) {
-        if (sub->check_name(std::string(only))) return;
-      }
-      for (CLI::App* sub : added) reference->remove_subcommand(sub);  // the list is wrong: all
-      break;
-    }
+  for (const Command& c : kCommands) {
+    if (c.name != only) continue;
+    reference::CommandSpec spec = c.spec();
+    if (spec.name != c.name) break;  // the table is wrong: register them all
+    reference::add_command(*reference, action, std::move(spec));
+    return;
   }
-  for (const Group& g : kGroups) g.add(*reference, action);
+  for (const Command& c : kCommands) reference::add_command(*reference, action, c.spec());
 }
 
 }  // namespace whirlbench::cli

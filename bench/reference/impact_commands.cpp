@@ -24,6 +24,8 @@ Param method_param() {
                      {"exact", "appendix-b", "appendix-b-printed"}, "exact");
 }
 
+}  // namespace
+
 CommandSpec restitution_command() {
   CommandSpec c;
   c.name = "restitution";
@@ -115,14 +117,6 @@ CommandSpec flight_command() {
     return j;
   };
   return c;
-}
-
-}  // namespace
-
-void add_impact_commands(CLI::App& reference, Action& action) {
-  add_command(reference, action, restitution_command());
-  add_command(reference, action, impact_command());
-  add_command(reference, action, flight_command());
 }
 
 }  // namespace whirlbench::cli::reference

@@ -38,6 +38,8 @@ constexpr const char* kNoLimit =
     "mu = 0: no precession limit (eq 20: omega_bar_lim = xi/mu + sqrt(1 + (xi/mu)^2) is "
     "unbounded; without friction nothing drives the orbit towards rolling)";
 
+}  // namespace
+
 CommandSpec limit_command() {
   CommandSpec c;
   c.name = "precession-limit";
@@ -153,13 +155,6 @@ CommandSpec rate_command() {
     return j;
   };
   return c;
-}
-
-}  // namespace
-
-void add_precession_commands(CLI::App& reference, Action& action) {
-  add_command(reference, action, limit_command());
-  add_command(reference, action, rate_command());
 }
 
 }  // namespace whirlbench::cli::reference

@@ -124,11 +124,14 @@ std::vector<std::string> read_batch_input(std::istream& in, long long max_lines)
 // Adds `reference <spec.name>` to the `reference` subcommand.
 void add_command(CLI::App& reference, Action& action, CommandSpec spec);
 
-// Registration of each command group (bench/reference/*.cpp).
-void add_impact_commands(CLI::App& reference, Action& action);      // restitution, impact, flight
-void add_sequence_command(CLI::App& reference, Action& action);     // sequence
-void add_precession_commands(CLI::App& reference, Action& action);  // precession-limit, -rate
-void add_simulate_command(CLI::App& reference, Action& action);     // simulate
+// The commands (bench/reference/*.cpp), each `reference <name>`; commands.cpp registers them.
+CommandSpec restitution_command();  // impact_commands.cpp
+CommandSpec impact_command();
+CommandSpec flight_command();
+CommandSpec sequence_command();  // sequence_command.cpp
+CommandSpec limit_command();     // precession_commands.cpp: precession-limit
+CommandSpec rate_command();      // precession-rate
+CommandSpec simulate_command();  // simulate_command.cpp
 
 // JSON of a Section 4 evolution (shared by `sequence` and `precession-rate`): case, end,
 // tau_end, phases.

@@ -13,6 +13,8 @@ FlightMethod parse_method(const std::string& text) {
   return FlightMethod::exact;
 }
 
+}  // namespace
+
 CommandSpec sequence_command() {
   const SequenceOptions defaults;
   CommandSpec c;
@@ -89,12 +91,6 @@ CommandSpec sequence_command() {
     return j;
   };
   return c;
-}
-
-}  // namespace
-
-void add_sequence_command(CLI::App& reference, Action& action) {
-  add_command(reference, action, sequence_command());
 }
 
 }  // namespace whirlbench::cli::reference

@@ -66,6 +66,8 @@ std::string csv_row(const TrajectorySample& s) {
                      s.normal_force, s.friction_force);
 }
 
+}  // namespace
+
 CommandSpec simulate_command() {
   const IntegratorOptions defaults;
   CommandSpec c;
@@ -238,12 +240,6 @@ CommandSpec simulate_command() {
     return j;
   };
   return c;
-}
-
-}  // namespace
-
-void add_simulate_command(CLI::App& reference, Action& action) {
-  add_command(reference, action, simulate_command());
 }
 
 }  // namespace whirlbench::cli::reference

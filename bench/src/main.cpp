@@ -63,6 +63,12 @@ void register_commands(CLI::App& app, Action& action, int argc, char** argv) {
   for (const Module& m : kModules) m.add(app, action, {});
 }
 
+// The one line on stderr of an error that ends the command, and its exit status.
+int fail(const std::exception& e, int status, const char* kind = "") {
+  std::cerr << "whirlbench: " << kind << whirlbench::cli::one_line(e.what()) << "\n";
+  return status;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -116,27 +122,21 @@ int main(int argc, char** argv) {
   } catch (const CLI::CallForVersion& e) {
     return app.exit(e);
   } catch (const CLI::ParseError& e) {
-    std::cerr << "whirlbench: " << one_line(e.what()) << "\n";
-    return kExitBadInput;
+    return fail(e, kExitBadInput);
   } catch (const whirlbench::InvalidParameter& e) {
-    std::cerr << "whirlbench: " << one_line(e.what()) << "\n";
-    return kExitBadInput;
+    return fail(e, kExitBadInput);
   } catch (const BadInput& e) {
-    std::cerr << "whirlbench: " << one_line(e.what()) << "\n";
-    return kExitBadInput;
+    return fail(e, kExitBadInput);
   }
   if (!action) return kExitOk;
   try {
     return action();
   } catch (const whirlbench::InvalidParameter& e) {
-    std::cerr << "whirlbench: " << one_line(e.what()) << "\n";
-    return kExitBadInput;
+    return fail(e, kExitBadInput);
   } catch (const BadInput& e) {
-    std::cerr << "whirlbench: " << one_line(e.what()) << "\n";
-    return kExitBadInput;
+    return fail(e, kExitBadInput);
   } catch (const std::exception& e) {
     // Not the user's input: I/O (unwritable output, full disk), a held lock, a failed worker.
-    std::cerr << "whirlbench: internal error: " << one_line(e.what()) << "\n";
-    return kExitInternal;
+    return fail(e, kExitInternal, "internal error: ");
   }
 }

@@ -3,15 +3,18 @@
 #include <cmath>
 #include <sstream>
 
-namespace whirlbench {
-namespace {
+#include "whirlbench/core/number_text.hpp"
 
-std::string format_value(double value) {
+namespace whirlbench {
+
+std::string exact_number_text(double value) {
   std::ostringstream os;
   os.precision(17);
   os << value;
   return os.str();
 }
+
+namespace {
 
 std::string message(const std::string& parameter, const std::string& value,
                     const std::string& range) {
@@ -21,7 +24,7 @@ std::string message(const std::string& parameter, const std::string& value,
 std::string range_text(double lo, double hi, bool lo_closed, bool hi_closed) {
   auto bound = [](double b) {
     if (std::isinf(b)) return std::string(b > 0 ? "inf" : "-inf");
-    return format_value(b);
+    return exact_number_text(b);
   };
   return std::string(lo_closed ? "[" : "(") + bound(lo) + ", " + bound(hi) +
          (hi_closed ? "]" : ")");
@@ -30,7 +33,7 @@ std::string range_text(double lo, double hi, bool lo_closed, bool hi_closed) {
 }  // namespace
 
 InvalidParameter::InvalidParameter(std::string parameter, double value, std::string valid_range)
-    : InvalidParameter(std::move(parameter), format_value(value), std::move(valid_range)) {}
+    : InvalidParameter(std::move(parameter), exact_number_text(value), std::move(valid_range)) {}
 
 InvalidParameter::InvalidParameter(std::string parameter, std::string value,
                                    std::string valid_range)

@@ -182,22 +182,14 @@ py::object omega_bar_of_tau(const py::object& mu, const py::object& xi, const py
 
 py::dict evolution(double mu, double xi, double omega_bar, double Omega0) {
   const PrecessionEvolution e = precession_evolution(mu, xi, omega_bar, Omega0);
-  py::dict d;
-  d["case"] = to_string(e.precession_case);
-  d["end"] = to_string(e.end);
-  d["tau_end"] = e.tau_end;
   py::list phases;
   for (const PrecessionPhase& ph : e.phases) {
-    py::dict p;
-    p["law"] = ph.law;
-    p["tau_begin"] = ph.tau_begin;
-    p["tau_end"] = ph.tau_end;
-    p["Omega_bar_begin"] = ph.Omega_bar_begin;
-    p["Omega_bar_end"] = ph.Omega_bar_end;
-    phases.append(p);
+    phases.append(py::dict("law"_a = ph.law, "tau_begin"_a = ph.tau_begin, "tau_end"_a = ph.tau_end,
+                           "Omega_bar_begin"_a = ph.Omega_bar_begin,
+                           "Omega_bar_end"_a = ph.Omega_bar_end));
   }
-  d["phases"] = phases;
-  return d;
+  return py::dict("case"_a = to_string(e.precession_case), "end"_a = to_string(e.end),
+                  "tau_end"_a = e.tau_end, "phases"_a = phases);
 }
 
 }  // namespace

@@ -19,6 +19,7 @@
 namespace whirlbench::python {
 
 namespace py = pybind11;
+using namespace pybind11::literals;  // "name"_a = value: keyword arguments, py::dict fields
 
 using DoubleArray = py::array_t<double, py::array::forcecast>;
 

@@ -33,26 +33,18 @@ const Registry& registry(bool rescan) {
 }
 
 py::dict info_dict(const EngineInfo& i) {
-  py::dict d;
-  d["name"] = i.name;
-  d["version"] = i.version;
-  d["precision"] = i.precision;
   py::list variants;
   for (const VariantInfo& v : i.variants) {
-    py::dict vd;
-    vd["name"] = v.name;
-    vd["description"] = v.description;
-    vd["contact_law"] = to_string(v.capabilities.contact_law);
-    vd["coulomb_friction"] = v.capabilities.coulomb_friction;
-    vd["exact_between_steps"] = v.capabilities.exact_between_steps;
-    vd["engine_defaults"] = v.capabilities.engine_defaults;
-    vd["in_default_suite"] = v.capabilities.in_default_suite;
-    variants.append(vd);
+    const Capabilities& c = v.capabilities;
+    variants.append(py::dict(
+        "name"_a = v.name, "description"_a = v.description,
+        "contact_law"_a = to_string(c.contact_law), "coulomb_friction"_a = c.coulomb_friction,
+        "exact_between_steps"_a = c.exact_between_steps, "engine_defaults"_a = c.engine_defaults,
+        "in_default_suite"_a = c.in_default_suite));
   }
-  d["variants"] = variants;
-  d["limitations"] = i.limitations;
-  d["thread_safe"] = i.thread_safe;
-  return d;
+  return py::dict("name"_a = i.name, "version"_a = i.version, "precision"_a = i.precision,
+                  "variants"_a = variants, "limitations"_a = i.limitations,
+                  "thread_safe"_a = i.thread_safe);
 }
 
 py::list plugins(bool rescan) {

@@ -3,9 +3,9 @@
 #include <pybind11/stl.h>
 
 #include <cmath>
-#include <sstream>
 
 #include "common.hpp"
+#include "whirlbench/core/number_text.hpp"
 #include "whirlbench/core/scene.hpp"
 
 #ifdef WHIRLBENCH_PYTHON_HAVE_ENGINES
@@ -13,16 +13,6 @@
 #endif
 
 namespace whirlbench::python {
-namespace {
-
-std::string repr_number(double x) {
-  std::ostringstream os;
-  os.precision(17);
-  os << x;
-  return os.str();
-}
-
-}  // namespace
 
 void bind_scene(py::module_& m) {
   py::class_<InitialState>(m, "InitialState",
@@ -41,9 +31,10 @@ void bind_scene(py::module_& m) {
       .def_readwrite("theta_dot", &InitialState::theta_dot,
                      "angular velocity of the centre (rad/s), positive in the rolling direction")
       .def("__repr__", [](const InitialState& s) {
-        return "InitialState(rho=" + repr_number(s.rho) + ", theta=" + repr_number(s.theta) +
-               ", rho_dot=" + repr_number(s.rho_dot) + ", theta_dot=" + repr_number(s.theta_dot) +
-               ")";
+        return "InitialState(rho=" + exact_number_text(s.rho) +
+               ", theta=" + exact_number_text(s.theta) +
+               ", rho_dot=" + exact_number_text(s.rho_dot) +
+               ", theta_dot=" + exact_number_text(s.theta_dot) + ")";
       });
 
   py::class_<Scene>(m, "Scene", R"doc(The disk-in-bore scene, SI units (core/scene.hpp).
@@ -62,16 +53,15 @@ Scene.from_scaled(mu, eta, xi, omega_bar, kappa, radius_ratio) builds the docume
                        double contact_stiffness, double contact_damping, double friction,
                        double spin, double bending_frequency, double bending_damping,
                        std::optional<InitialState> initial) {
-             Scene s;
-             s.mass = mass;
-             s.disk_radius = disk_radius;
-             s.bore_radius = bore_radius;
-             s.contact_stiffness = contact_stiffness;
-             s.contact_damping = contact_damping;
-             s.friction = friction;
-             s.spin = spin;
-             s.bending_frequency = bending_frequency;
-             s.bending_damping = bending_damping;
+             Scene s{.mass = mass,
+                     .disk_radius = disk_radius,
+                     .bore_radius = bore_radius,
+                     .contact_stiffness = contact_stiffness,
+                     .contact_damping = contact_damping,
+                     .friction = friction,
+                     .spin = spin,
+                     .bending_frequency = bending_frequency,
+                     .bending_damping = bending_damping};
              if (initial) s.initial = *initial;
              validate(s);
              return s;
@@ -129,24 +119,21 @@ at the bore centre. Raises InvalidParameter (ValueError) for a bad group.)doc",
           "scaled",
           [](const Scene& s) {
             const ScaledParameters p = s.scaled();
-            py::dict d;
-            d["mu"] = p.mu;
-            d["eta"] = p.eta;
-            d["xi"] = p.xi;
-            d["omega_bar"] = p.omega_bar;
-            d["kappa"] = p.kappa;
-            d["radius_ratio"] = p.radius_ratio;
-            return d;
+            return py::dict("mu"_a = p.mu, "eta"_a = p.eta, "xi"_a = p.xi,
+                            "omega_bar"_a = p.omega_bar, "kappa"_a = p.kappa,
+                            "radius_ratio"_a = p.radius_ratio);
           },
           "The dimensionless groups: dict of mu, eta, xi, omega_bar, kappa, radius_ratio.")
       .def("__repr__", [](const Scene& s) {
-        return "Scene(mass=" + repr_number(s.mass) + ", disk_radius=" + repr_number(s.disk_radius) +
-               ", bore_radius=" + repr_number(s.bore_radius) +
-               ", contact_stiffness=" + repr_number(s.contact_stiffness) +
-               ", contact_damping=" + repr_number(s.contact_damping) +
-               ", friction=" + repr_number(s.friction) + ", spin=" + repr_number(s.spin) +
-               ", bending_frequency=" + repr_number(s.bending_frequency) +
-               ", bending_damping=" + repr_number(s.bending_damping) + ")";
+        return "Scene(mass=" + exact_number_text(s.mass) +
+               ", disk_radius=" + exact_number_text(s.disk_radius) +
+               ", bore_radius=" + exact_number_text(s.bore_radius) +
+               ", contact_stiffness=" + exact_number_text(s.contact_stiffness) +
+               ", contact_damping=" + exact_number_text(s.contact_damping) +
+               ", friction=" + exact_number_text(s.friction) +
+               ", spin=" + exact_number_text(s.spin) +
+               ", bending_frequency=" + exact_number_text(s.bending_frequency) +
+               ", bending_damping=" + exact_number_text(s.bending_damping) + ")";
       });
 }
 

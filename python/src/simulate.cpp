@@ -59,13 +59,12 @@ Params resolve_params(const py::object& obj) {
 
 IntegratorOptions make_options(double rtol, double atol, double tau_max, int max_contacts,
                                double rolling_hold, double trajectory_interval) {
-  IntegratorOptions o;
-  o.rtol = rtol;
-  o.atol = atol;
-  o.tau_max = tau_max;
-  o.max_contacts = max_contacts;
-  o.rolling_hold = rolling_hold;
-  o.trajectory_interval = trajectory_interval;
+  IntegratorOptions o{.rtol = rtol,
+                      .atol = atol,
+                      .tau_max = tau_max,
+                      .max_contacts = max_contacts,
+                      .trajectory_interval = trajectory_interval,
+                      .rolling_hold = rolling_hold};
   validate(o);
   return o;
 }
