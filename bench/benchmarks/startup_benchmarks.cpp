@@ -85,12 +85,8 @@ const std::vector<std::string> kSimulateArgs = {
 
 // The same run in this process (simulate_command.cpp's compute with these arguments).
 double simulate_in_process_seconds() {
-  ScaledParameters p;
-  p.mu = 0.2;
-  p.eta = 0.005;
-  p.xi = 0.1;
-  p.omega_bar = 1.7391304347826089;
-  p.kappa = 1.0e4;
+  const ScaledParameters p{
+      .mu = 0.2, .eta = 0.005, .xi = 0.1, .omega_bar = 1.7391304347826089, .kappa = 1.0e4};
   const IntegratorOptions options;
   const ModelState start = state_before_impact(p, 0.5, 1.0);
   const double t0 = thread_cpu_seconds();
