@@ -9,6 +9,7 @@
 #include <array>
 #include <cstddef>
 #include <exception>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <thread>
@@ -22,6 +23,11 @@ namespace py = pybind11;
 using namespace pybind11::literals;  // "name"_a = value: keyword arguments, py::dict fields
 
 using DoubleArray = py::array_t<double, py::array::forcecast>;
+
+// An optional number as a Python float, or None.
+inline py::object float_or_none(const std::optional<double>& x) {
+  return x ? py::object(py::float_(*x)) : py::object(py::none());
+}
 
 // An array-like as a double array (lists, scalars and integer arrays are converted).
 inline DoubleArray as_array(const py::object& x) {

@@ -83,26 +83,15 @@ py::array contacts_array(const std::vector<ObservedContact>& contacts) {
 }
 
 py::dict summary_dict(const RunSummary& r) {
-  py::dict d;
-  d["outcome"] = std::string(to_string(r.outcome));
-  d["reason"] = r.reason;
-  py::dict h;
-  h["issue"] = to_string(r.health.issue);
-  h["reason"] = r.health.reason;
-  h["time"] = r.health.time;
-  d["health"] = h;
-  d["contacts"] = contacts_array(r.contacts);
-  d["time_step"] = r.time_step;
-  d["time_end"] = r.time_end;
-  d["steps"] = r.steps;
-  d["sample_hash"] = r.sample_hash;
-  d["in_contact"] = r.in_contact;
-  d["rolling"] = r.rolling;
-  d["time_rolling"] = r.time_rolling;
-  d["Omega_bar"] = r.Omega_bar ? py::object(py::float_(*r.Omega_bar)) : py::object(py::none());
-  d["info"] = info_dict(r.info);
-  d["settings_used"] = r.settings_used;
-  return d;
+  py::dict health("issue"_a = to_string(r.health.issue), "reason"_a = r.health.reason,
+                  "time"_a = r.health.time);
+  return py::dict("outcome"_a = std::string(to_string(r.outcome)), "reason"_a = r.reason,
+                  "health"_a = health, "contacts"_a = contacts_array(r.contacts),
+                  "time_step"_a = r.time_step, "time_end"_a = r.time_end, "steps"_a = r.steps,
+                  "sample_hash"_a = r.sample_hash, "in_contact"_a = r.in_contact,
+                  "rolling"_a = r.rolling, "time_rolling"_a = r.time_rolling,
+                  "Omega_bar"_a = float_or_none(r.Omega_bar), "info"_a = info_dict(r.info),
+                  "settings_used"_a = r.settings_used);
 }
 
 template <typename Fn>

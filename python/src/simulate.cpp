@@ -267,21 +267,13 @@ py::dict impact_sequence_py(double mu, double eta, double xi, double omega_bar, 
             x.theta,
             static_cast<std::int8_t>(x.regime)};
   }
-  py::dict d;
-  d["outcome"] = std::string(to_string(r.outcome));
-  d["reason"] = r.reason;
-  d["contact_reached"] = r.contact_reached;
-  d["impacts"] = r.impacts;
-  d["tau"] = r.tau;
-  d["theta"] = r.theta;
-  d["u"] = r.u;
-  d["v"] = r.v;
-  d["first"] = first;
-  d["Omega_bar_0"] = r.Omega_bar_0 ? py::object(py::float_(*r.Omega_bar_0)) : py::none();
-  d["v_inf"] = r.v_inf ? py::object(py::float_(*r.v_inf)) : py::none();
-  d["precession_case"] =
+  const py::object precession_case =
       r.precession ? py::object(py::str(to_string(r.precession->precession_case))) : py::none();
-  return d;
+  return py::dict("outcome"_a = std::string(to_string(r.outcome)), "reason"_a = r.reason,
+                  "contact_reached"_a = r.contact_reached, "impacts"_a = r.impacts, "tau"_a = r.tau,
+                  "theta"_a = r.theta, "u"_a = r.u, "v"_a = r.v, "first"_a = first,
+                  "Omega_bar_0"_a = float_or_none(r.Omega_bar_0),
+                  "v_inf"_a = float_or_none(r.v_inf), "precession_case"_a = precession_case);
 }
 
 }  // namespace
