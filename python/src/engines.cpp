@@ -33,26 +33,18 @@ const Registry& registry(bool rescan) {
 }
 
 py::dict info_dict(const EngineInfo& i) {
-  py::dict d;
-  d["name"] = i.name;
-  d["version"] = i.version;
-  d["precision"] = i.precision;
   py::list variants;
   for (const VariantInfo& v : i.variants) {
-    py::dict vd;
-    vd["name"] = v.name;
-    vd["description"] = v.description;
-    vd["contact_law"] = to_string(v.capabilities.contact_law);
-    vd["coulomb_friction"] = v.capabilities.coulomb_friction;
-    vd["exact_between_steps"] = v.capabilities.exact_between_steps;
-    vd["engine_defaults"] = v.capabilities.engine_defaults;
-    vd["in_default_suite"] = v.capabilities.in_default_suite;
-    variants.append(vd);
+    const Capabilities& c = v.capabilities;
+    variants.append(py::dict(
+        "name"_a = v.name, "description"_a = v.description,
+        "contact_law"_a = to_string(c.contact_law), "coulomb_friction"_a = c.coulomb_friction,
+        "exact_between_steps"_a = c.exact_between_steps, "engine_defaults"_a = c.engine_defaults,
+        "in_default_suite"_a = c.in_default_suite));
   }
-  d["variants"] = variants;
-  d["limitations"] = i.limitations;
-  d["thread_safe"] = i.thread_safe;
-  return d;
+  return py::dict("name"_a = i.name, "version"_a = i.version, "precision"_a = i.precision,
+                  "variants"_a = variants, "limitations"_a = i.limitations,
+                  "thread_safe"_a = i.thread_safe);
 }
 
 py::list plugins(bool rescan) {
@@ -91,26 +83,15 @@ py::array contacts_array(const std::vector<ObservedContact>& contacts) {
 }
 
 py::dict summary_dict(const RunSummary& r) {
-  py::dict d;
-  d["outcome"] = std::string(to_string(r.outcome));
-  d["reason"] = r.reason;
-  py::dict h;
-  h["issue"] = to_string(r.health.issue);
-  h["reason"] = r.health.reason;
-  h["time"] = r.health.time;
-  d["health"] = h;
-  d["contacts"] = contacts_array(r.contacts);
-  d["time_step"] = r.time_step;
-  d["time_end"] = r.time_end;
-  d["steps"] = r.steps;
-  d["sample_hash"] = r.sample_hash;
-  d["in_contact"] = r.in_contact;
-  d["rolling"] = r.rolling;
-  d["time_rolling"] = r.time_rolling;
-  d["Omega_bar"] = r.Omega_bar ? py::object(py::float_(*r.Omega_bar)) : py::object(py::none());
-  d["info"] = info_dict(r.info);
-  d["settings_used"] = r.settings_used;
-  return d;
+  py::dict health("issue"_a = to_string(r.health.issue), "reason"_a = r.health.reason,
+                  "time"_a = r.health.time);
+  return py::dict("outcome"_a = std::string(to_string(r.outcome)), "reason"_a = r.reason,
+                  "health"_a = health, "contacts"_a = contacts_array(r.contacts),
+                  "time_step"_a = r.time_step, "time_end"_a = r.time_end, "steps"_a = r.steps,
+                  "sample_hash"_a = r.sample_hash, "in_contact"_a = r.in_contact,
+                  "rolling"_a = r.rolling, "time_rolling"_a = r.time_rolling,
+                  "Omega_bar"_a = float_or_none(r.Omega_bar), "info"_a = info_dict(r.info),
+                  "settings_used"_a = r.settings_used);
 }
 
 template <typename Fn>
