@@ -2,8 +2,10 @@
 // each claim of the paper's abstract and Section 5 with what the rigid closed forms, the
 // reference integrator at the same kappa and each engine show.
 //
-// Sources: "reference engine" is the exact integrator run as an engine plugin, through the same
-// observer, bisection and grids as every engine (a check of the bench's measurement chain);
+// Sources: "<name> engine" (the reference engine) is an engine exact between steps (EngineInfo
+// capability exact_between_steps, from the provenance), i.e. the exact integrator run as an
+// engine plugin, through the same observer, bisection and grids as every engine (a check of the
+// bench's measurement chain);
 // "reference integrator" is the same integrator called directly as the yardstick each engine is
 // scored against (onset: a finer bisection, reference_iterations); "impact map (rigid)" and
 // "eq 20 (rigid limit)" are the closed forms.
@@ -19,6 +21,7 @@
 #include <map>
 #include <set>
 
+#include "harness/experiment.hpp"
 #include "harness/report.hpp"
 #include "harness/report_builder.hpp"
 
@@ -45,43 +48,45 @@ std::string engine_of(const std::string& label) {
   return label.substr(0, label.find(':'));
 }
 
-// How a source is shown: the reference engine plugin apart from the yardstick integrator.
-std::string display(const std::string& label) {
-  return label == "reference" ? std::string("reference engine") : label;
-}
-
-// Whether the variant a label names ("ode:quickstep"; no variant: the engine's first) declares
-// Coulomb friction, from the provenance's per-variant capabilities (an engine-level flag in
-// documents written before capabilities were per variant). Engines not in the provenance are taken
-// as Coulomb.
-bool declares_coulomb(const json& info, const std::string& label) {
+// A capability flag of the variant a label names ("ode:quickstep"; no variant: the engine's
+// first), from the provenance's per-variant capabilities (an engine-level flag in documents
+// written before capabilities were per variant); `otherwise` for a yardstick source or an engine
+// not in the provenance.
+bool declares(const json& doc, const std::string& label, const char* flag, bool otherwise) {
+  const std::string e = engine_of(label);
+  if (e.empty()) return otherwise;
   const auto colon = label.find(':');
   const std::string variant = colon == std::string::npos ? "" : label.substr(colon + 1);
-  const json variants = info.value("variants", json::array());
-  for (std::size_t k = 0; k < variants.size(); ++k) {
-    const json& v = variants[k];
-    if (!v.is_object()) break;
-    if (v.value("name", std::string()) == variant || (variant.empty() && k == 0)) {
-      return v.value("coulomb_friction", true);
+  const json prov = doc.value("provenance", json::object());
+  for (const auto& info : prov.value("engines", json::array())) {
+    if (info.value("name", std::string()) != e) continue;
+    const json variants = info.value("variants", json::array());
+    for (std::size_t k = 0; k < variants.size(); ++k) {
+      const json& v = variants[k];
+      if (!v.is_object()) break;
+      if (v.value("name", std::string()) == variant || (variant.empty() && k == 0)) {
+        return v.value(flag, otherwise);
+      }
     }
+    return info.value(flag, otherwise);
   }
-  return info.value("coulomb_friction", true);
+  return otherwise;
+}
+
+// How a source is shown: an engine exact between steps (the exact integrator run as an engine
+// plugin) as "<name> engine", apart from the yardstick integrator it is.
+std::string display(const json& doc, const std::string& label) {
+  return declares(doc, label, "exact_between_steps", false) ? label + " engine" : label;
 }
 
 // Why a source's finding is not evidence for a claim needing Coulomb friction ("" if it is).
+// Engines not in the provenance are taken as Coulomb.
 std::string coulomb_precondition(const json& doc, const std::string& label) {
-  const std::string e = engine_of(label);
-  if (e.empty()) return "";
-  const json prov = doc.value("provenance", json::object());
-  for (const auto& info : prov.value("engines", json::array())) {
-    if (info.value("name", std::string()) == e && !declares_coulomb(info, label)) {
-      return "the claim needs Coulomb friction (sticking inside the cone, sliding at mu N) and " +
-             e +
-             "'s friction is not Coulomb (EngineInfo coulomb_friction = false): its trend "
-             "is a property of its own friction model";
-    }
-  }
-  return "";
+  if (declares(doc, label, "coulomb_friction", true)) return "";
+  return "the claim needs Coulomb friction (sticking inside the cone, sliding at mu N) and " +
+         engine_of(label) +
+         "'s friction is not Coulomb (EngineInfo coulomb_friction = false): its trend "
+         "is a property of its own friction model";
 }
 
 json finding(const json& doc, const std::string& label, const std::string& suffix,
@@ -91,16 +96,22 @@ json finding(const json& doc, const std::string& label, const std::string& suffi
     if (!why.empty()) {
       evidence = "would be '" + verdict + "': " + evidence;
       verdict = "not evidence";
-      return json{{"source", display(label) + suffix},
+      return json{{"source", display(doc, label) + suffix},
                   {"verdict", verdict},
                   {"reason", why},
                   {"evidence", evidence}};
     }
   }
-  return json{{"source", display(label) + suffix},
+  return json{{"source", display(doc, label) + suffix},
               {"verdict", verdict},
               {"reason", ""},
               {"evidence", evidence}};
+}
+
+// An onset summary row of an engine exact between steps (scored against itself: its setting,
+// "exact integrator", is not shown).
+bool scored_against_itself(const json& row) {
+  return row.value("scored_against", std::string()) == to_string(Yardstick::self);
 }
 
 // Onset thresholds grouped by source: {source -> {(start, fixed value) -> [(varied, threshold)]}}.
@@ -117,8 +128,7 @@ std::map<std::string, Series> onset_series(const json& rows, const std::string& 
     const double f = r.at(fixed).get<double>(), v = r.at(vary).get<double>();
     const std::string src =
         r.at("engine").get<std::string>() +
-        (r.at("engine") == "reference" ? std::string()
-                                       : std::string(" ") + r.at("setting").get<std::string>());
+        (scored_against_itself(r) ? std::string() : " " + r.at("setting").get<std::string>());
     out[src][f].push_back({v, number_at(r, "threshold")});
     const std::string rk = fmt_g(f) + "/" + fmt_g(v);
     if (!ref_done.count(rk)) {
@@ -257,7 +267,8 @@ json paper_claims(const json& doc) {
       const std::string start = r.at("start").get<std::string>();
       const std::string eng = r.at("engine").get<std::string>();
       const std::string src =
-          eng + (eng == "reference" ? std::string() : " " + r.at("setting").get<std::string>());
+          eng +
+          (scored_against_itself(r) ? std::string() : " " + r.at("setting").get<std::string>());
       auto& d = dev[src + "|" + start];
       d.first = eng;
       d.second.push_back(number_at(r, "threshold") / lim - 1.0);
@@ -289,7 +300,7 @@ json paper_claims(const json& doc) {
                        "largest |threshold / eq 20 - 1| over " + std::to_string(d.size()) +
                            " (mu, xi) points: " + fmt_g(100.0 * m, 3) + " %",
                        true);
-      f["source"] = display(shown) + " (" + start + " start)";
+      f["source"] = display(doc, shown) + " (" + start + " start)";
       f5.push_back(f);
     }
   }

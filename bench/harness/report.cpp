@@ -640,12 +640,12 @@ void write_report(const fs::path& dir, const json& doc) {
                frac};
     } else {
       const double cost = number_at(best, "engine_cpu_s_per_simulated_s");
-      const bool ref = c.at("engine") == "reference";
+      const bool exact = best.value("exact_integrator", false);  // no solver iterations
       cells = {c.at("engine").get<std::string>(),
                c.at("experiment").get<std::string>(),
                best.at("label").get<std::string>(),
                step_label(number_at(best, "h_over_T")),
-               ref ? std::string("-") : std::to_string(best.at("iterations").get<int>()),
+               exact ? std::string("-") : std::to_string(best.at("iterations").get<int>()),
                best.at("stress").get<bool>()
                    ? "stress (" + best.at("stress_reason").get<std::string>() + ")"
                    : std::string("recommended"),

@@ -53,6 +53,8 @@ json case_setting(const json& rec) {
   const double h = h_over_T_of(c);
   out["h_over_T"] = number(h);
   out["iterations"] = s.value("solver_iterations", 0);
+  // An engine exact between steps has no constraint solver: its iterations do not apply.
+  out["exact_integrator"] = exact;
   std::string why;
   if (!exact) {
     if (out["mapping"] == "textbook") why += "textbook mapping";

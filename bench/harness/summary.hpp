@@ -30,7 +30,8 @@ namespace whirlbench::harness {
 inline constexpr double kStressStepOverT = 1.0 / 20.0;
 
 // The setting of one case record: {"variant", "mapping", "bore", "facets", "h_over_T",
-// "iterations", "label", "stress", "stress_reason"}.
+// "iterations", "exact_integrator", "label", "stress", "stress_reason"}; exact_integrator: the
+// record was scored against itself (an engine exact between steps: no mapping, no iterations).
 json case_setting(const json& record);
 
 // {"informational": [experiment names], "cheapest": [{engine, experiment, settings_tried,
