@@ -315,6 +315,10 @@ std::vector<SceneSweep> scene_sweep(const std::string& experiment, const json& s
   return out;
 }
 
+std::vector<SceneSweep> base_sweep(const json& scene_params) {
+  return {SceneSweep{scene_params, json::object(), ""}};
+}
+
 std::string sweep_suffix(const json& params) {
   std::string out;
   if (params.contains("kappa")) out += " kappa=" + fmt_g(params.at("kappa").get<double>());

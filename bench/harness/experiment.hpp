@@ -219,6 +219,8 @@ struct SceneSweep {
 };
 std::vector<SceneSweep> scene_sweep(const std::string& experiment, const json& scene_params,
                                     const json& params);
+// The base alone (the scene's values, no sweep): for experiments that sweep no scene parameter.
+std::vector<SceneSweep> base_sweep(const json& scene_params);
 // " kappa=1e+05", " iter=10", " facets=256" from a case's params ("" for the base).
 std::string sweep_suffix(const json& params);
 // The ParamSpec of a sweep: empty in the default and quick suites, `extended` in the extended one.

@@ -14,6 +14,7 @@
 #include <set>
 #include <tuple>
 
+#include "harness/case_support.hpp"
 #include "harness/experiment.hpp"
 #include "harness/report_builder.hpp"
 #include "harness/scenarios.hpp"
@@ -69,42 +70,37 @@ class Convergence final : public Experiment {
     if (phases < 1 || phases > 64) throw InvalidParameter("convergence.phases", phases, "[1, 64]");
     require_positive("convergence.timing_simulated_s", pr.at("timing_simulated_s").get<double>());
     std::vector<Case> out;
+    const auto base = base_sweep(sp);
     for (const auto& measure : pr.at("measures").get<std::vector<std::string>>()) {
       if (measure != "impact" && measure != "precession") {
         throw InvalidParameter("convergence.measures", measure, "impact, precession");
       }
-      for (const auto& e : engines) {
-        // One setting for an engine exact between steps (no mapping) or a rigid one (handed
-        // X(eta): no mapping either); every mapping for a compliant one.
-        const Yardstick y = yardstick(e.capabilities);
-        const bool one = y != Yardstick::reference_integrator;
-        const auto ms = one ? std::vector<std::string>{"matched"}
-                            : pr.at("mappings").get<std::vector<std::string>>();
-        for (const auto& m : ms) {
-          for (double h : pr.at("h_over_T").get<std::vector<double>>()) {
-            Case c;
-            c.experiment = name();
-            c.engine = e;
-            c.scene = make_scene(sp, pr.at("mu").get<double>(), pr.at("eta").get<double>(),
+      // One setting for an engine exact between steps (no mapping) or a rigid one (handed
+      // X(eta): no mapping either); every mapping for a compliant one; the exact bore only.
+      for_each_setting(
+          engines, base, pr.at("mappings").get<std::vector<std::string>>(), {"exact"},
+          [&](const Setting& st) {
+            // The setting in the label: none (exact), "rigid" or the mapping.
+            const Yardstick y = yardstick(st.engine.capabilities);
+            std::string setting;
+            if (y == Yardstick::rigid_closed_forms) setting = " rigid";
+            if (y == Yardstick::reference_integrator) setting = " " + st.mapping;
+            const ScaledGroups g{pr.at("mu").get<double>(), pr.at("eta").get<double>(),
                                  pr.at("xi").get<double>(),
-                                 measure == "impact" ? 2.0 : pr.at("omega_bar").get<double>());
-            c.settings = make_settings(sp, c.scene, h, m, "exact", e.variant);
-            c.params = json{{"measure", measure},
-                            {"h_over_T", h},
-                            {"phases", phases},
-                            {"u0", pr.at("impact_u0")},
-                            {"v0", pr.at("impact_v0")},
-                            {"Omega_bar_0", pr.at("Omega_bar_0")},
-                            {"tau", pr.at("precession_tau")},
-                            {"timing_simulated_s", pr.at("timing_simulated_s")}};
-            c.label = measure + " h=" + step_label(h) +
-                      (y == Yardstick::self                 ? std::string()
-                       : y == Yardstick::rigid_closed_forms ? std::string(" rigid")
-                                                            : " " + m);
-            out.push_back(std::move(c));
-          }
-        }
-      }
+                                 measure == "impact" ? 2.0 : pr.at("omega_bar").get<double>()};
+            for (double h : pr.at("h_over_T").get<std::vector<double>>()) {
+              out.push_back(setting_case(name(), st, g, h,
+                                         json{{"measure", measure},
+                                              {"h_over_T", h},
+                                              {"phases", phases},
+                                              {"u0", pr.at("impact_u0")},
+                                              {"v0", pr.at("impact_v0")},
+                                              {"Omega_bar_0", pr.at("Omega_bar_0")},
+                                              {"tau", pr.at("precession_tau")},
+                                              {"timing_simulated_s", pr.at("timing_simulated_s")}},
+                                         measure + " h=" + step_label(h) + setting));
+            }
+          });
     }
     return out;
   }
@@ -117,21 +113,10 @@ class Convergence final : public Experiment {
       const double wB = c.scene.bending_frequency;
       r.health = healthy_json();
       double err = kNaN;
-      const engines::Capabilities caps = case_capabilities(ctx, c);
-      const bool rigid_engine = yardstick(caps) == Yardstick::rigid_closed_forms;
+      const bool rigid_engine = case_yardstick(ctx, c) == Yardstick::rigid_closed_forms;
       if (pr.at("measure") == "impact") {
         const double u0 = pr.at("u0").get<double>(), v0 = pr.at("v0").get<double>();
-        auto engine = make_engine(ctx, c);
-        const auto st = engines::measure_impact(*engine, c.scene, c.settings, u0, v0,
-                                                pr.at("phases").get<int>());
-        r.health = st.health.ok() ? healthy_json() : health_json(st.health);
-        if (is_healthy(r.health) && !st.all_observed) {
-          r.health = json{{"issue", "no_impact"},
-                          {"reason", "an impact did not begin and end within the run"},
-                          {"time_s", nullptr}};
-        }
-        if (!st.per_phase.empty())
-          r.settings_used = settings_used_json(st.per_phase.front().run.settings_used);
+        const auto st = measure_case_impact(r, ctx, c, u0, v0, pr.at("phases").get<int>());
         std::vector<double> up, vp;
         for (const auto& obs : st.per_phase) {
           if (!obs.observed) continue;
@@ -174,9 +159,7 @@ class Convergence final : public Experiment {
         };
         o.stop_when = [&](const engines::Observer&) { return !std::isnan(W); };
         auto engine = make_engine(ctx, c);
-        const auto run = engines::run_engine(*engine, s, c.settings, o);
-        r.settings_used = settings_used_json(run.settings_used);
-        r.health = run.health.ok() ? healthy_json() : health_json(run.health);
+        record_run(r, engines::run_engine(*engine, s, c.settings, o));
         IntegratorOptions io;
         FullModel m(p, z0, io);
         m.advance_to(tau);
@@ -190,7 +173,6 @@ class Convergence final : public Experiment {
                            {"Omega_bar_closed_form", number(cf ? *cf : kNaN)}};
       }
       r.errors = json{{"primary", number(err)}, {"relative_vs_reference", number(err)}};
-      mark_yardstick(r, caps);
       r.checks.push_back(
           {"error_vs_reference", err, kTarget, "1", tolerances().front().reason, false});
 
@@ -219,8 +201,7 @@ class Convergence final : public Experiment {
         if (simulated > 0.0) r.timing["wall_s_per_simulated_s"] = wall / simulated;
         r.timing["timed_steps"] = run.steps;
       }
-      r.finalise();
-      return r;
+      return closed(std::move(r), ctx, c);
     });
   }
 

@@ -12,6 +12,7 @@
 #include <set>
 #include <tuple>
 
+#include "harness/case_support.hpp"
 #include "harness/experiment.hpp"
 #include "harness/report_builder.hpp"
 #include "harness/scenarios.hpp"
@@ -73,6 +74,71 @@ double median(std::vector<double> v) {
   std::sort(v.begin(), v.end());
   const std::size_t n = v.size();
   return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
+// The rigid impact map's orbit from the engine's start (the yardstick a rigid engine's orbit is
+// drawn over), x and y in units of R - r every dtau and at every impact: the closed-form free
+// flight from the start z0 to the first impact at (1, 0) tau_arrival later, each impact's flight
+// from the wall at its azimuth (eqs 7-10 give (u+, v+); core propagate_free_flight the flight),
+// and after the hand-over to continuous contact the wall |z| = 1 swept at Section 4's rate
+// (precession_evolution: Omega_bar(tau) from the hand-over, omega_bar once rolling), until
+// tau_max, the loss of contact or `hold` of rolling (the reference integrator's rolling hold).
+// `map` must keep every impact (SequenceOptions::keep_first at least its impacts).
+std::pair<json, json> impact_map_orbit(const ScaledParameters& p, const ModelState& z0,
+                                       double tau_arrival, const SequenceResult& map, double dtau,
+                                       double tau_max, double hold) {
+  json ox = json::array(), oy = json::array();
+  auto add = [&](double x, double y) {
+    ox.push_back(x);
+    oy.push_back(y);
+  };
+  double next = 0.0;  // the next sample's time
+  // A free flight from f at time t0 to time t1 (the next impact), sampled every dtau.
+  auto flight = [&](const FreeFlightState& f, double t0, double t1) {
+    for (const double end = std::min(t1, tau_max); next < end; next += dtau) {
+      const FreeFlightState g = propagate_free_flight(p.xi, f, next - t0);
+      add(g.x, g.y);
+    }
+  };
+  const std::size_t n = map.first.size();
+  flight(FreeFlightState{z0.x, z0.y, z0.vx, z0.vy}, 0.0, tau_arrival);
+  for (std::size_t k = 0; k < n; ++k) {
+    const ImpactRecord& m = map.first[k];
+    const double t = tau_arrival + m.tau, c = std::cos(m.theta), sn = std::sin(m.theta);
+    if (t > tau_max) break;
+    add(c, sn);  // the impact point on the wall
+    if (k + 1 < n) {
+      // After the impact: inward normal speed u+ omega_bar, tangential v+ omega_bar (+theta).
+      const double un = m.u_plus * p.omega_bar, vt = m.v_plus * p.omega_bar;
+      flight(FreeFlightState{c, sn, -un * c - vt * sn, -un * sn + vt * c}, t,
+             tau_arrival + map.first[k + 1].tau);
+    }
+  }
+  if (!map.contact_reached || !map.precession || n != static_cast<std::size_t>(map.impacts))
+    return {ox, oy};
+  // Continuous contact on the wall from the hand-over (the last impact).
+  const PrecessionEvolution& pe = *map.precession;
+  const double t0 = tau_arrival + map.tau;
+  const double end =
+      std::min(tau_max, pe.end == PrecessionEnd::none
+                            ? tau_max
+                            : t0 + pe.tau_end + (pe.end == PrecessionEnd::rolling ? hold : 0.0));
+  // theta' = Omega_bar by the trapezoid rule on steps of dtau / 20 (Omega_bar is smooth between
+  // the phase changes; the orbit is a drawing, sampled every dtau).
+  const double ds = dtau / 20.0;
+  double theta = map.theta;
+  for (double s = 0.0; t0 + s < end;) {
+    const double step = std::min(ds, end - t0 - s);
+    const auto w0 = pe.Omega_bar_at(s), w1 = pe.Omega_bar_at(s + step);
+    if (!w0 || !w1) break;  // the contact is lost
+    theta += 0.5 * (*w0 + *w1) * step;
+    s += step;
+    if (t0 + s >= next) {
+      add(std::cos(theta), std::sin(theta));
+      while (next <= t0 + s) next += dtau;
+    }
+  }
+  return {ox, oy};
 }
 
 class Evolution final : public Experiment {
@@ -178,30 +244,27 @@ class Evolution final : public Experiment {
     std::vector<Case> out;
     for (const auto& [cb, u0, v0, orbit] : starts) {
       require_positive("evolution u0", u0);
-      for (const auto& e : engines) {
-        Case c;
-        c.experiment = name();
-        c.engine = e;
-        // omega_bar = r |omega| / ((R - r) omegaB) = (r / (R - r)) / (omegaB / |omega|).
-        c.scene = make_scene(sp, cb.mu, cb.eta, cb.xi, radius_ratio / cb.wr);
-        c.settings = make_settings(sp, c.scene, pr.at("h_over_T").get<double>(),
-                                   pr.at("mapping").get<std::string>(),
-                                   pr.at("bore").get<std::string>(), e.variant);
-        c.params = json{{"mu", cb.mu},
-                        {"eta", cb.eta},
-                        {"omegaB_over_omega", cb.wr},
-                        {"xi", cb.xi},
-                        {"u0", u0},
-                        {"v0", v0},
-                        {"orbit", orbit},
-                        {"tau_max", pr.at("tau_max")},
-                        {"hold", pr.at("hold")},
-                        {"orbit_sample_tau", pr.at("orbit_sample_tau")}};
-        c.label = "mu=" + fmt_g(cb.mu) + " eta=" + fmt_g(cb.eta) + " wB/w=" + fmt_g(cb.wr) +
-                  " xi=" + fmt_g(cb.xi) + " u0=" + fmt_g(u0) + " v0=" + fmt_g(v0) +
-                  (orbit ? " orbit" : "");
-        out.push_back(std::move(c));
-      }
+      for_each_setting(engines, base_sweep(sp), {pr.at("mapping").get<std::string>()},
+                       {pr.at("bore").get<std::string>()}, [&](const Setting& st) {
+                         // omega_bar = r |omega| / ((R - r) omegaB) = (r / (R - r)) / (omegaB /
+                         // |omega|).
+                         out.push_back(setting_case(
+                             name(), st, {cb.mu, cb.eta, cb.xi, radius_ratio / cb.wr},
+                             pr.at("h_over_T").get<double>(),
+                             json{{"mu", cb.mu},
+                                  {"eta", cb.eta},
+                                  {"omegaB_over_omega", cb.wr},
+                                  {"xi", cb.xi},
+                                  {"u0", u0},
+                                  {"v0", v0},
+                                  {"orbit", orbit},
+                                  {"tau_max", pr.at("tau_max")},
+                                  {"hold", pr.at("hold")},
+                                  {"orbit_sample_tau", pr.at("orbit_sample_tau")}},
+                             "mu=" + fmt_g(cb.mu) + " eta=" + fmt_g(cb.eta) + " wB/w=" +
+                                 fmt_g(cb.wr) + " xi=" + fmt_g(cb.xi) + " u0=" + fmt_g(u0) +
+                                 " v0=" + fmt_g(v0) + (orbit ? " orbit" : "")));
+                       });
     }
     return out;
   }
@@ -218,7 +281,8 @@ class Evolution final : public Experiment {
       const double wB = c.scene.bending_frequency, h = c.settings.time_step;
       // Start 2.5 steps before the first impact, in free flight (exact closed form backwards).
       Scene s = c.scene;
-      s.initial = engines::state_arriving_at_wall(s, u0, v0, 2.5 * h);
+      const double arrival = 2.5 * h;  // s
+      s.initial = engines::state_arriving_at_wall(s, u0, v0, arrival);
       const ModelState z0 = s.scaled_initial_state();
       json ox = json::array(), oy = json::array();
       double next = 0.0;
@@ -240,8 +304,7 @@ class Evolution final : public Experiment {
       }
       auto engine = make_engine(ctx, c);
       const auto run = engines::run_engine(*engine, s, c.settings, opts);
-      r.settings_used = settings_used_json(run.settings_used);
-      r.health = run.health.ok() ? healthy_json() : health_json(run.health);
+      record_run(r, run);
       const Outcome out = run.health.ok() ? run.outcome : Outcome::unhealthy;
       const double tau_end = run.time_end * wB;
       const std::size_t contacts = run.contacts.size();
@@ -251,7 +314,11 @@ class Evolution final : public Experiment {
       o.rolling_hold = hold;
       o.trajectory_interval = orbit ? dtau : 0.0;
       const ModelResult ref = simulate(p, z0, o);
+      // A rigid engine is scored against the rigid impact map (Section 3 and the hand-over to
+      // Section 4); a compliant one against the reference integrator at the same kappa.
+      const bool rigid_engine = case_yardstick(ctx, c) == Yardstick::rigid_closed_forms;
       SequenceOptions so;
+      if (orbit && rigid_engine) so.keep_first = so.max_impacts;  // every impact, for its orbit
       const SequenceResult rigid = impact_sequence(p.mu, p.eta, p.xi, p.omega_bar, u0, v0, so);
 
       const std::string eo(to_string(out)), ro(to_string(ref.outcome)),
@@ -273,17 +340,12 @@ class Evolution final : public Experiment {
         r.reference["outcome_closed_form_xi0"] = to_string(cf.outcome);
         r.reference["friction_sum_closed_form_xi0"] = number(cf.friction_sum);
       }
-      // A rigid engine is scored against the rigid impact map (Section 3 and the hand-over to
-      // Section 4); a compliant one against the reference integrator at the same kappa.
-      const engines::Capabilities caps = case_capabilities(ctx, c);
-      const bool rigid_engine = yardstick(caps) == Yardstick::rigid_closed_forms;
       const bool agrees = rigid_engine ? eo == mo : eo == ro;
       r.errors = json{{"primary", agrees ? 0.0 : 1.0},
                       {"outcome_agrees_with_reference", agrees},
                       {"outcome_agrees_with_reference_integrator", eo == ro},
                       {"outcome_agrees_with_impact_map", eo == mo},
                       {"reference_agrees_with_impact_map", ro == mo}};
-      mark_yardstick(r, caps);
       if (rigid_engine) {
         r.checks.push_back({"outcome_vs_impact_map", agrees ? 0.0 : 1.0, 0.0, "1",
                             "the same outcome as the rigid impact map from the same start (a "
@@ -300,9 +362,14 @@ class Evolution final : public Experiment {
           ry.push_back(t.state.y);
         }
         r.series = json{{"x", ox}, {"y", oy}, {"x_reference", rx}, {"y_reference", ry}};
+        if (rigid_engine) {
+          // The rigid engine's own yardstick: the impact map's orbit from the same start.
+          const auto [mx, my] = impact_map_orbit(p, z0, arrival * wB, rigid, dtau, tau_max, hold);
+          r.series["x_impact_map"] = mx;
+          r.series["y_impact_map"] = my;
+        }
       }
-      r.finalise();
-      return r;
+      return closed(std::move(r), ctx, c);
     });
   }
 
@@ -547,8 +614,9 @@ class Evolution final : public Experiment {
                      pr.at("omegaB_over_omega").get<double>(), pr.at("xi").get<double>()};
     const double rr = doc.at("scene_params").at("radius_ratio").get<double>();
     // Orbits, Fig 6: one figure per varied parameter, one panel per value; in each panel every
-    // engine's orbit (its colour, a dash per mapping/bore) over the reference integrator's orbit
-    // from the same start (black), inside the contact circle.
+    // engine's orbit (its colour, a dash per mapping/bore) over its yardstick's orbit from the
+    // same start, inside the contact circle: the reference integrator's (black) for compliant
+    // engines and the exact one, the rigid impact map's (dark grey, dashed) for rigid engines.
     std::string circle;
     for (int i = 0; i <= 200; ++i) {
       const double t = 2.0 * std::numbers::pi * i / 200.0;
@@ -565,9 +633,12 @@ class Evolution final : public Experiment {
       p.key = "outside below maxrows 4";
       p.caption = "Fig 6, varying " + k +
                   ": orbits in the bore (x, y in units of R - r; grey circle: contact radius). "
-                  "In each panel the reference integrator's orbit (black) and each engine's orbit "
-                  "from the same start over it (one colour per engine, a dash per mapping/bore). "
-                  "Fig 6's base: mu = " +
+                  "In each panel each engine's orbit from the same start over its yardstick's "
+                  "(one colour per engine, a dash per mapping/bore; the legend names the "
+                  "yardstick): compliant engines over the reference integrator's orbit at the "
+                  "same kappa (black), rigid engines over the rigid impact map's (dark grey, "
+                  "dashed: the impacts of eqs 7-10 with their closed-form flights, then the "
+                  "continuous contact of Section 4 on the wall). Fig 6's base: mu = " +
                   fmt_g(base.mu) + ", eta = " + fmt_g(base.eta) +
                   ", omegaB/omega = " + fmt_g(base.wr) + ", xi = " + fmt_g(base.xi) +
                   ", r/(R - r) = " + fmt_g(rr) + "; start (u0, v0) = (" +
@@ -583,48 +654,71 @@ class Evolution final : public Experiment {
         panel.ylabel = "y (R - r)";
         panel.series.push_back(
             {"circle", 1, 2, "contact radius", "", "rgb 'gray60'", "l lw 1", {"contact radius"}});
-        bool ref_done = false;
+        std::vector<const json*> here;
         for (const auto& r : records) {
           const auto& prm = r.at("case").at("params");
           if (!prm.at("orbit").get<bool>()) continue;
           const Combo c = combo_of(prm);
-          bool here = same(c.get(k), value);
+          bool in = same(c.get(k), value);
           for (const auto& o : kParams) {
-            if (o != k && !same(c.get(o), base.get(o))) here = false;
+            if (o != k && !same(c.get(o), base.get(o))) in = false;
           }
-          if (!here) continue;
-          const auto& sr = r.at("series");
-          auto rows_of = [&](const char* fx, const char* fy) {
-            std::string rows;
-            if (!sr.contains(fx) || !sr.contains(fy)) return rows;
-            for (std::size_t i = 0; i < sr.at(fx).size() && i < sr.at(fy).size(); ++i) {
-              const auto& x = sr.at(fx)[i];
-              const auto& y = sr.at(fy)[i];
-              rows += data_row(
-                  {x.is_number() ? x.get<double>() : kNaN, y.is_number() ? y.get<double>() : kNaN});
-            }
-            return rows;
-          };
-          if (!ref_done) {
-            // The reference integrator from this start (every engine's record carries the same).
-            ref_done = true;
-            const std::string name = "o" + std::to_string(p.data.size());
-            p.data.push_back({name, rows_of("x_reference", "y_reference")});
-            panel.series.push_back(
-                {name,
-                 1,
-                 2,
-                 "reference integrator: " +
-                     r.at("reference").value("outcome_reference_integrator", std::string()),
-                 "",
-                 "rgb 'black'",
-                 "l lw 2.5",
-                 {"reference integrator " + panel.title}});
+          if (in) here.push_back(&r);
+        }
+        auto rows_of = [&](const json& sr, const char* fx, const char* fy) {
+          std::string rows;
+          if (!sr.contains(fx) || !sr.contains(fy)) return rows;
+          for (std::size_t i = 0; i < sr.at(fx).size() && i < sr.at(fy).size(); ++i) {
+            const auto& x = sr.at(fx)[i];
+            const auto& y = sr.at(fy)[i];
+            rows += data_row(
+                {x.is_number() ? x.get<double>() : kNaN, y.is_number() ? y.get<double>() : kNaN});
           }
+          return rows;
+        };
+        auto over_map = [](const json& r) {
+          return record_yardstick(r) == Yardstick::rigid_closed_forms;
+        };
+        // The yardsticks first (each once: every record carries the same from this start), so
+        // that the engines are drawn over them.
+        bool integrator_done = false, map_done = false;
+        for (const json* r : here) {
+          bool& done = over_map(*r) ? map_done : integrator_done;
+          if (done) continue;
+          done = true;
           const std::string name = "o" + std::to_string(p.data.size());
-          p.data.push_back({name, rows_of("x", "y")});
+          const std::string outcome =
+              r->at("reference")
+                  .value(over_map(*r) ? "outcome_impact_map" : "outcome_reference_integrator",
+                         std::string());
+          if (over_map(*r)) {
+            p.data.push_back({name, rows_of(r->at("series"), "x_impact_map", "y_impact_map")});
+            panel.series.push_back({name,
+                                    1,
+                                    2,
+                                    "rigid impact map: " + outcome,
+                                    "",
+                                    "rgb '#505050'",
+                                    "l lw 2.5 dt 2",
+                                    {"rigid impact map " + panel.title}});
+          } else {
+            p.data.push_back({name, rows_of(r->at("series"), "x_reference", "y_reference")});
+            panel.series.push_back({name,
+                                    1,
+                                    2,
+                                    "reference integrator: " + outcome,
+                                    "",
+                                    "rgb 'black'",
+                                    "l lw 2.5",
+                                    {"reference integrator " + panel.title}});
+          }
+        }
+        for (const json* rp : here) {
+          const json& r = *rp;
+          const std::string name = "o" + std::to_string(p.data.size());
+          p.data.push_back({name, rows_of(r.at("series"), "x", "y")});
           const auto& st = r.at("case").at("settings");
-          const bool is_ref = r.at("case").at("engine") == "reference";
+          const bool is_ref = record_yardstick(r) == Yardstick::self;
           const int pt = setting_point_type(st.at("mapping").get<std::string>(),
                                             st.at("bore").get<std::string>());
           const int dash = is_ref || pt == 7 ? 1 : pt == 9 ? 2 : pt == 5 ? 3 : 4;
@@ -633,7 +727,9 @@ class Evolution final : public Experiment {
                                   2,
                                   engine_label(r) +
                                       (is_ref ? std::string() : " " + setting_label(r)) + ": " +
-                                      r.at("measured").value("outcome", std::string()),
+                                      r.at("measured").value("outcome", std::string()) +
+                                      (over_map(r) ? " (over the rigid impact map)"
+                                                   : " (over the reference integrator)"),
                                   engine_label(r),
                                   "",
                                   "l lw 1 dt " + std::to_string(dash),

@@ -20,6 +20,7 @@
 #include <set>
 #include <utility>
 
+#include "harness/case_support.hpp"
 #include "harness/experiment.hpp"
 #include "harness/report_builder.hpp"
 #include "harness/scenarios.hpp"
@@ -93,7 +94,7 @@ class ImpactSequence final : public Experiment {
     require_positive("impact_sequence.tau_max", pr.at("tau_max").get<double>());
     const double radius_ratio = sp.at("radius_ratio").get<double>();
     std::vector<Case> out;
-    const std::vector<SceneSweep> base{SceneSweep{sp, json::object(), ""}};
+    const auto base = base_sweep(sp);
     std::vector<EngineChoice> rigid;
     for (const auto& e : engines) {
       if (yardstick(e.capabilities) == Yardstick::rigid_closed_forms) rigid.push_back(e);
@@ -102,15 +103,10 @@ class ImpactSequence final : public Experiment {
       for (double u0 : pr.at("u0").get<std::vector<double>>()) {
         require_positive("impact_sequence.u0", u0);
         for (double v0 : pr.at("v0").get<std::vector<double>>()) {
-          Case c;
-          c.experiment = name();
-          c.engine = st.engine;
-          c.scene = make_scene(sp, mu, eta, xi, radius_ratio / wr);
-          c.settings = make_settings(sp, c.scene, pr.at("h_over_T").get<double>(), st.mapping,
-                                     st.bore, st.engine.variant);
-          c.params = json{{"u0", u0}, {"v0", v0}, {"tau_max", pr.at("tau_max")}};
-          c.label = "u0=" + fmt_g(u0) + " v0=" + fmt_g(v0) + st.label;
-          out.push_back(std::move(c));
+          out.push_back(setting_case(name(), st, {mu, eta, xi, radius_ratio / wr},
+                                     pr.at("h_over_T").get<double>(),
+                                     json{{"u0", u0}, {"v0", v0}, {"tau_max", pr.at("tau_max")}},
+                                     "u0=" + fmt_g(u0) + " v0=" + fmt_g(v0) + st.label));
         }
       }
     });
@@ -130,8 +126,7 @@ class ImpactSequence final : public Experiment {
       o.hold = 5.0 / wB;
       auto engine = make_engine(ctx, c);
       const auto run = engines::run_engine(*engine, s, c.settings, o);
-      r.settings_used = settings_used_json(run.settings_used);
-      r.health = run.health.ok() ? healthy_json() : health_json(run.health);
+      record_run(r, run);
       const auto& cs = run.contacts;
       if (cs.empty() || !cs.front().onset_observed) {
         r.health = json{
@@ -194,9 +189,7 @@ class ImpactSequence final : public Experiment {
       for (std::size_t k = 0; k < std::min(kSeriesImpacts, n_map); ++k)
         mu_plus.push_back(map.first[k].u_plus);
       r.series = json{{"u_plus", eu}, {"u_plus_impact_map", mu_plus}};
-      mark_yardstick(r, case_capabilities(ctx, c));
-      r.finalise();
-      return r;
+      return closed(std::move(r), ctx, c);
     });
   }
 

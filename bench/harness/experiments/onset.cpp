@@ -13,6 +13,7 @@
 #include <set>
 #include <sstream>
 
+#include "harness/case_support.hpp"
 #include "harness/experiment.hpp"
 #include "harness/report_builder.hpp"
 #include "harness/scenarios.hpp"
@@ -207,26 +208,19 @@ class Onset final : public Experiment {
                                  yardstick(st.engine.capabilities) == Yardstick::rigid_closed_forms;
                              for (double h : pr.at(rigid_engine ? "rigid_h_over_T" : "h_over_T")
                                                  .get<std::vector<double>>()) {
-                               Case c;
-                               c.experiment = name();
-                               c.engine = st.engine;
-                               c.scene = make_scene(st.sweep.scene_params, mu,
-                                                    pr.at("eta").get<double>(), xi, omega_bar);
-                               c.settings = make_settings(st.sweep.scene_params, c.scene, h,
-                                                          st.mapping, st.bore, st.engine.variant);
-                               c.params = json{{"start", start},
-                                               {"mu", mu},
-                                               {"xi", xi},
-                                               {"omega_bar_lim_eq20", lim},
-                                               {"bracket", bracket},
-                                               {"iterations", it},
-                                               {"reference_iterations", rit},
-                                               {"hold_tau", hold},
-                                               {"h_over_T", h}};
-                               c.params.update(st.sweep.swept);
-                               c.label = start + " mu=" + fmt_g(mu) + " xi=" + fmt_g(xi) +
-                                         " h=" + step_label(h) + st.label;
-                               out.push_back(std::move(c));
+                               out.push_back(setting_case(
+                                   name(), st, {mu, pr.at("eta").get<double>(), xi, omega_bar}, h,
+                                   json{{"start", start},
+                                        {"mu", mu},
+                                        {"xi", xi},
+                                        {"omega_bar_lim_eq20", lim},
+                                        {"bracket", bracket},
+                                        {"iterations", it},
+                                        {"reference_iterations", rit},
+                                        {"hold_tau", hold},
+                                        {"h_over_T", h}},
+                                   start + " mu=" + fmt_g(mu) + " xi=" + fmt_g(xi) +
+                                       " h=" + step_label(h) + st.label));
                              }
                            });
         }
@@ -245,33 +239,30 @@ class Onset final : public Experiment {
                  std::max(2.0 * kKeepTau, (std::log(20.0) + 3.0) / (2.0 * fmu * fbeta)));
     json facet_only = json::object();
     facet_only["facets"] = pr.at("facets");
+    // An engine exact between steps (the reference integrator) has no faceted bore.
+    std::vector<EngineChoice> stepped;
+    for (const auto& e : engines) {
+      if (!e.capabilities.exact_between_steps) stepped.push_back(e);
+    }
     for (const auto& sw : scene_sweep(name(), sp, facet_only)) {
       if (!sw.swept.contains("facets")) continue;
-      for (const auto& e : engines) {
-        // An engine exact between steps (the reference integrator) has no faceted bore.
-        if (e.capabilities.exact_between_steps) continue;
-        for (const auto& m : pr.at("mappings").get<std::vector<std::string>>()) {
-          for (double h : pr.at("h_over_T").get<std::vector<double>>()) {
-            Case c;
-            c.experiment = name();
-            c.engine = e;
-            c.scene = make_scene(sw.scene_params, fmu, pr.at("eta").get<double>(), fxi, flim);
-            c.settings = make_settings(sw.scene_params, c.scene, h, m, "faceted", e.variant);
-            c.params = json{{"check", "faceted_onset"},
-                            {"start", "rolling"},
-                            {"mu", fmu},
-                            {"xi", fxi},
-                            {"omega_bar_lim_eq20", flim},
-                            {"factors", json::array({0.95, 1.05})},
-                            {"hold_tau", fhold},
-                            {"h_over_T", h}};
-            c.params.update(sw.swept);
-            c.label = "faceted check mu=" + fmt_g(fmu) + " xi=" + fmt_g(fxi) +
-                      " h=" + step_label(h) + " " + m + "/faceted" + sw.label;
-            out.push_back(std::move(c));
-          }
-        }
-      }
+      for_each_setting(stepped, {sw}, pr.at("mappings").get<std::vector<std::string>>(),
+                       {"faceted"}, [&](const Setting& st) {
+                         for (double h : pr.at("h_over_T").get<std::vector<double>>()) {
+                           out.push_back(setting_case(
+                               name(), st, {fmu, pr.at("eta").get<double>(), fxi, flim}, h,
+                               json{{"check", "faceted_onset"},
+                                    {"start", "rolling"},
+                                    {"mu", fmu},
+                                    {"xi", fxi},
+                                    {"omega_bar_lim_eq20", flim},
+                                    {"factors", json::array({0.95, 1.05})},
+                                    {"hold_tau", fhold},
+                                    {"h_over_T", h}},
+                               "faceted check mu=" + fmt_g(fmu) + " xi=" + fmt_g(fxi) + " h=" +
+                                   step_label(h) + " " + st.mapping + "/" + st.bore + sw.label));
+                         }
+                       });
     }
     return out;
   }

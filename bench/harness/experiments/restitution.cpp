@@ -8,6 +8,7 @@
 #include <set>
 #include <tuple>
 
+#include "harness/case_support.hpp"
 #include "harness/experiment.hpp"
 #include "harness/report_builder.hpp"
 #include "harness/scenarios.hpp"
@@ -77,17 +78,11 @@ class Restitution final : public Experiment {
     for_each_setting(engines, sweeps, mappings, bores, [&](const Setting& st) {
       for (double h : hs) {
         for (double eta : etas) {
-          Case c;
-          c.experiment = name();
-          c.engine = st.engine;
-          c.scene = make_scene(st.sweep.scene_params, 0.0, eta, pr.at("xi").get<double>(),
-                               pr.at("omega_bar").get<double>());
-          c.settings = make_settings(st.sweep.scene_params, c.scene, h, st.mapping, st.bore,
-                                     st.engine.variant);
-          c.params = json{{"eta", eta}, {"h_over_T", h}, {"phases", phases}, {"u0", u0}};
-          c.params.update(st.sweep.swept);
-          c.label = "eta=" + fmt_g(eta) + " h=" + step_label(h) + st.label;
-          out.push_back(std::move(c));
+          const ScaledGroups g{0.0, eta, pr.at("xi").get<double>(),
+                               pr.at("omega_bar").get<double>()};
+          out.push_back(setting_case(
+              name(), st, g, h, json{{"eta", eta}, {"h_over_T", h}, {"phases", phases}, {"u0", u0}},
+              "eta=" + fmt_g(eta) + " h=" + step_label(h) + st.label));
         }
       }
     });
@@ -99,17 +94,8 @@ class Restitution final : public Experiment {
       CaseResult r;
       const double u0 = c.params.at("u0").get<double>();
       const int phases = c.params.at("phases").get<int>();
-      auto engine = make_engine(ctx, c);
       // Onset phases (k + 1/2)/phases within the step (engines' shared measure_impact).
-      const auto st = engines::measure_impact(*engine, c.scene, c.settings, u0, 0.0, phases);
-      r.health = st.health.ok() ? healthy_json() : health_json(st.health);
-      if (is_healthy(r.health) && !st.all_observed) {
-        r.health = json{{"issue", "no_impact"},
-                        {"reason", "an impact did not begin and end within the run"},
-                        {"time_s", nullptr}};
-      }
-      if (!st.per_phase.empty())
-        r.settings_used = settings_used_json(st.per_phase.front().run.settings_used);
+      const auto st = measure_case_impact(r, ctx, c, u0, 0.0, phases);
       std::vector<double> X, onset_u;
       for (const auto& obs : st.per_phase) {
         if (!obs.observed) continue;
@@ -138,7 +124,7 @@ class Restitution final : public Experiment {
                          {"kappa", c.scene.kappa()}};
       // A rigid engine is handed X(eta) itself: its yardstick is eq 7 (the rigid limit); a
       // compliant one is scored against the reference integrator at the same kappa.
-      const bool rigid = yardstick(case_capabilities(ctx, c)) == Yardstick::rigid_closed_forms;
+      const bool rigid = case_yardstick(ctx, c) == Yardstick::rigid_closed_forms;
       const double err_ref = Xm / X_ref - 1.0, err_rigid = Xm / X_rigid - 1.0;
       const double err = rigid ? err_rigid : err_ref;
       r.errors =
@@ -158,9 +144,7 @@ class Restitution final : public Experiment {
         r.checks.push_back({"restitution_vs_reference", err_ref, kRestitutionTolerance,
                             "1 (relative)", tolerances().front().reason, true});
       }
-      mark_yardstick(r, case_capabilities(ctx, c));
-      r.finalise();
-      return r;
+      return closed(std::move(r), ctx, c);
     });
   }
 

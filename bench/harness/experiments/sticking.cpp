@@ -18,6 +18,7 @@
 #include <set>
 #include <tuple>
 
+#include "harness/case_support.hpp"
 #include "harness/experiment.hpp"
 #include "harness/report_builder.hpp"
 #include "harness/scenarios.hpp"
@@ -100,23 +101,19 @@ class Sticking final : public Experiment {
     require_positive("sticking.span", span);
     const double q = mu * (1.0 + restitution_coefficient(eta)) * u0;  // eqs 8-10
     std::vector<Case> out;
-    const std::vector<SceneSweep> base{SceneSweep{sp, json::object(), ""}};
+    const auto base = base_sweep(sp);
     for_each_setting(
         engines, base, pr.at("mappings").get<std::vector<std::string>>(),
         pr.at("bores").get<std::vector<std::string>>(), [&](const Setting& st) {
           for (double h : pr.at("h_over_T").get<std::vector<double>>()) {
             for (int i = 0; i < points; ++i) {
               const double v0 = 1.0 + span * q * (2.0 * i / (points - 1) - 1.0);
-              Case c;
-              c.experiment = name();
-              c.engine = st.engine;
-              c.scene = make_scene(sp, mu, eta, pr.at("xi").get<double>(),
-                                   pr.at("omega_bar").get<double>());
-              c.settings = make_settings(sp, c.scene, h, st.mapping, st.bore, st.engine.variant);
-              c.params =
-                  json{{"u0", u0}, {"v0", v0}, {"q", q}, {"h_over_T", h}, {"phases", phases}};
-              c.label = "v-=" + fmt_g(v0) + " h=" + step_label(h) + st.label;
-              out.push_back(std::move(c));
+              const ScaledGroups g{mu, eta, pr.at("xi").get<double>(),
+                                   pr.at("omega_bar").get<double>()};
+              out.push_back(setting_case(
+                  name(), st, g, h,
+                  json{{"u0", u0}, {"v0", v0}, {"q", q}, {"h_over_T", h}, {"phases", phases}},
+                  "v-=" + fmt_g(v0) + " h=" + step_label(h) + st.label));
             }
           }
         });
@@ -129,16 +126,7 @@ class Sticking final : public Experiment {
       const double u0 = c.params.at("u0").get<double>(), v0 = c.params.at("v0").get<double>();
       const double q = c.params.at("q").get<double>();
       const int phases = c.params.at("phases").get<int>();
-      auto engine = make_engine(ctx, c);
-      const auto st = engines::measure_impact(*engine, c.scene, c.settings, u0, v0, phases);
-      r.health = st.health.ok() ? healthy_json() : health_json(st.health);
-      if (is_healthy(r.health) && !st.all_observed) {
-        r.health = json{{"issue", "no_impact"},
-                        {"reason", "an impact did not begin and end within the run"},
-                        {"time_s", nullptr}};
-      }
-      if (!st.per_phase.empty())
-        r.settings_used = settings_used_json(st.per_phase.front().run.settings_used);
+      const auto st = measure_case_impact(r, ctx, c, u0, v0, phases);
       std::vector<double> vplus, vminus, uminus, uplus, x_own, vplus_own, vplus_rigid_own;
       int stuck = 0;
       const double X_eq7 = restitution_coefficient(c.scene.contact_damping);
@@ -217,8 +205,7 @@ class Sticking final : public Experiment {
       const double err_friction = (vp - vp_own - ref_offset) / q;
       // A rigid engine is scored against the rigid closed form itself: eqs 8-10 at X(eta) from
       // its own u-, v- (no finite-kappa offset to remove), its regime against eqs 8-10's.
-      const bool rigid_engine =
-          yardstick(case_capabilities(ctx, c)) == Yardstick::rigid_closed_forms;
+      const bool rigid_engine = case_yardstick(ctx, c) == Yardstick::rigid_closed_forms;
       const double vp_rigid_own = mean(vplus_rigid_own);
       const double err_rigid = (vp - vp_rigid_own) / q;
       const std::string rigid_regime = regime_from_v_plus(v0, rigid.v_plus, q);
@@ -245,9 +232,7 @@ class Sticking final : public Experiment {
         r.checks.push_back(
             {"v_plus_vs_reference", err, kVplusTolerance, "q", tol[1].reason, false});
       }
-      mark_yardstick(r, case_capabilities(ctx, c));
-      r.finalise();
-      return r;
+      return closed(std::move(r), ctx, c);
     });
   }
 

@@ -7,6 +7,7 @@
 #include <map>
 #include <set>
 
+#include "harness/case_support.hpp"
 #include "harness/experiment.hpp"
 #include "harness/report_builder.hpp"
 #include "harness/scenarios.hpp"
@@ -80,25 +81,21 @@ class Transients final : public Experiment {
         throw InvalidParameter("transients.Omega_bar_0", W0,
                                "(1, inf): contact needs Omega_bar > 1 (eq 16)");
       const auto pe = precession_evolution(mu, xi, omega_bar, W0);
-      const std::vector<SceneSweep> base{SceneSweep{sp, json::object(), ""}};
+      const auto base = base_sweep(sp);
       for_each_setting(engines, base, pr.at("mappings").get<std::vector<std::string>>(),
                        pr.at("bores").get<std::vector<std::string>>(), [&](const Setting& st) {
+                         const ScaledGroups g{mu, pr.at("eta").get<double>(), xi, omega_bar};
                          for (double h : pr.at("h_over_T").get<std::vector<double>>()) {
-                           Case c;
-                           c.experiment = name();
-                           c.engine = st.engine;
-                           c.scene = make_scene(sp, mu, pr.at("eta").get<double>(), xi, omega_bar);
-                           c.settings = make_settings(sp, c.scene, h, st.mapping, st.bore,
-                                                      st.engine.variant);
-                           c.params = json{{"Omega_bar_0", W0},
-                                           {"case", to_string(pe.precession_case)},
-                                           {"sample_tau", pr.at("sample_tau")},
-                                           {"tau_after", pr.at("tau_after")},
-                                           {"tau_max", pr.at("tau_max")},
-                                           {"h_over_T", h}};
-                           c.label = "Omega0=" + fmt_g(W0) + " (" + to_string(pe.precession_case) +
-                                     ") h=" + step_label(h) + st.label;
-                           out.push_back(std::move(c));
+                           out.push_back(setting_case(name(), st, g, h,
+                                                      json{{"Omega_bar_0", W0},
+                                                           {"case", to_string(pe.precession_case)},
+                                                           {"sample_tau", pr.at("sample_tau")},
+                                                           {"tau_after", pr.at("tau_after")},
+                                                           {"tau_max", pr.at("tau_max")},
+                                                           {"h_over_T", h}},
+                                                      "Omega0=" + fmt_g(W0) + " (" +
+                                                          to_string(pe.precession_case) +
+                                                          ") h=" + step_label(h) + st.label));
                          }
                        });
     }
@@ -148,9 +145,7 @@ class Transients final : public Experiment {
         return tau >= stop;
       };
       auto engine = make_engine(ctx, c);
-      const auto run = engines::run_engine(*engine, s, c.settings, o);
-      r.settings_used = settings_used_json(run.settings_used);
-      r.health = run.health.ok() ? healthy_json() : health_json(run.health);
+      record_run(r, engines::run_engine(*engine, s, c.settings, o));
 
       // The reference integrator at the engine's sample times, then on to its own event.
       IntegratorOptions io;
@@ -202,8 +197,7 @@ class Transients final : public Experiment {
                {"omega_bar_lim_eq20", number(precession_limit(p.mu, p.xi).value_or(kNaN))}};
       // A rigid engine is scored against the closed forms (eqs 22-24, the rigid limit); a
       // compliant one against the reference integrator at the same kappa.
-      const engines::Capabilities caps = case_capabilities(ctx, c);
-      const bool rigid_engine = yardstick(caps) == Yardstick::rigid_closed_forms;
+      const bool rigid_engine = case_yardstick(ctx, c) == Yardstick::rigid_closed_forms;
       const double et = ev.tau / rev.tau - 1.0, et_cf = ev.tau / pe.tau_end - 1.0;
       r.errors = json{{"primary", number(rigid_engine ? err_cf : err_ref)},
                       {"max_abs_Omega_bar_vs_reference", number(err_ref)},
@@ -212,7 +206,6 @@ class Transients final : public Experiment {
                       {"event_time_vs_closed_form", number(et_cf)},
                       {"event_agrees_with_reference", ev.kind == rev.kind},
                       {"event_agrees_with_closed_form", ev.kind == cf_kind}};
-      mark_yardstick(r, caps);
       // Decimated curves for the report (at most ~400 points).
       const std::size_t stride = std::max<std::size_t>(1, taus.size() / 400);
       json st = json::array(), se = json::array(), sr = json::array(), sc = json::array();
@@ -244,8 +237,7 @@ class Transients final : public Experiment {
         r.checks.push_back({"event_kind_vs_reference", ev.kind == rev.kind ? 0.0 : 1.0, 0.0, "1",
                             tol[2].reason, true});
       }
-      r.finalise();
-      return r;
+      return closed(std::move(r), ctx, c);
     });
   }
 
