@@ -101,12 +101,7 @@ BENCHMARK(BM_PrecessionEvolution)->MinWarmUpTime(kWarmUp);
 // precession, declared as soon as the stick-phase certificate proves it); "contacts" counts them
 // per run (about 57) and the time per iteration is one whole run.
 void BM_Simulate(benchmark::State& state) {
-  ScaledParameters p;
-  p.mu = 0.2;
-  p.eta = 0.015;
-  p.xi = 0.01;
-  p.omega_bar = 3.0;
-  p.kappa = 1.0e4;
+  const ScaledParameters p{.mu = 0.2, .eta = 0.015, .xi = 0.01, .omega_bar = 3.0, .kappa = 1.0e4};
   IntegratorOptions options;
   options.rtol = 1.0e-10;
   const ModelState start = state_before_impact(p, 1.0, 0.0);

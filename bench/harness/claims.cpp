@@ -217,45 +217,49 @@ json paper_claims(const json& doc) {
   const json* onset = experiment(doc, "onset");
   const json* evo = experiment(doc, "evolution");
   json claims = json::array();
+  auto add_claim = [&](const char* claim, const char* how, json findings) {
+    claims.push_back(json{{"claim", claim}, {"how", how}, {"findings", std::move(findings)}});
+  };
 
-  json f1 = json::array();
-  append(f1, onset_findings(doc, onset, "mu", "decreasing"));
-  append(f1, trend_findings(doc, evo, "mu", "increasing", true));
-  claims.push_back(json{{"claim", "Friction favours precession"},
-                        {"how",
-                         "Onset: the threshold on omega_bar falls as mu rises (xi fixed). "
-                         "Evolution: the fraction of initial impact states that end in rolling "
-                         "precession rises with mu (other parameters at Fig 6's base). "
-                         "Precondition: Coulomb friction (mu is Coulomb's coefficient)."},
-                        {"findings", f1}});
+  // A parameter's onset findings (the threshold's direction) and evolution findings (the
+  // precession fraction's), in that order.
+  auto onset_and_trend = [&](const std::string& parameter, const std::string& threshold,
+                             const std::string& fraction, bool trend_needs_coulomb) {
+    json f = onset_findings(doc, onset, parameter, threshold);
+    append(f, trend_findings(doc, evo, parameter, fraction, trend_needs_coulomb));
+    return f;
+  };
+
+  const json f1 = onset_and_trend("mu", "decreasing", "increasing", true);
+  add_claim("Friction favours precession",
+            "Onset: the threshold on omega_bar falls as mu rises (xi fixed). "
+            "Evolution: the fraction of initial impact states that end in rolling "
+            "precession rises with mu (other parameters at Fig 6's base). "
+            "Precondition: Coulomb friction (mu is Coulomb's coefficient).",
+            f1);
 
   json f2 = trend_findings(doc, evo, "eta", "increasing", true);
-  claims.push_back(json{{"claim", "Contact damping favours precession"},
-                        {"how",
-                         "Evolution: the precession fraction rises with eta. (eta does not "
-                         "enter eq 20: it acts only through the way impacts accumulate into "
-                         "contact.) Precondition: Coulomb friction (a friction law that depends "
-                         "on the contact damping, as MuJoCo's does through b = 2 eta omega, "
-                         "confounds the trend)."},
-                        {"findings", f2}});
+  add_claim("Contact damping favours precession",
+            "Evolution: the precession fraction rises with eta. (eta does not "
+            "enter eq 20: it acts only through the way impacts accumulate into "
+            "contact.) Precondition: Coulomb friction (a friction law that depends "
+            "on the contact damping, as MuJoCo's does through b = 2 eta omega, "
+            "confounds the trend).",
+            f2);
 
   json f3 = trend_findings(doc, evo, "omegaB_over_omega", "decreasing", false);
-  claims.push_back(json{{"claim", "Bending stiffness opposes precession"},
-                        {"how",
-                         "Evolution: the precession fraction falls as omegaB/omega rises. (By "
-                         "eq 21 the dimensional spin threshold is proportional to omegaB.)"},
-                        {"findings", f3}});
+  add_claim("Bending stiffness opposes precession",
+            "Evolution: the precession fraction falls as omegaB/omega rises. (By "
+            "eq 21 the dimensional spin threshold is proportional to omegaB.)",
+            f3);
 
-  json f4 = json::array();
-  append(f4, onset_findings(doc, onset, "xi", "increasing"));
-  append(f4, trend_findings(doc, evo, "xi", "decreasing", false));
-  claims.push_back(json{{"claim", "Bending damping opposes precession"},
-                        {"how",
-                         "Onset: the threshold rises with xi (mu fixed). Evolution: the "
-                         "precession fraction falls as xi rises. Precondition for the onset "
-                         "findings: Coulomb friction (the threshold is the limit of sliding at "
-                         "mu N)."},
-                        {"findings", f4}});
+  const json f4 = onset_and_trend("xi", "increasing", "decreasing", false);
+  add_claim("Bending damping opposes precession",
+            "Onset: the threshold rises with xi (mu fixed). Evolution: the "
+            "precession fraction falls as xi rises. Precondition for the onset "
+            "findings: Coulomb friction (the threshold is the limit of sliding at "
+            "mu N).",
+            f4);
 
   json f5 = json::array();
   if (onset) {
@@ -304,13 +308,12 @@ json paper_claims(const json& doc) {
       f5.push_back(f);
     }
   }
-  claims.push_back(json{{"claim", "Eq 20 is the onset of precession"},
-                        {"how",
-                         "Onset: each bisected threshold against eq 20, omega_bar_lim = xi/mu + "
-                         "sqrt(1 + (xi/mu)^2); 'supports' when every point is within 2 % (the "
-                         "finite-stiffness shift is O(1/kappa)). Precondition: Coulomb friction "
-                         "(eq 20 is the limit of sliding at mu N)."},
-                        {"findings", f5}});
+  add_claim("Eq 20 is the onset of precession",
+            "Onset: each bisected threshold against eq 20, omega_bar_lim = xi/mu + "
+            "sqrt(1 + (xi/mu)^2); 'supports' when every point is within 2 % (the "
+            "finite-stiffness shift is O(1/kappa)). Precondition: Coulomb friction "
+            "(eq 20 is the limit of sliding at mu N).",
+            f5);
   return claims;
 }
 

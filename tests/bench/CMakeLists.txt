@@ -29,6 +29,9 @@ set(bench_timeout_test_readme_examples 60)
 # recipe: the docs table, now a section per plugin found (11 s for `recipe --table-for-docs` on
 # the shared 2-core machine; DocsTableIsCurrent 34 s beside a parallel build), with room.
 set(bench_timeout_test_recipe 120)
+# engine_names: a quick reference run of three experiments (6 s on the shared 2-core machine)
+# and two reports (gnuplot draws every figure), with room for a busy machine.
+set(bench_timeout_test_engine_names 120)
 file(GLOB bench_tests CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp")
 foreach(src ${bench_tests})
   get_filename_component(name ${src} NAME_WE)

@@ -634,7 +634,7 @@ class Evolution final : public Experiment {
       p.caption = "Fig 6, varying " + k +
                   ": orbits in the bore (x, y in units of R - r; grey circle: contact radius). "
                   "In each panel each engine's orbit from the same start over its yardstick's "
-                  "(one colour per engine, a dash per mapping/bore; the legend names the "
+                  "(one colour per engine, a dash per mapping/bore; the legend names each "
                   "yardstick): compliant engines over the reference integrator's orbit at the "
                   "same kappa (black), rigid engines over the rigid impact map's (dark grey, "
                   "dashed: the impacts of eqs 7-10 with their closed-form flights, then the "
@@ -676,6 +676,13 @@ class Evolution final : public Experiment {
           }
           return rows;
         };
+        // A fresh datablock name ("o" then a number; appended: GCC 12 warns, -Wrestrict, on the
+        // literal + string form here).
+        auto next_block = [&p] {
+          std::string b = "o";
+          b.append(std::to_string(p.data.size()));
+          return b;
+        };
         auto over_map = [](const json& r) {
           return record_yardstick(r) == Yardstick::rigid_closed_forms;
         };
@@ -686,36 +693,29 @@ class Evolution final : public Experiment {
           bool& done = over_map(*r) ? map_done : integrator_done;
           if (done) continue;
           done = true;
-          const std::string name = "o" + std::to_string(p.data.size());
-          const std::string outcome =
-              r->at("reference")
-                  .value(over_map(*r) ? "outcome_impact_map" : "outcome_reference_integrator",
-                         std::string());
-          if (over_map(*r)) {
-            p.data.push_back({name, rows_of(r->at("series"), "x_impact_map", "y_impact_map")});
-            panel.series.push_back({name,
-                                    1,
-                                    2,
-                                    "rigid impact map: " + outcome,
-                                    "",
-                                    "rgb '#505050'",
-                                    "l lw 2.5 dt 2",
-                                    {"rigid impact map " + panel.title}});
-          } else {
-            p.data.push_back({name, rows_of(r->at("series"), "x_reference", "y_reference")});
-            panel.series.push_back({name,
-                                    1,
-                                    2,
-                                    "reference integrator: " + outcome,
-                                    "",
-                                    "rgb 'black'",
-                                    "l lw 2.5",
-                                    {"reference integrator " + panel.title}});
-          }
+          const std::string name = next_block();
+          const bool map = over_map(*r);
+          const std::string what = map ? "rigid impact map" : "reference integrator";
+          const auto& sr = r->at("series");
+          p.data.push_back({name, map ? rows_of(sr, "x_impact_map", "y_impact_map")
+                                      : rows_of(sr, "x_reference", "y_reference")});
+          panel.series.push_back(
+              {name,
+               1,
+               2,
+               what +
+                   (map ? " (rigid engines' yardstick): " : " (compliant engines' yardstick): ") +
+                   r->at("reference")
+                       .value(map ? "outcome_impact_map" : "outcome_reference_integrator",
+                              std::string()),
+               "",
+               map ? "rgb '#505050'" : "rgb 'black'",
+               map ? "l lw 2.5 dt 2" : "l lw 2.5",
+               {what + " " + panel.title}});
         }
         for (const json* rp : here) {
           const json& r = *rp;
-          const std::string name = "o" + std::to_string(p.data.size());
+          const std::string name = next_block();
           p.data.push_back({name, rows_of(r.at("series"), "x", "y")});
           const auto& st = r.at("case").at("settings");
           const bool is_ref = record_yardstick(r) == Yardstick::self;
@@ -727,9 +727,7 @@ class Evolution final : public Experiment {
                                   2,
                                   engine_label(r) +
                                       (is_ref ? std::string() : " " + setting_label(r)) + ": " +
-                                      r.at("measured").value("outcome", std::string()) +
-                                      (over_map(r) ? " (over the rigid impact map)"
-                                                   : " (over the reference integrator)"),
+                                      r.at("measured").value("outcome", std::string()),
                                   engine_label(r),
                                   "",
                                   "l lw 1 dt " + std::to_string(dash),

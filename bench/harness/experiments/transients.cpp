@@ -335,15 +335,20 @@ class Transients final : public Experiment {
                                             st.at("bore").get<std::string>()) == 7
                            ? 1
                            : 3;
-      const bool fresh = titled.insert(label).second;
-      p.series.push_back({blk,
+      // The engine's curve of this start in a figure: titled once per figure.
+      auto curve = [&](const std::string& block, std::set<std::string>& titled_in,
+                       const std::string& width) {
+        const bool fresh = titled_in.insert(label).second;
+        return PlotSeries{block,
                           1,
                           2,
                           fresh ? label : "",
                           engine_label(r),
                           "",
-                          "l lw 1.2 dt " + std::to_string(dash),
-                          {label + " " + start}});
+                          "l lw " + width + " dt " + std::to_string(dash),
+                          {label + " " + start}};
+      };
+      p.series.push_back(curve(blk, titled, "1.2"));
       std::string diff;
       const char* yard = record_yardstick(r) == Yardstick::rigid_closed_forms
                              ? "Omega_bar_closed_form"
@@ -358,15 +363,7 @@ class Transients final : public Experiment {
       }
       const std::string dblk = std::string("d") + std::to_string(i);
       e.data.push_back({dblk, diff});
-      const bool fresh_e = titled_error.insert(label).second;
-      e.series.push_back({dblk,
-                          1,
-                          2,
-                          fresh_e ? label : "",
-                          engine_label(r),
-                          "",
-                          "l lw 1 dt " + std::to_string(dash),
-                          {label + " " + start}});
+      e.series.push_back(curve(dblk, titled_error, "1"));
     }
     const double lim = *precession_limit(pr.at("mu").get<double>(), pr.at("xi").get<double>());
     p.xlabel = "tau = omegaB t (1)";
