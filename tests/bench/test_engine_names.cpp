@@ -10,6 +10,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -113,6 +114,61 @@ TEST(EngineNames, AnEngineWithTheReferencesCapabilitiesIsTreatedAsTheReference) 
   }
   // Onset's two thresholds, restitution's two and evolution's orbits, map and trends.
   EXPECT_GE(figures, 8);
+}
+
+// Fig 6 draws a rigid engine over its own yardstick, the rigid impact map's orbit from the same
+// start, not over the compliant reference integrator's. Siconos's orbit lies within a median
+// 0.0008-0.005 (R - r) of the map's points and 0.028-0.063 of the integrator's (measured on eight
+// of the default grid's nine orbit starts, the ninth decided at once; 2026-12-18): on the quick
+// grid the map's orbit must be the nearer one for every start, and the figure must draw it (and
+// not the integrator's) beside the rigid engine.
+double median_distance(const json& series, const char* fx, const char* fy) {
+  std::vector<double> d;
+  const auto &x = series.at("x"), &y = series.at("y"), &qx = series.at(fx), &qy = series.at(fy);
+  for (std::size_t i = 0; i < x.size(); ++i) {
+    double best = 1e300;
+    for (std::size_t k = 0; k < qx.size(); ++k)
+      best = std::min(best, std::hypot(x[i].get<double>() - qx[k].get<double>(),
+                                       y[i].get<double>() - qy[k].get<double>()));
+    d.push_back(best);
+  }
+  std::sort(d.begin(), d.end());
+  return d.empty() ? 0.0 : d[d.size() / 2];
+}
+
+TEST(EngineNames, RigidEnginesOrbitsAreDrawnOverTheRigidImpactMap) {
+  const path scratch = wbtest::fresh_dir("rigid_orbits");
+  const path out = scratch / "out";
+  const auto run = wbtest::run_wb(
+      "run evolution --quick --engines siconos -k orbit -q --out " + wbtest::quote(out), scratch,
+      "WHIRLBENCH_ENGINE_PATH=" WHIRLBENCH_PLUGIN_DIR);
+  if (run.err.find("unknown engine") != std::string::npos) GTEST_SKIP() << "no siconos plugin";
+  ASSERT_EQ(run.status, 0) << run.err;
+  int orbits = 0;
+  const json doc = wbtest::load(out);  // kept: a range-for over a temporary's member dangles
+  for (const auto& rec : doc.at("cases")) {
+    const json& s = rec.at("series");
+    ASSERT_TRUE(s.contains("x_impact_map")) << rec.at("label");
+    if (s.at("x").size() < 3) continue;  // decided at once: nothing to compare
+    ++orbits;
+    const double to_map = median_distance(s, "x_impact_map", "y_impact_map");
+    const double to_integrator = median_distance(s, "x_reference", "y_reference");
+    EXPECT_LT(to_map, to_integrator) << rec.at("label");
+    // Twice the largest median measured (0.005): the orbit of the engine's own yardstick.
+    EXPECT_LT(to_map, 0.01) << rec.at("label");
+  }
+  EXPECT_GE(orbits, 5);
+  const json fig = json::parse(wbtest::slurp(out / "plots" / "evolution_orbits_mu.json"));
+  for (const auto& panel : fig.at("panels")) {
+    bool map = false, integrator = false;
+    for (const auto& s : panel.at("series")) {
+      const std::string t = s.at("title").get<std::string>();
+      map |= t.rfind("rigid impact map", 0) == 0 && s.at("points").get<int>() > 0;
+      integrator |= t.rfind("reference integrator", 0) == 0;
+    }
+    EXPECT_TRUE(map) << panel.at("title");
+    EXPECT_FALSE(integrator) << panel.at("title");
+  }
 }
 
 }  // namespace

@@ -704,7 +704,7 @@ class Evolution final : public Experiment {
                1,
                2,
                what +
-                   (map ? " (rigid engines' yardstick): " : " (compliant engines' yardstick): ") +
+                   (map ? " (rigid engines): " : " (compliant engines): ") +
                    r->at("reference")
                        .value(map ? "outcome_impact_map" : "outcome_reference_integrator",
                               std::string()),
