@@ -19,11 +19,14 @@ using whirlbench::harness::settings_summary;
 
 namespace {
 
-// An onset threshold row as the onset experiment's summary writes it.
+// An onset threshold row as the onset experiment's summary writes it ("reference" stands for an
+// engine exact between steps: scored against itself).
 json onset_row(const std::string& engine, double mu, double xi, double threshold, double eq20,
                double reference) {
+  const bool exact = engine == "reference";
   return json{{"engine", engine},
-              {"setting", engine == "reference" ? "exact integrator" : "matched/exact"},
+              {"setting", exact ? "exact integrator" : "matched/exact"},
+              {"scored_against", exact ? "reference integrator (itself)" : "reference integrator"},
               {"start", "rolling"},
               {"mu", mu},
               {"xi", xi},
@@ -42,7 +45,11 @@ json trend(const std::string& parameter, const json& values, const json& sources
 }
 
 json provenance() {
-  return json{{"engines", json::array({json{{"name", "reference"}, {"coulomb_friction", true}},
+  // The capabilities the claims read (engine-level flags, as documents before per-variant
+  // capabilities wrote them): the reference engine is exact between steps.
+  return json{{"engines", json::array({json{{"name", "reference"},
+                                            {"coulomb_friction", true},
+                                            {"exact_between_steps", true}},
                                        json{{"name", "ode"}, {"coulomb_friction", true}},
                                        json{{"name", "mujoco"}, {"coulomb_friction", false}}})}};
 }
