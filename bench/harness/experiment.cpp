@@ -106,20 +106,80 @@ json Check::to_json() const {
               {"passed", passed()}};
 }
 
+std::string to_string(CaseStatus s) {
+  switch (s) {
+    case CaseStatus::passed:
+      return "passed";
+    case CaseStatus::failed:
+      return "failed";
+    case CaseStatus::unhealthy:
+      return "unhealthy";
+    case CaseStatus::skipped:
+      return "skipped";
+    case CaseStatus::error:
+      return "error";
+  }
+  return "error";
+}
+
+const std::vector<CaseStatus>& case_statuses() {
+  static const std::vector<CaseStatus> all = {CaseStatus::passed, CaseStatus::failed,
+                                              CaseStatus::unhealthy, CaseStatus::skipped,
+                                              CaseStatus::error};
+  return all;
+}
+
+CaseStatus parse_case_status(const std::string& s) {
+  std::string words;
+  for (CaseStatus c : case_statuses()) {
+    if (s == to_string(c)) return c;
+    words += (words.empty() ? "" : ", ") + to_string(c);
+  }
+  throw InvalidParameter("status", "'" + s + "'", "one of " + words);
+}
+
+const std::vector<engines::HealthIssue>& record_health_issues() {
+  using H = engines::HealthIssue;
+  static const std::vector<H> all = {H::none,        H::not_finite, H::energy_gain,
+                                     H::friction_positive_work, H::tunnelling,
+                                     H::spin_drift,  H::non_planar, H::bending_unstable};
+  return all;
+}
+
+engines::HealthIssue parse_health_issue(const std::string& s) {
+  std::string words;
+  for (engines::HealthIssue h : record_health_issues()) {
+    if (s == engines::to_string(h)) return h;
+    words += (words.empty() ? "" : ", ") + engines::to_string(h);
+  }
+  throw InvalidParameter("health.issue", "'" + s + "'", "one of " + words);
+}
+
+json not_checked_health_json() {
+  return json{{"issue", "none"}, {"reason", "not checked: the run did not finish"}, {"time_s", nullptr}};
+}
+
 void CaseResult::finalise() {
-  if (status == "skipped" || status == "unhealthy") return;
+  if (status == CaseStatus::skipped || status == CaseStatus::unhealthy ||
+      status == CaseStatus::error)
+    return;
   if (health.is_object() && health.value("issue", std::string("none")) != "none") {
-    status = "unhealthy";
+    status = CaseStatus::unhealthy;
     if (reason.empty()) reason = health.value("reason", std::string());
     return;
   }
-  status = "passed";
+  if (!not_observed.empty()) {
+    status = CaseStatus::failed;
+    reason = "not observed: " + not_observed;
+    return;
+  }
+  status = CaseStatus::passed;
   std::string failed;
   for (const auto& c : checks) {
     if (c.gating && !c.passed()) failed += (failed.empty() ? "" : ", ") + c.name;
   }
   if (!failed.empty()) {
-    status = "failed";
+    status = CaseStatus::failed;
     reason = "outside tolerance: " + failed;
   }
 }
@@ -127,7 +187,7 @@ void CaseResult::finalise() {
 json CaseResult::to_json() const {
   json checks_json = json::array();
   for (const auto& c : checks) checks_json.push_back(c.to_json());
-  return json{{"status", status},     {"reason", reason},
+  return json{{"status", to_string(status)}, {"reason", reason},
               {"measured", measured}, {"reference", reference},
               {"errors", errors},     {"checks", checks_json},
               {"health", health},     {"settings_used", settings_used},

@@ -17,6 +17,7 @@
 #include "harness/json_util.hpp"
 #include "whirlbench/core/scene.hpp"
 #include "whirlbench/engines/engine.hpp"
+#include "whirlbench/engines/observer.hpp"
 #include "whirlbench/engines/registry.hpp"
 
 namespace whirlbench::harness {
@@ -105,11 +106,38 @@ struct Check {
   json to_json() const;
 };
 
+// A case's status, one vocabulary for results, summaries, reports and exit codes:
+//   passed     every gating check within its tolerance;
+//   failed     a gating check outside its tolerance, or the measurement the case asks for was
+//              not observed (CaseResult::not_observed, e.g. no impact within the run): a result
+//              about the engine's output, not about its numerical health;
+//   unhealthy  a numerical failure of the engine's run: a health issue (HealthIssue below);
+//   skipped    the engine cannot do what the case asks (UnsupportedFeature), a declared limit;
+//   error      a fault of the harness or of the engine's code, not a verdict on the engine's
+//              numbers: an exception, a worker process that died twice, an unreadable reply, a
+//              run stopped at --case-timeout (exit 4; --resume runs it again).
+enum class CaseStatus { passed, failed, unhealthy, skipped, error };
+std::string to_string(CaseStatus s);
+// Throws InvalidParameter naming "status" for anything but the five words above.
+CaseStatus parse_case_status(const std::string& s);
+const std::vector<CaseStatus>& case_statuses();  // in the order above
+
+// The health vocabulary of a record ("health.issue"): engines::HealthIssue's numerical failures
+// (not_finite, energy_gain, friction_positive_work, tunnelling, spin_drift, non_planar,
+// bending_unstable) and none. The observer's engine_failure (the engine threw) is not one: the
+// harness records it as status error (guarded()).
+const std::vector<engines::HealthIssue>& record_health_issues();
+// Throws InvalidParameter naming "health.issue" for a word outside record_health_issues().
+engines::HealthIssue parse_health_issue(const std::string& s);
+// The health of a run that did not finish (status error): no issue found, nothing checked.
+json not_checked_health_json();
+
 struct CaseResult {
-  // passed | failed | unhealthy | skipped. unhealthy: the run failed a health check or the
-  // engine threw; skipped: the engine cannot do what the case asks (UnsupportedFeature).
-  std::string status = "passed";
+  CaseStatus status = CaseStatus::passed;
   std::string reason;
+  // What the case could not measure in a healthy run ("no impact observed ..."): finalise() makes
+  // the case failed with this as its reason. Not written to the record but through the reason.
+  std::string not_observed;
   json measured = json::object();   // what the engine produced
   json reference = json::object();  // the yardsticks: reference integrator, closed forms
   json errors = json::object();     // measured against reference; "primary" is the headline
@@ -119,7 +147,8 @@ struct CaseResult {
   json series = json::object();  // curves for plots (decimated)
   json timing = json::object();  // wall times: excluded from every comparison
 
-  // Sets status from health and the gating checks (unless skipped/unhealthy already).
+  // Sets status from health, not_observed and the gating checks (unless skipped, unhealthy or
+  // error already).
   void finalise();
   json to_json() const;
 };

@@ -304,7 +304,7 @@ nav a{margin-right:1em;color:#2a4a9a;text-decoration:none}
 table{border-collapse:collapse;margin:.6em 0 1.2em;font-size:.88em}
 th,td{border:1px solid #d5d8e0;padding:.25em .55em;text-align:left;vertical-align:top}
 th{background:#f3f4f8} td.num{text-align:right;font-variant-numeric:tabular-nums}
-.passed{background:#e3f4e1}.failed{background:#fbe3e1}.unhealthy{background:#fff0c8}.skipped{background:#eceef2}
+.passed{background:#e3f4e1}.failed{background:#fbe3e1}.unhealthy{background:#fff0c8}.skipped{background:#eceef2}.error{background:#f3d6f0}
 .banner{background:#fff4d6;border:1px solid #e9c96b;padding:.6em 1em;margin:1em 0;font-weight:600}
 .warn{background:#fbe3e1;border:1px solid #d99;padding:.5em 1em;margin:.6em 0}
 figure{margin:1em 0 1.6em} figure img{max-width:100%;border:1px solid #e2e4ea}
@@ -373,9 +373,10 @@ class HtmlBuilder final : public ReportBuilder {
     for (const auto& r : rows) {
       html_ += "<tr>";
       for (const auto& c : r) {
-        const std::string cls = c == "passed" || c == "failed" || c == "unhealthy" || c == "skipped"
-                                    ? " class=\"" + c + "\""
-                                    : "";
+        const std::string cls =
+            c == "passed" || c == "failed" || c == "unhealthy" || c == "skipped" || c == "error"
+                ? " class=\"" + c + "\""
+                : "";
         html_ += "<td" + cls + ">" + html_escape(c) + "</td>";
       }
       html_ += "</tr>\n";
@@ -715,17 +716,21 @@ void write_report(const fs::path& dir, const json& doc) {
   }
   html += "</table>\n";
 
-  const auto& bad = sum.at("unhealthy");
-  html += "<h3>Unhealthy cases</h3>\n";
-  md += "\n## Unhealthy cases\n\n";
-  if (bad.empty()) {
-    html += "<p>None: every run's numbers are usable.</p>\n";
-    md += "None: every run's numbers are usable.\n";
-  } else {
-    html += "<p>" + std::to_string(bad.size()) +
-            " runs whose numbers cannot be used, each with its reason and the command that "
-            "reproduces it alone.</p>\n<table><tr><th>engine</th><th>experiment</th><th>case</th>"
-            "<th>reason</th><th>reproduce</th></tr>\n";
+  // The unhealthy runs (numerical failures), then the cases in error (faults of the harness or
+  // of an engine's code): each with its reason and the command that reproduces it alone.
+  auto case_list = [&](const json& bad, const std::string& title, const std::string& none,
+                       const std::string& what) {
+    html += "<h3>" + title + "</h3>\n";
+    md += "\n## " + title + "\n\n";
+    if (bad.empty()) {
+      html += "<p>" + none + "</p>\n";
+      md += none + "\n";
+      return;
+    }
+    html += "<p>" + std::to_string(bad.size()) + " " + what +
+            ", each with its reason and the command that reproduces it alone.</p>\n<table><tr>"
+            "<th>engine</th><th>experiment</th><th>case</th><th>reason</th><th>reproduce</th>"
+            "</tr>\n";
     md += "| engine | experiment | case | reason | reproduce |\n|---|---|---|---|---|\n";
     for (const auto& u : bad) {
       auto cell = [](std::string x) {
@@ -743,7 +748,13 @@ void write_report(const fs::path& dir, const json& doc) {
             u.at("command").get<std::string>() + "` |\n";
     }
     html += "</table>\n";
-  }
+  };
+  case_list(sum.at("unhealthy"), "Unhealthy cases", "None: every run's numbers are usable.",
+            "runs whose numbers cannot be used");
+  case_list(sum.at("error"), "Cases in error",
+            "None: every case ran to a verdict.",
+            "cases without a verdict (an exception, a worker that died twice, a run stopped at "
+            "--case-timeout); <code>--resume</code> runs them again");
   // Engines and settings.
   html +=
       "<h3>Engines</h3>\n<table><tr><th>engine</th><th>version</th><th>precision</th>"

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <ctime>
 #include <fstream>
 #include <map>
@@ -138,6 +139,40 @@ json provenance(const engines::Registry& registry, const std::vector<EngineChoic
       {"engines", eng}};
 }
 
+json count_statuses(const std::vector<json>& records) {
+  json counts = json::object();
+  for (CaseStatus s : case_statuses()) counts[to_string(s)] = 0;
+  for (const auto& r : records) {
+    const std::string s = to_string(parse_case_status(r.at("status").get<std::string>()));
+    counts[s] = counts.at(s).get<int>() + 1;
+  }
+  return counts;
+}
+
+bool upgrade_record_vocabulary(json& rec) {
+  if (!rec.is_object() || !rec.contains("health") || !rec.at("health").is_object()) return false;
+  json& h = rec["health"];
+  const std::string issue = h.value("issue", std::string());
+  const std::string why = h.contains("reason") && h.at("reason").is_string()
+                              ? h.at("reason").get<std::string>()
+                              : std::string();
+  if (issue == "exception" || issue == "worker_died" || issue == "engine_failure") {
+    rec["status"] = to_string(CaseStatus::error);
+    if (!rec.contains("reason") || !rec.at("reason").is_string() ||
+        rec.at("reason").get<std::string>().empty())
+      rec["reason"] = why;
+    h = not_checked_health_json();
+    return true;
+  }
+  if (issue == "no_impact") {
+    rec["status"] = to_string(CaseStatus::failed);
+    rec["reason"] = "not observed: " + why;
+    h = json{{"issue", "none"}, {"reason", ""}, {"time_s", 0.0}};
+    return true;
+  }
+  return false;
+}
+
 json build_document(const json& prov, const json& run_info,
                     const std::vector<ExperimentPlan>& plans, std::vector<json> records) {
   std::map<std::string, int> rank;
@@ -166,10 +201,7 @@ json build_document(const json& prov, const json& run_info,
                          {"reason", t.reason},
                          {"gating", t.gating}});
     }
-    json counts = {{"passed", 0}, {"failed", 0}, {"unhealthy", 0}, {"skipped", 0}};
-    for (const auto& r : mine)
-      counts[r.at("status").get<std::string>()] =
-          counts.value(r.at("status").get<std::string>(), 0) + 1;
+    const json counts = count_statuses(mine);
     exps.push_back(json{{"name", plan.experiment->name()},
                         {"description", plan.experiment->description()},
                         {"params", plan.params},
@@ -296,9 +328,32 @@ json load_document(const std::filesystem::path& p) {
   if (!doc.is_object() || doc.value("schema", std::string()) != kSchemaName) {
     throw InvalidParameter("results", file.string(), std::string("a ") + kSchemaName + " document");
   }
-  if (doc.value("schema_version", 0) != kSchemaVersion) {
-    throw InvalidParameter("results.schema_version", doc.value("schema_version", 0),
-                           std::to_string(kSchemaVersion));
+  const int version = doc.value("schema_version", 0);
+  if (version == 2 && doc.contains("cases") && doc.at("cases").is_array() &&
+      doc.contains("experiments") && doc.at("experiments").is_array()) {
+    // The version 2 vocabulary, mapped (upgrade_record_vocabulary); nothing else changed.
+    std::size_t changed = 0;
+    std::map<std::string, std::vector<json>> by_experiment;
+    for (auto& r : doc["cases"]) {
+      changed += upgrade_record_vocabulary(r) ? 1 : 0;
+      if (r.is_object() && r.contains("experiment") && r.at("experiment").is_string())
+        by_experiment[r.at("experiment").get<std::string>()].push_back(r);
+    }
+    for (auto& e : doc["experiments"]) {
+      if (e.is_object() && e.contains("name") && e.at("name").is_string())
+        e["counts"] = count_statuses(by_experiment[e.at("name").get<std::string>()]);
+    }
+    doc["schema_version"] = kSchemaVersion;
+    std::fprintf(stderr,
+                 "whirlbench: %s: schema version 2, read with its status vocabulary mapped to "
+                 "version %d (%zu case records changed)\n",
+                 file.string().c_str(), kSchemaVersion, changed);
+    return doc;
+  }
+  if (version != kSchemaVersion) {
+    throw InvalidParameter("results.schema_version", version,
+                           "2 (read with its vocabulary mapped) or " +
+                               std::to_string(kSchemaVersion));
   }
   return doc;
 }

@@ -18,7 +18,9 @@
 namespace whirlbench::harness {
 
 inline constexpr const char* kSchemaName = "whirlbench-results";
-inline constexpr int kSchemaVersion = 2;  // 2: engine capabilities per variant
+// 2: engine capabilities per variant; 3: one status vocabulary (CaseStatus: passed, failed,
+// unhealthy, skipped, error) and health issues from the numerical HealthIssue only.
+inline constexpr int kSchemaVersion = 3;
 
 // The units of every quantity that is not dimensionless, by field name.
 json units_table();
@@ -49,8 +51,21 @@ void write_document(const std::filesystem::path& dir, const json& doc);
 std::string csv_for_experiment(const json& doc, const std::string& experiment);
 
 // Loads DIR/results.json (or a results file given directly); throws InvalidParameter for a
-// missing file or a document of another schema or version.
+// missing file or a document of another schema or version. A version 2 document is read with
+// its vocabulary mapped to version 3 (upgrade_record_vocabulary, counts recomputed), said on
+// stderr.
 json load_document(const std::filesystem::path& dir_or_file);
+
+// Maps a case record written with the version 2 vocabulary to version 3, in place; true if it
+// changed. Version 2 wrote the harness's faults and missing measurements as health issues:
+//   "exception", "worker_died", "engine_failure" (status unhealthy): status error, health not
+//     checked (not_checked_health_json), the old health reason kept as the reason if it had none;
+//   "no_impact" (status unhealthy): status failed, reason "not observed: <its reason>", health
+//     none (a missing impact in a healthy run is a measurement result).
+// Records already in the version 3 vocabulary are left as they are.
+bool upgrade_record_vocabulary(json& record);
+// The experiments' "counts" recomputed from the records (every status of CaseStatus present).
+json count_statuses(const std::vector<json>& records);
 
 // The document with everything that legitimately differs between equivalent runs removed:
 // "run", provenance.date and every "timing" object (used by compare-style checks and tests).

@@ -153,7 +153,7 @@ class Progress {
     ++done_;
     if (quiet_) return;
     if (tty_) {
-      if (status == "unhealthy" || status == "failed") {
+      if (status != "passed" && status != "skipped") {
         std::fprintf(stderr, "\r\033[K  %s: %s\n", status.c_str(), what.c_str());
       }
       draw(what);
@@ -542,11 +542,10 @@ std::string record_problem(const json& rec) {
     if (auto p = field_problem(rec, k, vt::object); !p.empty()) return p;
   }
   if (auto p = field_problem(rec, "checks", vt::array); !p.empty()) return p;
-  const std::string status = rec.at("status").get<std::string>();
-  static const std::set<std::string> statuses = {"passed", "failed", "unhealthy", "skipped",
-                                                 "error"};
-  if (!statuses.count(status)) {
-    return "'status' is '" + status + "', not one of passed, failed, unhealthy, skipped, error";
+  try {
+    parse_case_status(rec.at("status").get<std::string>());
+  } catch (const InvalidParameter& e) {
+    return e.what();
   }
   if (rec.at("errors").contains("primary")) {
     if (auto p = field_problem(rec.at("errors"), "primary", vt::number_float, true); !p.empty())
@@ -570,6 +569,11 @@ std::string record_problem(const json& rec) {
   }
   if (auto p = field_problem(h, "time_s", vt::number_float, true); !p.empty())
     return "health: " + p;
+  try {
+    parse_health_issue(h.at("issue").get<std::string>());
+  } catch (const InvalidParameter& e) {
+    return e.what();
+  }
   if (rec.at("timing").contains("wall_s")) {
     if (auto p = field_problem(rec.at("timing"), "wall_s", vt::number_float); !p.empty())
       return "timing: " + p;
@@ -641,10 +645,10 @@ OutputLock::~OutputLock() {
 int exit_status(const json& records, cli::FailOn fail_on) {
   bool failed = false, unhealthy = false, error = false;
   for (const auto& r : records) {
-    const auto s = r.at("status").get<std::string>();
-    failed |= s == "failed";
-    unhealthy |= s == "unhealthy";
-    error |= s == "error";
+    const CaseStatus s = parse_case_status(r.at("status").get<std::string>());
+    failed |= s == CaseStatus::failed;
+    unhealthy |= s == CaseStatus::unhealthy;
+    error |= s == CaseStatus::error;
   }
   return cli::findings_exit_status(failed, unhealthy, error, fail_on);
 }
@@ -709,9 +713,9 @@ int worker_main() {
       reply = json{{"id", id}, {"result", r.to_json()}};
     } catch (const std::exception& ex) {
       CaseResult r;
-      r.status = "unhealthy";
+      r.status = CaseStatus::error;
       r.reason = std::string("the worker could not run the case: ") + ex.what();
-      r.health = json{{"issue", "exception"}, {"reason", ex.what()}, {"time_s", nullptr}};
+      r.health = not_checked_health_json();
       reply = json{{"id", id}, {"result", r.to_json()}};
     }
     const std::string text = reply.dump() + "\n";
@@ -790,6 +794,8 @@ RunRecords resume_records(const RunOptions& o, const Plan& plan) {
       json rec;
       try {
         rec = json::parse(read_text_file(file));
+        // A record of the version 2 vocabulary is read mapped (results.hpp).
+        upgrade_record_vocabulary(rec);
         problem = record_problem(rec);
         if (problem.empty() && rec.at("case") != plan.cases[i].canonical_json())
           problem = "its case is not the planned one";
@@ -797,8 +803,9 @@ RunRecords resume_records(const RunOptions& o, const Plan& plan) {
         problem = std::string("not readable JSON (") + e.what() + ")";
       }
       if (problem.empty() && rec.at("status") == "error") {
-        std::fprintf(stderr, "whirlbench: %s: the case's worker died twice; running it again\n",
-                     file.string().c_str());
+        std::fprintf(stderr, "whirlbench: %s: status error (%s); running it again\n",
+                     file.string().c_str(),
+                     one_line_text(rec.at("reason").get<std::string>()).c_str());
       } else if (problem.empty()) {
         rec["order"] = plan.cases[i].order;
         rec["command"] = plan.commands[i];
@@ -839,25 +846,25 @@ class InterruptHandlers {
   }, old_term_{};
 };
 
-// A case whose worker ended without a verdict: unhealthy (it ran past --case-timeout, or wrote
-// an unreadable answer) or, when two workers died running it, status "error" (a harness fault,
-// exit 4), which --resume runs again.
-json no_verdict_result(const std::string& status, const std::string& reason) {
+// A case whose worker ended without a verdict (it ran past --case-timeout, wrote an unreadable
+// answer, or two workers died running it): status error, not a verdict on the engine's numbers
+// (exit 4), which --resume runs again.
+json no_verdict_result(const std::string& reason) {
   CaseResult r;
-  r.status = status;
+  r.status = CaseStatus::error;
   r.reason = reason;
-  r.health = json{{"issue", "worker_died"}, {"reason", r.reason}, {"time_s", nullptr}};
+  r.health = not_checked_health_json();
   return r.to_json();
 }
 
 json case_result(const TaskOutcome& outcome, double case_timeout_s) {
   switch (outcome.end) {
     case TaskEnd::timed_out:
-      return no_verdict_result("unhealthy", "the worker process was stopped after --case-timeout " +
+      return no_verdict_result("the worker process was stopped after --case-timeout " +
                                                 fmt_g(case_timeout_s) +
                                                 " s while running the case");
     case TaskEnd::died_twice:
-      return no_verdict_result("error", "the worker process died twice while running the case (" +
+      return no_verdict_result("the worker process died twice while running the case (" +
                                             outcome.why +
                                             "): a harness fault, not an engine verdict; --resume "
                                             "runs it again");
@@ -867,8 +874,7 @@ json case_result(const TaskOutcome& outcome, double case_timeout_s) {
   try {
     return json::parse(outcome.answer).at("result");
   } catch (const std::exception&) {
-    return no_verdict_result("unhealthy",
-                             "the worker process wrote an unreadable reply while running the case");
+    return no_verdict_result("the worker process wrote an unreadable reply while running the case");
   }
 }
 
@@ -950,11 +956,9 @@ void remove_unplanned_records(const fs::path& out, const Plan& plan) {
 }
 
 void print_summary(const RunOptions& o, const json& doc, Clock::time_point t_start) {
-  int counts[5] = {0, 0, 0, 0, 0};
-  for (const auto& r : doc.at("cases")) {
-    const auto s = r.at("status").get<std::string>();
-    counts[s == "passed" ? 0 : s == "failed" ? 1 : s == "unhealthy" ? 2 : s == "error" ? 4 : 3]++;
-  }
+  int counts[5] = {0, 0, 0, 0, 0};  // in the order of case_statuses()
+  for (const auto& r : doc.at("cases"))
+    counts[static_cast<int>(parse_case_status(r.at("status").get<std::string>()))]++;
   std::fprintf(
       stderr,
       "whirlbench: %d passed, %d failed, %d unhealthy, %d skipped, %d error; results in %s "

@@ -152,14 +152,23 @@ CaseResult run_guarded(const std::function<CaseResult()>& body) {
     r = body();
   } catch (const engines::UnsupportedFeature& e) {
     r = CaseResult{};
-    r.status = "skipped";
+    r.status = CaseStatus::skipped;
     r.reason = std::string("unsupported by the engine: ") + e.what();
     r.health = healthy_json();
   } catch (const std::exception& e) {
+    // A fault of the code (the engine's or the harness's), not a verdict on the numbers.
     r = CaseResult{};
-    r.status = "unhealthy";
+    r.status = CaseStatus::error;
     r.reason = std::string("the run threw: ") + e.what();
-    r.health = json{{"issue", "engine_failure"}, {"reason", e.what()}, {"time_s", nullptr}};
+    r.health = not_checked_health_json();
+  }
+  // The engine threw while stepping or observing (run_engine records it as the observer's
+  // engine_failure): not a numerical failure, so status error.
+  if (r.health.is_object() &&
+      r.health.value("issue", std::string()) == engines::to_string(engines::HealthIssue::engine_failure)) {
+    r.status = CaseStatus::error;
+    r.reason = r.health.value("reason", std::string());
+    r.health = not_checked_health_json();
   }
   record_run_measures(r, runs);
   return r;

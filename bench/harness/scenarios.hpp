@@ -46,7 +46,8 @@ bool is_healthy(const json& health);
 ImpactRegime classify_regime(double v_minus, double v_plus, bool stuck);
 
 // Runs a case's body: catches what an engine may throw and records it (UnsupportedFeature ->
-// skipped, anything else -> unhealthy, with the message), writes what every engine run of the
+// skipped, anything else -> error, with the message; an engine that threw inside run_engine, the
+// observer's engine_failure, -> error too), writes what every engine run of the
 // body measured (record_run_measures), whatever the experiment, and adds the engines' cost to the
 // result's timing: engine_cpu_s, simulated_s, engine_steps and engine_cpu_s_per_simulated_s.
 CaseResult guarded(const std::function<CaseResult()>& body);

@@ -175,7 +175,7 @@ json settings_summary(const json& doc) {
         const std::string st = r.at("status").get<std::string>();
         if (is_info(x)) {
           // A measurement: only its health is a verdict.
-          add(inf, st == "unhealthy" || st == "skipped" ? st : "measured");
+          add(inf, st == "unhealthy" || st == "skipped" || st == "error" ? st : "measured");
         } else if (case_setting(r).at("stress").get<bool>()) {
           add(str, st);
         } else {
@@ -192,10 +192,11 @@ json settings_summary(const json& doc) {
     }
   }
 
-  json unhealthy = json::array();
+  json unhealthy = json::array(), error = json::array();
   for (const auto& r : doc.at("cases")) {
-    if (r.at("status") != "unhealthy") continue;
-    unhealthy.push_back(json{{"id", r.at("id")},
+    const CaseStatus st = parse_case_status(r.at("status").get<std::string>());
+    if (st != CaseStatus::unhealthy && st != CaseStatus::error) continue;
+    (st == CaseStatus::error ? error : unhealthy).push_back(json{{"id", r.at("id")},
                              {"engine", r.at("engine")},
                              {"experiment", r.at("experiment")},
                              {"label", r.at("label")},
@@ -208,7 +209,8 @@ json settings_summary(const json& doc) {
                "duration scale)"},
               {"cheapest", cheapest},
               {"counts", counts},
-              {"unhealthy", unhealthy}};
+              {"unhealthy", unhealthy},
+              {"error", error}};
 }
 
 }  // namespace whirlbench::harness

@@ -1,7 +1,8 @@
 // The summary an engine developer reads first, computed from a run document's case records:
 // per engine and experiment, the cheapest setting (variant, mapping, bore, h, solver iterations)
 // that meets the experiment's tolerance, with its measured cost; pass counts with recommended and
-// stress settings apart; every unhealthy case with its reason and the command that reproduces it.
+// stress settings apart; every unhealthy case and every case in error with its reason and the
+// command that reproduces it.
 //
 // "Meets the tolerance": every case of that setting in that experiment that ran (not skipped)
 // passed, and at least one ran. "Cheapest" is deterministic and uses no timing: the largest step
@@ -36,7 +37,8 @@ json case_setting(const json& record);
 // {"informational": [experiment names], "cheapest": [{engine, experiment, settings_tried,
 // settings_passing, best: setting + {cases, engine_cpu_s_per_simulated_s} or null}],
 // "counts": [{engine, experiment, recommended: {status: n}, stress: {status: n}, informational}],
-// "unhealthy": [{id, engine, experiment, label, reason, command}]}.
+// "unhealthy": [{id, engine, experiment, label, reason, command}] (status unhealthy),
+// "error": [the same, status error]}.
 json settings_summary(const json& doc);
 
 }  // namespace whirlbench::harness

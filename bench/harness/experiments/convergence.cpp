@@ -126,9 +126,7 @@ class Convergence final : public Experiment {
                                                 pr.at("phases").get<int>());
         r.health = st.health.ok() ? healthy_json() : health_json(st.health);
         if (is_healthy(r.health) && !st.all_observed) {
-          r.health = json{{"issue", "no_impact"},
-                          {"reason", "an impact did not begin and end within the run"},
-                          {"time_s", nullptr}};
+          r.not_observed = "an impact did not begin and end within the run";
         }
         if (!st.per_phase.empty())
           r.settings_used = settings_used_json(st.per_phase.front().run.settings_used);
@@ -196,7 +194,7 @@ class Convergence final : public Experiment {
 
       // Work: a steady rolling contact (it starts rolling), stepped through the interface and
       // the observer (engines::run_engine); the clock starts at the first sample, after reset.
-      if (is_healthy(r.health)) {
+      if (is_healthy(r.health) && r.not_observed.empty()) {
         Scene s = c.scene;
         s.initial = engines::state_in_contact_si(s, s.omega_bar());
         engines::RunOptions o;

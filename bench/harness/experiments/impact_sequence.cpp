@@ -134,8 +134,7 @@ class ImpactSequence final : public Experiment {
       r.health = run.health.ok() ? healthy_json() : health_json(run.health);
       const auto& cs = run.contacts;
       if (cs.empty() || !cs.front().onset_observed) {
-        r.health = json{
-            {"issue", "no_impact"}, {"reason", "no first impact observed"}, {"time_s", nullptr}};
+        r.not_observed = "no first impact observed";
         r.finalise();
         return r;
       }

@@ -523,7 +523,7 @@ class Onset final : public Experiment {
       if (!eng.bracketed) r.measured["no_bracket"] = no_bracket;
       if (!eng.bracketed && r.reason.empty()) r.reason = no_bracket;
       r.finalise();
-      if (!eng.bracketed && r.status == "failed") r.reason = no_bracket;
+      if (!eng.bracketed && r.status == CaseStatus::failed) r.reason = no_bracket;
       return r;
     });
   }

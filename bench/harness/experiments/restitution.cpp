@@ -104,9 +104,7 @@ class Restitution final : public Experiment {
       const auto st = engines::measure_impact(*engine, c.scene, c.settings, u0, 0.0, phases);
       r.health = st.health.ok() ? healthy_json() : health_json(st.health);
       if (is_healthy(r.health) && !st.all_observed) {
-        r.health = json{{"issue", "no_impact"},
-                        {"reason", "an impact did not begin and end within the run"},
-                        {"time_s", nullptr}};
+        r.not_observed = "an impact did not begin and end within the run";
       }
       if (!st.per_phase.empty())
         r.settings_used = settings_used_json(st.per_phase.front().run.settings_used);
