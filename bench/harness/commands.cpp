@@ -481,7 +481,7 @@ const char* const kExitStatusHelp =
     "written to the results); 1 some case failed its tolerance and 3 some run was unhealthy, "
     "only under --fail-on (3 wins when both apply); 2 bad input (nothing written); 4 an "
     "internal error (I/O, an output folder held by another run, a case in status error: an "
-    "exception, a worker that died twice, a run stopped at --case-timeout).";
+    "exception, a worker that died twice).";
 
 const char* const kConfigHelp =
     "--config FILE: a run configuration, TOML whose top level holds only tables: [scene] (the "

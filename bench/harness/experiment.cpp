@@ -140,9 +140,9 @@ CaseStatus parse_case_status(const std::string& s) {
 
 const std::vector<engines::HealthIssue>& record_health_issues() {
   using H = engines::HealthIssue;
-  static const std::vector<H> all = {H::none,        H::not_finite, H::energy_gain,
-                                     H::friction_positive_work, H::tunnelling,
-                                     H::spin_drift,  H::non_planar, H::bending_unstable};
+  static const std::vector<H> all = {
+      H::none,       H::not_finite, H::energy_gain, H::friction_positive_work,
+      H::tunnelling, H::spin_drift, H::non_planar,  H::bending_unstable};
   return all;
 }
 
@@ -156,7 +156,8 @@ engines::HealthIssue parse_health_issue(const std::string& s) {
 }
 
 json not_checked_health_json() {
-  return json{{"issue", "none"}, {"reason", "not checked: the run did not finish"}, {"time_s", nullptr}};
+  return json{
+      {"issue", "none"}, {"reason", "not checked: the run did not finish"}, {"time_s", nullptr}};
 }
 
 void CaseResult::finalise() {
@@ -187,11 +188,16 @@ void CaseResult::finalise() {
 json CaseResult::to_json() const {
   json checks_json = json::array();
   for (const auto& c : checks) checks_json.push_back(c.to_json());
-  return json{{"status", to_string(status)}, {"reason", reason},
-              {"measured", measured}, {"reference", reference},
-              {"errors", errors},     {"checks", checks_json},
-              {"health", health},     {"settings_used", settings_used},
-              {"series", series},     {"timing", timing}};
+  return json{{"status", to_string(status)},
+              {"reason", reason},
+              {"measured", measured},
+              {"reference", reference},
+              {"errors", errors},
+              {"checks", checks_json},
+              {"health", health},
+              {"settings_used", settings_used},
+              {"series", series},
+              {"timing", timing}};
 }
 
 const std::vector<std::unique_ptr<Experiment>>& experiments() {

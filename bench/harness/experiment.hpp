@@ -81,11 +81,13 @@ std::vector<std::string> settings_not_planned(const std::vector<EngineChoice>& e
 struct Case {
   std::string experiment;
   EngineChoice engine;
-  Scene scene;                       // SI
-  engines::EngineSettings settings;  // time_step resolved (never 0)
-  json params = json::object();      // the experiment's own parameters for this case
-  std::string label;                 // short description for progress lines and tables
-  int order = 0;                     // position in the experiment's case list (not in the id)
+  Scene scene;  // SI
+  // time_step resolved (h_over_T * T > 0, make_settings): the one place a case's step is
+  // resolved; settings_from_json refuses a record without one, the engine wrapper requires it.
+  engines::EngineSettings settings;
+  json params = json::object();  // the experiment's own parameters for this case
+  std::string label;             // short description for progress lines and tables
+  int order = 0;                 // position in the experiment's case list (not in the id)
 
   json canonical_json() const;           // {experiment, engine, variant, scene, settings, params}
   std::string id() const;                // stable_id(canonical_json())
@@ -111,11 +113,12 @@ struct Check {
 //   failed     a gating check outside its tolerance, or the measurement the case asks for was
 //              not observed (CaseResult::not_observed, e.g. no impact within the run): a result
 //              about the engine's output, not about its numerical health;
-//   unhealthy  a numerical failure of the engine's run: a health issue (HealthIssue below);
+//   unhealthy  a numerical failure of the engine's run: a health issue (HealthIssue below), or a
+//              run that did not finish within --case-timeout (its health not checked);
 //   skipped    the engine cannot do what the case asks (UnsupportedFeature), a declared limit;
 //   error      a fault of the harness or of the engine's code, not a verdict on the engine's
-//              numbers: an exception, a worker process that died twice, an unreadable reply, a
-//              run stopped at --case-timeout (exit 4; --resume runs it again).
+//              numbers: an exception, a worker process that died twice, an unreadable reply
+//              (exit 4; --resume runs it again).
 enum class CaseStatus { passed, failed, unhealthy, skipped, error };
 std::string to_string(CaseStatus s);
 // Throws InvalidParameter naming "status" for anything but the five words above.
@@ -129,7 +132,8 @@ const std::vector<CaseStatus>& case_statuses();  // in the order above
 const std::vector<engines::HealthIssue>& record_health_issues();
 // Throws InvalidParameter naming "health.issue" for a word outside record_health_issues().
 engines::HealthIssue parse_health_issue(const std::string& s);
-// The health of a run that did not finish (status error): no issue found, nothing checked.
+// The health of a run that did not finish (status error, or unhealthy at --case-timeout): no
+// issue found, nothing checked.
 json not_checked_health_json();
 
 struct CaseResult {

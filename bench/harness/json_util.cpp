@@ -125,6 +125,11 @@ json to_json(const engines::EngineSettings& s) {
 engines::EngineSettings settings_from_json(const json& j) {
   engines::EngineSettings s;
   s.time_step = j.at("time_step").get<double>();
+  // A case's step is resolved where the case is made (h_over_T * T, make_settings): a record or a
+  // request with another is refused here, naming it, rather than resolved again below.
+  if (!(s.time_step > 0.0) || !std::isfinite(s.time_step)) {
+    throw InvalidParameter("case.settings.time_step", s.time_step, "(0, inf) s (a resolved step)");
+  }
   s.mapping = engines::parse_contact_mapping(j.at("mapping").get<std::string>());
   s.bore = engines::parse_bore_kind(j.at("bore").get<std::string>());
   s.facets = j.at("facets").get<int>();

@@ -751,10 +751,9 @@ void write_report(const fs::path& dir, const json& doc) {
   };
   case_list(sum.at("unhealthy"), "Unhealthy cases", "None: every run's numbers are usable.",
             "runs whose numbers cannot be used");
-  case_list(sum.at("error"), "Cases in error",
-            "None: every case ran to a verdict.",
-            "cases without a verdict (an exception, a worker that died twice, a run stopped at "
-            "--case-timeout); <code>--resume</code> runs them again");
+  case_list(sum.at("error"), "Cases in error", "None: every case ran to a verdict.",
+            "cases without a verdict (an exception, a worker that died twice, an unreadable "
+            "reply); <code>--resume</code> runs them again");
   // Engines and settings.
   html +=
       "<h3>Engines</h3>\n<table><tr><th>engine</th><th>version</th><th>precision</th>"

@@ -156,6 +156,13 @@ bool upgrade_record_vocabulary(json& rec) {
   const std::string why = h.contains("reason") && h.at("reason").is_string()
                               ? h.at("reason").get<std::string>()
                               : std::string();
+  const bool timed_out =
+      issue == "worker_died" && rec.value("status", std::string()) == "unhealthy" &&
+      rec.value("reason", std::string()).find("--case-timeout") != std::string::npos;
+  if (timed_out) {  // still unhealthy (CaseStatus), its health not checked
+    h = not_checked_health_json();
+    return true;
+  }
   if (issue == "exception" || issue == "worker_died" || issue == "engine_failure") {
     rec["status"] = to_string(CaseStatus::error);
     if (!rec.contains("reason") || !rec.at("reason").is_string() ||
@@ -351,9 +358,9 @@ json load_document(const std::filesystem::path& p) {
     return doc;
   }
   if (version != kSchemaVersion) {
-    throw InvalidParameter("results.schema_version", version,
-                           "2 (read with its vocabulary mapped) or " +
-                               std::to_string(kSchemaVersion));
+    throw InvalidParameter(
+        "results.schema_version", version,
+        "2 (read with its vocabulary mapped) or " + std::to_string(kSchemaVersion));
   }
   return doc;
 }

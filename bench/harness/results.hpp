@@ -58,8 +58,9 @@ json load_document(const std::filesystem::path& dir_or_file);
 
 // Maps a case record written with the version 2 vocabulary to version 3, in place; true if it
 // changed. Version 2 wrote the harness's faults and missing measurements as health issues:
-//   "exception", "worker_died", "engine_failure" (status unhealthy): status error, health not
-//     checked (not_checked_health_json), the old health reason kept as the reason if it had none;
+//   "exception", "worker_died", "engine_failure" (status unhealthy or error): status error, health
+//     not checked (not_checked_health_json), the old health reason kept as the reason if it had
+//     none; but "worker_died" of a run stopped at --case-timeout stays unhealthy, not checked;
 //   "no_impact" (status unhealthy): status failed, reason "not observed: <its reason>", health
 //     none (a missing impact in a healthy run is a measurement result).
 // Records already in the version 3 vocabulary are left as they are.

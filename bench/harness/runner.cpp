@@ -846,12 +846,14 @@ class InterruptHandlers {
   }, old_term_{};
 };
 
-// A case whose worker ended without a verdict (it ran past --case-timeout, wrote an unreadable
-// answer, or two workers died running it): status error, not a verdict on the engine's numbers
-// (exit 4), which --resume runs again.
-json no_verdict_result(const std::string& reason) {
+// A case whose worker ended without an answer. Two workers died running it, or one wrote an
+// unreadable answer: status error, a fault of the harness or of the engine's code, not a verdict
+// on its numbers (exit 4), which --resume runs again. It ran past --case-timeout: unhealthy, the
+// engine's run did not finish in the time allowed (a solver that does not converge in time is
+// the usual cause), with its health not checked.
+json no_verdict_result(CaseStatus status, const std::string& reason) {
   CaseResult r;
-  r.status = CaseStatus::error;
+  r.status = status;
   r.reason = reason;
   r.health = not_checked_health_json();
   return r.to_json();
@@ -860,21 +862,23 @@ json no_verdict_result(const std::string& reason) {
 json case_result(const TaskOutcome& outcome, double case_timeout_s) {
   switch (outcome.end) {
     case TaskEnd::timed_out:
-      return no_verdict_result("the worker process was stopped after --case-timeout " +
-                                                fmt_g(case_timeout_s) +
-                                                " s while running the case");
+      return no_verdict_result(CaseStatus::unhealthy,
+                               "the worker process was stopped after --case-timeout " +
+                                   fmt_g(case_timeout_s) + " s while running the case");
     case TaskEnd::died_twice:
-      return no_verdict_result("the worker process died twice while running the case (" +
-                                            outcome.why +
-                                            "): a harness fault, not an engine verdict; --resume "
-                                            "runs it again");
+      return no_verdict_result(CaseStatus::error,
+                               "the worker process died twice while running the case (" +
+                                   outcome.why +
+                                   "): a harness fault, not an engine verdict; --resume "
+                                   "runs it again");
     case TaskEnd::answered:
       break;
   }
   try {
     return json::parse(outcome.answer).at("result");
   } catch (const std::exception&) {
-    return no_verdict_result("the worker process wrote an unreadable reply while running the case");
+    return no_verdict_result(CaseStatus::error,
+                             "the worker process wrote an unreadable reply while running the case");
   }
 }
 

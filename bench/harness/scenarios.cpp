@@ -83,8 +83,13 @@ class CostedEngine final : public engines::Engine {
   explicit CostedEngine(engines::EnginePtr inner) : inner_(std::move(inner)) {}
   engines::EngineInfo info() const override { return inner_->info(); }
   void reset(const Scene& scene, const engines::EngineSettings& settings) override {
+    // The step arrives resolved (Case::settings, run_engine): required, never re-resolved.
+    if (!(settings.time_step > 0.0) || !std::isfinite(settings.time_step)) {
+      throw InvalidParameter("time_step", settings.time_step,
+                             "(0, inf) s, resolved where the case is made (make_settings)");
+    }
     inner_->reset(scene, settings);
-    h_ = settings.resolved_time_step(scene);
+    h_ = settings.time_step;
     last_ = thread_cpu_s();
   }
   void step() override {
@@ -164,8 +169,8 @@ CaseResult run_guarded(const std::function<CaseResult()>& body) {
   }
   // The engine threw while stepping or observing (run_engine records it as the observer's
   // engine_failure): not a numerical failure, so status error.
-  if (r.health.is_object() &&
-      r.health.value("issue", std::string()) == engines::to_string(engines::HealthIssue::engine_failure)) {
+  if (r.health.is_object() && r.health.value("issue", std::string()) ==
+                                  engines::to_string(engines::HealthIssue::engine_failure)) {
     r.status = CaseStatus::error;
     r.reason = r.health.value("reason", std::string());
     r.health = not_checked_health_json();

@@ -196,12 +196,13 @@ json settings_summary(const json& doc) {
   for (const auto& r : doc.at("cases")) {
     const CaseStatus st = parse_case_status(r.at("status").get<std::string>());
     if (st != CaseStatus::unhealthy && st != CaseStatus::error) continue;
-    (st == CaseStatus::error ? error : unhealthy).push_back(json{{"id", r.at("id")},
-                             {"engine", r.at("engine")},
-                             {"experiment", r.at("experiment")},
-                             {"label", r.at("label")},
-                             {"reason", r.at("reason")},
-                             {"command", r.at("command")}});
+    (st == CaseStatus::error ? error : unhealthy)
+        .push_back(json{{"id", r.at("id")},
+                        {"engine", r.at("engine")},
+                        {"experiment", r.at("experiment")},
+                        {"label", r.at("label")},
+                        {"reason", r.at("reason")},
+                        {"command", r.at("command")}});
   }
   return json{{"informational", info},
               {"stress_rule",

@@ -50,10 +50,14 @@ std::uint64_t hash_sample(std::uint64_t h, const Sample& s) {
 RunSummary run_engine(Engine& engine, const Scene& scene, const EngineSettings& settings,
                       const RunOptions& options) {
   RunSummary out;
-  engine.reset(scene, settings);
+  // The step is resolved here once (EngineSettings::resolved_time_step: 0 -> T/50; the bench's
+  // cases arrive resolved) and the resolved settings are what the engine is reset with.
+  EngineSettings resolved = settings;
+  resolved.time_step = settings.resolved_time_step(scene);
+  engine.reset(scene, resolved);
   out.info = engine.info();
   out.settings_used = engine.settings_used();
-  out.time_step = settings.resolved_time_step(scene);
+  out.time_step = resolved.time_step;
   // Health gates what the engine declares it models (observer.hpp): a declared non-Coulomb
   // friction is measured, not failed.
   ObserverOptions observer_options = options.observer;

@@ -34,7 +34,10 @@ ImpactObservation run_impact(Engine& engine, const Scene& scene, const EngineSet
                              const ObserverOptions& observer) {
   require_in_range("phase", phase, 0.0, 1.0, true, false);
   if (steps_before < 1) throw InvalidParameter("steps_before", steps_before, "[1, inf)");
-  const double h = settings.resolved_time_step(scene);
+  // Resolved once (0 -> T/50) and handed down resolved to run_engine and the engine.
+  EngineSettings resolved = settings;
+  resolved.time_step = settings.resolved_time_step(scene);
+  const double h = resolved.time_step;
   ImpactObservation out;
   out.arrival_time = (steps_before + phase) * h;
   Scene s = scene;
@@ -51,7 +54,7 @@ ImpactObservation run_impact(Engine& engine, const Scene& scene, const EngineSet
     return !c.empty() && !o.in_contact() && c.back().ended &&
            o.time() >= c.front().onset_time + window;
   };
-  out.run = run_engine(engine, s, settings, opt);
+  out.run = run_engine(engine, s, resolved, opt);
   const auto& contacts = out.run.contacts;
   if (contacts.empty()) return out;
   const double onset = contacts.front().onset_time;

@@ -260,11 +260,11 @@ TEST(ResultsChecks, ACheckPassesExactlyUpToItsTolerance) {
   whirlbench::harness::CaseResult r;
   r.checks = {check(0.5 * tol, tol), check(1.5 * tol, tol, /*gating=*/false)};
   r.finalise();
-  EXPECT_EQ(r.status, "passed") << r.reason;
+  EXPECT_EQ(r.status, whirlbench::harness::CaseStatus::passed) << r.reason;
   r.checks.push_back(check(1.5 * tol, tol));
   r.checks.back().name = "restitution_vs_reference";
   r.finalise();
-  EXPECT_EQ(r.status, "failed");
+  EXPECT_EQ(r.status, whirlbench::harness::CaseStatus::failed);
   EXPECT_NE(r.reason.find("restitution_vs_reference"), std::string::npos) << r.reason;
   EXPECT_EQ(r.reason.find("error"), std::string::npos) << r.reason;
 }
