@@ -542,10 +542,13 @@ std::string record_problem(const json& rec) {
     if (auto p = field_problem(rec, k, vt::object); !p.empty()) return p;
   }
   if (auto p = field_problem(rec, "checks", vt::array); !p.empty()) return p;
+  const std::string status = rec.at("status").get<std::string>();
   try {
-    parse_case_status(rec.at("status").get<std::string>());
-  } catch (const InvalidParameter& e) {
-    return e.what();
+    parse_case_status(status);
+  } catch (const InvalidParameter&) {
+    std::string words;
+    for (CaseStatus c : case_statuses()) words += (words.empty() ? "" : ", ") + to_string(c);
+    return "'status' is '" + status + "', not one of " + words;
   }
   if (rec.at("errors").contains("primary")) {
     if (auto p = field_problem(rec.at("errors"), "primary", vt::number_float, true); !p.empty())
@@ -569,10 +572,14 @@ std::string record_problem(const json& rec) {
   }
   if (auto p = field_problem(h, "time_s", vt::number_float, true); !p.empty())
     return "health: " + p;
+  const std::string issue = h.at("issue").get<std::string>();
   try {
-    parse_health_issue(h.at("issue").get<std::string>());
-  } catch (const InvalidParameter& e) {
-    return e.what();
+    parse_health_issue(issue);
+  } catch (const InvalidParameter&) {
+    std::string words;
+    for (engines::HealthIssue x : record_health_issues())
+      words += (words.empty() ? "" : ", ") + engines::to_string(x);
+    return "'health.issue' is '" + issue + "', not one of " + words + " (numerical failures only)";
   }
   if (rec.at("timing").contains("wall_s")) {
     if (auto p = field_problem(rec.at("timing"), "wall_s", vt::number_float); !p.empty())

@@ -97,7 +97,7 @@ TEST(StatusVocabulary, HealthIssuesAreNumericalFailuresOnly) {
     EXPECT_EQ(h::parse_health_issue(eng::to_string(i)), i);
   // The engine throwing is a fault of its code (status error), not a numerical failure; the
   // harness's own faults and a missing impact are no health issues either.
-  for (const std::string bad :
+  for (const std::string& bad :
        {eng::to_string(eng::HealthIssue::engine_failure), std::string("exception"),
         std::string("worker_died"), std::string("no_impact")}) {
     EXPECT_THROW(h::parse_health_issue(bad), InvalidParameter) << bad;
@@ -214,6 +214,7 @@ TEST(StatusVocabulary, ErrorsAreListedApartFromUnhealthyRunsAndExitFour) {
   json err = error_record();
   json sick = error_record();
   sick["status"] = "unhealthy";
+  sick["reason"] = "gain";
   sick["health"] = json{{"issue", "energy_gain"}, {"reason", "gain"}, {"time_s", 0.01}};
   const json doc = {{"experiments", json::array()}, {"cases", json::array({err, sick})}};
   const json s = h::settings_summary(doc);
