@@ -4,6 +4,8 @@
 // anything else, and results written with the version 2 words read with them mapped.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <set>
@@ -273,4 +275,46 @@ TEST(StatusVocabulary, GuardedTurnsThrowsIntoErrors) {
   const CaseResult unsupported =
       h::guarded([]() -> CaseResult { throw eng::UnsupportedFeature("no faceted bore"); });
   EXPECT_EQ(unsupported.status, CaseStatus::skipped);
+}
+
+// --resume reads a case record of the version 2 vocabulary mapped (a missed impact: failed, kept)
+// instead of refusing it; a mapped error (a worker that died) is run again.
+TEST(StatusVocabulary, ResumeReadsVersion2RecordsMapped) {
+  const fs::path dir = fs::path(::testing::TempDir()) / "whirlbench_status_resume";
+  fs::remove_all(dir);
+  const std::string run =
+      std::string("WHIRLBENCH_ENGINE_PATH= '") + WHIRLBENCH_EXE +
+      "' run restitution --engines reference --quick --set restitution.eta=0.1,0.4 "
+      "--set restitution.h_over_T=0.05 --no-report --quiet --out '" +
+      dir.string() + "'";
+  ASSERT_EQ(std::system((run + " 2> /dev/null").c_str()), 0);
+  std::vector<fs::path> files;
+  for (const auto& e : fs::directory_iterator(dir / "cases")) files.push_back(e.path());
+  ASSERT_GE(files.size(), 2u);
+  std::sort(files.begin(), files.end());
+  json missed = json::parse(slurp(files[0]));
+  missed["status"] = "unhealthy";
+  missed["health"] = json{{"issue", "no_impact"},
+                          {"reason", "an impact did not begin and end within the run"},
+                          {"time_s", nullptr}};
+  std::ofstream(files[0]) << missed.dump(1);
+  json died = json::parse(slurp(files[1]));
+  died["status"] = "unhealthy";
+  died["health"] = json{{"issue", "worker_died"}, {"reason", "killed"}, {"time_s", nullptr}};
+  std::ofstream(files[1]) << died.dump(1);
+  const fs::path log = dir.string() + ".log";
+  ASSERT_EQ(std::system((run + " --resume 2> '" + log.string() + "'").c_str()), 0);
+  const json doc = json::parse(slurp(dir / "results.json"));
+  EXPECT_EQ(doc.at("run").at("cases_resumed"), files.size() - 1) << slurp(log);
+  EXPECT_EQ(doc.at("run").at("invalid_records_rerun"), 0) << slurp(log);
+  for (const auto& c : doc.at("cases")) {
+    if (c.at("id") == missed.at("id")) {
+      EXPECT_EQ(c.at("status"), "failed");
+      EXPECT_EQ(c.at("reason"), "not observed: an impact did not begin and end within the run");
+    } else {
+      EXPECT_EQ(c.at("status"), "passed") << c.at("reason");  // the died one, run again
+    }
+  }
+  EXPECT_NE(slurp(log).find("status error"), std::string::npos) << slurp(log);
+  fs::remove_all(dir);
 }
