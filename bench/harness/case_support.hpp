@@ -27,8 +27,9 @@ Case setting_case(const std::string& experiment, const Setting& st, const Scaled
 void record_run(CaseResult& r, const engines::RunSummary& run);
 
 // One impact of the case's engine from (u0, v0) at `phases` onset phases within a step
-// (engines::measure_impact): the first unhealthy phase's health (or no_impact when an impact did
-// not begin and end within the run) and the engine's settings go into the record.
+// (engines::measure_impact): the first unhealthy phase's health (or, when healthy and an impact did
+// not begin and end within the run, CaseResult::not_observed) and the engine's settings go into the
+// record.
 engines::ImpactStatistics measure_case_impact(CaseResult& r, RunContext& ctx, const Case& c,
                                               double u0, double v0, int phases);
 

@@ -178,7 +178,7 @@ class Convergence final : public Experiment {
 
       // Work: a steady rolling contact (it starts rolling), stepped through the interface and
       // the observer (engines::run_engine); the clock starts at the first sample, after reset.
-      if (is_healthy(r.health)) {
+      if (is_healthy(r.health) && r.not_observed.empty()) {
         Scene s = c.scene;
         s.initial = engines::state_in_contact_si(s, s.omega_bar());
         engines::RunOptions o;

@@ -129,8 +129,7 @@ class ImpactSequence final : public Experiment {
       record_run(r, run);
       const auto& cs = run.contacts;
       if (cs.empty() || !cs.front().onset_observed) {
-        r.health = json{
-            {"issue", "no_impact"}, {"reason", "no first impact observed"}, {"time_s", nullptr}};
+        r.not_observed = "no first impact observed";
         r.finalise();
         return r;
       }
