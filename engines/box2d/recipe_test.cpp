@@ -26,9 +26,9 @@ namespace {
 // The recipe's `index`-th parameter of that name (Box2D's recipe names the moving body's value
 // first and the wall's second).
 // A circle of radius 0.1 m and the request's mass above the wall surface y = 0, moving in x-y.
-class WallScene {
+class WallScene : public FlatWallScene {
  public:
-  WallScene(const Recipe& recipe, const RecipeRequest& q) : recipe_(recipe), q_(q) {}
+  using FlatWallScene::FlatWallScene;
 
   void reset(double gap0, double vn, double vt) {
     world_ = std::make_unique<b2World>(b2Vec2(0.0f, 0.0f));
@@ -84,16 +84,13 @@ class WallScene {
  private:
   static constexpr double kRadius = 0.1;                                  // m
   static constexpr int kVelocityIterations = 8, kPositionIterations = 3;  // Box2D's testbed's
-  Recipe recipe_;
-  RecipeRequest q_;
   std::unique_ptr<b2World> world_;
   b2Body* body_ = nullptr;
 };
 
 // K (flat_wall_request's) does not enter a rigid contact: it sets h through T.
 WallDropResult drop(const RecipeRequest& q, double vn, double vt) {
-  WallScene scene(Box2dEngine().recipe(q), q);
-  return measure_wall_drop(scene, q, vn, vt);
+  return drop_on_flat_wall<Box2dEngine, WallScene>(q, vn, vt);
 }
 
 struct Case {
@@ -127,14 +124,9 @@ INSTANTIATE_TEST_SUITE_P(Steps, Box2dRecipe,
 // Friction: a sliding impact loses mu (1 + X) v_n- of its tangential speed; a slow one sticks.
 // 1e-5 m/s: float32 rounding of impulses near 1 N s (8 velocity iterations converge on one point).
 TEST(Box2dRecipeFriction, FrictionIsCoulombs) {
-  const RecipeRequest q = flat_wall_request(20.0, 0.1, 0.2);
-  const WallDropResult sliding = drop(q, 0.5, 1.0);
-  std::printf("box2d flat wall, mu 0.2: v_t+ %.6f (Coulomb %.6f)\n", sliding.tangential_after,
-              sliding.tangential_expected);
-  EXPECT_NEAR(sliding.tangential_after, sliding.tangential_expected, 1e-5);
-  EXPECT_LT(sliding.tangential_after, 0.9);  // friction acted (1 - 0.2 * 1.74 * 0.5 = 0.83)
-  const WallDropResult sticking = drop(q, 0.5, 0.05);
-  EXPECT_NEAR(sticking.tangential_after, 0.0, 1e-5) << "sticking did not survive";
+  const FrictionCheck f = check_coulomb_friction(flat_wall_request(20.0, 0.1, 0.2), drop);
+  std::printf("box2d flat wall, mu 0.2: %s\n", f.text().c_str());
+  EXPECT_TRUE(f.is_coulombs(1e-5)) << f.text();
 }
 
 }  // namespace

@@ -89,6 +89,18 @@ std::string bullet_version() {
   return buffer;
 }
 
+void build_dynamics_world(DynamicsWorld& w,
+                          const std::function<void(btCollisionDispatcher&)>& on_dispatcher) {
+  w.configuration = std::make_unique<btDefaultCollisionConfiguration>();
+  w.dispatcher = std::make_unique<btCollisionDispatcher>(w.configuration.get());
+  if (on_dispatcher) on_dispatcher(*w.dispatcher);
+  w.broadphase = std::make_unique<btDbvtBroadphase>();
+  w.solver = std::make_unique<btSequentialImpulseConstraintSolver>();
+  w.world = std::make_unique<btDiscreteDynamicsWorld>(w.dispatcher.get(), w.broadphase.get(),
+                                                      w.solver.get(), w.configuration.get());
+  w.world->setGravity(btVector3(0, 0, 0));
+}
+
 NativeScene::~NativeScene() {
   // Bodies leave the world first (their broadphase pairs, and the exact bore's algorithm and
   // manifold with them), then the world before the parts it points to.
@@ -185,14 +197,9 @@ void BulletEngine::reset(const Scene& scene, const EngineSettings& settings) {
   const double margin = std::min(kDefaultDiskMargin, 0.5 * half_thickness);
 
   auto ns = std::make_unique<NativeScene>();
-  ns->configuration = std::make_unique<btDefaultCollisionConfiguration>();
-  ns->dispatcher = std::make_unique<btCollisionDispatcher>(ns->configuration.get());
-  if (settings.bore == BoreKind::exact) register_exact_bore(*ns->dispatcher, ns->exact_create);
-  ns->broadphase = std::make_unique<btDbvtBroadphase>();
-  ns->solver = std::make_unique<btSequentialImpulseConstraintSolver>();
-  ns->world = std::make_unique<btDiscreteDynamicsWorld>(ns->dispatcher.get(), ns->broadphase.get(),
-                                                        ns->solver.get(), ns->configuration.get());
-  ns->world->setGravity(btVector3(0, 0, 0));
+  build_dynamics_world(*ns, [&](btCollisionDispatcher& d) {
+    if (settings.bore == BoreKind::exact) register_exact_bore(d, ns->exact_create);
+  });
   btContactSolverInfo& si = ns->world->getSolverInfo();
   si.m_numIterations = settings.solver_iterations;
   si.m_splitImpulse = 0;  // with split impulse, deep penetration would bypass the spring
@@ -304,15 +311,11 @@ void BulletEngine::reset(const Scene& scene, const EngineSettings& settings) {
   const double combined_k =
       static_cast<double>(btScalar(1) / (btScalar(1) / to_bt(sd.stiffness) + btScalar(1) / wall_k));
   const btCollisionShape* disk_collision_shape = native_->disk_shape.get();
-  used_.clear();
-  used_["engine"] = std::string(kEngineName);
+  used_ = common_settings_used(std::string(kEngineName), std::string(kPrecision),
+                               std::string(kVariant), h, settings);
   used_["engine_version"] = bullet_version();
-  used_["precision"] = std::string(kPrecision);
-  used_["variant"] = std::string(kVariant);
-  used_["time_step"] = format(h);
   used_["time_step_over_T"] = format(h / scene.contact_time_scale());
   used_["stepping"] = "stepSimulation(h, 0, h): one internal step";
-  used_["mapping"] = to_string(settings.mapping);
   used_["effective_mass"] = format(M);
   used_["contact_stiffness_scene"] = format(scene.contact_stiffness);
   used_["contact_damping_scene"] = format(scene.contact_damping_coefficient());
@@ -354,7 +357,6 @@ void BulletEngine::reset(const Scene& scene, const EngineSettings& settings) {
   used_["deactivation"] = "disabled";
   used_["spin_imposed"] = format(scene.spin);
   used_["bending_force"] = "explicit, -M omegaB^2 p - 2 xi omegaB M v at the start of each step";
-  used_["bore"] = to_string(settings.bore);
   used_["bore_radius"] = format(R);
   used_["wall_height"] = format(wall_height);
   if (settings.bore == BoreKind::faceted) {
@@ -412,14 +414,7 @@ Sample BulletEngine::observe() const {
   const btVector3& v = disk.getLinearVelocity();
   const btVector3& w = disk.getAngularVelocity();
   s.time = static_cast<double>(steps_) * h_;
-  s.x = p.x();
-  s.y = p.y();
-  s.z = p.z();
-  s.vx = v.x();
-  s.vy = v.y();
-  s.vz = v.z();
-  s.spin = w.z();
-  s.tilt_rate = std::hypot(static_cast<double>(w.x()), static_cast<double>(w.y()));
+  set_motion(s, {p.x(), p.y(), p.z()}, {v.x(), v.y(), v.z()}, {w.x(), w.y(), w.z()});
 
   // Penetration: the geometry at the sample's time (the manifold's distances date from the start
   // of the step), into the wall actually simulated.

@@ -28,6 +28,7 @@
 #include <btBulletCollisionCommon.h>
 #include <btBulletDynamicsCommon.h>
 
+#include <functional>
 #include <map>
 #include <memory>
 #include <string>
@@ -83,19 +84,30 @@ struct ContactDiagnostics {
   double combined_friction = 0.0;        // the first solved point's friction coefficient
 };
 
+// A Bullet dynamics world and the parts it points to (the adapter's scene and the recipe test's
+// flat wall build theirs alike, build_dynamics_world).
+struct DynamicsWorld {
+  std::unique_ptr<btDefaultCollisionConfiguration> configuration;
+  std::unique_ptr<btCollisionDispatcher> dispatcher;
+  std::unique_ptr<btBroadphaseInterface> broadphase;
+  std::unique_ptr<btSequentialImpulseConstraintSolver> solver;
+  std::unique_ptr<btDiscreteDynamicsWorld> world;
+};
+
+// Builds w's parts in order: the default collision configuration, its dispatcher (then
+// `on_dispatcher`, to register collision algorithms before the world exists), a dynamic AABB tree
+// broadphase, the sequential-impulse solver and the discrete dynamics world, without gravity.
+void build_dynamics_world(DynamicsWorld& w,
+                          const std::function<void(btCollisionDispatcher&)>& on_dispatcher = {});
+
 // The Bullet objects of one scene, owned together and torn down in a safe order.
-struct NativeScene {
+struct NativeScene : DynamicsWorld {
   NativeScene() = default;
   NativeScene(const NativeScene&) = delete;
   NativeScene& operator=(const NativeScene&) = delete;
   ~NativeScene();
 
   ExactBoreCreateFunc exact_create;  // registered with the dispatcher; outlives it
-  std::unique_ptr<btDefaultCollisionConfiguration> configuration;
-  std::unique_ptr<btCollisionDispatcher> dispatcher;
-  std::unique_ptr<btBroadphaseInterface> broadphase;
-  std::unique_ptr<btSequentialImpulseConstraintSolver> solver;
-  std::unique_ptr<btDiscreteDynamicsWorld> world;
   std::unique_ptr<btCylinderShapeZ> disk_shape;
   std::unique_ptr<ExactBoreShape> exact_bore;
   std::unique_ptr<FacetedBore> faceted_bore;

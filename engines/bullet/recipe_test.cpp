@@ -50,18 +50,12 @@ class WallScene {
   bool speculative = true;  // shipped form: Bullet's default contact processing threshold
 
   void reset(double gap0, double vn, double vt) {
-    world_.reset();
+    bullet_.world.reset();
     sphere_.reset();
     plane_.reset();
-    configuration_ = std::make_unique<btDefaultCollisionConfiguration>();
-    dispatcher_ = std::make_unique<btCollisionDispatcher>(configuration_.get());
-    broadphase_ = std::make_unique<btDbvtBroadphase>();
-    solver_ = std::make_unique<btSequentialImpulseConstraintSolver>();
-    world_ = std::make_unique<btDiscreteDynamicsWorld>(dispatcher_.get(), broadphase_.get(),
-                                                       solver_.get(), configuration_.get());
-    world_->setGravity(btVector3(0, 0, 0));
-    if (form_ != Form::shipped) world_->getSolverInfo().m_splitImpulse = false;  // the note
-    if (solver_info_edit) solver_info_edit(world_->getSolverInfo());
+    build_dynamics_world(bullet_);
+    if (form_ != Form::shipped) bullet_.world->getSolverInfo().m_splitImpulse = false;  // the note
+    if (solver_info_edit) solver_info_edit(bullet_.world->getSolverInfo());
     plane_shape_ = std::make_unique<btStaticPlaneShape>(btVector3(0, 1, 0), 0);
     sphere_shape_ = std::make_unique<btSphereShape>(kRadius);
     btRigidBody::btRigidBodyConstructionInfo pc(0, nullptr, plane_shape_.get());
@@ -104,18 +98,18 @@ class WallScene {
       sphere_->setContactProcessingThreshold(threshold);
       plane_->setContactProcessingThreshold(threshold);
     }
-    world_->addRigidBody(plane_.get());
-    world_->addRigidBody(sphere_.get());
+    bullet_.world->addRigidBody(plane_.get());
+    bullet_.world->addRigidBody(sphere_.get());
   }
 
   WallState step() {
-    world_->stepSimulation(q_.time_step, 0, q_.time_step);
+    bullet_.world->stepSimulation(q_.time_step, 0, q_.time_step);
     WallState s;
     const btVector3& v = sphere_->getLinearVelocity();
     s.normal_velocity = v.y();
     s.tangential_velocity = v.x();
-    for (int i = 0; i < dispatcher_->getNumManifolds(); ++i) {
-      const btPersistentManifold* m = dispatcher_->getManifoldByIndexInternal(i);
+    for (int i = 0; i < bullet_.dispatcher->getNumManifolds(); ++i) {
+      const btPersistentManifold* m = bullet_.dispatcher->getManifoldByIndexInternal(i);
       for (int j = 0; j < m->getNumContacts(); ++j) {
         if (m->getContactPoint(j).getAppliedImpulse() > 0) s.in_contact = true;
       }
@@ -128,14 +122,10 @@ class WallScene {
   Recipe recipe_;
   RecipeRequest q_;
   Form form_;
-  std::unique_ptr<btDefaultCollisionConfiguration> configuration_;
-  std::unique_ptr<btCollisionDispatcher> dispatcher_;
-  std::unique_ptr<btBroadphaseInterface> broadphase_;
-  std::unique_ptr<btSequentialImpulseConstraintSolver> solver_;
   std::unique_ptr<btStaticPlaneShape> plane_shape_;
   std::unique_ptr<btSphereShape> sphere_shape_;
   std::unique_ptr<btRigidBody> plane_, sphere_;
-  std::unique_ptr<btDiscreteDynamicsWorld> world_;
+  DynamicsWorld bullet_;  // declared last: its world goes first, before the bodies it holds
 };
 
 RecipeRequest request(double steps_per_T, ContactMapping mapping, double mu,
@@ -184,11 +174,9 @@ TEST_P(BulletRecipe, MatchedRestitutionWithinTheBenchError) {
 // engine's own X); a slow one sticks (v_t+ = 0). 1e-9 m/s: rounding of the per-step impulses.
 TEST_P(BulletRecipe, FrictionIsCoulombs) {
   const RecipeRequest q = request(GetParam(), ContactMapping::matched, 0.2);
-  const WallDropResult sliding = drop(q, 0.5, 1.0);
-  EXPECT_NEAR(sliding.tangential_after, sliding.tangential_expected, 1e-9);
-  EXPECT_LT(sliding.tangential_after, 0.9);  // friction acted (1 - 0.2 * 1.73 * 0.5 = 0.83)
-  const WallDropResult sticking = drop(q, 0.5, 0.05);
-  EXPECT_NEAR(sticking.tangential_after, 0.0, 1e-9) << "sticking did not survive";
+  const FrictionCheck f = check_coulomb_friction(
+      q, [](const RecipeRequest& r, double vn, double vt) { return drop(r, vn, vt); });
+  EXPECT_TRUE(f.is_coulombs(1e-9)) << f.text();
 }
 
 // Form B (per-contact ERP/CFM set in a contact callback) is the same wall as form A: Bullet turns
@@ -200,9 +188,7 @@ TEST_P(BulletRecipe, FormBIsFormA) {
   const RecipeRequest q = request(n, ContactMapping::matched, 0.0);
   const WallDropResult a = drop(q, 0.5, 0.0, Form::stiffness_damping);
   const WallDropResult b = drop(q, 0.5, 0.0, Form::contact_erp_cfm);
-  BulletEngine engine;
-  const RecipeMeasurement bench = measure_recipe(engine, q, false);
-  ASSERT_TRUE(bench.measured);
+  const RecipeMeasurement bench = measure_bench_recipe<BulletEngine>(q);
   std::printf(
       "bullet flat wall, form B, eta 0.1, h = T/%g: matched error %+.4f %% (form A %+.4f %%), "
       "contact %.1f steps\n",

@@ -345,14 +345,7 @@ void DartEngine::update_sample(std::size_t contacts, double fx, double fy, doubl
                    std::isfinite(fy))) {
     return;
   }
-  s.x = p.x();
-  s.y = p.y();
-  s.z = p.z();
-  s.vx = v.x();
-  s.vy = v.y();
-  s.vz = v.z();
-  s.spin = w.z();
-  s.tilt_rate = std::hypot(w.x(), w.y());
+  set_motion(s, {p.x(), p.y(), p.z()}, {v.x(), v.y(), v.z()}, {w.x(), w.y(), w.z()});
   s.contact_points = static_cast<int>(contacts);
   s.penetration = bore_->penetration(s.x, s.y, scene_.disk_radius);
   s.normal_force = -(fx * nx + fy * ny);
@@ -361,13 +354,9 @@ void DartEngine::update_sample(std::size_t contacts, double fx, double fy, doubl
 }
 
 std::map<std::string, std::string> DartEngine::settings_used() const {
-  std::map<std::string, std::string> m;
-  m["engine"] = "dart";
+  std::map<std::string, std::string> m =
+      common_settings_used("dart", "float64", to_text(variant_), time_step_, settings_);
   m["dart_version"] = dart_version();
-  m["precision"] = "float64";
-  m["variant"] = to_text(variant_);
-  m["time_step"] = exact_text(time_step_);
-  m["bore"] = to_string(settings_.bore);
   m["effective_mass"] = exact_text(scene_.mass);
   m["friction_mu"] = exact_text(scene_.friction);
   m["friction_rows"] = "primary (-z) mu 0, secondary (n x z) mu: Coulomb box";
@@ -387,9 +376,7 @@ std::map<std::string, std::string> DartEngine::settings_used() const {
     m["cfm"] = exact_text(kTinyCfm);
     m["bounce_threshold"] = exact_text(kDartBounceThreshold) + " m/s (compile-time)";
   } else {
-    m["mapping"] = to_string(settings_.mapping);
-    m["contact_stiffness_effective"] = exact_text(spring_damper_.stiffness);
-    m["contact_damping_effective"] = exact_text(spring_damper_.damping);
+    add_spring_damper_settings(m, spring_damper_);
     m["erp"] = exact_text(erp_cfm_.erp);
     m["cfm_ode_form"] = exact_text(erp_cfm_.cfm);
     m["cfm_relative_one_point"] = exact_text(scene_.mass * erp_cfm_.cfm / time_step_);

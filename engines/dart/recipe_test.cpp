@@ -43,9 +43,9 @@ bool has(const Recipe& r, const std::string& name) {
   return false;
 }
 // A sphere of radius 0.1 m and the request's mass above the box face y = 0, moving in x-y.
-class WallScene {
+class WallScene : public FlatWallScene {
  public:
-  WallScene(const Recipe& recipe, const RecipeRequest& q) : recipe_(recipe), q_(q) {}
+  using FlatWallScene::FlatWallScene;
 
   void reset(double gap0, double vn, double vt) {
     world_ = ::dart::simulation::World::create("flat wall");
@@ -107,8 +107,6 @@ class WallScene {
 
  private:
   static constexpr double kRadius = 0.1;  // m
-  Recipe recipe_;
-  RecipeRequest q_;
   ::dart::simulation::WorldPtr world_;
   dd::SkeletonPtr body_;
 };

@@ -80,21 +80,92 @@ bool ode_is_double_precision() {
   return sizeof(dReal) == sizeof(double) && dCheckConfiguration("ODE_double_precision") != 0;
 }
 
-OdeEngine::~OdeEngine() {
-  destroy_world();
+NativeScene::~NativeScene() {
+  bore.reset();
+  if (disk_geom != nullptr) dGeomDestroy(disk_geom);
+  if (contact_group != nullptr) dJointGroupDestroy(contact_group);
+  if (world != nullptr) dWorldDestroy(world);  // also destroys the body and the Plane2D joint
 }
 
-void OdeEngine::destroy_world() {
-  bore_.reset();
-  if (disk_geom_ != nullptr) dGeomDestroy(disk_geom_);
-  disk_geom_ = nullptr;
-  if (contact_group_ != nullptr) dJointGroupDestroy(contact_group_);
-  contact_group_ = nullptr;
-  if (world_ != nullptr) dWorldDestroy(world_);  // also destroys the body and the Plane2D joint
-  world_ = nullptr;
-  body_ = nullptr;
-  plane_joint_ = nullptr;
+double disk_thickness(const Scene& scene) {
+  return kDiskThicknessFactor * scene.disk_radius;
 }
+
+std::unique_ptr<NativeScene> build_native_scene(const Scene& scene,
+                                                const EngineSettings& settings) {
+  ensure_ode_initialised();
+  auto n = std::make_unique<NativeScene>();
+  dRandSetSeed(kRandomSeed);
+  n->world = dWorldCreate();
+  dWorldSetGravity(n->world, 0.0, 0.0, 0.0);
+  dWorldSetAutoDisableFlag(n->world, 0);
+  dWorldSetContactMaxCorrectingVel(n->world, dInfinity);
+  dWorldSetContactSurfaceLayer(n->world, 0.0);
+  dWorldSetQuickStepNumIterations(n->world, settings.solver_iterations);
+  n->contact_group = dJointGroupCreate(0);
+
+  n->body = dBodyCreate(n->world);
+  const double I = kSpinInertiaFactor * scene.mass * scene.disk_radius * scene.disk_radius;
+  dMass mass;
+  dMassSetParameters(&mass, scene.mass, 0.0, 0.0, 0.0, I, I, I, 0.0, 0.0, 0.0);
+  dBodySetMass(n->body, &mass);
+  dBodySetAutoDisableFlag(n->body, 0);
+  dBodySetGyroscopicMode(n->body, 0);
+  const double thickness = disk_thickness(scene);
+  n->disk_geom = dCreateCylinder(nullptr, scene.disk_radius, thickness);
+  dGeomSetBody(n->disk_geom, n->body);
+  n->plane_joint = dJointCreatePlane2D(n->world, nullptr);
+  dJointAttach(n->plane_joint, n->body, nullptr);
+
+  if (settings.bore == BoreKind::exact) {
+    n->bore = std::make_unique<ExactBore>(scene.bore_radius);
+  } else {
+    n->bore = std::make_unique<FacetedBore>(scene.bore_radius, settings.facets,
+                                            kWallHeightFactor * thickness);
+  }
+
+  const InitialState& s0 = scene.initial;
+  const double c = std::cos(s0.theta), s = std::sin(s0.theta);
+  dBodySetPosition(n->body, s0.rho * c, s0.rho * s, 0.0);
+  // v = rho_dot e_rho + rho theta_dot e_theta, e_rho = (c, s), e_theta = (-s, c).
+  const double v_theta = s0.rho * s0.theta_dot;
+  dBodySetLinearVel(n->body, s0.rho_dot * c - v_theta * s, s0.rho_dot * s + v_theta * c, 0.0);
+  dBodySetAngularVel(n->body, 0.0, 0.0, scene.spin);
+  return n;
+}
+
+void attach_contacts(NativeScene& native, const dContactGeom* geoms, int contacts, double friction,
+                     const ErpCfm& ec, dJointFeedback* feedback) {
+  for (int i = 0; i < contacts; ++i) {
+    dContact c;
+    std::memset(&c, 0, sizeof c);
+    c.geom = geoms[i];
+    c.surface.mode = dContactSoftERP | dContactSoftCFM | dContactApprox1 | dContactMu2;
+    c.surface.mu = friction;
+    c.surface.mu2 = 0.0;  // no friction along the disk's axis
+    // The matched K', c' shared among the step's n contact points (K'/n, c'/n each): ERP is
+    // unchanged and CFM = 1 / (h K'/n + c'/n) = n CFM, so the rows together act as one spring
+    // and damper of K', c' on the mean depth (one point on the exact bore: n = 1). Without the
+    // share each of the faceted bore's 20-28 points carries the full K', c'.
+    c.surface.soft_erp = ec.erp;
+    c.surface.soft_cfm = ec.cfm * static_cast<double>(contacts);
+    // fdir1 = z x normal: the in-plane tangent (normal is in the plane for the exact bore; for a
+    // facet's rim contact it may tilt, so normalise, and fall back to ODE's choice if it is axial).
+    const double tx = -c.geom.normal[1], ty = c.geom.normal[0];
+    const double t = std::sqrt(tx * tx + ty * ty);
+    if (t > 1.0e-9) {
+      c.surface.mode |= dContactFDir1;
+      c.fdir1[0] = tx / t;
+      c.fdir1[1] = ty / t;
+      c.fdir1[2] = 0.0;
+    }
+    dJointID joint = dJointCreateContact(native.world, native.contact_group, &c);
+    dJointAttach(joint, native.body, nullptr);
+    dJointSetFeedback(joint, &feedback[i]);
+  }
+}
+
+OdeEngine::~OdeEngine() = default;
 
 namespace {
 
@@ -146,50 +217,17 @@ void OdeEngine::reset(const Scene& scene, const EngineSettings& settings) {
                                                   scene.contact_damping, scene.mass, h);
   const ErpCfm ec = erp_cfm(sd, h);
 
-  destroy_world();
+  native_.reset();
   start_run(scene, settings, h);
   variant_ = variant;
   spring_damper_ = sd;
   erp_cfm_ = ec;
-  disk_thickness_ = kDiskThicknessFactor * scene.disk_radius;
+  disk_thickness_ = disk_thickness(scene);
   saturated_steps_ = 0;
   messages_at_reset_ = ode_message_count();
 
-  dRandSetSeed(kRandomSeed);
-  world_ = dWorldCreate();
-  dWorldSetGravity(world_, 0.0, 0.0, 0.0);
-  dWorldSetAutoDisableFlag(world_, 0);
-  dWorldSetContactMaxCorrectingVel(world_, dInfinity);
-  dWorldSetContactSurfaceLayer(world_, 0.0);
-  dWorldSetQuickStepNumIterations(world_, settings.solver_iterations);
-  contact_group_ = dJointGroupCreate(0);
-
-  body_ = dBodyCreate(world_);
-  const double I = kSpinInertiaFactor * scene.mass * scene.disk_radius * scene.disk_radius;
-  dMass mass;
-  dMassSetParameters(&mass, scene.mass, 0.0, 0.0, 0.0, I, I, I, 0.0, 0.0, 0.0);
-  dBodySetMass(body_, &mass);
-  dBodySetAutoDisableFlag(body_, 0);
-  dBodySetGyroscopicMode(body_, 0);
-  disk_geom_ = dCreateCylinder(nullptr, scene.disk_radius, disk_thickness_);
-  dGeomSetBody(disk_geom_, body_);
-  plane_joint_ = dJointCreatePlane2D(world_, nullptr);
-  dJointAttach(plane_joint_, body_, nullptr);
-
-  if (settings.bore == BoreKind::exact) {
-    bore_ = std::make_unique<ExactBore>(scene.bore_radius);
-  } else {
-    bore_ = std::make_unique<FacetedBore>(scene.bore_radius, settings.facets,
-                                          kWallHeightFactor * disk_thickness_);
-  }
-
-  const InitialState& s0 = scene.initial;
-  const double c = std::cos(s0.theta), s = std::sin(s0.theta);
-  dBodySetPosition(body_, s0.rho * c, s0.rho * s, 0.0);
-  // v = rho_dot e_rho + rho theta_dot e_theta, e_rho = (c, s), e_theta = (-s, c).
-  const double v_theta = s0.rho * s0.theta_dot;
-  dBodySetLinearVel(body_, s0.rho_dot * c - v_theta * s, s0.rho_dot * s + v_theta * c, 0.0);
-  dBodySetAngularVel(body_, 0.0, 0.0, scene.spin);
+  native_ = build_native_scene(scene, settings);
+  const double c = std::cos(scene.initial.theta), s = std::sin(scene.initial.theta);
   observe_initial_contacts(c, s);
 }
 
@@ -200,10 +238,10 @@ void OdeEngine::reset(const Scene& scene, const EngineSettings& settings) {
 // started in contact is seen in contact from its first sample, as the reference engine reports it.
 // The friction force is left at 0: it is an output of ODE's solve, not of a law of the state.
 void OdeEngine::observe_initial_contacts(double nx, double ny) {
-  const int contacts = dCollide(disk_geom_, bore_->geom(), kMaxContacts, contact_geoms_.data(),
-                                static_cast<int>(sizeof(dContactGeom)));
-  const dReal* p = dBodyGetPosition(body_);
-  const dReal* v = dBodyGetLinearVel(body_);
+  const int contacts = dCollide(native_->disk_geom, native_->bore->geom(), kMaxContacts,
+                                contact_geoms_.data(), static_cast<int>(sizeof(dContactGeom)));
+  const dReal* p = dBodyGetPosition(native_->body);
+  const dReal* v = dBodyGetLinearVel(native_->body);
   double fx = 0.0, fy = 0.0;
   for (int i = 0; i < contacts; ++i) {
     const dContactGeom& g = contact_geoms_[static_cast<std::size_t>(i)];
@@ -222,58 +260,33 @@ void OdeEngine::observe_initial_contacts(double nx, double ny) {
 }
 
 void OdeEngine::step() {
-  if (world_ == nullptr) throw std::logic_error("ode: step() before reset()");
+  if (!native_) throw std::logic_error("ode: step() before reset()");
   if (!count_step()) return;
-  const dReal* p = dBodyGetPosition(body_);
-  const dReal* v = dBodyGetLinearVel(body_);
+  const dReal* p = dBodyGetPosition(native_->body);
+  const dReal* v = dBodyGetLinearVel(native_->body);
   if (!within_guard(p[0], p[1], p[2], v[0], v[1], v[2])) return;
   // Bending mode, paper eqs 1-2 in Cartesian form (Scene::bending_force).
   const PlanarForce f = scene_.bending_force(p[0], p[1], v[0], v[1]);
-  dBodyAddForce(body_, f.x, f.y, 0.0);
-  dBodySetAngularVel(body_, 0.0, 0.0, scene_.spin);
+  dBodyAddForce(native_->body, f.x, f.y, 0.0);
+  dBodySetAngularVel(native_->body, 0.0, 0.0, scene_.spin);
   // The radial direction at the start of the step, where the contact force acts.
   const double rho = std::sqrt(p[0] * p[0] + p[1] * p[1]);
   const double nx = rho > 0.0 ? p[0] / rho : 1.0, ny = rho > 0.0 ? p[1] / rho : 0.0;
 
-  const int contacts = dCollide(disk_geom_, bore_->geom(), kMaxContacts, contact_geoms_.data(),
-                                static_cast<int>(sizeof(dContactGeom)));
+  const int contacts = dCollide(native_->disk_geom, native_->bore->geom(), kMaxContacts,
+                                contact_geoms_.data(), static_cast<int>(sizeof(dContactGeom)));
   if (contacts == kMaxContacts) ++saturated_steps_;
-  for (int i = 0; i < contacts; ++i) {
-    dContact c;
-    std::memset(&c, 0, sizeof c);
-    c.geom = contact_geoms_[static_cast<std::size_t>(i)];
-    c.surface.mode = dContactSoftERP | dContactSoftCFM | dContactApprox1 | dContactMu2;
-    c.surface.mu = scene_.friction;
-    c.surface.mu2 = 0.0;  // no friction along the disk's axis
-    // The matched K', c' shared among the step's n contact points (K'/n, c'/n each): ERP is
-    // unchanged and CFM = 1 / (h K'/n + c'/n) = n CFM, so the rows together act as one spring
-    // and damper of K', c' on the mean depth (one point on the exact bore: n = 1). Without the
-    // share each of the faceted bore's 20-28 points carries the full K', c'.
-    c.surface.soft_erp = erp_cfm_.erp;
-    c.surface.soft_cfm = erp_cfm_.cfm * static_cast<double>(contacts);
-    // fdir1 = z x normal: the in-plane tangent (normal is in the plane for the exact bore; for a
-    // facet's rim contact it may tilt, so normalise, and fall back to ODE's choice if it is axial).
-    const double tx = -c.geom.normal[1], ty = c.geom.normal[0];
-    const double t = std::sqrt(tx * tx + ty * ty);
-    if (t > 1.0e-9) {
-      c.surface.mode |= dContactFDir1;
-      c.fdir1[0] = tx / t;
-      c.fdir1[1] = ty / t;
-      c.fdir1[2] = 0.0;
-    }
-    dJointID joint = dJointCreateContact(world_, contact_group_, &c);
-    dJointAttach(joint, body_, nullptr);
-    dJointSetFeedback(joint, &feedback_[static_cast<std::size_t>(i)]);
-  }
+  attach_contacts(*native_, contact_geoms_.data(), contacts, scene_.friction, erp_cfm_,
+                  feedback_.data());
 
-  const int ok = variant_ == Variant::step ? dWorldStep(world_, time_step_)
-                                           : dWorldQuickStep(world_, time_step_);
+  const int ok = variant_ == Variant::step ? dWorldStep(native_->world, time_step_)
+                                           : dWorldQuickStep(native_->world, time_step_);
   double fx = 0.0, fy = 0.0;
   for (int i = 0; i < contacts; ++i) {
     fx += feedback_[static_cast<std::size_t>(i)].f1[0];
     fy += feedback_[static_cast<std::size_t>(i)].f1[1];
   }
-  dJointGroupEmpty(contact_group_);
+  dJointGroupEmpty(native_->contact_group);
   if (ok == 0) finite_ = false;  // the stepper could not allocate its working memory
   update_sample(contacts, fx, fy, nx, ny);
 }
@@ -285,42 +298,30 @@ void OdeEngine::step() {
 // the friction row's force out of the normal force (dJointFeedback gives only their sum).
 void OdeEngine::update_sample(int contacts, double fx, double fy, double nx, double ny) {
   Sample s = new_sample();
-  const dReal* p = dBodyGetPosition(body_);
-  const dReal* v = dBodyGetLinearVel(body_);
-  const dReal* w = dBodyGetAngularVel(body_);
+  const dReal* p = dBodyGetPosition(native_->body);
+  const dReal* v = dBodyGetLinearVel(native_->body);
+  const dReal* w = dBodyGetAngularVel(native_->body);
   if (!keep_finite(all_finite(p) && all_finite(v) && all_finite(w) && std::isfinite(fx) &&
                    std::isfinite(fy))) {
     return;
   }
-  s.x = p[0];
-  s.y = p[1];
-  s.z = p[2];
-  s.vx = v[0];
-  s.vy = v[1];
-  s.vz = v[2];
-  s.spin = w[2];
-  s.tilt_rate = std::sqrt(w[0] * w[0] + w[1] * w[1]);
+  set_motion(s, {p[0], p[1], p[2]}, {v[0], v[1], v[2]}, {w[0], w[1], w[2]});
   s.contact_points = contacts;
-  s.penetration = bore_->penetration(s.x, s.y, scene_.disk_radius);
+  s.penetration = native_->bore->penetration(s.x, s.y, scene_.disk_radius);
   s.normal_force = -(fx * nx + fy * ny);
   s.friction_force = -fx * ny + fy * nx;
   sample_ = s;
 }
 
 std::map<std::string, std::string> OdeEngine::settings_used() const {
-  std::map<std::string, std::string> m;
-  m["engine"] = "ode";
+  std::map<std::string, std::string> m =
+      common_settings_used("ode", ode_is_double_precision() ? "float64" : "float32",
+                           to_text(variant_), time_step_, settings_);
   m["ode_version"] = ode_version();
   m["ode_configuration"] = ode_configuration();
-  m["precision"] = ode_is_double_precision() ? "float64" : "float32";
-  m["variant"] = to_text(variant_);
   m["stepper"] = variant_ == Variant::step ? "dWorldStep" : "dWorldQuickStep";
-  m["time_step"] = exact_text(time_step_);
-  m["mapping"] = to_string(settings_.mapping);
-  m["bore"] = to_string(settings_.bore);
   m["effective_mass"] = exact_text(scene_.mass);
-  m["contact_stiffness_effective"] = exact_text(spring_damper_.stiffness);
-  m["contact_damping_effective"] = exact_text(spring_damper_.damping);
+  add_spring_damper_settings(m, spring_damper_);
   m["soft_erp"] = exact_text(erp_cfm_.erp);
   m["soft_cfm"] = exact_text(erp_cfm_.cfm);
   m["contact_mode"] = "SoftERP|SoftCFM|Approx1|FDir1(z x n)|Mu2(mu2=0)";
@@ -337,32 +338,32 @@ std::map<std::string, std::string> OdeEngine::settings_used() const {
   m["contact_slots_filled_steps"] = std::to_string(saturated_steps_);
   m["ode_messages"] = std::to_string(ode_message_count() - messages_at_reset_);
   if (ode_message_count() > messages_at_reset_) m["ode_last_message"] = ode_last_message();
-  if (world_ != nullptr) {
+  if (native_) {
     dVector3 g;
-    dWorldGetGravity(world_, g);
+    dWorldGetGravity(native_->world, g);
     m["gravity"] = exact_text(g[0]) + " " + exact_text(g[1]) + " " + exact_text(g[2]);
-    m["world_erp"] = exact_text(dWorldGetERP(world_));
-    m["world_cfm"] = exact_text(dWorldGetCFM(world_));
-    m["contact_max_correcting_vel"] = exact_text(dWorldGetContactMaxCorrectingVel(world_));
-    m["contact_surface_layer"] = exact_text(dWorldGetContactSurfaceLayer(world_));
-    m["auto_disable"] = std::to_string(dWorldGetAutoDisableFlag(world_));
-    m["linear_damping"] = exact_text(dWorldGetLinearDamping(world_));
-    m["angular_damping"] = exact_text(dWorldGetAngularDamping(world_));
-    m["max_angular_speed"] = exact_text(dWorldGetMaxAngularSpeed(world_));
-    m["gyroscopic"] = std::to_string(dBodyGetGyroscopicMode(body_));
+    m["world_erp"] = exact_text(dWorldGetERP(native_->world));
+    m["world_cfm"] = exact_text(dWorldGetCFM(native_->world));
+    m["contact_max_correcting_vel"] = exact_text(dWorldGetContactMaxCorrectingVel(native_->world));
+    m["contact_surface_layer"] = exact_text(dWorldGetContactSurfaceLayer(native_->world));
+    m["auto_disable"] = std::to_string(dWorldGetAutoDisableFlag(native_->world));
+    m["linear_damping"] = exact_text(dWorldGetLinearDamping(native_->world));
+    m["angular_damping"] = exact_text(dWorldGetAngularDamping(native_->world));
+    m["max_angular_speed"] = exact_text(dWorldGetMaxAngularSpeed(native_->world));
+    m["gyroscopic"] = std::to_string(dBodyGetGyroscopicMode(native_->body));
     if (variant_ == Variant::quickstep) {
-      m["solver_iterations"] = std::to_string(dWorldGetQuickStepNumIterations(world_));
-      m["quickstep_w"] = exact_text(dWorldGetQuickStepW(world_));
+      m["solver_iterations"] = std::to_string(dWorldGetQuickStepNumIterations(native_->world));
+      m["quickstep_w"] = exact_text(dWorldGetQuickStepW(native_->world));
     }
   }
   if (settings_.bore == BoreKind::faceted) {
     m["facets"] = std::to_string(settings_.facets);
     m["wall_height"] = exact_text(kWallHeightFactor * disk_thickness_);
-    if (const auto* f = dynamic_cast<const FacetedBore*>(bore_.get())) {
+    if (const auto* f = native_ ? dynamic_cast<const FacetedBore*>(native_->bore.get()) : nullptr) {
       m["facet_sagitta"] = exact_text(f->sagitta());
     }
   }
-  if (bore_) m["bore_geometry"] = bore_->description();
+  if (native_) m["bore_geometry"] = native_->bore->description();
   return m;
 }
 

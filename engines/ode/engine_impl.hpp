@@ -75,6 +75,40 @@ std::string ode_version();
 std::string ode_configuration();
 bool ode_is_double_precision();  // dReal is double and dGetConfiguration says so
 
+// The scene built in ODE (the adapter's and the benchmark's bare loop's, build_native_scene): the
+// world, the contact joint group, the disk's body and cylinder geom kept in z = 0 by a Plane2D
+// joint, and the bore. Destroys them all with itself.
+struct NativeScene {
+  dWorldID world = nullptr;
+  dJointGroupID contact_group = nullptr;
+  dBodyID body = nullptr;
+  dGeomID disk_geom = nullptr;
+  dJointID plane_joint = nullptr;
+  std::unique_ptr<Bore> bore;
+
+  NativeScene() = default;
+  ~NativeScene();
+  NativeScene(const NativeScene&) = delete;
+  NativeScene& operator=(const NativeScene&) = delete;
+};
+
+// The disk's thickness for a scene (m): kDiskThicknessFactor r.
+double disk_thickness(const Scene& scene);
+
+// Builds the scene in ODE as the header describes: ODE initialised, the random seed reset to
+// kRandomSeed, no gravity, auto-disable off, no correcting-velocity cap, no surface layer,
+// settings.solver_iterations quickstep sweeps, the disk of mass M and inertia kSpinInertiaFactor M
+// r^2, gyroscopic term off, the bore of settings.bore (and settings.facets), and the scene's
+// initial state and spin. The settings are taken as validated.
+std::unique_ptr<NativeScene> build_native_scene(const Scene& scene, const EngineSettings& settings);
+
+// Joins the step's contacts (geoms[0, contacts), from dCollide) to the disk as contact joints in
+// the scene's group, with the surface the header describes: Coulomb friction mu, soft_erp and
+// soft_cfm from ec (K' and c' shared among the points), and their feedback in feedback[0,
+// contacts).
+void attach_contacts(NativeScene& native, const dContactGeom* geoms, int contacts, double friction,
+                     const ErpCfm& ec, dJointFeedback* feedback);
+
 class OdeEngine final : public EngineAdapter {
  public:
   OdeEngine();
@@ -87,7 +121,6 @@ class OdeEngine final : public EngineAdapter {
   Recipe recipe(const RecipeRequest& request) const override;
 
  private:
-  void destroy_world();
   void observe_initial_contacts(double nx, double ny);
   void update_sample(int contacts, double fx, double fy, double nx, double ny);
 
@@ -96,12 +129,7 @@ class OdeEngine final : public EngineAdapter {
   ErpCfm erp_cfm_{};
   double disk_thickness_ = 0.0;  // m
 
-  dWorldID world_ = nullptr;
-  dJointGroupID contact_group_ = nullptr;
-  dBodyID body_ = nullptr;
-  dGeomID disk_geom_ = nullptr;
-  dJointID plane_joint_ = nullptr;
-  std::unique_ptr<Bore> bore_;
+  std::unique_ptr<NativeScene> native_;
 
   std::array<dContactGeom, kMaxContacts> contact_geoms_{};
   std::array<dJointFeedback, kMaxContacts> feedback_{};  // ODE writes here during the step

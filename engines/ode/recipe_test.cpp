@@ -157,11 +157,8 @@ TEST_P(OdeRecipe, MatchedRestitutionWithinTheBenchError) {
 TEST_P(OdeRecipe, FrictionIsCoulombs) {
   const Case c = GetParam();
   const RecipeRequest q = request(c.steps_per_T, ContactMapping::matched, 0.2, c.variant);
-  const WallDropResult sliding = drop(q, 0.5, 1.0);
-  EXPECT_NEAR(sliding.tangential_after, sliding.tangential_expected, 1e-9);
-  EXPECT_LT(sliding.tangential_after, 0.9);  // friction acted (1 - 0.2 * 1.73 * 0.5 = 0.83)
-  const WallDropResult sticking = drop(q, 0.5, 0.05);
-  EXPECT_NEAR(sticking.tangential_after, 0.0, 1e-9) << "sticking did not survive";
+  const FrictionCheck f = check_coulomb_friction(q, drop);
+  EXPECT_TRUE(f.is_coulombs(1e-9)) << f.text();
 }
 
 INSTANTIATE_TEST_SUITE_P(Steps, OdeRecipe,

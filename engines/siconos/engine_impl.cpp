@@ -11,6 +11,7 @@
 
 #include "blas_threads.hpp"
 #include "bore.hpp"
+#include "native_scene.hpp"
 #include "whirlbench/core/errors.hpp"
 #include "whirlbench/core/impact_law.hpp"
 
@@ -43,22 +44,64 @@ void count_solver_failure(int info, Simulation* /*sim*/) {
 
 }  // namespace
 
-struct SiconosEngine::Native {
-  SP::LagrangianLinearTIDS disk;
-  SP::SiconosVector velocity;  // disk->velocity(), the current v = (vx, vy, theta_dot)
-  SP::SiconosVector position;  // disk->q()
-  std::shared_ptr<ExactBoreRelation> relation;
-  SP::NewtonImpactFrictionNSL law;
-  SP::Interaction wall;
-  SP::NonSmoothDynamicalSystem system;
-  SP::MoreauJeanOSI integrator;
-  SP::TimeDiscretisation discretisation;
-  SP::FrictionContact problem;
-  SP::TimeStepping simulation;
-};
-
 std::string siconos_version() {
   return WHIRLBENCH_SICONOS_VERSION;
+}
+
+std::unique_ptr<NativeScene> build_native_scene(const Scene& scene, const EngineSettings& settings,
+                                                double time_step, CheckSolverFPtr check_solver) {
+  const Variant variant = parse_variant(settings.variant);
+  auto n = std::make_unique<NativeScene>();
+  const double M = scene.mass, r = scene.disk_radius, wB = scene.bending_frequency;
+  const double xi = scene.bending_damping;
+  const InitialState& s0 = scene.initial;
+  const double c = std::cos(s0.theta), s = std::sin(s0.theta);
+  const double v_theta = s0.rho * s0.theta_dot;
+  auto q0 = std::make_shared<SiconosVector>(3);
+  q0->setValue(0, s0.rho * c);
+  q0->setValue(1, s0.rho * s);
+  q0->setValue(2, 0.0);
+  auto v0 = std::make_shared<SiconosVector>(3);
+  v0->setValue(0, s0.rho_dot * c - v_theta * s);
+  v0->setValue(1, s0.rho_dot * s + v_theta * c);
+  v0->setValue(2, scene.spin);
+  auto mass = std::make_shared<SimpleMatrix>(3, 3);
+  mass->zero();
+  mass->setValue(0, 0, M);
+  mass->setValue(1, 1, M);
+  mass->setValue(2, 2, kSpinInertiaFactor * M * r * r);
+  auto stiffness = std::make_shared<SimpleMatrix>(3, 3);
+  stiffness->zero();
+  stiffness->setValue(0, 0, M * wB * wB);  // eqs 1-2: M omegaB^2 (N/m)
+  stiffness->setValue(1, 1, M * wB * wB);
+  auto damping = std::make_shared<SimpleMatrix>(3, 3);
+  damping->zero();
+  damping->setValue(0, 0, 2.0 * xi * wB * M);  // eqs 1-2: 2 xi omegaB M (N s/m)
+  damping->setValue(1, 1, 2.0 * xi * wB * M);
+  n->disk = std::make_shared<LagrangianLinearTIDS>(q0, v0, mass, stiffness, damping);
+
+  n->relation = std::make_shared<ExactBoreRelation>(scene.bore_radius, r);
+  n->law = std::make_shared<NewtonImpactFrictionNSL>(restitution_coefficient(scene.contact_damping),
+                                                     0.0, scene.friction, 2);
+  n->wall = std::make_shared<Interaction>(n->law, n->relation);
+  n->system = std::make_shared<NonSmoothDynamicalSystem>(0.0, kHorizon);
+  n->system->insertDynamicalSystem(n->disk);
+  n->system->link(n->wall, n->disk);
+  n->integrator = std::make_shared<MoreauJeanOSI>(0.5);
+  n->discretisation = std::make_shared<TimeDiscretisation>(0.0, time_step);
+  n->problem = std::make_shared<FrictionContact>(
+      2, variant == Variant::lemke ? SICONOS_FRICTION_2D_LEMKE : SICONOS_FRICTION_2D_NSGS);
+  if (variant == Variant::nsgs) {
+    n->problem->numericsSolverOptions()->iparam[SICONOS_IPARAM_MAX_ITER] =
+        settings.solver_iterations;
+  }
+  n->simulation =
+      std::make_shared<TimeStepping>(n->system, n->discretisation, n->integrator, n->problem);
+  if (check_solver != nullptr) n->simulation->setCheckSolverFunction(check_solver);
+  n->simulation->initialize();
+  n->position = n->disk->q();
+  n->velocity = n->disk->velocity();
+  return n;
 }
 
 SiconosEngine::~SiconosEngine() = default;
@@ -125,56 +168,8 @@ void SiconosEngine::reset(const Scene& scene, const EngineSettings& settings) {
   contact_steps_ = 0;
   solver_failures_ = 0;
 
-  auto n = std::make_unique<Native>();
-  const double M = scene.mass, r = scene.disk_radius, wB = scene.bending_frequency;
-  const double xi = scene.bending_damping;
-  const InitialState& s0 = scene.initial;
-  const double c = std::cos(s0.theta), s = std::sin(s0.theta);
-  const double v_theta = s0.rho * s0.theta_dot;
-  auto q0 = std::make_shared<SiconosVector>(3);
-  q0->setValue(0, s0.rho * c);
-  q0->setValue(1, s0.rho * s);
-  q0->setValue(2, 0.0);
-  auto v0 = std::make_shared<SiconosVector>(3);
-  v0->setValue(0, s0.rho_dot * c - v_theta * s);
-  v0->setValue(1, s0.rho_dot * s + v_theta * c);
-  v0->setValue(2, scene.spin);
-  auto mass = std::make_shared<SimpleMatrix>(3, 3);
-  mass->zero();
-  mass->setValue(0, 0, M);
-  mass->setValue(1, 1, M);
-  mass->setValue(2, 2, kSpinInertiaFactor * M * r * r);
-  auto stiffness = std::make_shared<SimpleMatrix>(3, 3);
-  stiffness->zero();
-  stiffness->setValue(0, 0, M * wB * wB);  // eqs 1-2: M omegaB^2 (N/m)
-  stiffness->setValue(1, 1, M * wB * wB);
-  auto damping = std::make_shared<SimpleMatrix>(3, 3);
-  damping->zero();
-  damping->setValue(0, 0, 2.0 * xi * wB * M);  // eqs 1-2: 2 xi omegaB M (N s/m)
-  damping->setValue(1, 1, 2.0 * xi * wB * M);
-  n->disk = std::make_shared<LagrangianLinearTIDS>(q0, v0, mass, stiffness, damping);
-
-  n->relation = std::make_shared<ExactBoreRelation>(scene.bore_radius, r);
-  n->law = std::make_shared<NewtonImpactFrictionNSL>(X, 0.0, scene.friction, 2);
-  n->wall = std::make_shared<Interaction>(n->law, n->relation);
-  n->system = std::make_shared<NonSmoothDynamicalSystem>(0.0, kHorizon);
-  n->system->insertDynamicalSystem(n->disk);
-  n->system->link(n->wall, n->disk);
-  n->integrator = std::make_shared<MoreauJeanOSI>(0.5);
-  n->discretisation = std::make_shared<TimeDiscretisation>(0.0, h);
-  n->problem = std::make_shared<FrictionContact>(
-      2, variant == Variant::lemke ? SICONOS_FRICTION_2D_LEMKE : SICONOS_FRICTION_2D_NSGS);
-  if (variant == Variant::nsgs) {
-    n->problem->numericsSolverOptions()->iparam[SICONOS_IPARAM_MAX_ITER] =
-        settings.solver_iterations;
-  }
-  n->simulation =
-      std::make_shared<TimeStepping>(n->system, n->discretisation, n->integrator, n->problem);
-  n->simulation->setCheckSolverFunction(&count_solver_failure);
-  n->simulation->initialize();
-  n->position = n->disk->q();
-  n->velocity = n->disk->velocity();
-  native_ = std::move(n);
+  native_ = build_native_scene(scene, settings, h, &count_solver_failure);
+  const double c = std::cos(scene.initial.theta), s = std::sin(scene.initial.theta);
 
   // At reset no impulse has acted: the sample reports the state and no wall force.
   update_sample(false, 0.0, 0.0, c, s);

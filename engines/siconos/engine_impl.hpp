@@ -38,6 +38,8 @@ enum class Variant { lemke, nsgs };
 
 std::string siconos_version();  // the version Siconos' CMake config states
 
+struct NativeScene;  // the Siconos objects (native_scene.hpp)
+
 class SiconosEngine final : public EngineAdapter {
  public:
   SiconosEngine();
@@ -49,14 +51,13 @@ class SiconosEngine final : public EngineAdapter {
   Recipe recipe(const RecipeRequest& request) const override;
 
  private:
-  struct Native;  // the Siconos objects (engine_impl.cpp)
   void update_sample(bool in_contact, double lambda_n, double lambda_t, double nx, double ny);
 
   Variant variant_ = Variant::lemke;
   double restitution_ = 0.0;       // X(eta) (-)
   long long contact_steps_ = 0;    // steps with the wall interaction active
   long long solver_failures_ = 0;  // one-step problems whose solver reported non-convergence
-  std::unique_ptr<Native> native_;
+  std::unique_ptr<NativeScene> native_;
 };
 
 }  // namespace whirlbench::engines::siconos

@@ -24,9 +24,9 @@ namespace whirlbench::engines::siconos {
 namespace {
 
 // The body's centre at (x, y) with a radius 0.1 m: gap y - 0.1 (normal row), tangent x.
-class WallScene {
+class WallScene : public FlatWallScene {
  public:
-  WallScene(const Recipe& recipe, const RecipeRequest& q) : recipe_(recipe), q_(q) {}
+  using FlatWallScene::FlatWallScene;
 
   void reset(double gap0, double vn, double vt) {
     auto q0 = std::make_shared<SiconosVector>(2);
@@ -78,8 +78,6 @@ class WallScene {
 
  private:
   static constexpr double kRadius = 0.1;  // m
-  Recipe recipe_;
-  RecipeRequest q_;
   SP::LagrangianDS body_;
   SP::Interaction wall_;
   SP::TimeStepping simulation_;
@@ -87,8 +85,7 @@ class WallScene {
 
 // K (flat_wall_request's) does not enter a rigid contact: it sets h through T.
 WallDropResult drop(const RecipeRequest& q, double vn, double vt) {
-  WallScene scene(SiconosEngine().recipe(q), q);
-  return measure_wall_drop(scene, q, vn, vt);
+  return drop_on_flat_wall<SiconosEngine, WallScene>(q, vn, vt);
 }
 
 struct Case {
@@ -120,14 +117,9 @@ INSTANTIATE_TEST_SUITE_P(Steps, SiconosRecipe,
 // Friction: a sliding impact loses mu (1 + X) v_n- of its tangential speed; a slow one sticks
 // (et = 0). 1e-9 m/s: Lemke's exact solve, as above.
 TEST(SiconosRecipeFriction, FrictionIsCoulombs) {
-  const RecipeRequest q = flat_wall_request(20.0, 0.1, 0.2);
-  const WallDropResult sliding = drop(q, 0.5, 1.0);
-  std::printf("siconos flat wall, mu 0.2: v_t+ %.9f (Coulomb %.9f)\n", sliding.tangential_after,
-              sliding.tangential_expected);
-  EXPECT_NEAR(sliding.tangential_after, sliding.tangential_expected, 1e-9);
-  EXPECT_LT(sliding.tangential_after, 0.9);  // friction acted (1 - 0.2 * 1.74 * 0.5 = 0.83)
-  const WallDropResult sticking = drop(q, 0.5, 0.05);
-  EXPECT_NEAR(sticking.tangential_after, 0.0, 1e-9) << "sticking did not survive";
+  const FrictionCheck f = check_coulomb_friction(flat_wall_request(20.0, 0.1, 0.2), drop);
+  std::printf("siconos flat wall, mu 0.2: %s\n", f.text().c_str());
+  EXPECT_TRUE(f.is_coulombs(1e-9)) << f.text();
 }
 
 }  // namespace

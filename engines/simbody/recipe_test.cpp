@@ -51,9 +51,9 @@ class FlatWall : public SimTK::Force::Custom::Implementation {
   double K_, c_, mu_, vt_;
 };
 
-class WallScene {
+class WallScene : public FlatWallScene {
  public:
-  WallScene(const Recipe& recipe, const RecipeRequest& q) : recipe_(recipe), q_(q) {}
+  using FlatWallScene::FlatWallScene;
 
   void reset(double gap0, double vn, double vt) {
     system_ = std::make_unique<SimTK::MultibodySystem>();
@@ -94,8 +94,6 @@ class WallScene {
   }
 
  private:
-  Recipe recipe_;
-  RecipeRequest q_;
   std::unique_ptr<SimTK::MultibodySystem> system_;
   std::unique_ptr<SimTK::SimbodyMatterSubsystem> matter_;
   std::unique_ptr<SimTK::GeneralForceSubsystem> forces_;
@@ -111,8 +109,7 @@ RecipeRequest request(double steps_per_T, double mu) {
 }
 
 WallDropResult drop(const RecipeRequest& q, double vn, double vt) {
-  WallScene scene(SimbodyEngine().recipe(q), q);
-  return measure_wall_drop(scene, q, vn, vt);
+  return drop_on_flat_wall<SimbodyEngine, WallScene>(q, vn, vt);
 }
 
 class SimbodyRecipe : public ::testing::TestWithParam<double> {};
@@ -127,9 +124,7 @@ TEST_P(SimbodyRecipe, RestitutionWithinTheBenchError) {
   const double n = GetParam();
   const RecipeRequest q = request(n, 0.0);
   const WallDropResult wall = drop(q, 0.5, 0.0);
-  SimbodyEngine engine;
-  const RecipeMeasurement bench = measure_recipe(engine, q, false);
-  ASSERT_TRUE(bench.measured);
+  const RecipeMeasurement bench = measure_bench_recipe<SimbodyEngine>(q);
   std::printf(
       "simbody flat wall, eta 0.1, h = T/%g: error %+.5f %% (bench %+.5f %%), contact "
       "%.1f steps\n",

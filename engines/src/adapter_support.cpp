@@ -16,6 +16,33 @@ std::string exact_text(double x) {
   return buffer;
 }
 
+void set_motion(Sample& s, const std::array<double, 3>& p, const std::array<double, 3>& v,
+                const std::array<double, 3>& w) {
+  s.x = p[0];
+  s.y = p[1];
+  s.z = p[2];
+  s.vx = v[0];
+  s.vy = v[1];
+  s.vz = v[2];
+  s.spin = w[2];
+  s.tilt_rate = std::hypot(w[0], w[1]);
+}
+
+std::map<std::string, std::string> common_settings_used(const std::string& engine,
+                                                        const std::string& precision,
+                                                        const std::string& variant,
+                                                        double time_step,
+                                                        const EngineSettings& settings) {
+  std::map<std::string, std::string> m;
+  m["engine"] = engine;
+  m["precision"] = precision;
+  m["variant"] = variant;
+  m["time_step"] = exact_text(time_step);
+  m["mapping"] = to_string(settings.mapping);
+  m["bore"] = to_string(settings.bore);
+  return m;
+}
+
 double checked_time_step(const Scene& scene, const EngineSettings& settings) {
   const double h = settings.resolved_time_step(scene);
   require_positive("time_step", h);

@@ -4,6 +4,7 @@
 #include <sstream>
 
 #include "whirlbench/core/errors.hpp"
+#include "whirlbench/engines/adapter_support.hpp"
 
 namespace whirlbench::engines {
 
@@ -18,6 +19,12 @@ void require_contact(double stiffness, double eta, double effective_mass, double
 }
 
 }  // namespace
+
+void add_spring_damper_settings(std::map<std::string, std::string>& settings_used,
+                                const SpringDamper& sd) {
+  settings_used["contact_stiffness_effective"] = exact_text(sd.stiffness);
+  settings_used["contact_damping_effective"] = exact_text(sd.damping);
+}
 
 SpringDamper effective_spring_damper(ContactMapping mapping, double stiffness, double eta,
                                      double effective_mass, double time_step) {

@@ -4,6 +4,8 @@
 // and the unit spring-damper) are in contact_mapping.hpp.
 #pragma once
 
+#include <array>
+#include <map>
 #include <string>
 
 #include "whirlbench/core/scene.hpp"
@@ -13,6 +15,15 @@ namespace whirlbench::engines {
 
 // A number's shortest exact text ("%.17g"): it reads back to the same double.
 std::string exact_text(double x);
+
+// The settings_used() entries every adapter writes alike: "engine", "precision", "variant",
+// "time_step" (s, exact_text), and the settings' "mapping" and "bore". The adapter adds its own
+// entries and overwrites one that reads otherwise for it (a rigid engine's "mapping").
+std::map<std::string, std::string> common_settings_used(const std::string& engine,
+                                                        const std::string& precision,
+                                                        const std::string& variant,
+                                                        double time_step,
+                                                        const EngineSettings& settings);
 
 // The step h (s) after the 0 -> T/50 rule, and > 0. Throws InvalidParameter ("time_step").
 double checked_time_step(const Scene& scene, const EngineSettings& settings);
@@ -48,6 +59,11 @@ class BlowUpGuard {
   double position_bound_ = 0.0;
   double speed_bound_ = 0.0;
 };
+
+// A rigid disk's motion into a sample: its centre's position p (m) and velocity v (m/s), and its
+// angular velocity w (rad/s) as spin = w_z and tilt_rate = hypot(w_x, w_y).
+void set_motion(Sample& s, const std::array<double, 3>& p, const std::array<double, 3>& v,
+                const std::array<double, 3>& w);
 
 // The sample of a run that has blown up: every observed quantity NaN at `time` (s), no contact
 // points, for the observer to flag.

@@ -7,6 +7,9 @@
 // Engine-neutral: both adapters use these, so the two engines see the same numbers.
 #pragma once
 
+#include <map>
+#include <string>
+
 #include "whirlbench/engines/engine.hpp"
 
 namespace whirlbench::engines {
@@ -15,6 +18,11 @@ struct SpringDamper {
   double stiffness = 0.0;  // K or K' (N/m)
   double damping = 0.0;    // c or c' (N s/m); c' may be negative for the matched mapping
 };
+
+// settings_used()'s entries for the effective spring-damper an adapter hands its engine:
+// "contact_stiffness_effective" (K', N/m) and "contact_damping_effective" (c', N s/m), exact.
+void add_spring_damper_settings(std::map<std::string, std::string>& settings_used,
+                                const SpringDamper& sd);
 
 struct ErpCfm {
   double erp = 0.0;  // dimensionless; may exceed 1 for the matched mapping

@@ -114,6 +114,17 @@ struct MatchedRecipeCheck {
   }
 };
 
+// The bench's measurement of request q for a new engine of type E (measure_recipe: the bore
+// scenario, through the Engine interface). Throws std::runtime_error when the bench measured
+// nothing (the test fails there).
+template <class E>
+RecipeMeasurement measure_bench_recipe(const RecipeRequest& q) {
+  E engine;
+  RecipeMeasurement m = measure_recipe(engine, q, false);
+  if (!m.measured) throw std::runtime_error("the bench measured no restitution for the request");
+  return m;
+}
+
 // The matched drop, then the bench's measurement (check bench.measured), then the textbook drop.
 inline MatchedRecipeCheck check_matched_recipe(
     Engine& engine, const RecipeRequest& matched, const RecipeRequest& textbook,
@@ -125,6 +136,37 @@ inline MatchedRecipeCheck check_matched_recipe(
   return c;
 }
 
+// Coulomb friction on the flat wall (request q with its mu): a sliding drop (v_n- 0.5 m/s, v_t-
+// 1 m/s) loses mu (1 + X) v_n- of its tangential speed (the engine's own X), a slow one (v_t-
+// 0.05 m/s, below mu (1 + X) v_n-) sticks (v_t+ = 0).
+struct FrictionCheck {
+  WallDropResult sliding, sticking;
+
+  // The sliding drop within `tolerance` (m/s) of Coulomb's v_t+ and below 0.9 m/s (friction
+  // acted: 1 - 0.2 (1 + 0.73) 0.5 = 0.83 at mu 0.2, eta 0.1), the sticking one within it of 0.
+  bool is_coulombs(double tolerance) const {
+    return std::abs(sliding.tangential_after - sliding.tangential_expected) <= tolerance &&
+           sliding.tangential_after < 0.9 && std::abs(sticking.tangential_after) <= tolerance;
+  }
+  // "sliding v_t+ a (Coulomb b), sticking v_t+ c"
+  std::string text() const {
+    char buffer[160];
+    std::snprintf(buffer, sizeof buffer, "sliding v_t+ %.9f (Coulomb %.9f), sticking v_t+ %.3e",
+                  sliding.tangential_after, sliding.tangential_expected, sticking.tangential_after);
+    return buffer;
+  }
+};
+
+// The two drops of FrictionCheck, by the test's drop(q, vn, vt).
+inline FrictionCheck check_coulomb_friction(
+    const RecipeRequest& q,
+    const std::function<WallDropResult(const RecipeRequest&, double, double)>& drop) {
+  FrictionCheck f;
+  f.sliding = drop(q, 0.5, 1.0);
+  f.sticking = drop(q, 0.5, 0.05);
+  return f;
+}
+
 // The same for a scene object with the two members: reset(gap0, vn, vt) and step().
 template <class WallScene>
 WallDropResult measure_wall_drop(WallScene& scene, const RecipeRequest& q, double vn, double vt,
@@ -132,6 +174,25 @@ WallDropResult measure_wall_drop(WallScene& scene, const RecipeRequest& q, doubl
   return measure_wall_drop(
       q, vn, vt, [&](double g, double n, double t) { scene.reset(g, n, t); },
       [&] { return scene.step(); }, phases);
+}
+
+// What every flat-wall scene keeps: the recipe it applies and the request it was made for. A test's
+// WallScene derives from it and adds reset(gap0, vn, vt) and step().
+class FlatWallScene {
+ public:
+  FlatWallScene(const Recipe& recipe, const RecipeRequest& q) : recipe_(recipe), q_(q) {}
+
+ protected:
+  Recipe recipe_;
+  RecipeRequest q_;
+};
+
+// One flat-wall drop series (measure_wall_drop) at normal speed vn and tangential speed vt (m/s)
+// on a WallScene(recipe, q) built from EngineType's recipe for q.
+template <class EngineType, class WallScene>
+WallDropResult drop_on_flat_wall(const RecipeRequest& q, double vn, double vt) {
+  WallScene scene(EngineType().recipe(q), q);
+  return measure_wall_drop(scene, q, vn, vt);
 }
 
 }  // namespace whirlbench::engines
