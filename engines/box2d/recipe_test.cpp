@@ -82,7 +82,6 @@ class WallScene : public FlatWallScene {
   double mass() const { return body_->GetMass(); }
 
  private:
-  static constexpr double kRadius = 0.1;                                  // m
   static constexpr int kVelocityIterations = 8, kPositionIterations = 3;  // Box2D's testbed's
   std::unique_ptr<b2World> world_;
   b2Body* body_ = nullptr;

@@ -106,7 +106,6 @@ class WallScene : public FlatWallScene {
   }
 
  private:
-  static constexpr double kRadius = 0.1;  // m
   ::dart::simulation::WorldPtr world_;
   dd::SkeletonPtr body_;
 };

@@ -77,7 +77,6 @@ class WallScene : public FlatWallScene {
   }
 
  private:
-  static constexpr double kRadius = 0.1;  // m
   SP::LagrangianDS body_;
   SP::Interaction wall_;
   SP::TimeStepping simulation_;

@@ -183,6 +183,7 @@ class FlatWallScene {
   FlatWallScene(const Recipe& recipe, const RecipeRequest& q) : recipe_(recipe), q_(q) {}
 
  protected:
+  static constexpr double kRadius = 0.1;  // m: the moving body's radius (a sphere, circle or disk)
   Recipe recipe_;
   RecipeRequest q_;
 };
