@@ -50,7 +50,8 @@ Impact one_impact(double mu, double eta, double u0, double v0) {
   const double speed = s.disk_radius * std::abs(s.spin);  // r |omega| (m/s)
   s.bending_frequency = 1.0e-6;
   EngineSettings es;
-  const double h = es.resolved_time_step(s);
+  es.time_step = es.resolved_time_step(s);  // resolved once, before reset
+  const double h = es.time_step;
   s.initial.rho = s.gap() - 2.5 * u0 * speed * h;
   s.initial.theta = 0.0;
   s.initial.rho_dot = u0 * speed;
@@ -153,7 +154,8 @@ TEST(Siconos, AccumulationMatchesImpactMapHandOver) {
   ASSERT_TRUE(map.contact_reached);
   Scene s = scene(mu, eta, xi, omega_bar);
   EngineSettings es;
-  const double h = es.resolved_time_step(s);
+  es.time_step = es.resolved_time_step(s);  // resolved once, before reset
+  const double h = es.time_step;
   s.initial = whirlbench::engines::state_arriving_at_wall(s, u0, v0, 10.5 * h);
   SiconosEngine e;
   whirlbench::engines::RunOptions o;
@@ -201,7 +203,8 @@ TEST(Siconos, AccumulationMatchesImpactMapHandOver) {
 TEST(Siconos, Deterministic) {
   Scene s = scene(0.2, 0.1, 0.1, 2.0);
   EngineSettings es;
-  const double h = es.resolved_time_step(s);
+  es.time_step = es.resolved_time_step(s);  // resolved once, before reset
+  const double h = es.time_step;
   s.initial = whirlbench::engines::state_arriving_at_wall(s, 0.5, 1.0, 10.5 * h);
   whirlbench::engines::RunOptions o;
   o.duration = 20000 * h;
@@ -221,6 +224,7 @@ TEST(Siconos, RefusesWhatItCannotDo) {
   SiconosEngine e;
   EngineSettings faceted;
   faceted.bore = whirlbench::engines::BoreKind::faceted;
+  faceted.time_step = faceted.resolved_time_step(s);  // a resolved step: the bore is refused
   EXPECT_THROW(e.reset(s, faceted), whirlbench::engines::UnsupportedFeature);
   EngineSettings bad;
   bad.variant = "pgs";
@@ -228,6 +232,7 @@ TEST(Siconos, RefusesWhatItCannotDo) {
   EngineSettings nsgs;
   nsgs.variant = "nsgs";
   nsgs.solver_iterations = 0;
+  nsgs.time_step = nsgs.resolved_time_step(s);  // a resolved step: the iterations are refused
   EXPECT_THROW(e.reset(s, nsgs), whirlbench::InvalidParameter);
   EXPECT_THROW(e.step(), std::logic_error);
 }

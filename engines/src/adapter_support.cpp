@@ -16,9 +16,15 @@ std::string exact_text(double x) {
   return buffer;
 }
 
-double checked_time_step(const Scene& scene, const EngineSettings& settings) {
-  const double h = settings.resolved_time_step(scene);
-  require_positive("time_step", h);
+double checked_time_step(const Scene& /*scene*/, const EngineSettings& settings) {
+  // The caller resolves the step once (EngineSettings::resolved_time_step, 0 -> T/50) before
+  // the settings reach an adapter: an adapter never resolves it again.
+  const double h = settings.time_step;
+  if (!std::isfinite(h) || !(h > 0.0)) {
+    throw InvalidParameter("time_step", h,
+                           "(0, inf) s, finite (0 for T/50 is resolved by the caller with "
+                           "EngineSettings::resolved_time_step before reset)");
+  }
   return h;
 }
 

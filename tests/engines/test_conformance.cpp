@@ -1262,6 +1262,18 @@ TEST_P(Conformance, ReportsWhatItIsAndWhatItUsed) {
   EngineSettings bad;
   bad.variant = "no-such-variant";
   EXPECT_THROW(e->reset(scene, bad), InvalidParameter);
+  // An unresolved step (0, the T/50 default that EngineSettings::resolved_time_step turns into a
+  // step before reset) reaching the adapter is refused, naming time_step: the adapter never
+  // resolves it again.
+  EngineSettings unresolved;
+  ASSERT_EQ(unresolved.time_step, 0.0);
+  try {
+    e->reset(scene, unresolved);
+    ADD_FAILURE() << "reset accepted time_step = 0";
+  } catch (const InvalidParameter& x) {
+    EXPECT_EQ(x.parameter(), "time_step") << x.what();
+    EXPECT_EQ(x.value(), "0") << x.what();
+  }
   std::cout << "[info] engine=" << i.name << " version=" << i.version
             << " precision=" << i.precision << " thread_safe=" << i.thread_safe << "\n";
 }

@@ -14,7 +14,9 @@ namespace whirlbench::engines {
 // A number's shortest exact text ("%.17g"): it reads back to the same double.
 std::string exact_text(double x);
 
-// The step h (s) after the 0 -> T/50 rule, and > 0. Throws InvalidParameter ("time_step").
+// The step h = settings.time_step (s), resolved by the caller (EngineSettings::resolved_time_step:
+// 0 -> T/50) before reset: positive and finite, else InvalidParameter ("time_step", its value,
+// the range (0, inf) s). The scene is not read.
 double checked_time_step(const Scene& scene, const EngineSettings& settings);
 // solver_iterations >= 1. `where` is added to the valid range in the message (e.g. " for
 // quickstep"). Throws InvalidParameter ("solver_iterations").

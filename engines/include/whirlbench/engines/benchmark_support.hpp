@@ -60,9 +60,12 @@ inline Scene rolling_scene(RollingStart start = RollingStart::static_penetration
   return s;
 }
 
-// The default settings on the given bore and variant ("" = the engine's default).
+// The default settings on the given bore and variant ("" = the engine's default), with the step
+// resolved here once (h = T/50 of the documented scene, EngineSettings::resolved_time_step): an
+// adapter refuses an unresolved step.
 inline EngineSettings benchmark_settings(BoreKind bore, std::string variant = "") {
   EngineSettings es;
+  es.time_step = es.resolved_time_step(rolling_scene());
   es.bore = bore;
   es.variant = std::move(variant);
   return es;
