@@ -73,6 +73,30 @@ engines::Capabilities case_capabilities(const RunContext& ctx, const Case& c) {
   return ctx.registry->info(c.engine.name).capabilities(c.engine.variant);
 }
 
+double grid_h_over_T(double time_step, double contact_duration) {
+  const double x = time_step / contact_duration;
+  if (!(x > 0.0) || !std::isfinite(x)) return x;
+  const double scale = std::pow(10.0, 8 - std::floor(std::log10(x)));
+  return std::round(x * scale) / scale;
+}
+
+double Case::eta() const {
+  return scene.contact_damping;
+}
+
+double Case::h_over_T() const {
+  return grid_h_over_T(settings.time_step, scene.contact_time_scale());
+}
+
+double case_eta(const json& case_json) {
+  return scene_from_json(case_json.at("scene")).contact_damping;
+}
+
+double case_h_over_T(const json& case_json) {
+  return grid_h_over_T(case_json.at("settings").at("time_step").get<double>(),
+                       scene_from_json(case_json.at("scene")).contact_time_scale());
+}
+
 json Case::canonical_json() const {
   return json{{"experiment", experiment},      {"engine", engine.name},
               {"variant", engine.variant},     {"scene", to_json(scene)},

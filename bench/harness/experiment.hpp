@@ -89,10 +89,25 @@ struct Case {
   std::string label;             // short description for progress lines and tables
   int order = 0;                 // position in the experiment's case list (not in the id)
 
+  // The case's contact damping eta (eq 3) and step over contact duration h/T, read from the
+  // scene and the settings, the one source (params holds neither): every label, report column,
+  // CSV column and summary reads them here (or through case_eta / case_h_over_T on a record).
+  double eta() const;       // scene.contact_damping (1)
+  double h_over_T() const;  // grid_h_over_T(settings.time_step, scene.contact_time_scale()) (1)
+
   json canonical_json() const;           // {experiment, engine, variant, scene, settings, params}
   std::string id() const;                // stable_id(canonical_json())
   static Case from_json(const json& j);  // inverse of canonical_json (+ label, order if present)
 };
+
+// h / T (1) from a step h (s) and a contact duration T (s), rounded to 9 significant digits: the
+// grid value the case was made with (h = h_over_T T) comes back bit for bit (the quotient's own
+// rounding is ~1e-16 relative), so equal grid values group together.
+double grid_h_over_T(double time_step, double contact_duration);
+// The same two numbers from a record's "case" (Case::canonical_json): its scene's contact_damping
+// and grid_h_over_T of its settings' time_step over its scene's contact duration.
+double case_eta(const json& case_json);
+double case_h_over_T(const json& case_json);
 
 // A pass/fail check: |value| <= tolerance, with the tolerance's reason. Gating checks decide the
 // case's status; informational ones are shown beside it (measurements over deliberately coarse

@@ -286,6 +286,10 @@ std::string csv_for_experiment(const json& doc, const std::string& experiment) {
     row["status"] = rec.at("status").get<std::string>();
     row["reason"] = rec.at("reason").get<std::string>();
     std::map<std::string, std::string> f;
+    // eta and h/T from the case's scene and settings (Case::eta, Case::h_over_T): params holds
+    // neither.
+    flatten(json{{"eta", case_eta(rec.at("case"))}, {"h_over_T", case_h_over_T(rec.at("case"))}},
+            "case", f);
     flatten(rec.at("case").at("params"), "params", f);
     flatten(rec.at("case").at("settings"), "settings", f);
     flatten(rec.at("measured"), "measured", f);

@@ -11,18 +11,6 @@
 namespace whirlbench::harness {
 namespace {
 
-// h / T with T = pi sqrt(M/K) from the case's scene, rounded to 9 significant digits so that the
-// same grid value always gives the same key.
-double h_over_T_of(const json& c) {
-  const auto& sc = c.at("scene");
-  const double T = std::numbers::pi * std::sqrt(sc.at("mass").get<double>() /
-                                                sc.at("contact_stiffness").get<double>());
-  const double x = c.at("settings").at("time_step").get<double>() / T;
-  if (!(x > 0.0) || !std::isfinite(x)) return x;
-  const double scale = std::pow(10.0, 8 - std::floor(std::log10(x)));
-  return std::round(x * scale) / scale;
-}
-
 bool informational(const json& experiment_doc) {
   const auto& t = experiment_doc.value("tolerances", json::array());
   if (t.empty()) return false;
@@ -50,7 +38,7 @@ json case_setting(const json& rec) {
                            : s.at("mapping").get<std::string>();
   out["bore"] = exact ? std::string("-") : s.at("bore").get<std::string>();
   out["facets"] = s.value("facets", 0);
-  const double h = h_over_T_of(c);
+  const double h = case_h_over_T(c);
   out["h_over_T"] = number(h);
   out["iterations"] = s.value("solver_iterations", 0);
   // An engine exact between steps has no constraint solver: its iterations do not apply.

@@ -66,5 +66,6 @@ TEST(NegativeZero, IsZeroEverywhere) {
   ASSERT_EQ(run.status, 0) << run.err;
   const json doc = load(d / "o");
   ASSERT_FALSE(doc.at("cases").empty());
-  EXPECT_FALSE(std::signbit(doc.at("cases")[0].at("case").at("params").at("eta").get<double>()));
+  EXPECT_FALSE(
+      std::signbit(doc.at("cases")[0].at("case").at("scene").at("contact_damping").get<double>()));
 }

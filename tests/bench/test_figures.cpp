@@ -19,6 +19,7 @@
 #include <vector>
 
 #include "cli_support.hpp"
+#include "harness/experiment.hpp"
 #include "harness/json_util.hpp"
 #include "harness/report_builder.hpp"
 
@@ -315,7 +316,8 @@ void StickingGatesOnFrictionAtTheEnginesOwnRestitution() {
   for (const auto& r : doc.at("cases")) {
     if (r.at("experiment") != "sticking" || r.at("engine") != "ode:step") continue;
     const auto& c = r.at("case");
-    if (c.at("settings").at("mapping") != "textbook" || c.at("params").at("h_over_T") != 0.1)
+    if (c.at("settings").at("mapping") != "textbook" ||
+        whirlbench::harness::case_h_over_T(c) != 0.1)
       continue;
     const double v0 = c.at("params").at("v0").get<double>();
     if (std::abs(v0 - 1.0) < 0.5 * c.at("params").at("q").get<double>()) continue;  // sticking

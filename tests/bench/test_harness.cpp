@@ -16,6 +16,7 @@
 #include "harness/json_util.hpp"
 #include "harness/results.hpp"
 #include "harness/runner.hpp"
+#include "harness/stats.hpp"
 #include "whirlbench/core/errors.hpp"
 
 using namespace wbtest;
@@ -342,7 +343,7 @@ TEST(Harness, ScenarioFileAndSetOverrideTheGrids) {
   const json doc = load(d / "o");
   ASSERT_EQ(doc.at("cases").size(), 1u);  // --set replaced the file's two values by one
   const auto& c = doc.at("cases")[0].at("case");
-  EXPECT_EQ(c.at("params").at("eta"), 0.25);
+  EXPECT_EQ(c.at("scene").at("contact_damping"), 0.25);
   EXPECT_EQ(c.at("params").at("phases"), 2);
   EXPECT_EQ(c.at("scene").at("mass"), 2.0);
   // K = kappa M omegaB^2 with omegaB = 10 rad/s (the documented scene).
@@ -433,4 +434,60 @@ TEST(HarnessLibrary, CaseIdentityIsItsCanonicalForm) {
   EXPECT_NE(d.id(), id0);
   d.settings.integrator_accuracy = 0.0;
   EXPECT_EQ(d.id(), id0);
+}
+
+// A case's eta and h/T have one source, its scene and settings: params holds neither, every
+// label that names them agrees with Case::eta / Case::h_over_T, and a case whose scene and step
+// are changed shows the new values in its record, its summary setting and its CSV columns.
+TEST(HarnessLibrary, EtaAndStepComeFromTheSceneAndSettings) {
+  using namespace whirlbench::harness;
+  const json sp = resolve_parameters("scene", scene_parameters(), json(), true);
+  for (const auto& e : experiments()) {
+    const json pr = resolve_parameters(e->name(), e->parameters(), json(), true);
+    for (const auto& c : e->cases(pr, sp, {{"reference", ""}})) {
+      SCOPED_TRACE(e->name() + ": " + c.label);
+      EXPECT_FALSE(c.params.contains("eta"));
+      EXPECT_FALSE(c.params.contains("h_over_T"));
+      EXPECT_EQ(c.eta(), c.scene.contact_damping);
+      EXPECT_EQ(case_h_over_T(c.canonical_json()), c.h_over_T());
+      if (c.label.find(" h=") != std::string::npos)
+        EXPECT_NE(c.label.find(" h=" + step_label(c.h_over_T())), std::string::npos);
+      if (c.label.find("eta=") != std::string::npos)
+        EXPECT_NE(c.label.find("eta=" + fmt_g(c.eta())), std::string::npos);
+    }
+  }
+  const auto* rest = find_experiment("restitution");
+  const json pr = resolve_parameters("restitution", rest->parameters(), json(), true);
+  auto c = rest->cases(pr, sp, {{"reference", ""}}).front();
+  // The grid value comes back bit for bit from h = h_over_T T.
+  EXPECT_EQ(c.h_over_T(), pr.at("h_over_T").front().get<double>());
+  c.scene.contact_damping = 0.3;
+  c.settings.time_step = 0.04 * c.scene.contact_time_scale();
+  EXPECT_EQ(c.eta(), 0.3);
+  EXPECT_EQ(c.h_over_T(), 0.04);
+  CaseResult r;
+  r.finalise();
+  const json rec = make_record(c, r, "");
+  EXPECT_EQ(case_eta(rec.at("case")), 0.3);
+  EXPECT_EQ(case_h_over_T(rec.at("case")), 0.04);
+  json doc = {{"cases", json::array({rec})}};
+  doc["cases"][0]["experiment"] = "restitution";
+  doc["cases"][0]["engine"] = "reference";
+  doc["cases"][0]["label"] = c.label;
+  doc["cases"][0]["status"] = "passed";
+  doc["cases"][0]["reason"] = "";
+  const std::string csv = csv_for_experiment(doc, "restitution");
+  const std::string header = csv.substr(0, csv.find('\n'));
+  const std::string row = csv.substr(csv.find('\n') + 1);
+  auto column = [&](const std::string& name) {
+    int index = 0;
+    std::size_t at = 0;
+    for (std::size_t i = 0; i < header.find(name); ++i) index += header[i] == ',';
+    for (int i = 0; i < index; ++i) at = row.find(',', at) + 1;
+    return row.substr(at, row.find_first_of(",\n", at) - at);
+  };
+  ASSERT_NE(header.find("case.eta"), std::string::npos) << header;
+  ASSERT_NE(header.find("case.h_over_T"), std::string::npos) << header;
+  EXPECT_EQ(std::stod(column("case.eta")), 0.3);
+  EXPECT_EQ(std::stod(column("case.h_over_T")), 0.04);
 }

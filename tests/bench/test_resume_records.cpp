@@ -32,7 +32,7 @@ TEST(ResumeRecords, InvalidRecordsAreNamedAndRunAgain) {
   std::ofstream(file(1)) << b.dump();
   std::ofstream(file(2)) << "{\"id\": ";
   json c = json::parse(slurp(file(3)));
-  c["case"]["params"]["eta"] = 0.3;  // no longer the case its id names
+  c["case"]["scene"]["contact_damping"] = 0.3;  // no longer the case its id names
   std::ofstream(file(3)) << c.dump();
 
   for (int pass = 0; pass < 2; ++pass) {

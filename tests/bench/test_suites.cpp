@@ -19,6 +19,7 @@
 #include <vector>
 
 #include "harness/experiment.hpp"
+#include "harness/json_util.hpp"
 #include "harness/results.hpp"
 #include "harness/runner.hpp"
 #include "whirlbench/core/errors.hpp"
@@ -186,12 +187,19 @@ TEST(Suites, SceneSweepsVaryOneParameterAtATimeAndReachTheCases) {
 }
 
 // A restitution record as the summary reads it.
+// eta and h/T are the scene's and the settings' (Case::eta, Case::h_over_T).
 json restitution_record(double h, double eta, double error, const std::string& status) {
+  whirlbench::Scene scene;
+  scene.contact_damping = eta;
   return json{{"case",
                {{"engine", "bullet"},
                 {"variant", ""},
-                {"params", {{"h_over_T", h}, {"eta", eta}}},
-                {"settings", {{"mapping", "matched"}, {"bore", "exact"}}}}},
+                {"params", json::object()},
+                {"scene", whirlbench::harness::to_json(scene)},
+                {"settings",
+                 {{"mapping", "matched"},
+                  {"bore", "exact"},
+                  {"time_step", h * scene.contact_time_scale()}}}}},
               {"status", status},
               {"reason", status == "unhealthy" ? "energy gain" : ""},
               {"errors", {{"relative_vs_reference", error}}}};

@@ -91,14 +91,14 @@ class Convergence final : public Experiment {
             for (double h : pr.at("h_over_T").get<std::vector<double>>()) {
               out.push_back(setting_case(name(), st, g, h,
                                          json{{"measure", measure},
-                                              {"h_over_T", h},
                                               {"phases", phases},
                                               {"u0", pr.at("impact_u0")},
                                               {"v0", pr.at("impact_v0")},
                                               {"Omega_bar_0", pr.at("Omega_bar_0")},
                                               {"tau", pr.at("precession_tau")},
                                               {"timing_simulated_s", pr.at("timing_simulated_s")}},
-                                         measure + " h=" + step_label(h) + setting));
+                                         ""));
+              out.back().label = measure + " h=" + step_label(out.back().h_over_T()) + setting;
             }
           });
     }
@@ -221,7 +221,7 @@ class Convergence final : public Experiment {
       std::vector<double> hs, errs;
       double cheapest = kNaN;  // the largest h that meets the target
       for (const auto* r : recs) {
-        const double h = r->at("case").at("params").at("h_over_T").get<double>();
+        const double h = case_h_over_T(r->at("case"));
         const double e = number_at(r->at("errors"), "relative_vs_reference");
         hs.push_back(h);
         errs.push_back(e);
@@ -266,7 +266,7 @@ class Convergence final : public Experiment {
         auto& s = series[label];
         s.engine = engine_label(r);
         s.mapping = mapping;
-        s.points[prm.at("h_over_T").get<double>()] = {
+        s.points[case_h_over_T(r.at("case"))] = {
             std::abs(number_at(r.at("errors"), "relative_vs_reference")),
             number_at(r.at("timing"), "wall_s_per_simulated_s")};
         s.sweeps.insert(sweep_of(r, {"h_over_T"}));

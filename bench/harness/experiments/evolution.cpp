@@ -35,8 +35,11 @@ struct Combo {
   }
 };
 
-Combo combo_of(const json& params) {
-  return {params.at("mu").get<double>(), params.at("eta").get<double>(),
+// A record's combination: eta from its scene (case_eta, the one source), the others from its
+// params.
+Combo combo_of(const json& case_json) {
+  const json& params = case_json.at("params");
+  return {params.at("mu").get<double>(), case_eta(case_json),
           params.at("omegaB_over_omega").get<double>(), params.at("xi").get<double>()};
 }
 
@@ -244,27 +247,27 @@ class Evolution final : public Experiment {
     std::vector<Case> out;
     for (const auto& [cb, u0, v0, orbit] : starts) {
       require_positive("evolution u0", u0);
-      for_each_setting(engines, base_sweep(sp), {pr.at("mapping").get<std::string>()},
-                       {pr.at("bore").get<std::string>()}, [&](const Setting& st) {
-                         // omega_bar = r |omega| / ((R - r) omegaB) = (r / (R - r)) / (omegaB /
-                         // |omega|).
-                         out.push_back(setting_case(
-                             name(), st, {cb.mu, cb.eta, cb.xi, radius_ratio / cb.wr},
-                             pr.at("h_over_T").get<double>(),
-                             json{{"mu", cb.mu},
-                                  {"eta", cb.eta},
-                                  {"omegaB_over_omega", cb.wr},
-                                  {"xi", cb.xi},
-                                  {"u0", u0},
-                                  {"v0", v0},
-                                  {"orbit", orbit},
-                                  {"tau_max", pr.at("tau_max")},
-                                  {"hold", pr.at("hold")},
-                                  {"orbit_sample_tau", pr.at("orbit_sample_tau")}},
-                             "mu=" + fmt_g(cb.mu) + " eta=" + fmt_g(cb.eta) + " wB/w=" +
-                                 fmt_g(cb.wr) + " xi=" + fmt_g(cb.xi) + " u0=" + fmt_g(u0) +
-                                 " v0=" + fmt_g(v0) + (orbit ? " orbit" : "")));
-                       });
+      for_each_setting(
+          engines, base_sweep(sp), {pr.at("mapping").get<std::string>()},
+          {pr.at("bore").get<std::string>()}, [&](const Setting& st) {
+            // omega_bar = r |omega| / ((R - r) omegaB) = (r / (R - r)) / (omegaB /
+            // |omega|).
+            out.push_back(setting_case(name(), st, {cb.mu, cb.eta, cb.xi, radius_ratio / cb.wr},
+                                       pr.at("h_over_T").get<double>(),
+                                       json{{"mu", cb.mu},
+                                            {"omegaB_over_omega", cb.wr},
+                                            {"xi", cb.xi},
+                                            {"u0", u0},
+                                            {"v0", v0},
+                                            {"orbit", orbit},
+                                            {"tau_max", pr.at("tau_max")},
+                                            {"hold", pr.at("hold")},
+                                            {"orbit_sample_tau", pr.at("orbit_sample_tau")}},
+                                       ""));
+            out.back().label = "mu=" + fmt_g(cb.mu) + " eta=" + fmt_g(out.back().eta()) +
+                               " wB/w=" + fmt_g(cb.wr) + " xi=" + fmt_g(cb.xi) +
+                               " u0=" + fmt_g(u0) + " v0=" + fmt_g(v0) + (orbit ? " orbit" : "");
+          });
     }
     return out;
   }
@@ -405,8 +408,9 @@ class Evolution final : public Experiment {
       std::vector<double> sorted = values;
       std::sort(sorted.begin(), sorted.end());
       sorted.erase(std::unique(sorted.begin(), sorted.end()), sorted.end());
-      auto member = [&](const json& p, double value) {
-        const Combo c = combo_of(p);
+      auto member = [&](const json& cj, double value) {
+        const json& p = cj.at("params");
+        const Combo c = combo_of(cj);
         for (const auto& other : kParams) {
           if (other == k) {
             if (!same(c.get(other), value)) return false;
@@ -422,7 +426,7 @@ class Evolution final : public Experiment {
         for (double v : sorted) {
           int n = 0, prec = 0;
           for (const auto& r : records) {
-            if (engine_label(r) != engine || !member(r.at("case").at("params"), v)) continue;
+            if (engine_label(r) != engine || !member(r.at("case"), v)) continue;
             ++n;
             prec += r.at(where).value(field, std::string()) == "rolling_precession";
           }
@@ -460,7 +464,7 @@ class Evolution final : public Experiment {
       for (const auto& r : records) {
         const auto& p = r.at("case").at("params");
         if (engine_label(r) != e || p.at("orbit").get<bool>()) continue;
-        const Combo c = combo_of(p);
+        const Combo c = combo_of(r.at("case"));
         if (!(same(c.mu, base.mu) && same(c.eta, base.eta) && same(c.wr, base.wr) &&
               same(c.xi, base.xi)))
           continue;
@@ -497,9 +501,10 @@ class Evolution final : public Experiment {
     etas.erase(std::unique(etas.begin(), etas.end()), etas.end());
     json dense = json::array();
     for (double xi : dx) {
-      auto on_dense = [&](const json& p, double eta) {
+      auto on_dense = [&](const json& cj, double eta) {
+        const json& p = cj.at("params");
         if (p.at("orbit").get<bool>()) return false;
-        const Combo c = combo_of(p);
+        const Combo c = combo_of(cj);
         return same(c.mu, base.mu) && same(c.wr, base.wr) && same(c.xi, xi) && same(c.eta, eta) &&
                contains(du, p.at("u0").get<double>()) && contains(dv, p.at("v0").get<double>());
       };
@@ -510,7 +515,7 @@ class Evolution final : public Experiment {
         for (double eta : etas) {
           int n = 0, prec = 0;
           for (const auto& r : records) {
-            if (engine_label(r) != engine || !on_dense(r.at("case").at("params"), eta)) continue;
+            if (engine_label(r) != engine || !on_dense(r.at("case"), eta)) continue;
             if (!r.at(where).contains(field)) continue;
             ++n;
             prec += r.at(where).value(field, std::string()) == "rolling_precession";
@@ -540,8 +545,7 @@ class Evolution final : public Experiment {
         for (double eta : etas) {
           std::vector<double> im, cr;
           for (const auto& r : records) {
-            if (engine_label(r) != yard_engine || !on_dense(r.at("case").at("params"), eta))
-              continue;
+            if (engine_label(r) != yard_engine || !on_dense(r.at("case"), eta)) continue;
             const auto& ref = r.at("reference");
             if (ref.value("impact_map_handed_over", false))
               im.push_back(number_at(ref, "impacts_impact_map"));
@@ -568,7 +572,7 @@ class Evolution final : public Experiment {
     json closed = json::object();
     double omega_bar = kNaN;
     for (const auto& r : records) {
-      if (same(combo_of(r.at("case").at("params")).wr, base.wr)) {
+      if (same(combo_of(r.at("case")).wr, base.wr)) {
         omega_bar = number_at(r.at("reference"), "omega_bar");
         break;
       }
@@ -658,7 +662,7 @@ class Evolution final : public Experiment {
         for (const auto& r : records) {
           const auto& prm = r.at("case").at("params");
           if (!prm.at("orbit").get<bool>()) continue;
-          const Combo c = combo_of(prm);
+          const Combo c = combo_of(r.at("case"));
           bool in = same(c.get(k), value);
           for (const auto& o : kParams) {
             if (o != k && !same(c.get(o), base.get(o))) in = false;
@@ -703,8 +707,7 @@ class Evolution final : public Experiment {
               {name,
                1,
                2,
-               what +
-                   (map ? " (rigid engines): " : " (compliant engines): ") +
+               what + (map ? " (rigid engines): " : " (compliant engines): ") +
                    r->at("reference")
                        .value(map ? "outcome_impact_map" : "outcome_reference_integrator",
                               std::string()),

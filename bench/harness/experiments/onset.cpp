@@ -217,10 +217,11 @@ class Onset final : public Experiment {
                                         {"bracket", bracket},
                                         {"iterations", it},
                                         {"reference_iterations", rit},
-                                        {"hold_tau", hold},
-                                        {"h_over_T", h}},
-                                   start + " mu=" + fmt_g(mu) + " xi=" + fmt_g(xi) +
-                                       " h=" + step_label(h) + st.label));
+                                        {"hold_tau", hold}},
+                                   ""));
+                               out.back().label = start + " mu=" + fmt_g(mu) + " xi=" + fmt_g(xi) +
+                                                  " h=" + step_label(out.back().h_over_T()) +
+                                                  st.label;
                              }
                            });
         }
@@ -257,10 +258,12 @@ class Onset final : public Experiment {
                                     {"xi", fxi},
                                     {"omega_bar_lim_eq20", flim},
                                     {"factors", json::array({0.95, 1.05})},
-                                    {"hold_tau", fhold},
-                                    {"h_over_T", h}},
-                               "faceted check mu=" + fmt_g(fmu) + " xi=" + fmt_g(fxi) + " h=" +
-                                   step_label(h) + " " + st.mapping + "/" + st.bore + sw.label));
+                                    {"hold_tau", fhold}},
+                               ""));
+                           out.back().label = "faceted check mu=" + fmt_g(fmu) +
+                                              " xi=" + fmt_g(fxi) +
+                                              " h=" + step_label(out.back().h_over_T()) + " " +
+                                              st.mapping + "/" + st.bore + sw.label;
                          }
                        });
     }
@@ -447,10 +450,14 @@ class Onset final : public Experiment {
       // finite-kappa integrator is run for it.
       const engines::Capabilities caps = case_capabilities(ctx, c);
       const bool rigid_engine = yardstick(caps) == Yardstick::rigid_closed_forms;
+      // The key holds the scene and the params, not the step (params no longer hold h/T): a
+      // rigid engine's case reads its own entry whatever compliant cases ran before it in this
+      // process.
       const std::string key = "onset/" + canonical(json{{"s", to_json(c.scene)}, {"p", pr}});
-      if (rigid_engine && !ctx.cache.count(key)) {
-        ctx.cache[key + "/rigid"] =
-            json{{"bracketed", false}, {"lo", nullptr}, {"hi", nullptr}, {"trials", json::array()}};
+      if (rigid_engine) {
+        if (!ctx.cache.count(key + "/rigid"))
+          ctx.cache[key + "/rigid"] = json{
+              {"bracketed", false}, {"lo", nullptr}, {"hi", nullptr}, {"trials", json::array()}};
       } else if (!ctx.cache.count(key)) {
         const Bisection ref = bisect(lim, bracket, pr.at("reference_iterations").get<int>(), upper,
                                      [&](double v, Bisection&) {
@@ -462,8 +469,7 @@ class Onset final : public Experiment {
                               {"hi", number(ref.hi)},
                               {"trials", trials_json(ref.trials)}};
       }
-      const json& ref =
-          rigid_engine && !ctx.cache.count(key) ? ctx.cache[key + "/rigid"] : ctx.cache[key];
+      const json& ref = rigid_engine ? ctx.cache[key + "/rigid"] : ctx.cache[key];
       r.health = eng.health;
       r.settings_used = eng.settings_used;
       const double mid = 0.5 * (eng.lo + eng.hi);
@@ -528,7 +534,7 @@ class Onset final : public Experiment {
             json{{"engine", engine_label(r)},
                  {"setting", setting_label(r)},
                  {"facets", pr.at("facets")},
-                 {"h_over_T", pr.at("h_over_T")},
+                 {"h_over_T", case_h_over_T(r.at("case"))},
                  {"status", r.at("status")},
                  {"kept_at_1.05", r.at("measured").value("kept_at_1.05", json(nullptr))},
                  {"kept_at_0.95", r.at("measured").value("kept_at_0.95", json(nullptr))},
@@ -541,7 +547,7 @@ class Onset final : public Experiment {
                {"start", pr.at("start")},
                {"mu", pr.at("mu")},
                {"xi", pr.at("xi")},
-               {"h_over_T", pr.at("h_over_T")},
+               {"h_over_T", case_h_over_T(r.at("case"))},
                {"status", r.at("status")},
                {"lo", r.at("measured").value("threshold_lo", json(nullptr))},
                {"hi", r.at("measured").value("threshold_hi", json(nullptr))},
@@ -589,7 +595,7 @@ class Onset final : public Experiment {
         const bool is_ref = record_yardstick(r) == Yardstick::self;
         const std::string label =
             engine_label(r) + (is_ref ? std::string() : " " + setting_label(r)) +
-            " h=" + step_label(pr.at("h_over_T").get<double>()) + sweep_suffix(pr);
+            " h=" + step_label(case_h_over_T(r.at("case"))) + sweep_suffix(pr);
         auto& s = series[label];
         s.engine = engine_label(r);
         s.mapping = r.at("case").at("settings").at("mapping").get<std::string>();

@@ -7,6 +7,7 @@
 #include <map>
 #include <set>
 #include <tuple>
+#include <utility>
 
 #include "harness/case_support.hpp"
 #include "harness/experiment.hpp"
@@ -80,9 +81,9 @@ class Restitution final : public Experiment {
         for (double eta : etas) {
           const ScaledGroups g{0.0, eta, pr.at("xi").get<double>(),
                                pr.at("omega_bar").get<double>()};
-          out.push_back(setting_case(
-              name(), st, g, h, json{{"eta", eta}, {"h_over_T", h}, {"phases", phases}, {"u0", u0}},
-              "eta=" + fmt_g(eta) + " h=" + step_label(h) + st.label));
+          Case c = setting_case(name(), st, g, h, json{{"phases", phases}, {"u0", u0}}, "");
+          c.label = "eta=" + fmt_g(c.eta()) + " h=" + step_label(c.h_over_T()) + st.label;
+          out.push_back(std::move(c));
         }
       }
     });
@@ -163,8 +164,8 @@ class Restitution final : public Experiment {
     for (const auto& rec : records) {
       const auto& pr = rec.at("case").at("params");
       const std::string e = engine_label(rec), s = setting_label(rec) + sweep_suffix(pr);
-      by_h[{e, s, pr.at("h_over_T").get<double>()}].push_back(&rec);
-      by_eta[{e, s, pr.at("eta").get<double>()}].push_back(&rec);
+      by_h[{e, s, case_h_over_T(rec.at("case"))}].push_back(&rec);
+      by_eta[{e, s, case_eta(rec.at("case"))}].push_back(&rec);
     }
     json rows = json::array();
     for (const auto& [k, recs] : by_h) {
@@ -193,7 +194,7 @@ class Restitution final : public Experiment {
       int negative = 0, positive = 0;
       for (const auto* r : recs) {
         const double err = number_at(r->at("errors"), "relative_vs_reference");
-        hs.push_back(r->at("case").at("params").at("h_over_T").get<double>());
+        hs.push_back(case_h_over_T(r->at("case")));
         errs.push_back(err);
         if (std::isfinite(err)) (err < 0 ? negative : positive)++;
       }
@@ -299,7 +300,7 @@ class Restitution final : public Experiment {
           engine_label(rec) +
           (record_yardstick(rec) == Yardstick::self ? std::string() : " " + setting_label(rec)) +
           sweep;
-      const double eta = p.at("eta").get<double>(), h = p.at("h_over_T").get<double>();
+      const double eta = case_eta(rec.at("case")), h = case_h_over_T(rec.at("case"));
       const double Xm = number_at(rec.at("measured"), "X_mean");
       if (sweep.empty() && record_yardstick(rec) != Yardstick::rigid_closed_forms)
         ref_by_eta[eta] = number_at(rec.at("reference"), "X_reference_integrator");

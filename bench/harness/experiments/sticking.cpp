@@ -110,10 +110,10 @@ class Sticking final : public Experiment {
               const double v0 = 1.0 + span * q * (2.0 * i / (points - 1) - 1.0);
               const ScaledGroups g{mu, eta, pr.at("xi").get<double>(),
                                    pr.at("omega_bar").get<double>()};
-              out.push_back(setting_case(
-                  name(), st, g, h,
-                  json{{"u0", u0}, {"v0", v0}, {"q", q}, {"h_over_T", h}, {"phases", phases}},
-                  "v-=" + fmt_g(v0) + " h=" + step_label(h) + st.label));
+              Case c = setting_case(name(), st, g, h,
+                                    json{{"u0", u0}, {"v0", v0}, {"q", q}, {"phases", phases}}, "");
+              c.label = "v-=" + fmt_g(v0) + " h=" + step_label(c.h_over_T()) + st.label;
+              out.push_back(std::move(c));
             }
           }
         });
@@ -241,9 +241,7 @@ class Sticking final : public Experiment {
     // bracketed between the last slipping and first sticking v- (and by the slip lines' fit).
     std::map<std::tuple<std::string, std::string, double>, std::vector<const json*>> groups;
     for (const auto& r : records) {
-      groups[{engine_label(r), setting_label(r),
-              r.at("case").at("params").at("h_over_T").get<double>()}]
-          .push_back(&r);
+      groups[{engine_label(r), setting_label(r), case_h_over_T(r.at("case"))}].push_back(&r);
     }
     json rows = json::array();
     for (auto& [k, group] : groups) {
@@ -347,7 +345,7 @@ class Sticking final : public Experiment {
     std::map<double, double> ref;
     for (const auto& r : records) {
       const double v0 = r.at("case").at("params").at("v0").get<double>();
-      const double h = r.at("case").at("params").at("h_over_T").get<double>();
+      const double h = case_h_over_T(r.at("case"));
       ref[v0] = number_at(r.at("reference"), "v_plus_reference_integrator");
       const std::string key = engine_label(r) + " " + setting_label(r) + " h=" + step_label(h);
       auto& sw = sweeps[key];

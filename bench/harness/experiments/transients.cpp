@@ -91,11 +91,11 @@ class Transients final : public Experiment {
                                                            {"case", to_string(pe.precession_case)},
                                                            {"sample_tau", pr.at("sample_tau")},
                                                            {"tau_after", pr.at("tau_after")},
-                                                           {"tau_max", pr.at("tau_max")},
-                                                           {"h_over_T", h}},
-                                                      "Omega0=" + fmt_g(W0) + " (" +
-                                                          to_string(pe.precession_case) +
-                                                          ") h=" + step_label(h) + st.label));
+                                                           {"tau_max", pr.at("tau_max")}},
+                                                      ""));
+                           out.back().label = "Omega0=" + fmt_g(W0) + " (" +
+                                              to_string(pe.precession_case) +
+                                              ") h=" + step_label(out.back().h_over_T()) + st.label;
                          }
                        });
     }
