@@ -89,12 +89,18 @@ double Case::h_over_T() const {
 }
 
 double case_eta(const json& case_json) {
-  return scene_from_json(case_json.at("scene")).contact_damping;
+  return case_json.at("scene").at("contact_damping").get<double>();
 }
 
 double case_h_over_T(const json& case_json) {
+  // T from the two fields it depends on (Scene::contact_time_scale), so that a record is read
+  // without the rest of its scene.
+  const json& sc = case_json.at("scene");
+  Scene s;
+  s.mass = sc.at("mass").get<double>();
+  s.contact_stiffness = sc.at("contact_stiffness").get<double>();
   return grid_h_over_T(case_json.at("settings").at("time_step").get<double>(),
-                       scene_from_json(case_json.at("scene")).contact_time_scale());
+                       s.contact_time_scale());
 }
 
 json Case::canonical_json() const {

@@ -261,7 +261,8 @@ TEST(Suites, TheDenseStartGridIsSummarisedOverItsStarts) {
       int n = 0, rolling = 0;
       for (const auto& r : doc.at("cases")) {
         const auto& p = r.at("case").at("params");
-        if (p.at("orbit").get<bool>() || std::abs(p.at("eta").get<double>() - etas[k]) > 1e-12)
+        if (p.at("orbit").get<bool>() ||
+            std::abs(whirlbench::harness::case_eta(r.at("case")) - etas[k]) > 1e-12)
           continue;
         const double u = p.at("u0").get<double>(), v = p.at("v0").get<double>();
         if (!((u == 0.2 || u == 1.0) && (v == -1.0 || v == 0.0 || v == 0.6 || v == 1.5))) continue;
