@@ -1,6 +1,7 @@
 #include "harness/experiment.hpp"
 
 #include <cmath>
+#include <utility>
 
 #include "whirlbench/core/errors.hpp"
 
@@ -223,17 +224,23 @@ const Experiment* find_experiment(const std::string& name) {
 }
 
 std::vector<ParamSpec> scene_parameters() {
-  // The project's documented SI scene (core/scene.hpp SiReference and ScaledParameters): M = 1 kg,
-  // R - r = 0.1 m, omegaB = 10 rad/s, r/(R - r) = 5 (r = 0.5 m, R = 0.6 m), kappa = 1e4
-  // (K = 1e6 N/m, T = pi sqrt(M/K) = 3.14 ms).
+  // The project's documented SI scene, the defaults of core/scene.hpp (SiReference,
+  // ScaledParameters) and of EngineSettings: M = 1 kg, R - r = 0.1 m, omegaB = 10 rad/s,
+  // r/(R - r) = 5 (r = 0.5 m, R = 0.6 m), kappa = 1e4 (K = 1e6 N/m, T = pi sqrt(M/K) = 3.14 ms).
+  const SiReference si;
+  const ScaledParameters scaled;
+  const engines::EngineSettings settings;
   return {
-      {"mass", 1.0, 1.0, "kg", "disk mass M"},
-      {"gap", 0.1, 0.1, "m", "radial gap R - r"},
-      {"bending_frequency", 10.0, 10.0, "rad/s", "bending-mode frequency omegaB"},
-      {"radius_ratio", 5.0, 5.0, "1", "r / (R - r) (the paper gives none; chosen and stated)"},
-      {"kappa", 1.0e4, 1.0e4, "1", "scaled contact stiffness K / (M omegaB^2)"},
-      {"solver_iterations", 50, 50, "1", "constraint-solver iterations, where an engine has them"},
-      {"facets", 360, 360, "1", "facets of a faceted bore"},
+      fixed_parameter("mass", si.mass, "kg", "disk mass M"),
+      fixed_parameter("gap", si.gap, "m", "radial gap R - r"),
+      fixed_parameter("bending_frequency", si.bending_frequency, "rad/s",
+                      "bending-mode frequency omegaB"),
+      fixed_parameter("radius_ratio", scaled.radius_ratio, "1",
+                      "r / (R - r) (the paper gives none; chosen and stated)"),
+      fixed_parameter("kappa", scaled.kappa, "1", "scaled contact stiffness K / (M omegaB^2)"),
+      fixed_parameter("solver_iterations", settings.solver_iterations, "1",
+                      "constraint-solver iterations, where an engine has them"),
+      fixed_parameter("facets", settings.facets, "1", "facets of a faceted bore"),
   };
 }
 
@@ -335,6 +342,10 @@ json resolve_parameters(const std::string& table, const std::vector<ParamSpec>& 
     out[key] = v;
   }
   return out;
+}
+
+ParamSpec fixed_parameter(std::string name, json value, std::string unit, std::string description) {
+  return ParamSpec{std::move(name), value, value, std::move(unit), std::move(description)};
 }
 
 ParamSpec sweep_parameter(const std::string& name, const json& extended) {

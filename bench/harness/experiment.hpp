@@ -258,6 +258,8 @@ std::vector<SceneSweep> base_sweep(const json& scene_params);
 std::string sweep_suffix(const json& params);
 // The ParamSpec of a sweep: empty in the default and quick suites, `extended` in the extended one.
 ParamSpec sweep_parameter(const std::string& name, const json& extended);
+// A ParamSpec with one value in every suite.
+ParamSpec fixed_parameter(std::string name, json value, std::string unit, std::string description);
 
 // One factory per experiments/<name>.cpp (explicit, so a static library keeps them all).
 std::unique_ptr<Experiment> make_restitution_experiment();

@@ -473,12 +473,20 @@ void register_recipe_commands(CLI::App& app, Action& action) {
       "The native contact parameters that make an engine's contact a Kelvin-Voigt wall (K, eta) "
       "for a contact of effective mass M at step h, and what the bench measured for them");
   sub->add_option("--engine", o->engine, "ENGINE[:VARIANT] (see `whirlbench engines`)");
-  sub->add_option("--stiffness", o->stiffness, "K (N/m), > 0");
-  sub->add_option("--damping-ratio", o->damping_ratio, "eta = c / (2 sqrt(K M)), in [0, 1)");
-  sub->add_option("--mass", o->mass,
-                  "the contact's effective mass M (kg), > 0: for two bodies 1/M = 1/m1 + 1/m2 "
-                  "along the normal");
-  sub->add_option("--step", o->step, "h (s), > 0");
+  // The contact's numbers, each also a --set KEY.
+  const struct {
+    const char* option;
+    std::optional<double> RecipeOptions::*value;
+    const char* help;
+  } numbers[] = {
+      {"--stiffness", &RecipeOptions::stiffness, "K (N/m), > 0"},
+      {"--damping-ratio", &RecipeOptions::damping_ratio, "eta = c / (2 sqrt(K M)), in [0, 1)"},
+      {"--mass", &RecipeOptions::mass,
+       "the contact's effective mass M (kg), > 0: for two bodies 1/M = 1/m1 + 1/m2 along the "
+       "normal"},
+      {"--step", &RecipeOptions::step, "h (s), > 0"},
+  };
+  for (const auto& n : numbers) sub->add_option(n.option, (*o).*n.value, n.help);
   sub->add_option("--mapping", o->mapping, "textbook | matched | both (default)");
   sub->add_option("--friction", o->friction, "mu, >= 0 (default 0; > 0 also measures sticking)");
   sub->add_option("--scene", o->scene_file,

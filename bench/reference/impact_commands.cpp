@@ -11,112 +11,109 @@
 namespace whirlbench::cli::reference {
 namespace {
 
-FlightMethod parse_method(const std::string& text) {
-  if (text == "appendix-b") return FlightMethod::appendix_b;
-  if (text == "appendix-b-printed") return FlightMethod::appendix_b_printed;
-  return FlightMethod::exact;
+Json restitution(const Point& p) {
+  const double eta = p.real("eta");
+  Json j = Json::object();
+  j["restitution"] = restitution_coefficient(eta);
+  j["contact_duration"] = contact_duration(eta);
+  j["restitution_zero_penetration"] = restitution_at_zero_penetration(eta);
+  if (const Scene* s = p.scene()) {
+    // The scene's M and K give the duration in seconds, tau_I sqrt(M / K), at this point's eta.
+    Scene at_eta = *s;
+    at_eta.contact_damping = eta;
+    j["contact_duration_s"] = at_eta.contact_duration();
+  }
+  if (p.scene()) j["units"] = {{"contact_duration_s", "s"}};
+  return j;
 }
 
-Param method_param() {
-  return text_option("method",
-                     "flight map: exact (closed-form oscillator), appendix-b (corrected), "
-                     "appendix-b-printed (as printed, evaluated literally where it can be)",
-                     {"exact", "appendix-b", "appendix-b-printed"}, "exact");
+Json impact(const Point& p) {
+  const ImpactOutcome o = apply_impact_law(p.real("mu"), p.real("eta"), p.real("u"), p.real("v"));
+  Json j = Json::object();
+  j["u_plus"] = o.u_plus;
+  j["v_plus"] = o.v_plus;
+  j["regime"] = std::string(to_string(o.regime));
+  j["q"] = o.q;
+  j["restitution"] = restitution_coefficient(p.real("eta"));
+  return j;
+}
+
+Json flight(const Point& p) {
+  const FlightOutcome o =
+      flight_map(p.real("xi"), p.real("omega_bar"), p.real("u"), p.real("v"), flight_method(p));
+  Json j = Json::object();
+  j["method"] = p.text("method");
+  j["evaluable"] = o.evaluable;
+  if (!o.evaluable) {
+    j["impact"] = nullptr;
+    j["impact_note"] = "the printed formulas cannot be evaluated here (see note)";
+    for (const char* k : {"tau", "u_minus", "v_minus", "dtheta"}) j[k] = nullptr;
+  } else {
+    j["impact"] = o.impact;
+    if (o.impact) {
+      j["tau"] = o.tau;
+      j["u_minus"] = o.u_minus;
+      j["v_minus"] = o.v_minus;
+      j["dtheta"] = o.dtheta;
+    } else {
+      const char* why = "no further impact: the flight never returns to the wall";
+      for (const char* k : {"tau", "u_minus", "v_minus", "dtheta"}) {
+        j[k] = nullptr;
+        j[std::string(k) + "_note"] = why;
+      }
+    }
+  }
+  j["note"] = o.note;
+  return j;
 }
 
 }  // namespace
 
 CommandSpec restitution_command() {
-  CommandSpec c;
-  c.name = "restitution";
-  c.summary = "coefficient of restitution X(eta) (eq 7) and contact duration (eq 25 corrected)";
-  c.params = {eta_param()};
-  c.compute = [](const Point& p) {
-    const double eta = p.real("eta");
-    Json j = Json::object();
-    j["restitution"] = restitution_coefficient(eta);
-    j["contact_duration"] = contact_duration(eta);
-    j["restitution_zero_penetration"] = restitution_at_zero_penetration(eta);
-    if (const Scene* s = p.scene()) {
-      // The scene's M and K give the duration in seconds, tau_I sqrt(M / K), at this point's eta.
-      Scene at_eta = *s;
-      at_eta.contact_damping = eta;
-      j["contact_duration_s"] = at_eta.contact_duration();
-    }
-    j["units"] = {
-        {"restitution", "1 (u+ / u-, contact released at zero force)"},
-        {"contact_duration", "sqrt(M / K)"},
-        {"restitution_zero_penetration", "1 (if released at zero penetration instead)"},
-    };
-    if (p.scene()) j["units"]["contact_duration_s"] = "s";
-    return j;
+  return {
+      .name = "restitution",
+      .summary = "coefficient of restitution X(eta) (eq 7) and contact duration (eq 25 corrected)",
+      .params = {eta_param()},
+      .compute = restitution,
+      .units =
+          {
+              {"restitution", "1 (u+ / u-, contact released at zero force)"},
+              {"contact_duration", "sqrt(M / K)"},
+              {"restitution_zero_penetration", "1 (if released at zero penetration instead)"},
+          },
   };
-  return c;
 }
 
 CommandSpec impact_command() {
-  CommandSpec c;
-  c.name = "impact";
-  c.summary = "the impact map (u-, v-) -> (u+, v+) and its regime (eqs 7-10)";
-  c.params = {mu_param(), eta_param(),
-              real_option("u", "normal speed before impact, / (r |omega|)", at_least(0.0)),
-              real_option("v", "tangential velocity before impact, / (r |omega|); rolling is 1")};
-  c.compute = [](const Point& p) {
-    const ImpactOutcome o = apply_impact_law(p.real("mu"), p.real("eta"), p.real("u"), p.real("v"));
-    Json j = Json::object();
-    j["u_plus"] = o.u_plus;
-    j["v_plus"] = o.v_plus;
-    j["regime"] = std::string(to_string(o.regime));
-    j["q"] = o.q;
-    j["restitution"] = restitution_coefficient(p.real("eta"));
-    j["units"] = {{"u_plus", "r |omega|"}, {"v_plus", "r |omega|"}, {"q", "r |omega|"}};
-    return j;
+  return {
+      .name = "impact",
+      .summary = "the impact map (u-, v-) -> (u+, v+) and its regime (eqs 7-10)",
+      .params = {mu_param(), eta_param(),
+                 real_option("u", "normal speed before impact, / (r |omega|)", at_least(0.0)),
+                 real_option("v",
+                             "tangential velocity before impact, / (r |omega|); rolling is 1")},
+      .compute = impact,
+      .units = {{"u_plus", "r |omega|"}, {"v_plus", "r |omega|"}, {"q", "r |omega|"}},
   };
-  return c;
 }
 
 CommandSpec flight_command() {
-  CommandSpec c;
-  c.name = "flight";
-  c.summary = "the flight map from just after an impact to just before the next (eq 11, App. B)";
-  c.params = {
-      xi_param(), omega_bar_param(),
-      real_option("u", "normal speed just after the impact (inward), / (r |omega|)", at_least(0.0)),
-      real_option("v", "tangential velocity just after the impact, / (r |omega|)"), method_param()};
-  c.compute = [](const Point& p) {
-    const FlightMethod method = parse_method(p.text("method"));
-    const FlightOutcome o =
-        flight_map(p.real("xi"), p.real("omega_bar"), p.real("u"), p.real("v"), method);
-    Json j = Json::object();
-    j["method"] = p.text("method");
-    j["evaluable"] = o.evaluable;
-    if (!o.evaluable) {
-      j["impact"] = nullptr;
-      j["impact_note"] = "the printed formulas cannot be evaluated here (see note)";
-      for (const char* k : {"tau", "u_minus", "v_minus", "dtheta"}) j[k] = nullptr;
-    } else {
-      j["impact"] = o.impact;
-      if (o.impact) {
-        j["tau"] = o.tau;
-        j["u_minus"] = o.u_minus;
-        j["v_minus"] = o.v_minus;
-        j["dtheta"] = o.dtheta;
-      } else {
-        const char* why = "no further impact: the flight never returns to the wall";
-        for (const char* k : {"tau", "u_minus", "v_minus", "dtheta"}) {
-          j[k] = nullptr;
-          j[std::string(k) + "_note"] = why;
-        }
-      }
-    }
-    j["note"] = o.note;
-    j["units"] = {{"tau", "1 / omegaB"},
-                  {"u_minus", "r |omega|"},
-                  {"v_minus", "r |omega|"},
-                  {"dtheta", "rad"}};
-    return j;
+  return {
+      .name = "flight",
+      .summary = "the flight map from just after an impact to just before the next (eq 11, App. B)",
+      .params = {xi_param(), omega_bar_param(),
+                 real_option("u", "normal speed just after the impact (inward), / (r |omega|)",
+                             at_least(0.0)),
+                 real_option("v", "tangential velocity just after the impact, / (r |omega|)"),
+                 method_param(
+                     "flight map: exact (closed-form oscillator), appendix-b (corrected), "
+                     "appendix-b-printed (as printed, evaluated literally where it can be)")},
+      .compute = flight,
+      .units = {{"tau", "1 / omegaB"},
+                {"u_minus", "r |omega|"},
+                {"v_minus", "r |omega|"},
+                {"dtheta", "rad"}},
   };
-  return c;
 }
 
 }  // namespace whirlbench::cli::reference

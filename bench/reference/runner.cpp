@@ -8,6 +8,7 @@
 #include <iostream>
 #include <limits>
 #include <memory>
+#include <utility>
 
 #include "common/bad_input.hpp"
 #include "common/scene_io.hpp"
@@ -133,6 +134,16 @@ Param kappa_param() {
   p.from_scene = [](const Scene& s) { return s.kappa(); };
   p.scene_field = "contact_stiffness / (mass bending_frequency^2)";
   return p;
+}
+
+Param method_param(std::string help) {
+  return text_option("method", std::move(help), {"exact", "appendix-b", "appendix-b-printed"},
+                     "exact");
+}
+
+FlightMethod flight_method(const Point& point) {
+  // The option's choices are FlightMethod's names, so every value parses.
+  return parse_flight_method(point.text("method")).value();
 }
 
 // --- points ------------------------------------------------------------------------------------
@@ -352,9 +363,15 @@ int run_single(const CommandState& state) {
   const Point point = resolver.resolve(Json::object(), "");
   // Everything is computed before anything is printed: a refusal leaves stdout empty.
   Json result = state.spec.compute(point);
+  Json units = state.spec.units;
+  if (const auto added = result.find("units"); added != result.end()) {
+    units.update(*added);
+    result.erase(added);
+  }
   Json out = Json::object();
   out["command"] = "reference " + state.spec.name;
   for (auto it = result.begin(); it != result.end(); ++it) out[it.key()] = *it;
+  out["units"] = units;
   out["input"] = point.values();
   out["input_source"] = point.sources();
   if (state.scene) {

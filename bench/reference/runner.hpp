@@ -35,6 +35,7 @@
 
 #include "common/commands.hpp"
 #include "common/json_output.hpp"
+#include "whirlbench/core/flight_law.hpp"
 #include "whirlbench/core/precession.hpp"
 #include "whirlbench/core/scene.hpp"
 
@@ -104,16 +105,19 @@ struct CommandSpec {
   std::string summary;  // one line for --help
   std::vector<Param> params;
   // Rules between parameters (throws InvalidParameter or BadInput); may fill in derived values.
-  std::function<void(Point&)> check;
+  std::function<void(Point&)> check{};
   // The result (no "input": the runner adds it). Throws InvalidParameter for refused input.
-  std::function<Json(const Point&)> compute;
+  std::function<Json(const Point&)> compute{};
+  // The units of the result's numbers: the single form prints them last, as "units" (with any
+  // the result adds under "units", such as those of a scene's values); the batch forms omit them.
+  Json units = Json::object();
   // The batch forms' bounds, checked over every point before anything is printed: at most
   // max_points points (--grid points, --batch lines), and, if `work` is set, the sum of work(point)
   // over the points at most work_limit (work_name says what is summed).
   long long max_points = kMaxPoints;
-  std::function<double(const Point&)> work;
+  std::function<double(const Point&)> work{};
   double work_limit = 0.0;
-  std::string work_name;
+  std::string work_name{};
 };
 
 // The --batch input: every line of `in` (without its newline), read whole. Throws
@@ -154,5 +158,9 @@ Param eta_param();
 Param xi_param();
 Param omega_bar_param();
 Param kappa_param();
+// The flight map between impacts (`flight`, `sequence`), a choice of core's FlightMethod names,
+// and its value at a point.
+Param method_param(std::string help);
+FlightMethod flight_method(const Point& point);
 
 }  // namespace whirlbench::cli::reference

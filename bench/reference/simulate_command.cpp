@@ -112,6 +112,12 @@ CommandSpec simulate_command() {
       integer_option("events", "how many contact events to list (the count is always given)",
                      Range{0.0, kMaxContacts, true, true}, 1000),
   };
+  c.units = {{"tau", "1 / omegaB"},
+             {"x, y, rho, peak_penetration", "R - r"},
+             {"vx, vy, rho_dot", "(R - r) omegaB"},
+             {"theta_dot", "omegaB (Omega_bar)"},
+             {"u, v", "r |omega|"},
+             {"forces", "M omegaB^2 (R - r)"}};
   c.params[14].required = false;
   c.params[14].output_file = true;
   c.work = [](const Point& p) { return p.real("tau_max"); };
@@ -231,12 +237,6 @@ CommandSpec simulate_command() {
                          {"samples", r.trajectory.size()},
                          {"columns", kTrajectoryColumns}};
     }
-    j["units"] = {{"tau", "1 / omegaB"},
-                  {"x, y, rho, peak_penetration", "R - r"},
-                  {"vx, vy, rho_dot", "(R - r) omegaB"},
-                  {"theta_dot", "omegaB (Omega_bar)"},
-                  {"u, v", "r |omega|"},
-                  {"forces", "M omegaB^2 (R - r)"}};
     return j;
   };
   return c;

@@ -7,6 +7,7 @@
 #include <limits>
 #include <utility>
 
+#include "name_table.hpp"
 #include "whirlbench/core/conventions.hpp"
 #include "whirlbench/core/errors.hpp"
 
@@ -186,16 +187,22 @@ FlightOutcome flight_exact(double xi, double omega_bar, double u_plus, double v_
 
 }  // namespace
 
+namespace {
+
+constexpr detail::NameTable<FlightMethod, 3> kMethodNames{{{
+    {FlightMethod::exact, "exact"},
+    {FlightMethod::appendix_b, "appendix-b"},
+    {FlightMethod::appendix_b_printed, "appendix-b-printed"},
+}}};
+
+}  // namespace
+
 std::string to_string(FlightMethod method) {
-  switch (method) {
-    case FlightMethod::exact:
-      return "exact";
-    case FlightMethod::appendix_b:
-      return "appendix-b";
-    case FlightMethod::appendix_b_printed:
-      return "appendix-b-printed";
-  }
-  return "exact";
+  return std::string(kMethodNames.name(method, "exact"));
+}
+
+std::optional<FlightMethod> parse_flight_method(std::string_view text) {
+  return kMethodNames.parse(text);
 }
 
 FlightOutcome flight_undamped(double omega_bar, double u_plus, double v_plus) {

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <limits>
 
+#include "name_table.hpp"
 #include "whirlbench/core/conventions.hpp"
 #include "whirlbench/core/errors.hpp"
 
@@ -55,15 +56,12 @@ double contact_duration_printed(double eta) {
 }
 
 std::string_view to_string(ImpactRegime regime) {
-  switch (regime) {
-    case ImpactRegime::reverse_slip:
-      return "reverse_slip";
-    case ImpactRegime::stick:
-      return "stick";
-    case ImpactRegime::forward_slip:
-      return "forward_slip";
-  }
-  return "stick";
+  constexpr detail::NameTable<ImpactRegime, 3> kNames{{{
+      {ImpactRegime::reverse_slip, "reverse_slip"},
+      {ImpactRegime::stick, "stick"},
+      {ImpactRegime::forward_slip, "forward_slip"},
+  }}};
+  return kNames.name(regime, "stick");
 }
 
 ImpactOutcome apply_impact_law_with_restitution(double mu, double X, double u_minus,

@@ -192,11 +192,7 @@ PrecessionEvolution precession_evolution(double mu, double xi, double omega_bar,
   require_positive("omega_bar", omega_bar);
   require_finite("Omega_bar_0", Omega_bar_0);
 
-  PrecessionEvolution ev;
-  ev.mu = mu;
-  ev.xi = xi;
-  ev.omega_bar = omega_bar;
-  ev.Omega_bar_0 = Omega_bar_0;
+  PrecessionEvolution ev{.mu = mu, .xi = xi, .omega_bar = omega_bar, .Omega_bar_0 = Omega_bar_0};
   const double W0 = Omega_bar_0;
 
   auto finish = [&ev](PrecessionEnd end, double tau_end) {

@@ -55,6 +55,16 @@ PolarKinematics polar(double x, double y, double vx, double vy) {
   return p;
 }
 
+InitialState initial_state_at(double x, double y, double vx, double vy) {
+  const PolarKinematics p = polar(x, y, vx, vy);
+  InitialState s;
+  s.rho = p.rho;
+  s.theta = p.theta;
+  s.rho_dot = p.radial_velocity;
+  s.theta_dot = p.rho > 0.0 ? p.tangential_velocity / p.rho : 0.0;
+  return s;
+}
+
 ModelState Scene::scaled_state(const InitialState& s) const {
   const double L = gap();
   const double V = L * bending_frequency;
@@ -71,13 +81,7 @@ ModelState Scene::scaled_state(const InitialState& s) const {
 InitialState Scene::si_state(const ModelState& m) const {
   const double L = gap();
   const double V = L * bending_frequency;
-  const PolarKinematics p = polar(m.x * L, m.y * L, m.vx * V, m.vy * V);
-  InitialState s;
-  s.rho = p.rho;
-  s.theta = p.theta;
-  s.rho_dot = p.radial_velocity;
-  s.theta_dot = p.rho > 0.0 ? p.tangential_velocity / p.rho : 0.0;
-  return s;
+  return initial_state_at(m.x * L, m.y * L, m.vx * V, m.vy * V);
 }
 
 ScaledParameters Scene::scaled() const {

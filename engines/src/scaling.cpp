@@ -30,13 +30,7 @@ InitialState propagate_free_si(const Scene& scene, const InitialState& s, double
   double x, y, vx, vy;
   oscillator_1d(scene.bending_damping, scene.bending_frequency, x0, vx0, t, x, vx);
   oscillator_1d(scene.bending_damping, scene.bending_frequency, y0, vy0, t, y, vy);
-  const PolarKinematics p = polar(x, y, vx, vy);
-  InitialState out;
-  out.rho = p.rho;
-  out.theta = p.theta;
-  out.rho_dot = p.radial_velocity;
-  out.theta_dot = p.rho > 0.0 ? p.tangential_velocity / p.rho : 0.0;
-  return out;
+  return initial_state_at(x, y, vx, vy);
 }
 
 void free_acceleration(const Scene& scene, double x, double y, double vx, double vy, double& ax,

@@ -54,6 +54,20 @@ json error_record() {
                            "tests/fuzz/corpus/case_record/valid-status-error.json"));
 }
 
+// A finalised result whose run's health is `issue` (with `reason`); `not_observed` as the
+// measurement left it ("" when it observed what it looked for).
+CaseResult finalised(eng::HealthIssue issue, const std::string& reason,
+                     const std::string& not_observed = "") {
+  CaseResult r;
+  eng::Health health;
+  health.issue = issue;
+  health.reason = reason;
+  r.health = h::health_json(health);
+  r.not_observed = not_observed;
+  r.finalise();
+  return r;
+}
+
 std::vector<std::string> schema_errors(const json& record) {
   return h::validate_against_schema(record, case_schema());
 }
@@ -115,17 +129,11 @@ TEST(StatusVocabulary, HealthIssuesAreNumericalFailuresOnly) {
 }
 
 TEST(StatusVocabulary, FinaliseOrdersHealthBeforeAMissingMeasurement) {
-  CaseResult r;
-  r.health = json{{"issue", "none"}, {"reason", ""}, {"time_s", 0.0}};
-  r.not_observed = "no first impact observed";
-  r.finalise();
+  const CaseResult r = finalised(eng::HealthIssue::none, "", "no first impact observed");
   EXPECT_EQ(r.status, CaseStatus::failed);
   EXPECT_EQ(r.reason, "not observed: no first impact observed");
   // A numerical failure is the verdict even when the impact was missed too.
-  CaseResult u;
-  u.health = json{{"issue", "not_finite"}, {"reason", "NaN"}, {"time_s", 0.1}};
-  u.not_observed = "no first impact observed";
-  u.finalise();
+  const CaseResult u = finalised(eng::HealthIssue::not_finite, "NaN", "no first impact observed");
   EXPECT_EQ(u.status, CaseStatus::unhealthy);
   EXPECT_EQ(u.reason, "NaN");
   // An error stays an error.
@@ -249,28 +257,13 @@ TEST(StatusVocabulary, GuardedTurnsThrowsIntoErrors) {
   EXPECT_EQ(thrown.status, CaseStatus::error);
   EXPECT_NE(thrown.reason.find("boom"), std::string::npos) << thrown.reason;
   EXPECT_EQ(thrown.health, h::not_checked_health_json());
-  const CaseResult inside = h::guarded([] {
-    CaseResult r;
-    eng::Health health;
-    health.issue = eng::HealthIssue::engine_failure;
-    health.reason = "engine threw: solver exploded";
-    r.health = h::health_json(health);
-    r.finalise();
-    return r;
-  });
+  const CaseResult inside = h::guarded(
+      [] { return finalised(eng::HealthIssue::engine_failure, "engine threw: solver exploded"); });
   EXPECT_EQ(inside.status, CaseStatus::error);
   EXPECT_EQ(inside.reason, "engine threw: solver exploded");
   EXPECT_EQ(h::parse_health_issue(inside.health.at("issue").get<std::string>()),
             eng::HealthIssue::none);
-  const CaseResult sick = h::guarded([] {
-    CaseResult r;
-    eng::Health health;
-    health.issue = eng::HealthIssue::not_finite;
-    health.reason = "NaN";
-    r.health = h::health_json(health);
-    r.finalise();
-    return r;
-  });
+  const CaseResult sick = h::guarded([] { return finalised(eng::HealthIssue::not_finite, "NaN"); });
   EXPECT_EQ(sick.status, CaseStatus::unhealthy);
   const CaseResult unsupported =
       h::guarded([]() -> CaseResult { throw eng::UnsupportedFeature("no faceted bore"); });

@@ -57,11 +57,11 @@ class Sticking final : public Experiment {
   }
   std::vector<ParamSpec> parameters() const override {
     return {
-        {"u0", 0.5, 0.5, "1", "normal speed before impact, units of r |omega|"},
-        {"mu", 0.2, 0.2, "1", "friction coefficient"},
-        {"eta", 0.1, 0.1, "1", "contact damping ratio"},
-        {"xi", 0.1, 0.1, "1", "bending damping ratio"},
-        {"omega_bar", 2.0, 2.0, "1", "scaled spin"},
+        fixed_parameter("u0", 0.5, "1", "normal speed before impact, units of r |omega|"),
+        fixed_parameter("mu", 0.2, "1", "friction coefficient"),
+        fixed_parameter("eta", 0.1, "1", "contact damping ratio"),
+        fixed_parameter("xi", 0.1, "1", "bending damping ratio"),
+        fixed_parameter("omega_bar", 2.0, "1", "scaled spin"),
         {"points", 41, 7, "1", "v- values, evenly over [1 - span q, 1 + span q]"},
         {"span", 2.0, 2.0, "1", "half-width of the sweep in units of q"},
         {"h_over_T", json::array({0.1, 0.02}), json::array({0.02}), "1", "time steps / T"},

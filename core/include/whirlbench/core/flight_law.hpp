@@ -41,6 +41,7 @@
 
 #include <optional>
 #include <string>
+#include <string_view>
 
 namespace whirlbench {
 
@@ -50,6 +51,8 @@ enum class FlightMethod {
   appendix_b_printed,  // Appendix B evaluated literally where it can be
 };
 std::string to_string(FlightMethod method);
+// The method named `text` (a name to_string gives), std::nullopt for any other text.
+std::optional<FlightMethod> parse_flight_method(std::string_view text);
 
 struct FlightOutcome {
   bool impact = false;    // false: the flight never returns to the wall (loss of contact)

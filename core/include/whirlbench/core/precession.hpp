@@ -105,7 +105,7 @@ struct PrecessionPhase {
 
 struct PrecessionEvolution {
   PrecessionCase precession_case = PrecessionCase::no_contact;
-  std::vector<PrecessionPhase> phases;
+  std::vector<PrecessionPhase> phases{};
   PrecessionEnd end = PrecessionEnd::none;
   double tau_end = 0.0;  // time to rolling or to loss of contact (+inf when neither happens)
   double mu = 0.0, xi = 0.0, omega_bar = 0.0, Omega_bar_0 = 0.0;

@@ -34,6 +34,9 @@ struct PolarKinematics {
   double tangential_velocity = 0.0;  // rho theta_dot, positive in the rolling direction
 };
 PolarKinematics polar(double x, double y, double vx, double vy);
+// The InitialState of a disk centre at (x, y) (m) moving at (vx, vy) (m/s); theta_dot is 0 at the
+// bore centre.
+InitialState initial_state_at(double x, double y, double vx, double vy);
 
 // A planar force (N) in the bore frame.
 struct PlanarForce {
