@@ -450,10 +450,12 @@ TEST(HarnessLibrary, EtaAndStepComeFromTheSceneAndSettings) {
       EXPECT_FALSE(c.params.contains("h_over_T"));
       EXPECT_EQ(c.eta(), c.scene.contact_damping);
       EXPECT_EQ(case_h_over_T(c.canonical_json()), c.h_over_T());
-      if (c.label.find(" h=") != std::string::npos)
+      if (c.label.find(" h=") != std::string::npos) {
         EXPECT_NE(c.label.find(" h=" + step_label(c.h_over_T())), std::string::npos);
-      if (c.label.find("eta=") != std::string::npos)
+      }
+      if (c.label.find("eta=") != std::string::npos) {
         EXPECT_NE(c.label.find("eta=" + fmt_g(c.eta())), std::string::npos);
+      }
     }
   }
   const auto* rest = find_experiment("restitution");
