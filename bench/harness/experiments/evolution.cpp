@@ -245,7 +245,12 @@ class Evolution final : public Experiment {
       }
     }
     std::vector<Case> out;
-    for (const auto& [cb, u0, v0, orbit] : starts) {
+    for (const auto& start : starts) {
+      // Named, not a structured binding: the lambda below uses them, and clang 14 (the fuzz
+      // build's compiler) refuses to capture structured bindings.
+      const Combo& cb = std::get<0>(start);
+      const double u0 = std::get<1>(start), v0 = std::get<2>(start);
+      const bool orbit = std::get<3>(start);
       require_positive("evolution u0", u0);
       for_each_setting(
           engines, base_sweep(sp), {pr.at("mapping").get<std::string>()},
