@@ -4,6 +4,7 @@
 
 #include <array>
 #include <cmath>
+#include <cstdio>
 #include <fstream>
 #include <sstream>
 
@@ -81,7 +82,34 @@ std::string round_trip(double value) {
 
 }  // namespace
 
+std::string first_non_ascii(std::string_view text) {
+  int line = 1, column = 1;
+  for (std::size_t i = 0; i < text.size(); ++i) {
+    const char ch = text[i];
+    const auto byte = static_cast<unsigned char>(ch);
+    const bool crlf = ch == '\r' && i + 1 < text.size() && text[i + 1] == '\n';
+    const bool control = (byte < 0x20 && ch != '\t' && ch != '\n' && !crlf) || byte == 0x7F;
+    if (byte >= 0x80 || control) {
+      char hex[8];
+      std::snprintf(hex, sizeof hex, "0x%02X", byte);
+      return "line " + std::to_string(line) + ", column " + std::to_string(column) + " (byte " +
+             hex + ")";
+    }
+    if (ch == '\n') {
+      ++line;
+      column = 1;
+    } else {
+      ++column;
+    }
+  }
+  return "";
+}
+
 Scene parse_scene_toml(std::string_view text, const std::string& source) {
+  if (const std::string at = first_non_ascii(text); !at.empty()) {
+    throw BadInput("scene file '" + source + "' has a byte outside printable ASCII at " + at +
+                   ": scene files are ASCII TOML (tab, LF and CR LF the only control characters)");
+  }
   toml::table table;
   try {
     table = toml::parse(text, source);

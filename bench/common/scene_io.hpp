@@ -52,6 +52,13 @@ std::string read_input_file(const std::filesystem::path& path, const std::string
 Scene read_scene_file(const std::filesystem::path& path);
 // `source` names the text in error messages (a file name).
 Scene parse_scene_toml(std::string_view text, const std::string& source = "scene");
+// The position of the first byte of `text` that is not printable 7-bit ASCII, tab, LF or CR LF
+// (TOML allows no other control character), as "line L, column C (byte 0xNN)", or "" when there
+// is none. TOML read here must be such ASCII: the TOML library (toml++ 3.3) reaches
+// __builtin_unreachable, undefined behaviour, on characters U+00A1..U+0499 wherever it looks for
+// whitespace, and fails an internal assertion on a NUL and lone CR in a table header (both found
+// by the scene_toml and config_toml fuzz targets under UBSan).
+std::string first_non_ascii(std::string_view text);
 // A scene file that parse_scene_toml reads back exactly (numbers printed round-trip).
 std::string scene_to_toml(const Scene& scene);
 

@@ -52,10 +52,14 @@ json toml_to_json(const toml::node& n) {
 }
 
 json parse_set_value(const std::string& text) {
-  try {
-    const auto t = toml::parse("v = " + text);
-    return toml_to_json(*t.get("v"));
-  } catch (const toml::parse_error&) {
+  // A value outside ASCII is never handed to the TOML library (first_non_ascii, scene_io.hpp): it
+  // is read as a bare word below.
+  if (cli::first_non_ascii(text).empty()) {
+    try {
+      const auto t = toml::parse("v = " + text);
+      return toml_to_json(*t.get("v"));
+    } catch (const toml::parse_error&) {
+    }
   }
   // Bare words and comma-separated lists: mappings=matched, engines=a,b, eta=0.1,0.2.
   json arr = json::array();
@@ -211,6 +215,10 @@ void parse_shard(const std::string& text, int& k, int& n) {
 }
 
 json parse_config_toml(const std::string& text, const std::string& file) {
+  if (const std::string at = cli::first_non_ascii(text); !at.empty()) {
+    throw InvalidParameter("--config", file,
+                           "an ASCII TOML file (a byte outside printable ASCII at " + at + ")");
+  }
   toml::table table;
   try {
     table = toml::parse(text, file);
