@@ -16,10 +16,10 @@ file(GLOB WHIRLBENCH_RECIPE_SOURCES CONFIGURE_DEPENDS recipe/*.cpp)
 add_library(whirlbench_cli STATIC ${WHIRLBENCH_COMMON_SOURCES} ${WHIRLBENCH_REFERENCE_SOURCES}
                                   ${WHIRLBENCH_HARNESS_SOURCES} ${WHIRLBENCH_RECIPE_SOURCES})
 target_include_directories(whirlbench_cli PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}")
-# fmt and toml++ are compiled into the few files that use them (their header-only forms), not
+# fmt is compiled into the few files that use it (their header-only forms), not
 # loaded as shared libraries by every start of whirlbench, whatever the command: each shared
 # library costs the dynamic loader a mapping, its relocations and symbol look-ups
-# (bench/benchmarks/startup_benchmarks.cpp measures start-up). A new file using either joins its
+# (bench/benchmarks/startup_benchmarks.cpp measures start-up). A new file using it joins its
 # list here (without it, it fails to link).
 target_link_libraries(whirlbench_cli PUBLIC whirlbench::core whirlbench_version_header CLI11::CLI11
                                             nlohmann_json::nlohmann_json)
@@ -30,8 +30,11 @@ set_property(
   SOURCE common/table.cpp reference/precession_commands.cpp reference/runner.cpp
          reference/simulate_command.cpp
   APPEND PROPERTY COMPILE_DEFINITIONS FMT_HEADER_ONLY=1)
-set_property(SOURCE common/scene_io.cpp harness/runner.cpp APPEND PROPERTY COMPILE_DEFINITIONS
-                                                                      TOML_HEADER_ONLY=1)
+# toml++ stays the shared library: compiled into these files in its header-only form, its debug
+# assertions (and, under NDEBUG, the assumptions they become) fail on malformed TOML such as
+# "[.b.c]" (found by the fuzz targets); the ASCII check before parsing (scene_io.hpp) covers only
+# the non-ASCII whitespace defect.
+target_link_libraries(whirlbench_cli PUBLIC PkgConfig::TOMLPP)
 if(TARGET whirlbench::engines)
   target_link_libraries(whirlbench_cli PUBLIC whirlbench::engines)
 endif()
@@ -39,7 +42,7 @@ whirlbench_set_warnings(whirlbench_cli)
 # libpng (optional): the report checks that every gnuplot image drew something, and the report
 # test decodes the browser's screenshot.
 # Linked statically where the static archives are installed (one shared library fewer to load
-# at every start, as for fmt and toml++ above).
+# at every start, as for fmt above).
 find_package(PNG QUIET)
 find_library(WHIRLBENCH_PNG_STATIC NAMES libpng16.a libpng.a)
 find_library(WHIRLBENCH_ZLIB_STATIC NAMES libz.a)
